@@ -1,0 +1,27 @@
+"""Analyses: each returns a result object with ``to_xarray()`` and a plot in :mod:`lgdyn.plotting`."""
+
+from lgdyn.analysis.critical_damping import CriticalDamping, CriticalPoint, critical_damping
+from lgdyn.analysis.critical_speed import CriticalSpeeds, Crossing, critical_speeds
+from lgdyn.analysis.eigen import Eigen, Mode, eigen_analysis
+from lgdyn.analysis.root_locus import RootLocus, root_locus
+from lgdyn.analysis.spectrum import spectrum
+from lgdyn.analysis.stability_map import StabilityMap, stability_map
+from lgdyn.analysis.sweep import Sweep
+
+__all__ = [
+    "CriticalDamping",
+    "CriticalPoint",
+    "CriticalSpeeds",
+    "Crossing",
+    "Eigen",
+    "Mode",
+    "RootLocus",
+    "StabilityMap",
+    "Sweep",
+    "critical_damping",
+    "critical_speeds",
+    "eigen_analysis",
+    "root_locus",
+    "spectrum",
+    "stability_map",
+]

@@ -1,0 +1,161 @@
+"""Eigen-analysis at one speed: frequencies, damping ratios and mode shapes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from lgdyn.analysis.spectrum import eigensystem
+from lgdyn.core import modal
+from lgdyn.core.types import ComplexArray, FloatArray
+from lgdyn.system import GearModel
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One eigenvalue (one of a conjugate pair) and its mode shape.
+
+    Attributes
+    ----------
+    eigenvalue
+        ``s`` [1/s].
+    shape
+        Mode shape by state name, scaled so that its largest component is 1.
+    """
+
+    eigenvalue: complex
+    shape: dict[str, complex]
+
+    @property
+    def frequency_hz(self) -> float:
+        """Damped frequency [Hz]."""
+        return float(modal.frequency_hz(np.array(self.eigenvalue)))
+
+    @property
+    def damping_ratio(self) -> float:
+        """Damping ratio [-]."""
+        return float(modal.damping_ratio(np.array(self.eigenvalue)))
+
+    @property
+    def growth_rate(self) -> float:
+        """Real part [1/s]."""
+        return float(self.eigenvalue.real)
+
+
+@dataclass(frozen=True)
+class Eigen:
+    """Eigen-analysis of a gear at one speed.
+
+    Attributes
+    ----------
+    speed
+        Forward speed [m/s].
+    eigenvalues
+        All physical eigenvalues [1/s], least stable first.
+    shapes
+        Normalised right eigenvectors, ``(state, eigenvalue)``.
+    state_names
+        Names of the states.
+    """
+
+    speed: float
+    eigenvalues: ComplexArray
+    shapes: ComplexArray
+    state_names: tuple[str, ...]
+
+    @property
+    def modes(self) -> list[Mode]:
+        """One :class:`Mode` per real root and per conjugate pair (``Im s >= 0``)."""
+        return [
+            Mode(
+                eigenvalue=complex(s),
+                shape=dict(zip(self.state_names, (complex(c) for c in self.shapes[:, j]),
+                               strict=True)),
+            )
+            for j, s in enumerate(self.eigenvalues)
+            if s.imag >= 0.0
+        ]
+
+    @property
+    def stable(self) -> bool:
+        """No eigenvalue grows beyond the neutral band of :mod:`lgdyn.core.modal`."""
+        return bool(modal.unstable_count(self.eigenvalues) == 0)
+
+    @property
+    def max_growth_rate(self) -> float:
+        """Largest real part [1/s]."""
+        return float(self.eigenvalues.real.max())
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready projection, every value in SI (frequencies in Hz)."""
+        return {
+            "speed": self.speed,
+            "eigenvalues": [[float(s.real), float(s.imag)] for s in self.eigenvalues],
+            "modes": [
+                {
+                    "frequency_hz": mode.frequency_hz,
+                    "damping_ratio": mode.damping_ratio,
+                    "growth_rate": mode.growth_rate,
+                    "shape": {k: [v.real, v.imag] for k, v in mode.shape.items()},
+                }
+                for mode in self.modes
+            ],
+            "stable": self.stable,
+        }
+
+    def to_xarray(self) -> xr.Dataset:
+        """Dataset over ``mode`` and ``state``, complex values split in real and imaginary."""
+        s = self.eigenvalues
+        return xr.Dataset(
+            {
+                "eigenvalue_real": ("mode", s.real, {"units": "1/s"}),
+                "eigenvalue_imag": ("mode", s.imag, {"units": "rad/s"}),
+                "frequency": ("mode", modal.frequency_hz(s), {"units": "Hz"}),
+                "damping_ratio": ("mode", modal.damping_ratio(s), {"units": "1"}),
+                "shape_real": (("state", "mode"), self.shapes.real),
+                "shape_imag": (("state", "mode"), self.shapes.imag),
+            },
+            coords={"mode": np.arange(s.size), "state": list(self.state_names)},
+            attrs={"speed": self.speed, "speed_units": "m/s"},
+        )
+
+
+def _normalise(vectors: ComplexArray) -> ComplexArray:
+    """Scale each column so that its largest component is exactly 1."""
+    index = np.argmax(np.abs(vectors), axis=0)
+    pivot = vectors[index, np.arange(vectors.shape[1])]
+    return vectors / np.where(pivot == 0, 1.0, pivot)
+
+
+def order(values: ComplexArray) -> FloatArray:
+    """Indices that sort eigenvalues least stable first, ``+Im`` before ``-Im``."""
+    return np.lexsort((-values.imag, -values.real))
+
+
+def eigen_analysis(model: GearModel, speed: float) -> Eigen:
+    """Eigenvalues, frequencies, damping ratios and mode shapes at one speed.
+
+    Parameters
+    ----------
+    model
+        The gear and tire.
+    speed
+        Forward speed [m/s], > 0.
+
+    Returns
+    -------
+    Eigen
+        The physical eigenvalues, least stable first, with normalised shapes.
+    """
+    system = model.linearise(float(speed))
+    values, vectors = eigensystem(system)
+    index = order(values)
+    return Eigen(
+        speed=float(speed),
+        eigenvalues=values[index],
+        shapes=_normalise(vectors[:, index]),
+        state_names=system.state_names,
+    )

@@ -1,0 +1,147 @@
+"""Stability maps over any two parameters, speed included.
+
+All points are assembled as stacked matrices by broadcasting and solved by
+one batched eigenvalue call per chunk (``numpy.linalg.eigvals``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from lgdyn.analysis.spectrum import spectrum
+from lgdyn.analysis.sweep import Sweep
+from lgdyn.core import modal
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import FloatArray
+from lgdyn.system import GearModel
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    """Result of :func:`stability_map`; arrays are ``(x, y)``.
+
+    Attributes
+    ----------
+    x, y
+        The two sweeps [SI].
+    x_unit, y_unit
+        Their SI units.
+    speed
+        The fixed speed [m/s] when neither sweep is the speed, else ``None``.
+    max_growth_rate
+        Largest real part of the eigenvalues [1/s]; > 0 is unstable.
+    min_damping_ratio
+        Smallest damping ratio [-].
+    least_damped_frequency_hz
+        Frequency of the mode with the smallest damping ratio [Hz].
+    """
+
+    x: Sweep
+    y: Sweep
+    x_unit: str
+    y_unit: str
+    speed: float | None
+    max_growth_rate: FloatArray = field(repr=False)
+    min_damping_ratio: FloatArray = field(repr=False)
+    least_damped_frequency_hz: FloatArray = field(repr=False)
+
+    @property
+    def unstable_fraction(self) -> float:
+        """Fraction of map points with a growing root."""
+        return float(np.mean(self.max_growth_rate > 0.0))
+
+    def to_xarray(self, attrs: dict[str, Any] | None = None) -> xr.Dataset:
+        """Dataset with the three maps and CF-style ``units`` attributes."""
+        xname, yname = self.x.path, self.y.path
+        dims = (xname, yname)
+        base: dict[str, Any] = {"title": "lgdyn stability map"}
+        if self.speed is not None:
+            base.update(speed=self.speed, speed_units="m/s")
+        base.update(attrs or {})
+        return xr.Dataset(
+            {
+                "max_growth_rate": (dims, self.max_growth_rate, {
+                    "units": "1/s", "long_name": "largest real part of the eigenvalues"}),
+                "min_damping_ratio": (dims, self.min_damping_ratio, {
+                    "units": "1", "long_name": "smallest damping ratio"}),
+                "least_damped_frequency": (dims, self.least_damped_frequency_hz, {
+                    "units": "Hz", "long_name": "frequency of the least-damped mode"}),
+            },
+            coords={
+                xname: (xname, self.x.values, {"units": self.x_unit}),
+                yname: (yname, self.y.values, {"units": self.y_unit}),
+            },
+            attrs=base,
+        )
+
+
+def stability_map(
+    model: GearModel,
+    x: Sweep,
+    y: Sweep,
+    *,
+    speed: float | None = None,
+    chunk_points: int = 131072,
+    progress: Callable[[int, int], None] | None = None,
+) -> StabilityMap:
+    """Stability over a grid of two parameters.
+
+    Parameters
+    ----------
+    model
+        The gear and tire.
+    x, y
+        The swept parameters; either may be the speed.
+    speed
+        Forward speed [m/s] when neither sweep is the speed.
+    chunk_points
+        Points solved per batched call; bounds memory.
+    progress
+        Optional callback ``progress(done, total)`` in grid rows.
+
+    Returns
+    -------
+    StabilityMap
+    """
+    if x.path == y.path:
+        raise ParameterError(y.path, "the two axes of a map must be different parameters")
+    if not (x.is_speed or y.is_speed):
+        if speed is None:
+            raise ParameterError("speed", "a map over two non-speed parameters needs a speed")
+    else:
+        speed = None
+    x_unit, y_unit = x.unit(model), y.unit(model)
+    nx, ny = x.values.size, y.values.size
+    rows_per_chunk = max(1, chunk_points // ny)
+    growth = np.empty((nx, ny))
+    damping = np.empty((nx, ny))
+    frequency = np.empty((nx, ny))
+    yv = y.values[None, :]
+    for first in range(0, nx, rows_per_chunk):
+        rows = slice(first, min(nx, first + rows_per_chunk))
+        xv = x.values[rows, None]
+        changes = {}
+        for sweep, values in ((x, xv), (y, yv)):
+            if not sweep.is_speed:
+                changes[sweep.path] = values
+        local = model.with_values(changes)
+        if x.is_speed:
+            at: Any = xv
+        elif y.is_speed:
+            at = yv
+        else:
+            at = speed
+        values = spectrum(local.linearise(at))
+        values = np.broadcast_to(values, (rows.stop - rows.start, ny, values.shape[-1]))
+        growth[rows], damping[rows], frequency[rows] = modal.least_damped_summary(values)
+        if progress is not None:
+            progress(rows.stop, nx)
+    return StabilityMap(
+        x=x, y=y, x_unit=x_unit, y_unit=y_unit, speed=speed,
+        max_growth_rate=growth, min_damping_ratio=damping, least_damped_frequency_hz=frequency,
+    )

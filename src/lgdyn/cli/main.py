@@ -1,0 +1,262 @@
+"""``lgdyn``: shimmy stability from a TOML file.
+
+Every number printed with ``--json`` is in SI (m, s, rad; frequencies in Hz).
+Bad input ends with a one-line message naming the key and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+import numpy as np
+
+from lgdyn._version import __version__
+from lgdyn.analysis import (
+    Sweep,
+    critical_damping,
+    critical_speeds,
+    eigen_analysis,
+    root_locus,
+    stability_map,
+)
+from lgdyn.cli.progress import progress_bar
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.modal import decay_criterion_damping_ratio
+from lgdyn.io import Config, load_config, parse_quantity, parse_range, save_dataset
+from lgdyn.io.files import write_json
+from lgdyn.plotting import (
+    critical_damping_plot,
+    critical_speeds_plot,
+    root_locus_plot,
+    save_figure,
+    stability_map_plot,
+)
+
+USAGE_ERROR = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(USAGE_ERROR, f"{self.prog}: error: {message}\n")
+
+
+def _config(args: argparse.Namespace) -> Config:
+    return load_config(args.config, args.set or ())
+
+
+def _speed(args: argparse.Namespace, config: Config) -> float:
+    if args.speed is not None:
+        return parse_quantity(args.speed, "m/s", "--speed")
+    if config.speed is None:
+        raise ParameterError("speed", "give --speed or set [run] speed in the configuration")
+    return config.speed
+
+
+def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
+    print(json.dumps(data) if args.json else text)
+
+
+def _cmd_eig(args: argparse.Namespace) -> None:
+    config = _config(args)
+    speed = _speed(args, config)
+    result = eigen_analysis(config.model, speed)
+    lines = [f"eigenvalues at {speed:g} m/s ({speed / (1852 / 3600):.4g} kn):",
+             f"{'growth [1/s]':>14} {'freq [Hz]':>11} {'damping':>9}"]
+    for mode in result.modes:
+        lines.append(f"{mode.growth_rate:14.6g} {mode.frequency_hz:11.6g} "
+                     f"{mode.damping_ratio:9.4f}")
+    lines.append("stable" if result.stable else "UNSTABLE")
+    _emit(args, result.to_dict(), "\n".join(lines))
+
+
+def _cmd_critical_speed(args: argparse.Namespace) -> None:
+    config = _config(args)
+    start, stop, _ = parse_range(args.speeds, "m/s", "--speeds", with_count=False)
+    with progress_bar("critical speeds", not args.json) as progress:
+        result = critical_speeds(config.model, start, stop, samples=args.samples,
+                                 progress=progress)
+    if args.png:
+        save_figure(critical_speeds_plot(result), args.png)
+    lines = [f"critical speeds in {start:g}..{stop:g} m/s "
+             f"({result.eigen_solves} eigen-solves):"]
+    lines += [f"  {c.speed:.9g} m/s  {c.frequency_hz:.6g} Hz  {c.direction}"
+              for c in result.crossings] or ["  none: the gear is "
+                                             + ("stable" if result.stable_at_start
+                                                else "unstable") + " throughout"]
+    _emit(args, result.to_dict(), "\n".join(lines))
+
+
+def _sweep(text: str, config: Config, option: str) -> Sweep:
+    path, sep, rng = text.partition("=")
+    if not sep:
+        raise ParameterError(option, f"expected PATH=START:STOP:N (got {text!r})")
+    path = path.strip()
+    spec = config.model.spec(path)
+    start, stop, count = parse_range(rng, spec.unit, path, with_count=True)
+    return Sweep.linspace(path, start, stop, count)
+
+
+def _cmd_map(args: argparse.Namespace) -> None:
+    config = _config(args)
+    x, y = _sweep(args.x, config, "--x"), _sweep(args.y, config, "--y")
+    speed = None if (x.is_speed or y.is_speed) else _speed(args, config)
+    with progress_bar("stability map", not args.json) as progress:
+        result = stability_map(config.model, x, y, speed=speed, progress=progress)
+    written = []
+    if args.out:
+        written.append(save_dataset(result.to_xarray(), args.out,
+                                    {"config": config.as_json(), "title": config.title}))
+    if args.png:
+        written.append(save_figure(stability_map_plot(result, variable=args.variable), args.png))
+    data = {
+        "x": x.path, "y": y.path, "points": int(x.values.size * y.values.size),
+        "unstable_fraction": result.unstable_fraction,
+        "max_growth_rate": float(result.max_growth_rate.max()),
+        "min_damping_ratio": float(result.min_damping_ratio.min()),
+        "files": [str(p) for p in written],
+    }
+    text = (f"map {x.path} x {y.path}: {data['points']} points, "
+            f"{100 * result.unstable_fraction:.1f} % unstable; wrote "
+            + (", ".join(data["files"]) or "nothing (give --out or --png)"))
+    _emit(args, data, text)
+
+
+def _target(args: argparse.Namespace) -> float:
+    if args.damping_ratio is not None:
+        return float(args.damping_ratio)
+    try:
+        return decay_criterion_damping_ratio(args.periods, args.amplitude_ratio)
+    except ValueError as error:
+        raise ParameterError("--periods/--amplitude-ratio", str(error)) from None
+
+
+def _cmd_critical_damping(args: argparse.Namespace) -> None:
+    config = _config(args)
+    spec = config.model.spec(args.param)
+    start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
+    speeds = np.linspace(start, stop, count)
+    upper = (parse_quantity(args.upper, spec.unit, "--upper") if args.upper else 1e9)
+    with progress_bar("critical damping", not args.json) as progress:
+        result = critical_damping(config.model, args.param, speeds,
+                                  target_damping_ratio=_target(args), upper_limit=upper,
+                                  progress=progress)
+    if args.out:
+        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
+    if args.png:
+        save_figure(critical_damping_plot(result), args.png)
+    lines = [f"critical {args.param} [{spec.unit}] for damping ratio "
+             f"{result.target_damping_ratio:.5f}:"]
+    for p in result.points:
+        value = "unreachable" if p.critical_value is None else f"{p.critical_value:.6g}"
+        lines.append(f"  {p.speed:10.4g} m/s  {value}")
+    _emit(args, result.to_dict(), "\n".join(lines))
+
+
+def _cmd_root_locus(args: argparse.Namespace) -> None:
+    config = _config(args)
+    start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
+    result = root_locus(config.model, np.linspace(start, stop, count))
+    if args.out:
+        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
+    if args.png:
+        save_figure(root_locus_plot(result), args.png)
+    data = {"speeds": result.speeds.tolist(),
+            "eigenvalues": [[[s.real, s.imag] for s in row] for row in result.eigenvalues]}
+    _emit(args, data, f"root locus at {count} speeds; wrote "
+          + (", ".join(str(p) for p in (args.out, args.png) if p) or "nothing"))
+
+
+def _cmd_demo(args: argparse.Namespace) -> None:
+    from lgdyn.cli.demo import run_demo
+
+    run_demo(Path(args.out))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``lgdyn`` argument parser."""
+    parser = _Parser(prog="lgdyn", description=__doc__,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"lgdyn {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def command(name: str, help_text: str, with_config: bool = True) -> argparse.ArgumentParser:
+        sub = commands.add_parser(name, help=help_text, description=help_text)
+        if with_config:
+            sub.add_argument("config", help="TOML configuration file")
+            sub.add_argument("--set", action="append", metavar="PATH=VALUE",
+                             help="override a key, e.g. --set 'gear.caster=12 cm'")
+            sub.add_argument("--json", action="store_true", help="print one JSON object in SI")
+        return sub
+
+    eig = command("eig", "eigenvalues, frequencies, damping ratios and mode shapes")
+    eig.add_argument("--speed", help="speed, e.g. 80 or '155 kn' (default: [run] speed)")
+    eig.set_defaults(run=_cmd_eig)
+
+    crit = command("critical-speed", "every speed where a root crosses the imaginary axis")
+    crit.add_argument("--speeds", required=True, metavar="START:STOP")
+    crit.add_argument("--samples", type=int, default=41, help="scan points (default 41)")
+    crit.add_argument("--png", help="figure of growth rate against speed")
+    crit.set_defaults(run=_cmd_critical_speed)
+
+    smap = command("map", "stability map over two parameters")
+    smap.add_argument("--x", required=True, metavar="PATH=START:STOP:N")
+    smap.add_argument("--y", required=True, metavar="PATH=START:STOP:N")
+    smap.add_argument("--speed", help="speed when neither axis is the speed")
+    smap.add_argument("--out", help="NetCDF file")
+    smap.add_argument("--png", help="PNG figure")
+    smap.add_argument("--variable", default="min_damping_ratio",
+                      choices=["min_damping_ratio", "max_growth_rate",
+                               "least_damped_frequency_hz"], help="what the figure colours")
+    smap.set_defaults(run=_cmd_map)
+
+    damp = command("critical-damping", "critical damper coefficient against speed")
+    damp.add_argument("--param", required=True, help="e.g. gear.torsional_damping")
+    damp.add_argument("--speeds", required=True, metavar="START:STOP:N")
+    damp.add_argument("--method", choices=["eigen"], default="eigen",
+                      help="eigen: least-damped mode reaches the target damping ratio")
+    damp.add_argument("--periods", type=float, default=3.0,
+                      help="decay criterion: periods (default 3, seed 001)")
+    damp.add_argument("--amplitude-ratio", type=float, default=0.25,
+                      help="decay criterion: amplitude ratio after those periods (default 0.25)")
+    damp.add_argument("--damping-ratio", type=float, help="target damping ratio, overrides both")
+    damp.add_argument("--upper", help="largest coefficient searched (default 1e9 SI)")
+    damp.add_argument("--out", help="NetCDF file")
+    damp.add_argument("--png", help="PNG figure")
+    damp.set_defaults(run=_cmd_critical_damping)
+
+    locus = command("root-locus", "eigenvalues against speed")
+    locus.add_argument("--speeds", required=True, metavar="START:STOP:N")
+    locus.add_argument("--out", help="NetCDF file")
+    locus.add_argument("--png", help="PNG figure")
+    locus.set_defaults(run=_cmd_root_locus)
+
+    demo = command("demo", "run the bundled nose-gear study", with_config=False)
+    demo.add_argument("--out", default="lgdyn-demo", help="output folder (default lgdyn-demo)")
+    demo.set_defaults(run=_cmd_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``lgdyn`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        args.run(args)
+    except ParameterError as error:
+        print(f"lgdyn: error: {error}", file=sys.stderr)
+        return USAGE_ERROR
+    except KeyboardInterrupt:
+        print("lgdyn: interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

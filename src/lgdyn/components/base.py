@@ -1,0 +1,102 @@
+"""Component interfaces: what a gear structure and a tire model provide.
+
+The sign convention is documented once, in ``docs/conventions.md``: x forward
+along the direction of travel, y to the left, z up; yaw positive nose-left
+(counter-clockwise seen from above); lengths along x measured aft of the
+pivot are positive (caster, CG offset).  Stabilising stiffnesses and
+dampings are positive.
+
+A structure has generalised coordinates ``q``.  It provides its linear mass,
+damping and stiffness matrices and two row vectors that give, to first order,
+the lateral displacement of the tire's contact centre, ``y_c = J_c q`` [m],
+and the yaw of the wheel plane, ``psi = J_psi q`` [rad].  By virtual work the
+tire's side force ``F_y`` [N] (on the tire, along +y) and aligning moment
+``M_z`` [N m] (about +z) act on the structure as ``J_c^T F_y + J_psi^T M_z``.
+
+A tire sees the four port inputs ``u = (y_c, dy_c/dt, psi, dpsi/dt)`` and
+returns ``(F_y, M_z)``.  Its linear form about straight running is a state
+space ``z' = A z + B u``, ``(F_y, M_z) = C z + D u``, plus optional rolling
+constraints ``G u = 0`` whose multipliers enter the outputs through ``E``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from lgdyn.components.parameters import ParameterSpec, specs_of, validate
+from lgdyn.core.types import FloatArray, Value
+
+#: Names of the tire port inputs, in the order of the columns of ``B``, ``D``, ``G``.
+PORT_INPUTS = ("contact_lateral", "contact_lateral_rate", "yaw", "yaw_rate")
+#: Names of the tire port outputs, in the order of the rows of ``C``, ``D``, ``E``.
+PORT_OUTPUTS = ("side_force", "aligning_moment")
+
+
+class Component:
+    """Behaviour shared by all components: validation and parameter specs.
+
+    Subclasses are frozen, keyword-only dataclasses whose parameters are
+    declared with :func:`lgdyn.components.parameters.parameter`.
+    """
+
+    type_name: ClassVar[str] = ""
+
+    def __post_init__(self) -> None:
+        validate(self)
+
+    @classmethod
+    def parameter_specs(cls) -> dict[str, ParameterSpec]:
+        """Declared parameters of this component, by name."""
+        return specs_of(cls)
+
+
+@dataclass(frozen=True, kw_only=True)
+class StructureMatrices:
+    """Linear structural model ``M q'' + C q' + K q = J_c^T F_y + J_psi^T M_z``.
+
+    Arrays carry any leading batch axes: ``mass`` is ``(*batch, n, n)`` and
+    ``contact`` and ``yaw`` are ``(*batch, n)``.
+    """
+
+    mass: FloatArray
+    damping: FloatArray
+    stiffness: FloatArray
+    contact: FloatArray
+    yaw: FloatArray
+
+
+@dataclass(frozen=True, kw_only=True)
+class TirePorts:
+    """Linear tire model about straight running; see the module docstring.
+
+    Shapes: ``a`` ``(*b, m, m)``, ``b`` ``(*b, m, 4)``, ``c`` ``(*b, 2, m)``,
+    ``d`` ``(*b, 2, 4)``, ``g`` ``(*b, k, 4)``, ``e`` ``(*b, 2, k)``.
+    """
+
+    a: FloatArray
+    b: FloatArray
+    c: FloatArray
+    d: FloatArray
+    g: FloatArray
+    e: FloatArray
+
+
+class Structure(Component):
+    """A gear structure: generalised coordinates and their linear matrices."""
+
+    coordinate_names: ClassVar[tuple[str, ...]] = ()
+
+    def matrices(self) -> StructureMatrices:
+        """Linear mass, damping and stiffness matrices and contact kinematics."""
+        raise NotImplementedError
+
+
+class Tire(Component):
+    """A tire model: internal states and a linear port model."""
+
+    state_names: ClassVar[tuple[str, ...]] = ()
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Linear port model at forward speed ``speed`` [m/s]."""
+        raise NotImplementedError

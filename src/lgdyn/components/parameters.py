@@ -1,0 +1,155 @@
+"""Declared parameters: one place gives each its unit, bound and meaning.
+
+A component field made with :func:`parameter` carries a :class:`ParameterSpec`
+in its metadata.  That one declaration drives validation here, unit
+conversion in the configuration loader, NetCDF ``units`` attributes and the
+nomenclature in the docs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from enum import Enum
+from typing import Any
+
+import numpy as np
+
+from lgdyn.core.errors import ParameterError
+
+#: Largest magnitude [SI] a parameter may take; beyond it double precision
+#: products in the assembled matrices lose meaning.
+MAX_MAGNITUDE = 1.0e12
+#: Smallest non-zero magnitude [SI] a parameter may take, for the same reason.
+MIN_MAGNITUDE = 1.0e-12
+
+
+class Bound(Enum):
+    """Which values a parameter accepts."""
+
+    POSITIVE = "> 0"
+    NONNEGATIVE = ">= 0"
+    SIGNED = "of either sign"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ParameterSpec:
+    """What one parameter means.
+
+    Attributes
+    ----------
+    name
+        Field name, also the configuration key.
+    unit
+        SI unit as a pint-readable string, such as ``"N*m/rad"``.
+    bound
+        Which values are valid.
+    description
+        One line for docs and error messages.
+    symbol
+        The symbol the source papers use.
+    """
+
+    name: str
+    unit: str
+    bound: Bound
+    description: str
+    symbol: str
+
+    def check(self, value: Any) -> float | np.ndarray:
+        """Return ``value`` as float or float array, or raise :class:`ParameterError`."""
+        if isinstance(value, bool) or value is None:
+            raise ParameterError(self.name, f"must be a number in [{self.unit}] (got {value!r})")
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise ParameterError(
+                self.name, f"must be a number in [{self.unit}] (got {value!r})"
+            ) from None
+        if not np.all(np.isfinite(array)):
+            raise ParameterError(self.name, f"must be finite (got {value!r})")
+        if self.bound is Bound.POSITIVE and not np.all(array > 0.0):
+            raise ParameterError(self.name, f"must be > 0 [{self.unit}] (got {_show(array)})")
+        if self.bound is Bound.NONNEGATIVE and not np.all(array >= 0.0):
+            raise ParameterError(
+                self.name, f"must be >= 0 [{self.unit}] (got {_show(array)}); "
+                "stabilising stiffnesses and dampings are positive in lgdyn"
+            )
+        magnitude = np.abs(array)
+        if np.any(magnitude > MAX_MAGNITUDE) or np.any(
+            (magnitude > 0.0) & (magnitude < MIN_MAGNITUDE)
+        ):
+            raise ParameterError(
+                self.name,
+                f"magnitude must lie within [{MIN_MAGNITUDE:g}, {MAX_MAGNITUDE:g}] "
+                f"{self.unit} or be 0 (got {_show(array)})",
+            )
+        return float(array) if array.ndim == 0 else array
+
+
+def _show(array: np.ndarray) -> str:
+    if array.ndim == 0:
+        return f"{float(array):g}"
+    bad = array.ravel()
+    return f"values from {bad.min():g} to {bad.max():g}"
+
+
+def parameter(
+    unit: str,
+    description: str,
+    *,
+    bound: Bound = Bound.NONNEGATIVE,
+    symbol: str = "",
+    default: float | None = None,
+) -> Any:
+    """Declare a component parameter field.
+
+    Parameters
+    ----------
+    unit
+        SI unit string.
+    description
+        One-line meaning, with the sign convention where it matters.
+    bound
+        Valid values; stiffnesses and dampings default to ``>= 0``.
+    symbol
+        Symbol in the source paper.
+    default
+        Default value [SI]; ``None`` makes the parameter required.
+    """
+    metadata = {"spec": (unit, bound, description, symbol)}
+    if default is None:
+        return dataclasses.field(metadata=metadata)
+    if not math.isfinite(default):
+        raise ValueError("a parameter default must be finite")
+    return dataclasses.field(default=default, metadata=metadata)
+
+
+def specs_of(cls: type) -> dict[str, ParameterSpec]:
+    """Parameter specs of a component class, by field name, in field order."""
+    out: dict[str, ParameterSpec] = {}
+    for field in dataclasses.fields(cls):
+        if "spec" in field.metadata:
+            unit, bound, description, symbol = field.metadata["spec"]
+            out[field.name] = ParameterSpec(
+                name=field.name, unit=unit, bound=bound, description=description, symbol=symbol
+            )
+    return out
+
+
+def required_of(cls: type) -> tuple[str, ...]:
+    """Names of the parameters without a default."""
+    return tuple(
+        f.name
+        for f in dataclasses.fields(cls)
+        if "spec" in f.metadata
+        and f.default is dataclasses.MISSING
+        and f.default_factory is dataclasses.MISSING
+    )
+
+
+def validate(component: Any) -> None:
+    """Check and normalise every declared parameter of a frozen dataclass in place."""
+    for name, spec in specs_of(type(component)).items():
+        object.__setattr__(component, name, spec.check(getattr(component, name)))

@@ -1,0 +1,14 @@
+"""Tire models."""
+
+from lgdyn.components.tires.moreland import Moreland, moreland_ports
+from lgdyn.components.tires.relaxation import Relaxation, relaxation_ports
+from lgdyn.components.tires.rigid import Rigid, rigid_ports
+
+__all__ = [
+    "Moreland",
+    "Relaxation",
+    "Rigid",
+    "moreland_ports",
+    "relaxation_ports",
+    "rigid_ports",
+]

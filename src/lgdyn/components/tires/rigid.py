@@ -1,0 +1,58 @@
+"""Rigid wheel with the nonholonomic rolling constraint (seed 003, eq 2.3).
+
+The contact point R does not slide sideways: its lateral velocity equals
+the speed times the wheel's yaw,
+
+    dy_c/dt - V psi = 0,
+
+which, for the swivel with ``y_c = y - a_R psi``, is Sperling's
+``y' - a_R gamma' - v gamma = 0``.  The side force ``F_y`` is the
+constraint's Lagrange multiplier; the aligning moment is zero.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.catalogue import TIRES
+from lgdyn.components.tires._ports import empty, slip_source
+from lgdyn.core.types import Value
+
+
+def rigid_ports(speed: Value) -> TirePorts:
+    """Port model of the rigid wheel: no states, one rolling constraint.
+
+    Parameters
+    ----------
+    speed
+        Forward speed ``V`` [m/s].
+
+    Returns
+    -------
+    TirePorts
+        ``G = -(0, -1, V, 0)`` so that ``G u = dy_c/dt - V psi``, and
+        ``E = (1, 0)^T``: the multiplier is the side force.
+    """
+    shape = np.shape(speed)
+    g = -slip_source(speed, shape)[..., None, :]
+    e = empty(shape, 2, 1)
+    e[..., 0, 0] = 1.0
+    return TirePorts(
+        a=empty(shape, 0, 0), b=empty(shape, 0, 4), c=empty(shape, 2, 0),
+        d=empty(shape, 2, 4), g=g, e=e,
+    )
+
+
+@TIRES.register("rigid")
+@dataclass(frozen=True, kw_only=True)
+class Rigid(Tire):
+    """Rigid wheel on a rigid runway: the rolling constraint of seed 003 eq 2.3."""
+
+    state_names = ()
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Port model; see :func:`rigid_ports`."""
+        return rigid_ports(speed)

@@ -1,0 +1,1 @@
+"""Numerical core: SI floats only; no units, files or plots."""

@@ -1,0 +1,175 @@
+"""TOML configuration of a gear study.
+
+Layout::
+
+    title = "optional text"
+    [gear]
+    type = "torsion"          # a registered structure
+    caster = "0.1 m"          # each parameter: SI number or "<number> <unit>"
+    [tire]
+    type = "relaxation"       # a registered tire model
+    [run]
+    speed = "80 m/s"          # optional default speed
+
+Every key is checked: unknown keys, missing parameters, wrong units and
+invalid values end in a :class:`~lgdyn.core.errors.ParameterError` that
+names the key.  Units are converted to SI once, here.
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from lgdyn.components import STRUCTURES, TIRES
+from lgdyn.components.base import Component
+from lgdyn.components.parameters import required_of
+from lgdyn.components.registry import Registry
+from lgdyn.core.errors import ParameterError
+from lgdyn.io.quantities import parse_quantity
+from lgdyn.system import SPEED, GearModel
+
+_SECTIONS = ("gear", "tire", "run")
+_RUN_KEYS = {"speed": SPEED}
+
+
+@dataclass(frozen=True)
+class Config:
+    """A loaded configuration.
+
+    Attributes
+    ----------
+    model
+        The gear and tire.
+    speed
+        ``[run] speed`` [m/s], or ``None``.
+    title
+        Optional title.
+    si
+        The configuration with every quantity in SI, JSON-ready.
+    """
+
+    model: GearModel
+    speed: float | None
+    title: str
+    si: dict[str, Any]
+
+    def as_json(self) -> str:
+        """The SI configuration as one ASCII JSON string (for file attributes)."""
+        return json.dumps(self.si, sort_keys=True, ensure_ascii=True)
+
+
+def load_config(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Config:
+    """Read a TOML file, apply ``PATH=VALUE`` overrides and build the model."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise ParameterError(str(path), f"cannot read the configuration: {error}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ParameterError(str(path), f"not valid TOML: {error}") from None
+    for item in overrides:
+        apply_override(data, item)
+    return parse_config(data)
+
+
+def apply_override(data: dict[str, Any], item: str) -> None:
+    """Set ``section.key`` in ``data`` from ``PATH=VALUE`` (VALUE read as TOML, else text)."""
+    path, sep, raw = item.partition("=")
+    path = path.strip()
+    if not sep or not path:
+        raise ParameterError(item, "an override is PATH=VALUE, such as gear.caster=0.12")
+    section, dot, key = path.partition(".")
+    if not dot or not key or "." in key:
+        raise ParameterError(path, "an override path is SECTION.KEY, such as gear.caster")
+    if section not in _SECTIONS:
+        raise ParameterError(path, f"unknown section {section!r}; use one of {', '.join(_SECTIONS)}")
+    raw = raw.strip()
+    try:
+        value: Any = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    table = data.setdefault(section, {})
+    if not isinstance(table, dict):
+        raise ParameterError(section, "must be a table")
+    table[key] = value
+
+
+def parse_config(data: dict[str, Any]) -> Config:
+    """Build a :class:`Config` from parsed TOML data."""
+    for key in data:
+        if key not in (*_SECTIONS, "title"):
+            raise ParameterError(key, f"unknown top-level key; use {', '.join(_SECTIONS)} or title")
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        raise ParameterError("title", "must be a string")
+    gear, gear_si = _component(data, "gear", STRUCTURES)
+    tire, tire_si = _component(data, "tire", TIRES)
+    run = _table(data, "run", required=False)
+    run_si: dict[str, Any] = {}
+    for key, value in run.items():
+        if key not in _RUN_KEYS:
+            raise ParameterError(f"run.{key}", f"unknown key; valid: {', '.join(_RUN_KEYS)}")
+        spec = _RUN_KEYS[key]
+        number = parse_quantity(value, spec.unit, f"run.{key}")
+        try:
+            run_si[key] = spec.check(number)
+        except ParameterError as error:
+            raise error.within("run") from None
+    model = GearModel(gear=gear, tire=tire)  # type: ignore[arg-type]
+    si = {"title": title, "gear": gear_si, "tire": tire_si, "run": run_si}
+    speed = run_si.get("speed")
+    return Config(model=model, speed=None if speed is None else float(speed), title=title, si=si)
+
+
+def _table(data: dict[str, Any], name: str, *, required: bool) -> dict[str, Any]:
+    table = data.get(name)
+    if table is None:
+        if required:
+            raise ParameterError(name, f"missing section [{name}]")
+        return {}
+    if not isinstance(table, dict):
+        raise ParameterError(name, f"must be a table [{name}]")
+    return table
+
+
+def _component(
+    data: dict[str, Any], section: str, registry: Registry[Any]
+) -> tuple[Component, dict[str, Any]]:
+    table = _table(data, section, required=True)
+    if "type" not in table:
+        raise ParameterError(f"{section}.type", f"missing; choose one of {', '.join(registry)}")
+    try:
+        cls = registry.get(table["type"])
+    except ParameterError as error:
+        raise error.within(section) from None
+    specs = cls.parameter_specs()
+    values: dict[str, float] = {}
+    for key, raw in table.items():
+        if key == "type":
+            continue
+        if key not in specs:
+            valid = ", ".join(specs) or "none"
+            raise ParameterError(
+                f"{section}.{key}", f"unknown key for {section} type {table['type']!r}; "
+                f"valid: {valid}"
+            )
+        values[key] = parse_quantity(raw, specs[key].unit, f"{section}.{key}")
+    missing = [name for name in required_of(cls) if name not in values]
+    if missing:
+        raise ParameterError(
+            f"{section}.{missing[0]}",
+            f"missing; {section} type {table['type']!r} needs "
+            + ", ".join(f"{m} [{specs[m].unit}]" for m in missing),
+        )
+    try:
+        component = cls(**values)
+    except ParameterError as error:
+        raise error.within(section) from None
+    si = {"type": table["type"], **{k: getattr(component, k) for k in specs}}
+    return component, si

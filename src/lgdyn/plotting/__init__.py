@@ -1,0 +1,19 @@
+"""Figures for the result objects.  Plot functions never compute."""
+
+from lgdyn.plotting.figures import (
+    critical_damping_plot,
+    critical_speeds_plot,
+    eigen_plot,
+    root_locus_plot,
+    save_figure,
+    stability_map_plot,
+)
+
+__all__ = [
+    "critical_damping_plot",
+    "critical_speeds_plot",
+    "eigen_plot",
+    "root_locus_plot",
+    "save_figure",
+    "stability_map_plot",
+]

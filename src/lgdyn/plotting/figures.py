@@ -1,0 +1,163 @@
+"""Plot functions: ``*_plot(result, ax=None) -> Axes``, in the style of python-control.
+
+Speed axes carry a second scale in knots, since design reviews quote both.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.colors import TwoSlopeNorm  # noqa: E402
+
+from lgdyn.analysis import (  # noqa: E402
+    CriticalDamping,
+    CriticalSpeeds,
+    Eigen,
+    RootLocus,
+    StabilityMap,
+)
+
+KNOT = 1852.0 / 3600.0  # [m/s]
+
+
+def _axes(ax: Axes | None) -> Axes:
+    if ax is not None:
+        return ax
+    _, new = plt.subplots(figsize=(7.0, 5.0), layout="constrained")
+    return new
+
+
+def _knots(ax: Axes, axis: str) -> None:
+    functions = (lambda v: v / KNOT, lambda k: k * KNOT)
+    if axis == "x":
+        ax.secondary_xaxis("top", functions=functions).set_xlabel("speed [kn]")
+    else:
+        ax.secondary_yaxis("right", functions=functions).set_ylabel("speed [kn]")
+
+
+def _label(path: str, unit: str) -> str:
+    return f"{path} [{unit}]"
+
+
+def stability_map_plot(
+    result: StabilityMap, ax: Axes | None = None, variable: str = "min_damping_ratio"
+) -> Axes:
+    """Colour map of one map variable with the stability boundary drawn in black.
+
+    Parameters
+    ----------
+    result
+        A :class:`~lgdyn.analysis.StabilityMap`.
+    ax
+        Axes to draw on; a new figure if ``None``.
+    variable
+        ``"min_damping_ratio"``, ``"max_growth_rate"`` or ``"least_damped_frequency_hz"``.
+    """
+    ax = _axes(ax)
+    data = np.asarray(getattr(result, variable)).T
+    x, y = result.x.values, result.y.values
+    if variable == "least_damped_frequency_hz":
+        mesh = ax.pcolormesh(x, y, data, shading="auto", cmap="viridis")
+    else:
+        bound = float(np.max(np.abs(data))) or 1.0
+        mesh = ax.pcolormesh(x, y, data, shading="auto", cmap="RdBu",
+                             norm=TwoSlopeNorm(vcenter=0.0, vmin=-bound, vmax=bound))
+    label = {"min_damping_ratio": "smallest damping ratio [-]",
+             "max_growth_rate": "largest growth rate [1/s]",
+             "least_damped_frequency_hz": "least-damped frequency [Hz]"}[variable]
+    ax.figure.colorbar(mesh, ax=ax, label=label)
+    growth = result.max_growth_rate.T
+    if np.nanmin(growth) < 0.0 < np.nanmax(growth):
+        ax.contour(x, y, growth, levels=[0.0], colors="k", linewidths=2.0)
+        ax.plot([], [], "k-", lw=2.0, label="stability boundary")
+        ax.legend(loc="best")
+    ax.set_xlabel(_label(result.x.path, result.x_unit))
+    ax.set_ylabel(_label(result.y.path, result.y_unit))
+    title = "stability map: unstable where red"
+    if result.speed is not None:
+        title += f" (speed {result.speed:g} m/s)"
+    ax.set_title(title)
+    if result.x.is_speed:
+        _knots(ax, "x")
+    if result.y.is_speed:
+        _knots(ax, "y")
+    return ax
+
+
+def root_locus_plot(result: RootLocus, ax: Axes | None = None) -> Axes:
+    """Eigenvalues in the complex plane, coloured by speed."""
+    ax = _axes(ax)
+    speeds = np.broadcast_to(result.speeds[:, None], result.eigenvalues.shape)
+    points = ax.scatter(result.eigenvalues.real.ravel(), result.eigenvalues.imag.ravel(),
+                        c=speeds.ravel(), s=8, cmap="plasma")
+    ax.figure.colorbar(points, ax=ax, label="speed [m/s]")
+    ax.axvline(0.0, color="k", lw=1.0)
+    ax.set_xlabel("growth rate Re(s) [1/s]")
+    ax.set_ylabel("Im(s) [rad/s]")
+    ax.set_title("root locus against speed")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def critical_damping_plot(result: CriticalDamping, ax: Axes | None = None) -> Axes:
+    """Critical coefficient against speed; unreachable points are marked on the axis."""
+    ax = _axes(ax)
+    ax.plot(result.speeds, result.values, "o-", label=f"{result.method}: "
+            f"zeta = {result.target_damping_ratio:.4f}")
+    lost = np.isnan(result.values)
+    if lost.any():
+        ax.plot(result.speeds[lost], np.zeros(lost.sum()), "rx", label="target unreachable")
+    ax.set_xlabel("speed [m/s]")
+    ax.set_ylabel(_label(f"critical {result.parameter}", result.unit))
+    ax.set_title("critical damping against speed")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best")
+    _knots(ax, "x")
+    return ax
+
+
+def critical_speeds_plot(result: CriticalSpeeds, ax: Axes | None = None) -> Axes:
+    """Largest growth rate over the scan, with each crossing marked."""
+    ax = _axes(ax)
+    ax.plot(result.scan_speeds, result.scan_max_growth_rate, ".-", label="largest growth rate")
+    ax.axhline(0.0, color="k", lw=1.0)
+    for crossing in result.crossings:
+        ax.axvline(crossing.speed, color="r" if crossing.direction == "destabilising" else "g",
+                   ls="--", label=f"{crossing.speed:.4g} m/s, {crossing.frequency_hz:.3g} Hz, "
+                   f"{crossing.direction}")
+    ax.set_xlabel("speed [m/s]")
+    ax.set_ylabel("largest growth rate [1/s]")
+    ax.set_title("critical speeds")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best")
+    _knots(ax, "x")
+    return ax
+
+
+def eigen_plot(result: Eigen, ax: Axes | None = None) -> Axes:
+    """Eigenvalues at one speed in the complex plane."""
+    ax = _axes(ax)
+    ax.plot(result.eigenvalues.real, result.eigenvalues.imag, "kx", ms=9)
+    ax.axvline(0.0, color="k", lw=1.0)
+    ax.set_xlabel("growth rate Re(s) [1/s]")
+    ax.set_ylabel("Im(s) [rad/s]")
+    ax.set_title(f"eigenvalues at {result.speed:g} m/s")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def save_figure(ax: Axes, path: str | Path) -> Path:
+    """Save the figure of ``ax`` as PNG (150 dpi) and close it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure = ax.figure
+    figure.savefig(path, dpi=150)  # type: ignore[union-attr]
+    plt.close(figure)  # type: ignore[arg-type]
+    return path

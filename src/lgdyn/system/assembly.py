@@ -1,0 +1,220 @@
+"""Join a structure and a tire into one first-order linear system.
+
+With structure coordinates ``q`` (n), tire states ``z`` (m) and the state
+``x = (q, q', z)``, the tire's port inputs are ``u = T x`` with
+``T = [[J_c, 0, 0], [0, J_c, 0], [J_psi, 0, 0], [0, J_psi, 0]]``; see
+:mod:`lgdyn.components.base`.  Then
+
+    q'' = M^-1 (-K q - C q' + P (C_t z + D_t u) + P E lambda),  P = [J_c^T, J_psi^T]
+    z'  = A_t z + B_t u
+
+Rolling constraints ``G u = 0`` (the rigid wheel) are index-2 and their
+multipliers ``lambda`` are eliminated exactly with the differentiated
+constraint ``L x' = 0``, ``L = G T``.  That leaves one spurious eigenvalue
+at zero per constraint, with left eigenvector ``L`` (``L A = 0``).  By
+Brauer's theorem ``A - beta L^T (L L^T)^-1 L`` moves exactly those
+eigenvalues to ``-beta`` and keeps every other eigenvalue and its right
+eigenvector.  ``beta`` is set above the Gershgorin bound of ``A``, so the
+moved eigenvalues never mix with the physical ones; analyses drop them.
+
+Every entry of the result is an analytic derivative of the component
+equations: the Jacobian about straight running, not a finite difference.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from lgdyn.components.base import Structure, Tire
+from lgdyn.components.parameters import Bound, ParameterSpec
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import FloatArray, Value
+
+#: The forward speed as a sweepable parameter.
+SPEED = ParameterSpec(
+    name="speed", unit="m/s", bound=Bound.POSITIVE, description="forward speed", symbol="V"
+)
+#: Accepted spellings of the speed in parameter paths.
+SPEED_PATHS = ("speed", "run.speed")
+
+
+@dataclass(frozen=True, kw_only=True)
+class LinearSystem:
+    """``x' = A x`` about straight running, with named states.
+
+    Attributes
+    ----------
+    matrix
+        ``A`` [SI], shape ``(*batch, N, N)``.
+    state_names
+        ``component.state`` names of the N states.
+    constraint_count
+        Number of eigenvalues moved to ``-deflation_rate`` that are not physical.
+    deflation_rate
+        ``beta`` [1/s], shape ``batch``; meaningless where ``constraint_count`` is 0.
+    """
+
+    matrix: FloatArray
+    state_names: tuple[str, ...]
+    constraint_count: int
+    deflation_rate: FloatArray
+
+
+def assemble(structure: Structure, tire: Tire, speed: Value) -> LinearSystem:
+    """Linearise ``structure`` on ``tire`` at ``speed`` [m/s]; see the module docstring."""
+    sm = structure.matrices()
+    tp = tire.ports(speed)
+    n = sm.mass.shape[-1]
+    m = tp.a.shape[-1]
+    k = tp.g.shape[-2]
+    size = 2 * n + m
+    shape = np.broadcast_shapes(
+        sm.mass.shape[:-2], sm.damping.shape[:-2], sm.stiffness.shape[:-2],
+        sm.contact.shape[:-1], sm.yaw.shape[:-1], tp.a.shape[:-2], tp.b.shape[:-2],
+        tp.c.shape[:-2], tp.d.shape[:-2], tp.g.shape[:-2], tp.e.shape[:-2],
+    )
+
+    ports = np.zeros((*shape, 4, size))
+    ports[..., 0, :n] = sm.contact
+    ports[..., 1, n : 2 * n] = sm.contact
+    ports[..., 2, :n] = sm.yaw
+    ports[..., 3, n : 2 * n] = sm.yaw
+    outputs = tp.d @ ports  # (F_y, M_z) in terms of x
+    outputs[..., 2 * n :] += tp.c
+    loads = np.stack([sm.contact, sm.yaw], axis=-1)  # P, (n, 2)
+    mass_inv = np.linalg.inv(sm.mass)
+
+    a = np.zeros((*shape, size, size))
+    a[..., :n, n : 2 * n] = np.eye(n)
+    generalised = loads @ outputs
+    generalised[..., :n] -= sm.stiffness
+    generalised[..., n : 2 * n] -= sm.damping
+    a[..., n : 2 * n, :] = mass_inv @ generalised
+    a[..., 2 * n :, :] = tp.b @ ports
+    a[..., 2 * n :, 2 * n :] += tp.a
+
+    beta = np.zeros(shape)
+    if k:
+        a, beta = _eliminate_constraints(a, tp.g @ ports, mass_inv @ loads @ tp.e, n)
+    if not np.all(np.isfinite(a)):
+        raise ParameterError(
+            "parameters", "the assembled system matrix is not finite; check for extreme values"
+        )
+    return LinearSystem(
+        matrix=a, state_names=state_names(structure, tire), constraint_count=k,
+        deflation_rate=beta,
+    )
+
+
+def state_names(structure: Structure, tire: Tire) -> tuple[str, ...]:
+    """Names ``component.state`` of the assembled states, in the order of ``x``."""
+    coordinates = structure.coordinate_names
+    return (
+        tuple(f"gear.{c}" for c in coordinates)
+        + tuple(f"gear.{c}_rate" for c in coordinates)
+        + tuple(f"tire.{s}" for s in tire.state_names)
+    )
+
+
+def _eliminate_constraints(
+    a0: FloatArray, rows: FloatArray, reaction: FloatArray, n: int
+) -> tuple[FloatArray, FloatArray]:
+    """Remove constraint multipliers, then deflate their spurious zero eigenvalues."""
+    size = a0.shape[-1]
+    b = np.zeros((*rows.shape[:-2], size, rows.shape[-2]))
+    b[..., n : 2 * n, :] = reaction  # x' = A0 x + b lambda
+    lb = rows @ b
+    scale = np.linalg.norm(rows, axis=(-2, -1)) * np.linalg.norm(b, axis=(-2, -1))
+    smallest = np.linalg.svd(lb, compute_uv=False)[..., -1]
+    if np.any(~(smallest > 1e-10 * scale)):
+        raise ParameterError(
+            "tire.type",
+            "the rolling constraint cannot act: the contact point of this gear cannot move "
+            "sideways (a torsion gear with zero caster?); use a caster != 0 or an elastic tire",
+        )
+    a = a0 - b @ np.linalg.solve(lb, rows @ a0)
+    beta = 1.0 + 2.0 * np.abs(a).sum(axis=-1).max(axis=-1)
+    projector = np.swapaxes(rows, -1, -2) @ np.linalg.solve(
+        rows @ np.swapaxes(rows, -1, -2), rows
+    )
+    return a - beta[..., None, None] * projector, beta
+
+
+@dataclass(frozen=True, kw_only=True)
+class GearModel:
+    """A gear structure on a tire model: the unit every analysis works on.
+
+    Parameters
+    ----------
+    gear
+        The structure (registered in :data:`lgdyn.components.STRUCTURES`).
+    tire
+        The tire model (registered in :data:`lgdyn.components.TIRES`).
+    """
+
+    gear: Structure
+    tire: Tire
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """Names of the states, ``component.state``."""
+        return state_names(self.gear, self.tire)
+
+    def linearise(self, speed: Value) -> LinearSystem:
+        """Linear system about straight running at ``speed`` [m/s] (scalar or array)."""
+        checked = SPEED.check(speed)
+        return assemble(self.gear, self.tire, checked)
+
+    def _split(self, path: str) -> tuple[str, Structure | Tire, str]:
+        section, _, name = path.partition(".")
+        component: Structure | Tire
+        if section == "gear":
+            component = self.gear
+        elif section == "tire":
+            component = self.tire
+        else:
+            raise ParameterError(path, "a parameter path is 'gear.NAME', 'tire.NAME' or 'speed'")
+        if name not in component.parameter_specs():
+            valid = ", ".join(component.parameter_specs()) or "none"
+            raise ParameterError(
+                path, f"{type(component).type_name!r} has no parameter {name!r}; valid: {valid}"
+            )
+        return section, component, name
+
+    def spec(self, path: str) -> ParameterSpec:
+        """The :class:`ParameterSpec` of a path such as ``gear.caster`` or ``speed``."""
+        if path in SPEED_PATHS:
+            return SPEED
+        _, component, name = self._split(path)
+        return component.parameter_specs()[name]
+
+    def value(self, path: str) -> Value:
+        """Current value of a parameter path [SI]."""
+        _, component, name = self._split(path)
+        return getattr(component, name)  # type: ignore[no-any-return]
+
+    def with_values(self, values: dict[str, Any]) -> GearModel:
+        """A copy with parameters replaced, scalars or broadcasting arrays [SI].
+
+        Raises
+        ------
+        ParameterError
+            For an unknown path or an invalid value, naming the path.
+        """
+        changes: dict[str, dict[str, Any]] = {"gear": {}, "tire": {}}
+        for path, value in values.items():
+            section, _, name = self._split(path)
+            changes[section][name] = value
+        try:
+            gear = dataclasses.replace(self.gear, **changes["gear"])
+        except ParameterError as error:
+            raise error.within("gear") from None
+        try:
+            tire = dataclasses.replace(self.tire, **changes["tire"])
+        except ParameterError as error:
+            raise error.within("tire") from None
+        return GearModel(gear=gear, tire=tire)
