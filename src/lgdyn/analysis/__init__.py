@@ -1,4 +1,7 @@
-"""Analyses: each returns a result object with ``to_xarray()`` and a plot in :mod:`lgdyn.plotting`."""
+"""Analyses: each returns a result object with ``to_xarray()``.
+
+Their figures are drawn by :mod:`lgdyn.plotting`.
+"""
 
 from lgdyn.analysis.critical_damping import CriticalDamping, CriticalPoint, critical_damping
 from lgdyn.analysis.critical_speed import CriticalSpeeds, Crossing, critical_speeds

@@ -6,11 +6,12 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import xarray as xr
 
 from lgdyn.analysis.spectrum import eigensystem
 from lgdyn.core import modal
-from lgdyn.core.types import ComplexArray, FloatArray
+from lgdyn.core.types import ComplexArray
 from lgdyn.system import GearModel
 
 
@@ -130,7 +131,7 @@ def _normalise(vectors: ComplexArray) -> ComplexArray:
     return vectors / np.where(pivot == 0, 1.0, pivot)
 
 
-def order(values: ComplexArray) -> FloatArray:
+def order(values: ComplexArray) -> npt.NDArray[np.intp]:
     """Indices that sort eigenvalues least stable first, ``+Im`` before ``-Im``."""
     return np.lexsort((-values.imag, -values.real))
 

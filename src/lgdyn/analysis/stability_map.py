@@ -126,9 +126,9 @@ def stability_map(
         rows = slice(first, min(nx, first + rows_per_chunk))
         xv = x.values[rows, None]
         changes = {}
-        for sweep, values in ((x, xv), (y, yv)):
+        for sweep, column in ((x, xv), (y, yv)):
             if not sweep.is_speed:
-                changes[sweep.path] = values
+                changes[sweep.path] = column
         local = model.with_values(changes)
         if x.is_speed:
             at: Any = xv
@@ -136,9 +136,9 @@ def stability_map(
             at = yv
         else:
             at = speed
-        values = spectrum(local.linearise(at))
-        values = np.broadcast_to(values, (rows.stop - rows.start, ny, values.shape[-1]))
-        growth[rows], damping[rows], frequency[rows] = modal.least_damped_summary(values)
+        roots = spectrum(local.linearise(at))
+        roots = np.broadcast_to(roots, (rows.stop - rows.start, ny, roots.shape[-1]))
+        growth[rows], damping[rows], frequency[rows] = modal.least_damped_summary(roots)
         if progress is not None:
             progress(rows.stop, nx)
     return StabilityMap(

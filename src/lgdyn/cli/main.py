@@ -27,8 +27,7 @@ from lgdyn.analysis import (
 from lgdyn.cli.progress import progress_bar
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.modal import decay_criterion_damping_ratio
-from lgdyn.io import Config, load_config, parse_quantity, parse_range, save_dataset
-from lgdyn.io.files import write_json
+from lgdyn.io import Config, load_config, parse_option, parse_range, save_dataset
 from lgdyn.plotting import (
     critical_damping_plot,
     critical_speeds_plot,
@@ -36,6 +35,7 @@ from lgdyn.plotting import (
     save_figure,
     stability_map_plot,
 )
+from lgdyn.system import SPEED
 
 USAGE_ERROR = 2
 
@@ -53,7 +53,11 @@ def _config(args: argparse.Namespace) -> Config:
 
 def _speed(args: argparse.Namespace, config: Config) -> float:
     if args.speed is not None:
-        return parse_quantity(args.speed, "m/s", "--speed")
+        speed = parse_option(args.speed, "m/s", "--speed")
+        try:
+            return float(SPEED.check(speed))
+        except ParameterError as error:
+            raise ParameterError("--speed", error.problem) from None
     if config.speed is None:
         raise ParameterError("speed", "give --speed or set [run] speed in the configuration")
     return config.speed
@@ -115,16 +119,17 @@ def _cmd_map(args: argparse.Namespace) -> None:
                                     {"config": config.as_json(), "title": config.title}))
     if args.png:
         written.append(save_figure(stability_map_plot(result, variable=args.variable), args.png))
-    data = {
+    data: dict[str, Any] = {
         "x": x.path, "y": y.path, "points": int(x.values.size * y.values.size),
         "unstable_fraction": result.unstable_fraction,
         "max_growth_rate": float(result.max_growth_rate.max()),
         "min_damping_ratio": float(result.min_damping_ratio.min()),
-        "files": [str(p) for p in written],
     }
+    files = [str(p) for p in written]
+    data["files"] = files
     text = (f"map {x.path} x {y.path}: {data['points']} points, "
             f"{100 * result.unstable_fraction:.1f} % unstable; wrote "
-            + (", ".join(data["files"]) or "nothing (give --out or --png)"))
+            + (", ".join(files) or "nothing (give --out or --png)"))
     _emit(args, data, text)
 
 
@@ -142,7 +147,7 @@ def _cmd_critical_damping(args: argparse.Namespace) -> None:
     spec = config.model.spec(args.param)
     start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
     speeds = np.linspace(start, stop, count)
-    upper = (parse_quantity(args.upper, spec.unit, "--upper") if args.upper else 1e9)
+    upper = parse_option(args.upper, spec.unit, "--upper") if args.upper else 1e9
     with progress_bar("critical damping", not args.json) as progress:
         result = critical_damping(config.model, args.param, speeds,
                                   target_damping_ratio=_target(args), upper_limit=upper,

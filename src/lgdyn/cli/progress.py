@@ -11,7 +11,8 @@ from tqdm import tqdm
 @contextmanager
 def progress_bar(description: str, enabled: bool = True) -> Iterator[Callable[[int, int], None]]:
     """Yield a callback that moves a bar on standard error to ``done`` of ``total``."""
-    bar = tqdm(desc=description, total=1, disable=not enabled, leave=False, unit="step")
+    bar = tqdm(desc=description, total=1, disable=not enabled, leave=False, unit="step",
+               delay=0.5)
 
     def update(done: int, total: int) -> None:
         if bar.total != total:

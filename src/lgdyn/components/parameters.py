@@ -21,7 +21,8 @@ from lgdyn.core.errors import ParameterError
 #: Largest magnitude [SI] a parameter may take; beyond it double precision
 #: products in the assembled matrices lose meaning.
 MAX_MAGNITUDE = 1.0e12
-#: Smallest non-zero magnitude [SI] a parameter may take, for the same reason.
+#: Smallest value [SI] a strictly positive parameter (a mass, a length that
+#: divides) may take, for the same reason.
 MIN_MAGNITUDE = 1.0e-12
 
 
@@ -77,13 +78,15 @@ class ParameterSpec:
                 "stabilising stiffnesses and dampings are positive in lgdyn"
             )
         magnitude = np.abs(array)
-        if np.any(magnitude > MAX_MAGNITUDE) or np.any(
-            (magnitude > 0.0) & (magnitude < MIN_MAGNITUDE)
-        ):
+        if np.any(magnitude > MAX_MAGNITUDE):
             raise ParameterError(
-                self.name,
-                f"magnitude must lie within [{MIN_MAGNITUDE:g}, {MAX_MAGNITUDE:g}] "
-                f"{self.unit} or be 0 (got {_show(array)})",
+                self.name, f"magnitude must not exceed {MAX_MAGNITUDE:g} {self.unit} "
+                f"(got {_show(array)})",
+            )
+        if self.bound is Bound.POSITIVE and np.any(magnitude < MIN_MAGNITUDE):
+            raise ParameterError(
+                self.name, f"must be at least {MIN_MAGNITUDE:g} {self.unit} "
+                f"(got {_show(array)})",
             )
         return float(array) if array.ndim == 0 else array
 

@@ -88,7 +88,9 @@ def apply_override(data: dict[str, Any], item: str) -> None:
     if not dot or not key or "." in key:
         raise ParameterError(path, "an override path is SECTION.KEY, such as gear.caster")
     if section not in _SECTIONS:
-        raise ParameterError(path, f"unknown section {section!r}; use one of {', '.join(_SECTIONS)}")
+        raise ParameterError(
+            path, f"unknown section {section!r}; use one of {', '.join(_SECTIONS)}"
+        )
     raw = raw.strip()
     try:
         value: Any = tomllib.loads(f"v = {raw}")["v"]
@@ -104,7 +106,9 @@ def parse_config(data: dict[str, Any]) -> Config:
     """Build a :class:`Config` from parsed TOML data."""
     for key in data:
         if key not in (*_SECTIONS, "title"):
-            raise ParameterError(key, f"unknown top-level key; use {', '.join(_SECTIONS)} or title")
+            raise ParameterError(
+                key, f"unknown top-level key; use {', '.join(_SECTIONS)} or title"
+            )
     title = data.get("title", "")
     if not isinstance(title, str):
         raise ParameterError("title", "must be a string")

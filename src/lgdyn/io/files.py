@@ -12,7 +12,9 @@ from lgdyn._version import __version__
 from lgdyn.core.errors import ParameterError
 
 
-def save_dataset(dataset: xr.Dataset, path: str | Path, attrs: dict[str, Any] | None = None) -> Path:
+def save_dataset(
+    dataset: xr.Dataset, path: str | Path, attrs: dict[str, Any] | None = None
+) -> Path:
     """Write ``dataset`` to NetCDF with the lgdyn version and ``attrs`` as attributes.
 
     The file is NetCDF-3 (64-bit offset) written by SciPy, which ncdump,

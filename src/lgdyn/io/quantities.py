@@ -92,7 +92,7 @@ def parse_range(text: str, unit: str, key: str, *, with_count: bool) -> tuple[fl
     if len(parts) != (3 if with_count else 2):
         raise ParameterError(key, f"expected {shape}, such as "
                                   f"{'5:80:40' if with_count else '5:80'} (got {text!r})")
-    start, stop = (_bound(p, unit, key) for p in parts[:2])
+    start, stop = (parse_option(p, unit, key) for p in parts[:2])
     if not start < stop:
         raise ParameterError(key, f"empty or inverted range {text!r}: need START < STOP")
     count = 0
@@ -108,9 +108,11 @@ def parse_range(text: str, unit: str, key: str, *, with_count: bool) -> tuple[fl
     return start, stop, count
 
 
-def _bound(text: str, unit: str, key: str) -> float:
+def parse_option(text: str, unit: str, key: str) -> float:
+    """Read a command-line quantity: a bare number is SI, else ``"<number> <unit>"``."""
     text = text.strip()
     try:
-        return float(text)
+        number = float(text)
     except ValueError:
         return parse_quantity(text, unit, key)
+    return parse_quantity(number, unit, key)

@@ -85,7 +85,7 @@ def assemble(structure: Structure, tire: Tire, speed: Value) -> LinearSystem:
     ports[..., 3, n : 2 * n] = sm.yaw
     outputs = tp.d @ ports  # (F_y, M_z) in terms of x
     outputs[..., 2 * n :] += tp.c
-    loads = np.stack([sm.contact, sm.yaw], axis=-1)  # P, (n, 2)
+    loads = np.stack(np.broadcast_arrays(sm.contact, sm.yaw), axis=-1)  # P, (n, 2)
     mass_inv = np.linalg.inv(sm.mass)
 
     a = np.zeros((*shape, size, size))
@@ -195,7 +195,8 @@ class GearModel:
     def value(self, path: str) -> Value:
         """Current value of a parameter path [SI]."""
         _, component, name = self._split(path)
-        return getattr(component, name)  # type: ignore[no-any-return]
+        value: Value = getattr(component, name)
+        return value
 
     def with_values(self, values: dict[str, Any]) -> GearModel:
         """A copy with parameters replaced, scalars or broadcasting arrays [SI].
@@ -210,11 +211,11 @@ class GearModel:
             section, _, name = self._split(path)
             changes[section][name] = value
         try:
-            gear = dataclasses.replace(self.gear, **changes["gear"])
+            gear = dataclasses.replace(self.gear, **changes["gear"])  # type: ignore[type-var]
         except ParameterError as error:
             raise error.within("gear") from None
         try:
-            tire = dataclasses.replace(self.tire, **changes["tire"])
+            tire = dataclasses.replace(self.tire, **changes["tire"])  # type: ignore[type-var]
         except ParameterError as error:
             raise error.within("tire") from None
         return GearModel(gear=gear, tire=tire)

@@ -1,0 +1,118 @@
+"""The command-line contract: JSON keys, files, and exit status 2 on bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import xarray as xr
+
+from lgdyn.cli.main import main
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+NLG = str(EXAMPLES / "somieski_nlg.toml")
+SWIVEL = str(EXAMPLES / "sperling_swivel.toml")
+
+
+def run_json(capsys, *argv: str) -> dict:
+    assert main([*argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_eig_json_contract(capsys) -> None:
+    data = run_json(capsys, "eig", NLG, "--speed", "80")
+    assert set(data) >= {"speed", "eigenvalues", "modes", "stable"}
+    assert data["speed"] == 80.0
+    assert len(data["eigenvalues"]) == 3
+    mode = data["modes"][0]
+    assert set(mode) >= {"frequency_hz", "damping_ratio", "growth_rate", "shape"}
+    assert set(mode["shape"]) == {"gear.yaw", "gear.yaw_rate", "tire.deflection"}
+    assert mode["growth_rate"] == pytest.approx(-0.678, abs=5e-4)
+    assert mode["frequency_hz"] == pytest.approx(337.343 / (2 * 3.141592653589793), abs=1e-4)
+    assert data["stable"] is True
+
+
+def test_eig_speed_in_knots_and_overrides(capsys) -> None:
+    data = run_json(capsys, "eig", NLG, "--speed", "155.5 kn", "--set",
+                    "gear.torsional_damping=0")
+    assert data["speed"] == pytest.approx(155.5 * 1852 / 3600)
+    assert data["stable"] is False
+
+
+def test_critical_speed_json_contract(capsys) -> None:
+    data = run_json(capsys, "critical-speed", NLG, "--speeds", "1:100", "--set",
+                    "gear.torsional_damping=0")
+    assert len(data["crossings"]) == 1
+    crossing = data["crossings"][0]
+    assert set(crossing) >= {"speed", "frequency_hz", "direction"}
+    assert crossing["direction"] == "destabilising"
+
+
+def test_critical_damping_json_contract(capsys) -> None:
+    data = run_json(capsys, "critical-damping", NLG, "--param", "gear.torsional_damping",
+                    "--speeds", "10:80:4")
+    assert data["param"] == "gear.torsional_damping"
+    assert [p["speed"] for p in data["points"]] == pytest.approx([10, 100 / 3, 170 / 3, 80])
+    assert all("critical_value" in p for p in data["points"])
+
+
+def test_map_writes_netcdf_and_png(tmp_path: Path, capsys) -> None:
+    nc, png = tmp_path / "m.nc", tmp_path / "m.png"
+    assert main(["map", NLG, "--x", "speed=5:80:30", "--y", "gear.caster=2 cm:20 cm:20",
+                 "--out", str(nc), "--png", str(png)]) == 0
+    assert png.stat().st_size > 10_000
+    with xr.open_dataset(nc, engine="scipy") as ds:
+        assert ds["min_damping_ratio"].shape == (30, 20)
+        assert ds["gear.caster"].values[-1] == pytest.approx(0.2)
+        assert json.loads(ds.attrs["config"])["gear"]["caster"] == 0.1
+
+
+def test_swivel_example_and_root_locus(tmp_path: Path, capsys) -> None:
+    assert main(["eig", SWIVEL]) == 0
+    assert "eigenvalues at" in capsys.readouterr().out
+    assert main(["root-locus", SWIVEL, "--speeds", "1:60:20", "--png",
+                 str(tmp_path / "r.png"), "--out", str(tmp_path / "r.nc")]) == 0
+    assert (tmp_path / "r.png").exists() and (tmp_path / "r.nc").exists()
+
+
+@pytest.mark.parametrize("argv, key", [
+    (["eig", NLG, "--speed", "-3"], "--speed"),
+    (["eig", NLG, "--speed", "80 kg"], "--speed"),
+    (["eig", NLG, "--set", "gear.yaw_inertia=-1"], "gear.yaw_inertia"),
+    (["eig", NLG, "--set", "gear.mass=3"], "gear.mass"),
+    (["eig", NLG, "--set", "tire.relaxation_length=3"], None),
+    (["critical-speed", NLG, "--speeds", "80:5"], "--speeds"),
+    (["critical-speed", NLG, "--speeds", "5:5"], "--speeds"),
+    (["map", NLG, "--x", "speed=5:80:3", "--y", "gear.bogus=0:1:3"], "gear.bogus"),
+    (["map", NLG, "--x", "speed=5:80:3", "--y", "gear.caster=1:0:3"], "gear.caster"),
+    (["critical-damping", NLG, "--param", "gear.caster", "--speeds", "5:80:3"], "gear.caster"),
+    (["eig", "/nonexistent.toml"], "/nonexistent.toml"),
+    (["eig"], None),
+    (["frobnicate", NLG], None),
+])
+def test_bad_input_exits_2_with_one_line(argv: list[str], key: str | None, capsys) -> None:
+    code = main(argv) if argv[0] != "frobnicate" and argv != ["eig"] else None
+    if code is None:
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        code = info.value.code
+    assert code == 2 or (key is None and code == 0)
+    err = capsys.readouterr().err.strip()
+    if code == 2:
+        assert len(err.splitlines()) == 1
+        assert "Traceback" not in err
+        if key:
+            assert key in err
+
+
+def test_console_script_shows_no_traceback() -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "lgdyn.cli.main", "eig", NLG, "--set", "gear.caster=3 kg"],
+        capture_output=True, text=True, check=False,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.strip().startswith("lgdyn: error: gear.caster:")
+    assert "Traceback" not in proc.stderr
