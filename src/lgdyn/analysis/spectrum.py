@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from lgdyn.core import small_eig
 from lgdyn.core.types import ComplexArray
 from lgdyn.system import LinearSystem
 
@@ -16,7 +17,7 @@ def _keep(values: ComplexArray, system: LinearSystem) -> np.ndarray:
 
 def spectrum(system: LinearSystem) -> ComplexArray:
     """Physical eigenvalues [1/s], shape ``(*batch, N - k)``, one batched solve."""
-    values = np.linalg.eigvals(system.matrix).astype(complex)
+    values = small_eig.eigvals(system.matrix)
     if not system.constraint_count:
         return values
     return np.take_along_axis(values, _keep(values, system), axis=-1)

@@ -15,10 +15,17 @@ import xarray as xr
 
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.analysis.sweep import Sweep
-from lgdyn.core import modal
+from lgdyn.core import modal, small_eig
 from lgdyn.core.errors import ParameterError
-from lgdyn.core.types import FloatArray
+from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
+
+
+def summary(roots: ComplexArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Least-damped summary, compiled for large stacks."""
+    if roots[..., 0].size >= small_eig.MIN_BATCH:
+        return small_eig.least_damped_summary(roots)
+    return modal.least_damped_summary(roots)
 
 
 @dataclass(frozen=True)
@@ -138,7 +145,7 @@ def stability_map(
             at = speed
         roots = spectrum(local.linearise(at))
         roots = np.broadcast_to(roots, (rows.stop - rows.start, ny, roots.shape[-1]))
-        growth[rows], damping[rows], frequency[rows] = modal.least_damped_summary(roots)
+        growth[rows], damping[rows], frequency[rows] = summary(roots)
         if progress is not None:
             progress(rows.stop, nx)
     return StabilityMap(

@@ -36,3 +36,21 @@ def vector(entries: Sequence[Value]) -> FloatArray:
 def zeros(shape: tuple[int, ...], rows: int, cols: int) -> FloatArray:
     """A stack of zero matrices of shape ``(*shape, rows, cols)``."""
     return np.zeros((*shape, rows, cols))
+
+
+def matmul(x: FloatArray, y: FloatArray) -> FloatArray:
+    """Broadcasting ``x @ y`` for stacks of small matrices.
+
+    ``numpy.matmul`` loops over the stack one tiny product at a time; for the
+    inner sizes of gear models (a handful) a sum of broadcast outer products
+    over the inner index is several times faster and gives the same result.
+    """
+    inner = x.shape[-1]
+    if inner != y.shape[-2]:
+        raise ValueError("matmul: inner dimensions differ")
+    if inner == 0 or inner > 8:
+        return np.matmul(x, y)
+    out = x[..., :, 0, None] * y[..., None, 0, :]
+    for k in range(1, inner):
+        out = out + x[..., :, k, None] * y[..., None, k, :]
+    return out

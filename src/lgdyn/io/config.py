@@ -83,7 +83,9 @@ def apply_override(data: dict[str, Any], item: str) -> None:
     path, sep, raw = item.partition("=")
     path = path.strip()
     if not sep or not path:
-        raise ParameterError(item, "an override is PATH=VALUE, such as gear.caster=0.12")
+        raise ParameterError(
+            "--set", f"an override is PATH=VALUE, such as gear.caster=0.12 (got {item!r})"
+        )
     section, dot, key = path.partition(".")
     if not dot or not key or "." in key:
         raise ParameterError(path, "an override path is SECTION.KEY, such as gear.caster")

@@ -29,8 +29,10 @@ from typing import Any
 
 import numpy as np
 
-from lgdyn.components.base import Structure, Tire
+from lgdyn.components.base import Structure, StructureMatrices, Tire, TirePorts
 from lgdyn.components.parameters import Bound, ParameterSpec
+from lgdyn.core.assembly_kernel import assemble_free
+from lgdyn.core.batch import matmul
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray, Value
 
@@ -38,6 +40,8 @@ from lgdyn.core.types import FloatArray, Value
 SPEED = ParameterSpec(
     name="speed", unit="m/s", bound=Bound.POSITIVE, description="forward speed", symbol="V"
 )
+#: From this many points on, constraint-free systems use the compiled assembly.
+COMPILED_BATCH = 4096
 #: Accepted spellings of the speed in parameter paths.
 SPEED_PATHS = ("speed", "run.speed")
 
@@ -69,37 +73,24 @@ def assemble(structure: Structure, tire: Tire, speed: Value) -> LinearSystem:
     sm = structure.matrices()
     tp = tire.ports(speed)
     n = sm.mass.shape[-1]
-    m = tp.a.shape[-1]
     k = tp.g.shape[-2]
-    size = 2 * n + m
     shape = np.broadcast_shapes(
         sm.mass.shape[:-2], sm.damping.shape[:-2], sm.stiffness.shape[:-2],
         sm.contact.shape[:-1], sm.yaw.shape[:-1], tp.a.shape[:-2], tp.b.shape[:-2],
         tp.c.shape[:-2], tp.d.shape[:-2], tp.g.shape[:-2], tp.e.shape[:-2],
     )
 
-    ports = np.zeros((*shape, 4, size))
-    ports[..., 0, :n] = sm.contact
-    ports[..., 1, n : 2 * n] = sm.contact
-    ports[..., 2, :n] = sm.yaw
-    ports[..., 3, n : 2 * n] = sm.yaw
-    outputs = tp.d @ ports  # (F_y, M_z) in terms of x
-    outputs[..., 2 * n :] += tp.c
     loads = np.stack(np.broadcast_arrays(sm.contact, sm.yaw), axis=-1)  # P, (n, 2)
     mass_inv = np.linalg.inv(sm.mass)
-
-    a = np.zeros((*shape, size, size))
-    a[..., :n, n : 2 * n] = np.eye(n)
-    generalised = loads @ outputs
-    generalised[..., :n] -= sm.stiffness
-    generalised[..., n : 2 * n] -= sm.damping
-    a[..., n : 2 * n, :] = mass_inv @ generalised
-    a[..., 2 * n :, :] = tp.b @ ports
-    a[..., 2 * n :, 2 * n :] += tp.a
-
+    if not k and len(shape) <= 2 and int(np.prod(shape)) >= COMPILED_BATCH:
+        a = assemble_free(mass_inv, sm.stiffness, sm.damping, sm.contact, sm.yaw,
+                          tp.a, tp.b, tp.c, tp.d, shape)
+    else:
+        a = _assemble_numpy(sm, tp, mass_inv, loads, shape)
     beta = np.zeros(shape)
     if k:
-        a, beta = _eliminate_constraints(a, tp.g @ ports, mass_inv @ loads @ tp.e, n)
+        rows = matmul(tp.g, _ports(sm, a.shape[-1]))
+        a, beta = _eliminate_constraints(a, rows, matmul(matmul(mass_inv, loads), tp.e), n)
     if not np.all(np.isfinite(a)):
         raise ParameterError(
             "parameters", "the assembled system matrix is not finite; check for extreme values"
@@ -118,6 +109,42 @@ def state_names(structure: Structure, tire: Tire) -> tuple[str, ...]:
         + tuple(f"gear.{c}_rate" for c in coordinates)
         + tuple(f"tire.{s}" for s in tire.state_names)
     )
+
+
+def _assemble_numpy(
+    sm: StructureMatrices, tp: TirePorts, mass_inv: FloatArray, loads: FloatArray,
+    shape: tuple[int, ...],
+) -> FloatArray:
+    """The system matrix by broadcasting NumPy products (any batch shape)."""
+    n, m = sm.mass.shape[-1], tp.a.shape[-1]
+    size = 2 * n + m
+    ports = _ports(sm, size)
+    outputs = matmul(tp.d, ports)  # (F_y, M_z) in terms of x
+    outputs[..., 2 * n :] += tp.c
+    a = np.zeros((*shape, size, size))
+    a[..., :n, n : 2 * n] = np.eye(n)
+    structural = np.zeros(
+        (*np.broadcast_shapes(sm.stiffness.shape[:-2], sm.damping.shape[:-2]), n, size)
+    )
+    structural[..., :n] = sm.stiffness
+    structural[..., n : 2 * n] = sm.damping
+    generalised = matmul(loads, outputs) - structural
+    a[..., n : 2 * n, :] = matmul(mass_inv, generalised)
+    a[..., 2 * n :, :] = matmul(tp.b, ports)
+    a[..., 2 * n :, 2 * n :] += tp.a
+    return a
+
+
+def _ports(sm: StructureMatrices, size: int) -> FloatArray:
+    """``T``: port inputs ``u = T x``, in the structure's batch shape."""
+    n = sm.mass.shape[-1]
+    shape = np.broadcast_shapes(sm.contact.shape[:-1], sm.yaw.shape[:-1])
+    ports = np.zeros((*shape, 4, size))
+    ports[..., 0, :n] = sm.contact
+    ports[..., 1, n : 2 * n] = sm.contact
+    ports[..., 2, :n] = sm.yaw
+    ports[..., 3, n : 2 * n] = sm.yaw
+    return ports
 
 
 def _eliminate_constraints(
