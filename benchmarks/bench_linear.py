@@ -24,8 +24,16 @@ from pathlib import Path
 
 import numpy as np
 
-from lgdyn import GearModel, Relaxation, Rigid, Swivel, Torsion, Sweep
-from lgdyn import critical_speeds, stability_map
+from lgdyn import (
+    GearModel,
+    Relaxation,
+    Rigid,
+    Sweep,
+    Swivel,
+    Torsion,
+    critical_speeds,
+    stability_map,
+)
 
 K, C, I_Z, KAPPA = 1.0e5, 50.0, 1.0, 270.0
 C_F, C_M, SIGMA, A = 180000.0, 18000.0, 0.3, 0.1

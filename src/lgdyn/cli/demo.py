@@ -27,6 +27,7 @@ from lgdyn.analysis import (
     root_locus,
     stability_map,
 )
+from lgdyn.core.modal import decay_criterion_damping_ratio
 from lgdyn.io import load_config, save_dataset
 from lgdyn.io.files import write_json
 from lgdyn.plotting import (
@@ -56,7 +57,8 @@ def run_demo(out: Path) -> str:
     damper_sweep = Sweep.linspace(DAMPER, 0.0, 200.0, 201)
     smap = stability_map(model, speed_sweep, damper_sweep)
     save_dataset(smap.to_xarray(), out / "stability_map.nc", attrs)
-    save_figure(stability_map_plot(smap), out / "stability_map.png")
+    target = decay_criterion_damping_ratio()
+    save_figure(stability_map_plot(smap, target_damping_ratio=target), out / "stability_map.png")
     steps.update()
 
     steps.set_postfix_str("critical damping")

@@ -28,6 +28,7 @@ from lgdyn.cli.progress import progress_bar
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.modal import decay_criterion_damping_ratio
 from lgdyn.io import Config, load_config, parse_option, parse_range, save_dataset
+from lgdyn.io.nomenclature import nomenclature_markdown
 from lgdyn.plotting import (
     critical_damping_plot,
     critical_speeds_plot,
@@ -178,6 +179,10 @@ def _cmd_root_locus(args: argparse.Namespace) -> None:
           + (", ".join(str(p) for p in (args.out, args.png) if p) or "nothing"))
 
 
+def _cmd_nomenclature(args: argparse.Namespace) -> None:
+    print(nomenclature_markdown(), end="")
+
+
 def _cmd_demo(args: argparse.Namespace) -> None:
     from lgdyn.cli.demo import run_demo
 
@@ -241,6 +246,10 @@ def build_parser() -> argparse.ArgumentParser:
     locus.add_argument("--out", help="NetCDF file")
     locus.add_argument("--png", help="PNG figure")
     locus.set_defaults(run=_cmd_root_locus)
+
+    names = command("nomenclature", "every parameter with unit and meaning (Markdown)",
+                    with_config=False)
+    names.set_defaults(run=_cmd_nomenclature)
 
     demo = command("demo", "run the bundled nose-gear study", with_config=False)
     demo.add_argument("--out", default="lgdyn-demo", help="output folder (default lgdyn-demo)")

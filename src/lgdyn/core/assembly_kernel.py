@@ -65,7 +65,7 @@ def _assemble(minv: FloatArray, stiffness: FloatArray, damping: FloatArray,
                     a[row, 2 * n + j] = at[p, j]
 
 
-def _view(x: FloatArray, shape: tuple[int, int], trailing: int) -> FloatArray:
+def _view(x: FloatArray, shape: tuple[int, ...], trailing: int) -> FloatArray:
     """``x`` broadcast to ``(*shape, *x.shape[-trailing:])``, batch padded to two axes."""
     core = x.shape[x.ndim - trailing :]
     batch = x.shape[: x.ndim - trailing]

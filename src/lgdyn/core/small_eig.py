@@ -113,24 +113,24 @@ def _hqr(a: FloatArray, wr: FloatArray, wi: FloatArray) -> bool:  # pragma: no c
     while nn >= 0:
         its = 0
         while True:
-            l = nn
-            while l >= 1:
-                s = abs(a[l - 1, l - 1]) + abs(a[l, l])
+            low = nn
+            while low >= 1:
+                s = abs(a[low - 1, low - 1]) + abs(a[low, low])
                 if s == 0.0:
                     s = anorm
-                if abs(a[l, l - 1]) <= _EPS * s:
-                    a[l, l - 1] = 0.0
+                if abs(a[low, low - 1]) <= _EPS * s:
+                    a[low, low - 1] = 0.0
                     break
-                l -= 1
+                low -= 1
             x = a[nn, nn]
-            if l == nn:
+            if low == nn:
                 wr[nn] = x + t
                 wi[nn] = 0.0
                 nn -= 1
                 break
             y = a[nn - 1, nn - 1]
             w = a[nn, nn - 1] * a[nn - 1, nn]
-            if l == nn - 1:
+            if low == nn - 1:
                 p = 0.5 * (y - x)
                 q = p * p + w
                 z = math.sqrt(abs(q))
@@ -163,7 +163,7 @@ def _hqr(a: FloatArray, wr: FloatArray, wi: FloatArray) -> bool:  # pragma: no c
             its += 1
             m = nn - 2
             p = q = r = z = 0.0
-            while m >= l:
+            while m >= low:
                 z = a[m, m]
                 r = x - z
                 s = y - z
@@ -174,7 +174,7 @@ def _hqr(a: FloatArray, wr: FloatArray, wi: FloatArray) -> bool:  # pragma: no c
                 p /= s
                 q /= s
                 r /= s
-                if m == l:
+                if m == low:
                     break
                 u = abs(a[m, m - 1]) * (abs(q) + abs(r))
                 v = abs(p) * (abs(a[m - 1, m - 1]) + abs(z) + abs(a[m + 1, m + 1]))
@@ -201,7 +201,7 @@ def _hqr(a: FloatArray, wr: FloatArray, wi: FloatArray) -> bool:  # pragma: no c
                 s = math.copysign(math.sqrt(p * p + q * q + r * r), p)
                 if s != 0.0:
                     if k == m:
-                        if l != m:
+                        if low != m:
                             a[k, k - 1] = -a[k, k - 1]
                     else:
                         a[k, k - 1] = -s * x
@@ -219,7 +219,7 @@ def _hqr(a: FloatArray, wr: FloatArray, wi: FloatArray) -> bool:  # pragma: no c
                         a[k + 1, j] -= p * y
                         a[k, j] -= p * x
                     mmin = nn if nn < k + 3 else k + 3
-                    for i in range(l, mmin + 1):
+                    for i in range(low, mmin + 1):
                         p = x * a[i, k] + y * a[i, k + 1]
                         if k != nn - 1:
                             p += z * a[i, k + 2]

@@ -47,7 +47,10 @@ def _label(path: str, unit: str) -> str:
 
 
 def stability_map_plot(
-    result: StabilityMap, ax: Axes | None = None, variable: str = "min_damping_ratio"
+    result: StabilityMap,
+    ax: Axes | None = None,
+    variable: str = "min_damping_ratio",
+    target_damping_ratio: float | None = None,
 ) -> Axes:
     """Colour map of one map variable with the stability boundary drawn in black.
 
@@ -59,6 +62,9 @@ def stability_map_plot(
         Axes to draw on; a new figure if ``None``.
     variable
         ``"min_damping_ratio"``, ``"max_growth_rate"`` or ``"least_damped_frequency_hz"``.
+    target_damping_ratio
+        If given, the contour where the smallest damping ratio meets it is
+        drawn dashed (seed 001's criterion is 0.0733).
     """
     ax = _axes(ax)
     data = np.asarray(getattr(result, variable)).T
@@ -77,6 +83,13 @@ def stability_map_plot(
     if np.nanmin(growth) < 0.0 < np.nanmax(growth):
         ax.contour(x, y, growth, levels=[0.0], colors="k", linewidths=2.0)
         ax.plot([], [], "k-", lw=2.0, label="stability boundary")
+    zeta = result.min_damping_ratio.T
+    if target_damping_ratio is not None and np.nanmin(zeta) < target_damping_ratio < np.nanmax(
+        zeta
+    ):
+        ax.contour(x, y, zeta, levels=[target_damping_ratio], colors="k", linestyles="--")
+        ax.plot([], [], "k--", label=f"damping ratio {target_damping_ratio:.4f}")
+    if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="best")
     ax.set_xlabel(_label(result.x.path, result.x_unit))
     ax.set_ylabel(_label(result.y.path, result.y_unit))

@@ -81,7 +81,7 @@ def assemble(structure: Structure, tire: Tire, speed: Value) -> LinearSystem:
     )
 
     loads = np.stack(np.broadcast_arrays(sm.contact, sm.yaw), axis=-1)  # P, (n, 2)
-    mass_inv = np.linalg.inv(sm.mass)
+    mass_inv = np.asarray(np.linalg.inv(sm.mass), dtype=np.float64)
     if not k and len(shape) <= 2 and int(np.prod(shape)) >= COMPILED_BATCH:
         a = assemble_free(mass_inv, sm.stiffness, sm.damping, sm.contact, sm.yaw,
                           tp.a, tp.b, tp.c, tp.d, shape)
