@@ -55,3 +55,12 @@ def test_neutral_roots_are_not_unstable() -> None:
     assert modal.unstable_count(s) == 0
     assert modal.unstable_count(s + 1e-3) == 1
     assert modal.unstable_count(s + 2.0) == 3
+
+
+def test_bracketed_root_survives_a_bracket_lost_to_rounding() -> None:
+    from lgdyn.core.roots import bracketed_root
+
+    assert bracketed_root(lambda x: x**3 - 2.0, 0.0, 2.0, 1e-12) == pytest.approx(2 ** (1 / 3))
+    # Both ends of one sign: the sign change was within rounding of the end nearer zero.
+    assert bracketed_root(lambda x: x - 1.0 - 1e-17, 1.0, 3.0, 1e-12) == 1.0
+    assert bracketed_root(lambda x: x - 2.0, 2.0, 3.0, 1e-12) == 2.0

@@ -19,12 +19,12 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import brentq
 
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.parameters import Bound
 from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.roots import bracketed_root
 from lgdyn.core.types import FloatArray
 from lgdyn.system import GearModel
 
@@ -177,8 +177,10 @@ def critical_damping(
                                         status=NOT_NEEDED))
         else:
             lo, hi = grid[meets[0] - 1], grid[meets[0]]
-            root = brentq(lambda c, v=speed: float(margin(np.array(c), v)), lo, hi,
-                          xtol=1e-300, rtol=rtol)
+            def at_speed(c: float, v: float = float(speed)) -> float:
+                return float(margin(np.array(c), v))
+
+            root = bracketed_root(at_speed, lo, hi, rtol)
             points.append(CriticalPoint(speed=float(speed), critical_value=float(root),
                                         status=FOUND))
         if progress is not None:

@@ -18,11 +18,11 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import brentq
 
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.roots import bracketed_root
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
 
@@ -226,7 +226,7 @@ def _locate(
         values = solve(np.array([speed]))[0]
         return float(_sorted_real(values)[index] - modal.neutral_band(values))
 
-    root = float(brentq(f, a, b, xtol=1e-14 * b, rtol=rtol))
+    root = bracketed_root(f, a, b, rtol)
     values = solve(np.array([root]))[0]
     nearest = values[np.argmin(np.abs(values.real))]
     direction = DESTABILISING if cb > ca else STABILISING
