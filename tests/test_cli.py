@@ -116,3 +116,24 @@ def test_console_script_shows_no_traceback() -> None:
     assert proc.returncode == 2
     assert proc.stderr.strip().startswith("lgdyn: error: gear.caster:")
     assert "Traceback" not in proc.stderr
+
+
+def test_simulate_json_contract(tmp_path: Path, capsys) -> None:
+    nc, png = tmp_path / "h.nc", tmp_path / "h.png"
+    data = run_json(capsys, "simulate", NLG, "--t-end", "200 ms", "--initial", "gear.yaw=3 deg",
+                    "--out", str(nc), "--png", str(png))
+    assert set(data) >= {"status", "frequency_hz", "peak_amplitudes", "steady_amplitude"}
+    assert data["status"] == "ok"
+    assert data["frequency_hz"] == pytest.approx(53.69, rel=1e-3)  # 337.34 rad/s / 2 pi
+    assert set(data["peak_amplitudes"]) == {"gear.yaw", "gear.yaw_rate", "tire.deflection"}
+    assert 0.0 < data["steady_amplitude"]["gear.yaw"] < 3 * 3.14159 / 180
+    assert nc.exists() and png.exists()
+
+
+def test_critical_damping_decay_method(capsys) -> None:
+    data = run_json(capsys, "critical-damping", NLG, "--param", "gear.torsional_damping",
+                    "--speeds", "20:60:2", "--method", "decay")
+    assert data["method"] == "decay"
+    assert [p["status"] for p in data["points"]] == ["found", "found"]
+    assert main(["critical-damping", NLG, "--param", "gear.torsional_damping", "--speeds",
+                 "20:60:2", "--method", "decay", "--initial", "gear.bogus=1"]) == 2

@@ -24,6 +24,7 @@ from lgdyn.analysis import (
     root_locus,
     stability_map,
 )
+from lgdyn.analysis.decay import critical_damping_decay
 from lgdyn.cli.progress import progress_bar
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.modal import decay_criterion_damping_ratio
@@ -35,7 +36,9 @@ from lgdyn.plotting import (
     root_locus_plot,
     save_figure,
     stability_map_plot,
+    time_history_plot,
 )
+from lgdyn.simulation import simulate
 from lgdyn.system import SPEED
 
 USAGE_ERROR = 2
@@ -143,6 +146,20 @@ def _target(args: argparse.Namespace) -> float:
         raise ParameterError("--periods/--amplitude-ratio", str(error)) from None
 
 
+def _initial(args: argparse.Namespace, config: Config) -> dict[str, float]:
+    units = config.model.state_units
+    values: dict[str, float] = {}
+    for item in args.initial or ():
+        name, sep, raw = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise ParameterError("--initial", f"expected STATE=VALUE (got {item!r})")
+        if name not in units:
+            raise ParameterError(name, f"no such state; states: {', '.join(units)}")
+        values[name] = parse_option(raw, units[name], name)
+    return values
+
+
 def _cmd_critical_damping(args: argparse.Namespace) -> None:
     config = _config(args)
     spec = config.model.spec(args.param)
@@ -150,9 +167,21 @@ def _cmd_critical_damping(args: argparse.Namespace) -> None:
     speeds = np.linspace(start, stop, count)
     upper = parse_option(args.upper, spec.unit, "--upper") if args.upper else 1e9
     with progress_bar("critical damping", not args.json) as progress:
-        result = critical_damping(config.model, args.param, speeds,
-                                  target_damping_ratio=_target(args), upper_limit=upper,
-                                  progress=progress)
+        if args.method == "decay":
+            if args.damping_ratio is not None:
+                raise ParameterError("--damping-ratio", "the decay method takes --periods "
+                                     "and --amplitude-ratio, not a damping ratio")
+            if args.periods != int(args.periods):
+                raise ParameterError("--periods", "the decay method counts whole periods")
+            t_end = parse_option(args.t_end, "s", "--t-end") if args.t_end else None
+            result = critical_damping_decay(
+                config.model, args.param, speeds, initial=_initial(args, config) or None,
+                periods=int(args.periods), amplitude_ratio=args.amplitude_ratio, t_end=t_end,
+                upper_limit=upper, progress=progress)
+        else:
+            result = critical_damping(config.model, args.param, speeds,
+                                      target_damping_ratio=_target(args), upper_limit=upper,
+                                      progress=progress)
     if args.out:
         save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
     if args.png:
@@ -163,6 +192,24 @@ def _cmd_critical_damping(args: argparse.Namespace) -> None:
         value = "unreachable" if p.critical_value is None else f"{p.critical_value:.6g}"
         lines.append(f"  {p.speed:10.4g} m/s  {value}")
     _emit(args, result.to_dict(), "\n".join(lines))
+
+
+def _cmd_simulate(args: argparse.Namespace) -> None:
+    config = _config(args)
+    speed = _speed(args, config)
+    t_end = parse_option(args.t_end, "s", "--t-end")
+    initial = _initial(args, config) or {"gear.yaw": float(np.deg2rad(3.0))}
+    result = simulate(config.model, speed, t_end, initial, samples=args.samples)
+    if args.out:
+        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
+    if args.png:
+        save_figure(time_history_plot(result), args.png)
+    data = result.to_dict()
+    peaks = data["peak_amplitudes"].get("gear.yaw", [])
+    text = (f"{data['status']}: {len(peaks)} extrema of gear.yaw, "
+            f"frequency {data['frequency_hz'] or 0.0:.4g} Hz, final-tenth amplitude "
+            f"{data['steady_amplitude'].get('gear.yaw')} rad")
+    _emit(args, data, text)
 
 
 def _cmd_root_locus(args: argparse.Namespace) -> None:
@@ -229,8 +276,12 @@ def build_parser() -> argparse.ArgumentParser:
     damp = command("critical-damping", "critical damper coefficient against speed")
     damp.add_argument("--param", required=True, help="e.g. gear.torsional_damping")
     damp.add_argument("--speeds", required=True, metavar="START:STOP:N")
-    damp.add_argument("--method", choices=["eigen"], default="eigen",
-                      help="eigen: least-damped mode reaches the target damping ratio")
+    damp.add_argument("--method", choices=["eigen", "decay"], default="eigen",
+                      help="eigen: least-damped mode reaches the target damping ratio; "
+                      "decay: seed 001's criterion on simulated responses")
+    damp.add_argument("--initial", action="append", metavar="STATE=VALUE",
+                      help="decay: initial excitation (default gear.yaw=3deg)")
+    damp.add_argument("--t-end", help="decay: duration of each run (default from the modes)")
     damp.add_argument("--periods", type=float, default=3.0,
                       help="decay criterion: periods (default 3, seed 001)")
     damp.add_argument("--amplitude-ratio", type=float, default=0.25,
@@ -240,6 +291,16 @@ def build_parser() -> argparse.ArgumentParser:
     damp.add_argument("--out", help="NetCDF file")
     damp.add_argument("--png", help="PNG figure")
     damp.set_defaults(run=_cmd_critical_damping)
+
+    sim = command("simulate", "time history from an initial state")
+    sim.add_argument("--t-end", required=True, help="duration, e.g. 0.5 or '500 ms'")
+    sim.add_argument("--initial", action="append", metavar="STATE=VALUE",
+                     help="initial state, e.g. 'gear.yaw=3 deg' (default gear.yaw=3deg)")
+    sim.add_argument("--speed", help="speed (default: [run] speed)")
+    sim.add_argument("--samples", type=int, default=4001, help="output points (default 4001)")
+    sim.add_argument("--out", help="NetCDF file of the time history")
+    sim.add_argument("--png", help="PNG figure of gear.yaw")
+    sim.set_defaults(run=_cmd_simulate)
 
     locus = command("root-locus", "eigenvalues against speed")
     locus.add_argument("--speeds", required=True, metavar="START:STOP:N")

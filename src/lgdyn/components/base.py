@@ -86,6 +86,8 @@ class Structure(Component):
     """A gear structure: generalised coordinates and their linear matrices."""
 
     coordinate_names: ClassVar[tuple[str, ...]] = ()
+    #: SI unit of each coordinate, such as ``"m"`` or ``"rad"``.
+    coordinate_units: ClassVar[tuple[str, ...]] = ()
 
     def matrices(self) -> StructureMatrices:
         """Linear mass, damping and stiffness matrices and contact kinematics."""
@@ -96,6 +98,8 @@ class Tire(Component):
     """A tire model: internal states and a linear port model."""
 
     state_names: ClassVar[tuple[str, ...]] = ()
+    #: SI unit of each state.
+    state_units: ClassVar[tuple[str, ...]] = ()
 
     def ports(self, speed: Value) -> TirePorts:
         """Linear port model at forward speed ``speed`` [m/s]."""

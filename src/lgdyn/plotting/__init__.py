@@ -7,6 +7,7 @@ from lgdyn.plotting.figures import (
     root_locus_plot,
     save_figure,
     stability_map_plot,
+    time_history_plot,
 )
 
 __all__ = [
@@ -16,4 +17,5 @@ __all__ = [
     "root_locus_plot",
     "save_figure",
     "stability_map_plot",
+    "time_history_plot",
 ]

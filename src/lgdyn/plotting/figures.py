@@ -23,6 +23,7 @@ from lgdyn.analysis import (
     RootLocus,
     StabilityMap,
 )
+from lgdyn.simulation import TimeHistory
 
 KNOT = 1852.0 / 3600.0  # [m/s]
 
@@ -174,3 +175,24 @@ def save_figure(ax: Axes, path: str | Path) -> Path:
     figure.savefig(path, dpi=150)  # type: ignore[union-attr]
     plt.close(figure)  # type: ignore[arg-type]
     return path
+
+
+def time_history_plot(
+    result: TimeHistory, states: tuple[str, ...] = ("gear.yaw",), ax: Axes | None = None
+) -> Axes:
+    """States against time, one line per run (angles in degrees)."""
+    ax = _axes(ax)
+    for state in states:
+        signal = result.signal(state).reshape(-1, result.times.size)
+        angle = state.endswith("yaw") or state.endswith("angle")
+        scale = 180.0 / np.pi if angle else 1.0
+        for run, values in enumerate(signal):
+            label = f"{state} [{'deg' if angle else 'SI'}]"
+            if signal.shape[0] > 1:
+                label += f", run {run} ({result.status.reshape(-1)[run]})"
+            ax.plot(result.times, scale * values, lw=1.0, label=label)
+    ax.set_xlabel("time [s]")
+    ax.set_title("time history")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best")
+    return ax

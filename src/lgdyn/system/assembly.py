@@ -191,6 +191,13 @@ class GearModel:
         """Names of the states, ``component.state``."""
         return state_names(self.gear, self.tire)
 
+    @property
+    def state_units(self) -> dict[str, str]:
+        """SI unit of each state, by name."""
+        units = self.gear.coordinate_units
+        rates = tuple(f"{u}/s" for u in units)
+        return dict(zip(self.state_names, units + rates + self.tire.state_units, strict=True))
+
     def linearise(self, speed: Value) -> LinearSystem:
         """Linear system about straight running at ``speed`` [m/s] (scalar or array)."""
         checked = SPEED.check(speed)

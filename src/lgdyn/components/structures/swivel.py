@@ -81,6 +81,7 @@ class Swivel(Structure):
     """Swivelling wheel on lateral and yaw springs (seed 003, section 2)."""
 
     coordinate_names = ("lateral", "yaw")
+    coordinate_units = ("m", "rad")
 
     mass: Value = parameter("kg", "mass of bar and wheel", bound=Bound.POSITIVE, symbol="m")
     radius_of_gyration: Value = parameter(

@@ -60,6 +60,7 @@ class Torsion(Structure):
     """Rigid pivot with yaw inertia, torsional spring and damper, and caster (Somieski 1997)."""
 
     coordinate_names = ("yaw",)
+    coordinate_units = ("rad",)
 
     yaw_inertia: Value = parameter(
         "kg*m**2", "yaw inertia about the strut axis", bound=Bound.POSITIVE, symbol="I_z"

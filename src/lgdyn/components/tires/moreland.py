@@ -99,6 +99,7 @@ class Moreland(Tire):
     """Moreland's time-lag tire (seed 000 eqs 1 and 25-27)."""
 
     state_names = ("deflection", "slip_angle")
+    state_units = ("m", "rad")
 
     lateral_stiffness: Value = parameter("N/m", "lateral spring rate of the tire", symbol="K_1")
     lateral_damping: Value = parameter(

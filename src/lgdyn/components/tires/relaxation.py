@@ -88,6 +88,7 @@ class Relaxation(Tire):
     """First-order stretched-string tire with leading-point kinematics."""
 
     state_names = ("deflection",)
+    state_units = ("m",)
 
     cornering_stiffness: Value = parameter(
         "N/rad", "side force per slip angle", symbol="C_Falpha"

@@ -1,0 +1,221 @@
+"""Batched adaptive Runge-Kutta integration, compiled with numba.
+
+The method is Dormand & Prince's embedded 5(4) pair (J. R. Dormand and
+P. J. Prince, "A family of embedded Runge-Kutta formulae", J. Comput. Appl.
+Math. 6, 1980), advanced with the 5th-order solution (local extrapolation),
+with the error norm and step-size control of Hairer, Norsett & Wanner,
+*Solving Ordinary Differential Equations I*, 2nd ed., section II.4
+(``err = rms(e_i / (atol + rtol max(|x_i|, |x_new,i|)))``, factor
+``0.9 err^(-1/5)`` clipped to [0.2, 5]).  Output at the requested times is
+the cubic Hermite interpolant of each accepted step (error O(h^4), within
+tolerance for the steps the control selects).
+
+Each trajectory of a batch has its own parameter vector and runs in its own
+thread slot.  A trajectory ends early with a status:
+
+* ``DIVERGED`` when its state norm exceeds ``growth_limit`` times the norm
+  of its initial state, or turns non-finite;
+* ``FAILED`` when the step size falls below ``1e-14 (1 + |t|)`` or
+  ``max_steps`` are used up.
+
+The right-hand side is any numba-compiled ``rhs(t, x, p, dx)`` that writes
+``dx = f(t, x; p)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from lgdyn.core.types import FloatArray
+
+OK, DIVERGED, FAILED = 0, 1, 2
+STATUS_NAMES = ("ok", "diverged", "failed")
+
+# Dormand-Prince 5(4) tableau.
+_C2, _C3, _C4, _C5 = 1 / 5, 3 / 10, 4 / 5, 8 / 9
+_A21 = 1 / 5
+_A31, _A32 = 3 / 40, 9 / 40
+_A41, _A42, _A43 = 44 / 45, -56 / 15, 32 / 9
+_A51, _A52, _A53, _A54 = 19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729
+_A61, _A62, _A63, _A64, _A65 = 9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656
+_B1, _B3, _B4, _B5, _B6 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
+_E1, _E3, _E4, _E5, _E6, _E7 = (71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200,
+                                22 / 525, -1 / 40)
+
+
+@numba.njit(cache=True)
+def _norm(x: FloatArray) -> float:  # pragma: no cover - compiled
+    total = 0.0
+    for v in x:
+        total += v * v
+    return math.sqrt(total)
+
+
+@numba.njit(cache=True)
+def _one(rhs, x0, p, times, rtol, atol, max_steps, growth_limit, out, work):  # pragma: no cover
+    n = x0.size
+    k1, k2, k3, k4, k5, k6, k7 = (work[0], work[1], work[2], work[3], work[4], work[5],
+                                  work[6])
+    x, xs, xn = work[7], work[8], work[9]
+    x[:] = x0
+    t = 0.0
+    rhs(t, x, p, k1)
+    limit = growth_limit * max(_norm(x0), 1e-300)
+    # Initial step: Hairer, Norsett & Wanner II.4, the simple estimate.
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(n):
+        scale = atol + rtol * abs(x[i])
+        d0 += (x[i] / scale) ** 2
+        d1 += (k1[i] / scale) ** 2
+    d0 = math.sqrt(d0 / n)
+    d1 = math.sqrt(d1 / n)
+    h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    t_end = times[-1]
+    h = min(h, t_end) if t_end > 0.0 else h
+    index = 0
+    while index < times.size and times[index] <= 0.0:
+        out[index, :] = x0
+        index += 1
+    steps = 0
+    while index < times.size:
+        if steps >= max_steps or h < 1e-14 * (1.0 + abs(t)):
+            return FAILED, index
+        if t + h > t_end:
+            h = t_end - t
+        for i in range(n):
+            xs[i] = x[i] + h * _A21 * k1[i]
+        rhs(t + _C2 * h, xs, p, k2)
+        for i in range(n):
+            xs[i] = x[i] + h * (_A31 * k1[i] + _A32 * k2[i])
+        rhs(t + _C3 * h, xs, p, k3)
+        for i in range(n):
+            xs[i] = x[i] + h * (_A41 * k1[i] + _A42 * k2[i] + _A43 * k3[i])
+        rhs(t + _C4 * h, xs, p, k4)
+        for i in range(n):
+            xs[i] = x[i] + h * (_A51 * k1[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
+        rhs(t + _C5 * h, xs, p, k5)
+        for i in range(n):
+            xs[i] = x[i] + h * (_A61 * k1[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i]
+                                + _A65 * k5[i])
+        rhs(t + h, xs, p, k6)
+        for i in range(n):
+            xn[i] = x[i] + h * (_B1 * k1[i] + _B3 * k3[i] + _B4 * k4[i] + _B5 * k5[i]
+                                + _B6 * k6[i])
+        rhs(t + h, xn, p, k7)
+        err = 0.0
+        for i in range(n):
+            e = h * (_E1 * k1[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i]
+                     + _E7 * k7[i])
+            scale = atol + rtol * max(abs(x[i]), abs(xn[i]))
+            err += (e / scale) ** 2
+        err = math.sqrt(err / n)
+        steps += 1
+        if not math.isfinite(err):
+            if not math.isfinite(_norm(xn)) and h < 1e-6 * (1.0 + abs(t)):
+                return DIVERGED, index
+            h *= 0.2
+            continue
+        if err <= 1.0:
+            t_new = t + h
+            while index < times.size and times[index] <= t_new:
+                # Cubic Hermite between (t, x, k1) and (t_new, xn, k7).
+                theta = (times[index] - t) / h
+                h00 = (1 + 2 * theta) * (1 - theta) ** 2
+                h10 = theta * (1 - theta) ** 2
+                h01 = theta * theta * (3 - 2 * theta)
+                h11 = theta * theta * (theta - 1)
+                for i in range(n):
+                    out[index, i] = (h00 * x[i] + h10 * h * k1[i] + h01 * xn[i]
+                                     + h11 * h * k7[i])
+                index += 1
+            t = t_new
+            x[:] = xn
+            k1[:] = k7
+            size = _norm(x)
+            if not (size <= limit):
+                return DIVERGED, index
+            factor = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.2))
+        else:
+            factor = max(0.2, 0.9 * err ** -0.2)
+        h *= factor
+    return OK, index
+
+
+@numba.njit(cache=True, parallel=True)
+def _batch(rhs, x0, params, times, rtol, atol, max_steps, growth_limit, out,
+           status):  # pragma: no cover
+    count, n = x0.shape
+    for b in numba.prange(count):
+        work = np.empty((10, n))
+        code, reached = _one(rhs, x0[b], params[b], times, rtol, atol, max_steps,
+                             growth_limit, out[b], work)
+        for j in range(reached, times.size):
+            for i in range(n):
+                out[b, j, i] = np.nan
+        status[b] = code
+
+
+def integrate(
+    rhs: object,
+    initial: FloatArray,
+    params: FloatArray,
+    times: FloatArray,
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-12,
+    max_steps: int = 2_000_000,
+    growth_limit: float = 1e6,
+) -> tuple[FloatArray, np.ndarray]:
+    """Integrate a batch of trajectories of ``x' = rhs(t, x; p)``.
+
+    Parameters
+    ----------
+    rhs
+        A numba-compiled ``rhs(t, x, p, dx)``.
+    initial
+        Initial states, ``(B, N)``.
+    params
+        Parameter vectors, ``(B, P)``.
+    times
+        Output times [s], increasing, from 0.
+    rtol, atol
+        Relative and absolute error tolerances per step.
+    max_steps
+        Step budget per trajectory.
+    growth_limit
+        A trajectory whose state norm grows beyond this factor of its
+        initial norm is stopped and marked ``DIVERGED``.
+
+    Returns
+    -------
+    states, status
+        ``(B, T, N)`` states, NaN after a trajectory stopped; ``(B,)`` codes
+        ``OK``, ``DIVERGED`` or ``FAILED``.
+    """
+    x0 = np.ascontiguousarray(initial, dtype=float)
+    p = np.ascontiguousarray(params, dtype=float)
+    t = np.ascontiguousarray(times, dtype=float)
+    if x0.ndim != 2 or p.ndim != 2 or p.shape[0] != x0.shape[0]:
+        raise ValueError("initial must be (B, N) and params (B, P)")
+    if t.ndim != 1 or t.size == 0 or t[0] < 0.0 or np.any(np.diff(t) <= 0.0):
+        raise ValueError("times must be increasing and start at or after 0")
+    out = np.empty((x0.shape[0], t.size, x0.shape[1]))
+    status = np.empty(x0.shape[0], dtype=np.int64)
+    _batch(rhs, x0, p, t, float(rtol), float(atol), int(max_steps), float(growth_limit), out,
+           status)
+    return out, status
+
+
+@numba.njit(cache=True)
+def linear_rhs(t: float, x: FloatArray, p: FloatArray, dx: FloatArray) -> None:  # pragma: no cover
+    """``dx = A x`` with ``A`` stored row by row in ``p`` (``N*N`` entries)."""
+    n = x.size
+    for i in range(n):
+        total = 0.0
+        for j in range(n):
+            total += p[i * n + j] * x[j]
+        dx[i] = total

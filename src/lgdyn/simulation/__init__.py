@@ -1,0 +1,6 @@
+"""Time-domain simulation: one ``simulate`` entry point, batched and compiled."""
+
+from lgdyn.simulation.history import TimeHistory, extrema
+from lgdyn.simulation.simulate import simulate
+
+__all__ = ["TimeHistory", "extrema", "simulate"]

@@ -1,0 +1,95 @@
+"""``simulate``: time histories of a gear, many runs at once.
+
+Every run of a batch (speeds, parameter values, initial states, broadcast
+together) is integrated by the compiled Dormand-Prince 5(4) scheme of
+:mod:`lgdyn.core.integrate` with error control.  Today's components are
+linear about straight running, so the right-hand side is ``x' = A x`` with
+the assembled ``A``; nonlinear components will supply their own compiled
+right-hand side behind the same entry point.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.integrate import STATUS_NAMES, integrate, linear_rhs
+from lgdyn.core.types import Value
+from lgdyn.simulation.history import TimeHistory
+from lgdyn.system import GearModel
+
+
+def simulate(
+    model: GearModel,
+    speed: Value,
+    t_end: float,
+    initial: Mapping[str, Value],
+    *,
+    samples: int = 4001,
+    rtol: float = 1e-8,
+    atol: float = 1e-12,
+    growth_limit: float = 1e6,
+) -> TimeHistory:
+    """Simulate the gear from an initial state.
+
+    Parameters
+    ----------
+    model
+        The gear and tire; array-valued parameters give a batch.
+    speed
+        Forward speed [m/s], scalar or array broadcasting with the parameters.
+    t_end
+        Duration [s], > 0.
+    initial
+        Initial state by state name, e.g. ``{"gear.yaw": 0.05}`` [SI]; the
+        other states start at 0.  Values may be arrays (a batch).
+    samples
+        Output points, evenly spaced over ``[0, t_end]``.
+    rtol, atol
+        Error tolerances of the integrator.
+    growth_limit
+        A run whose state norm exceeds this multiple of its initial norm is
+        stopped and reported as ``"diverged"``.
+
+    Returns
+    -------
+    TimeHistory
+        States, and per run the status ``"ok"``, ``"diverged"`` or ``"failed"``.
+    """
+    if not (np.isfinite(t_end) and t_end > 0.0):
+        raise ParameterError("t_end", f"must be a duration > 0 s (got {t_end!r})")
+    if not 2 <= samples <= 10_000_000:
+        raise ParameterError("samples", f"must lie in [2, 1e7] (got {samples})")
+    if not (0.0 < rtol < 1.0 and atol > 0.0):
+        raise ParameterError("rtol", "tolerances must satisfy 0 < rtol < 1 and atol > 0")
+    system = model.linearise(speed)
+    names = system.state_names
+    unknown = [k for k in initial if k not in names]
+    if unknown:
+        raise ParameterError(unknown[0], f"no such state; states: {', '.join(names)}")
+    if system.constraint_count:
+        raise ParameterError(
+            "tire.type", "time simulation of a rolling constraint (rigid wheel) is not "
+            "available yet; use an elastic tire (relaxation, moreland)"
+        )
+    values = {k: np.asarray(v, dtype=float) for k, v in initial.items()}
+    for key, value in values.items():
+        if not np.all(np.isfinite(value)):
+            raise ParameterError(key, "initial values must be finite")
+    batch = np.broadcast_shapes(system.matrix.shape[:-2], *(v.shape for v in values.values()))
+    n = len(names)
+    x0 = np.zeros((*batch, n))
+    for key, value in values.items():
+        x0[..., names.index(key)] = value
+    if not np.any(x0):
+        raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg")
+    matrices = np.broadcast_to(system.matrix, (*batch, n, n)).reshape(-1, n * n)
+    times = np.linspace(0.0, float(t_end), int(samples))
+    states, codes = integrate(linear_rhs, x0.reshape(-1, n), matrices, times, rtol=rtol,
+                              atol=atol, growth_limit=growth_limit)
+    status = np.array([STATUS_NAMES[c] for c in codes]).reshape(batch)
+    speeds = np.broadcast_to(np.asarray(speed, dtype=float), batch).copy()
+    return TimeHistory(times=times, states=states.reshape(*batch, times.size, n),
+                       state_names=names, status=status, speed=speeds)

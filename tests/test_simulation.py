@@ -1,0 +1,101 @@
+"""Time-domain simulation: exactness on linear gears, error control, statuses."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from lgdyn import ParameterError
+from lgdyn.core.integrate import integrate, linear_rhs
+from lgdyn.simulation import extrema, simulate
+from tests.conftest import somieski, swivel
+
+YAW = math.radians(3.0)
+
+
+def exact(model, speed: float, times: np.ndarray, x0: np.ndarray) -> np.ndarray:
+    a = model.linearise(speed).matrix
+    return np.array([expm(a * t) @ x0 for t in times])
+
+
+def test_linear_gear_matches_matrix_exponential() -> None:
+    # Global error of a 5(4) pair at rtol 1e-8 over ~10 periods: measured 2e-7 of the
+    # amplitude; 1e-6 allows for the Hermite output between steps.
+    model = somieski()
+    history = simulate(model, 60.0, 0.2, {"gear.yaw": YAW})
+    x0 = np.array([YAW, 0.0, 0.0])
+    reference = exact(model, 60.0, history.times, x0)
+    assert history.status == "ok"
+    assert np.max(np.abs(history.states - reference)) < 1e-6 * np.max(np.abs(reference))
+
+
+def test_error_follows_tolerance_like_a_4_5_pair() -> None:
+    # With error-per-step control of the 4th-order estimate, steps scale as tol^(1/5)
+    # and the global error as tol^(4/5): a hundredfold tighter tolerance cuts the error
+    # about 40x (measured 41-42).  The bounds 0.7-1.05 on the exponent are generous.
+    model = somieski()
+    a = model.linearise(60.0).matrix.reshape(1, -1)
+    x0 = np.array([[YAW, 0.0, 0.0]])
+    times = np.linspace(0.0, 0.2, 201)
+    reference = exact(model, 60.0, times, x0[0])
+    errors = []
+    for rtol in (1e-5, 1e-7, 1e-9):
+        out, status = integrate(linear_rhs, x0, a, times, rtol=rtol, atol=rtol * 1e-4)
+        assert status[0] == 0
+        errors.append(np.max(np.abs(out[0] - reference)))
+    for coarse, fine in itertools.pairwise(errors):
+        exponent = math.log(coarse / fine) / math.log(100.0)
+        assert 0.7 < exponent < 1.05
+
+
+def test_batch_equals_single_runs() -> None:
+    model = somieski()
+    speeds = np.array([20.0, 50.0, 80.0])
+    batch = simulate(model, speeds, 0.1, {"gear.yaw": YAW})
+    assert batch.states.shape == (3, 4001, 3)
+    for i, speed in enumerate(speeds):
+        single = simulate(model, speed, 0.1, {"gear.yaw": YAW})
+        assert np.allclose(batch.states[i], single.states, rtol=0, atol=1e-14)
+
+
+def test_unstable_gear_is_reported_diverged_not_returned() -> None:
+    model = somieski(torsional_damping=0.0)
+    history = simulate(model, 60.0, 5.0, {"gear.yaw": YAW}, growth_limit=100.0)
+    assert history.status == "diverged"
+    assert np.isnan(history.states[-1]).all()
+    data = history.to_dict()
+    assert data["status"] == "diverged"
+    assert data["steady_amplitude"]["gear.yaw"] is None
+
+
+def test_exhausted_step_budget_is_reported_failed() -> None:
+    a = somieski().linearise(60.0).matrix.reshape(1, -1)
+    out, status = integrate(linear_rhs, np.array([[YAW, 0.0, 0.0]]), a,
+                            np.linspace(0, 1.0, 11), max_steps=10)
+    assert status[0] == 2 and np.isnan(out[0, -1]).all()
+
+
+def test_extrema_of_a_damped_sinusoid() -> None:
+    # x = exp(-s t) cos(w t): extrema are pi/w apart and shrink by exp(-s pi/w) each;
+    # 400 samples a period and parabolic refinement give them to ~1e-6.
+    s, w = 3.0, 2 * math.pi * 10.0
+    times = np.linspace(0.0, 1.0, 4001)
+    peak_t, peak_x = extrema(np.exp(-s * times) * np.cos(w * times), times)
+    ratios = np.abs(peak_x[1:] / peak_x[:-1])
+    assert np.allclose(np.diff(peak_t), math.pi / w, rtol=1e-4)
+    assert np.allclose(ratios, math.exp(-s * math.pi / w), rtol=1e-5)
+
+
+def test_simulate_rejects_bad_requests() -> None:
+    with pytest.raises(ParameterError, match="t_end"):
+        simulate(somieski(), 50.0, -1.0, {"gear.yaw": YAW})
+    with pytest.raises(ParameterError, match=r"gear\.nope"):
+        simulate(somieski(), 50.0, 1.0, {"gear.nope": 1.0})
+    with pytest.raises(ParameterError, match="initial"):
+        simulate(somieski(), 50.0, 1.0, {"gear.yaw": 0.0})
+    with pytest.raises(ParameterError, match="rolling constraint"):
+        simulate(swivel(), 50.0, 1.0, {"gear.yaw": YAW})
