@@ -59,7 +59,7 @@ def _speed(args: argparse.Namespace, config: Config) -> float:
     if args.speed is not None:
         speed = parse_option(args.speed, "m/s", "--speed")
         try:
-            return float(SPEED.check(speed))
+            return float(SPEED.require(speed))
         except ParameterError as error:
             raise ParameterError("--speed", error.problem) from None
     if config.speed is None:

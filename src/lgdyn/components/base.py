@@ -24,7 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-from lgdyn.components.parameters import ParameterSpec, specs_of, validate
+from lgdyn.components.parameters import OptionSpec, ParameterSpec, options_of, specs_of, validate
 from lgdyn.core.types import FloatArray, Value
 
 #: Names of the tire port inputs, in the order of the columns of ``B``, ``D``, ``G``.
@@ -49,6 +49,11 @@ class Component:
     def parameter_specs(cls) -> dict[str, ParameterSpec]:
         """Declared parameters of this component, by name."""
         return specs_of(cls)
+
+    @classmethod
+    def option_specs(cls) -> dict[str, OptionSpec]:
+        """Declared options (named choices) of this component, by name."""
+        return options_of(cls)
 
 
 @dataclass(frozen=True, kw_only=True)

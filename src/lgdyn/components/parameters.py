@@ -57,9 +57,22 @@ class ParameterSpec:
     bound: Bound
     description: str
     symbol: str
+    optional: bool = False
 
-    def check(self, value: Any) -> float | np.ndarray:
-        """Return ``value`` as float or float array, or raise :class:`ParameterError`."""
+    def require(self, value: Any) -> float | np.ndarray:
+        """As :meth:`check`, for a value that must be given."""
+        checked = self.check(value)
+        if checked is None:
+            raise ParameterError(self.name, f"must be given in [{self.unit}]")
+        return checked
+
+    def check(self, value: Any) -> float | np.ndarray | None:
+        """Return ``value`` as float or float array, or raise :class:`ParameterError`.
+
+        An optional parameter may be ``None``: the effect it sets is absent.
+        """
+        if value is None and self.optional:
+            return None
         if isinstance(value, bool) or value is None:
             raise ParameterError(self.name, f"must be a number in [{self.unit}] (got {value!r})")
         try:
@@ -105,6 +118,7 @@ def parameter(
     bound: Bound = Bound.NONNEGATIVE,
     symbol: str = "",
     default: float | None = None,
+    optional: bool = False,
 ) -> Any:
     """Declare a component parameter field.
 
@@ -120,8 +134,13 @@ def parameter(
         Symbol in the source paper.
     default
         Default value [SI]; ``None`` makes the parameter required.
+    optional
+        The parameter may be left out (``None``): the effect it sets is absent,
+        as a saturation angle that is not given means no saturation.
     """
-    metadata = {"spec": (unit, bound, description, symbol)}
+    metadata = {"spec": (unit, bound, description, symbol, optional)}
+    if optional:
+        return dataclasses.field(default=None, metadata=metadata)
     if default is None:
         return dataclasses.field(metadata=metadata)
     if not math.isfinite(default):
@@ -134,11 +153,43 @@ def specs_of(cls: type) -> dict[str, ParameterSpec]:
     out: dict[str, ParameterSpec] = {}
     for field in dataclasses.fields(cls):
         if "spec" in field.metadata:
-            unit, bound, description, symbol = field.metadata["spec"]
+            unit, bound, description, symbol, optional = field.metadata["spec"]
             out[field.name] = ParameterSpec(
-                name=field.name, unit=unit, bound=bound, description=description, symbol=symbol
+                name=field.name, unit=unit, bound=bound, description=description,
+                symbol=symbol, optional=optional,
             )
     return out
+
+
+@dataclass(frozen=True, kw_only=True)
+class OptionSpec:
+    """A named choice of a component, such as a slip definition."""
+
+    name: str
+    choices: tuple[str, ...]
+    description: str
+
+    def check(self, value: Any) -> str:
+        """Return ``value`` if it is one of the choices, else raise :class:`ParameterError`."""
+        if not isinstance(value, str) or value not in self.choices:
+            raise ParameterError(
+                self.name, f"must be one of {', '.join(map(repr, self.choices))} (got {value!r})"
+            )
+        return value
+
+
+def option(choices: tuple[str, ...], description: str) -> Any:
+    """Declare a choice field; its default is the first choice."""
+    return dataclasses.field(default=choices[0], metadata={"option": (choices, description)})
+
+
+def options_of(cls: type) -> dict[str, OptionSpec]:
+    """Option specs of a component class, by field name."""
+    return {
+        f.name: OptionSpec(name=f.name, choices=f.metadata["option"][0],
+                           description=f.metadata["option"][1])
+        for f in dataclasses.fields(cls) if "option" in f.metadata
+    }
 
 
 def required_of(cls: type) -> tuple[str, ...]:
@@ -153,6 +204,8 @@ def required_of(cls: type) -> tuple[str, ...]:
 
 
 def validate(component: Any) -> None:
-    """Check and normalise every declared parameter of a frozen dataclass in place."""
+    """Check and normalise every declared parameter and option of a frozen dataclass."""
     for name, spec in specs_of(type(component)).items():
         object.__setattr__(component, name, spec.check(getattr(component, name)))
+    for name, choice in options_of(type(component)).items():
+        choice.check(getattr(component, name))

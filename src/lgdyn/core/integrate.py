@@ -13,8 +13,8 @@ tolerance for the steps the control selects).
 Each trajectory of a batch has its own parameter vector and runs in its own
 thread slot.  A trajectory ends early with a status:
 
-* ``DIVERGED`` when its state norm exceeds ``growth_limit`` times the norm
-  of its initial state, or turns non-finite;
+* ``DIVERGED`` when its state norm exceeds its ``divergence_norm``, or
+  turns non-finite;
 * ``FAILED`` when the step size falls below ``1e-14 (1 + |t|)`` or
   ``max_steps`` are used up.
 
@@ -55,7 +55,7 @@ def _norm(x: FloatArray) -> float:  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _one(rhs, x0, p, times, rtol, atol, max_steps, growth_limit, out, work):  # pragma: no cover
+def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma: no cover
     n = x0.size
     k1, k2, k3, k4, k5, k6, k7 = (work[0], work[1], work[2], work[3], work[4], work[5],
                                   work[6])
@@ -63,7 +63,6 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, growth_limit, out, work):  # 
     x[:] = x0
     t = 0.0
     rhs(t, x, p, k1)
-    limit = growth_limit * max(_norm(x0), 1e-300)
     # Initial step: Hairer, Norsett & Wanner II.4, the simple estimate.
     d0 = 0.0
     d1 = 0.0
@@ -146,13 +145,13 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, growth_limit, out, work):  # 
 
 
 @numba.njit(cache=True, parallel=True)
-def _batch(rhs, x0, params, times, rtol, atol, max_steps, growth_limit, out,
+def _batch(rhs, x0, params, times, rtol, atol, max_steps, limits, out,
            status):  # pragma: no cover
     count, n = x0.shape
     for b in numba.prange(count):
         work = np.empty((10, n))
         code, reached = _one(rhs, x0[b], params[b], times, rtol, atol, max_steps,
-                             growth_limit, out[b], work)
+                             limits[b], out[b], work)
         for j in range(reached, times.size):
             for i in range(n):
                 out[b, j, i] = np.nan
@@ -168,7 +167,7 @@ def integrate(
     rtol: float = 1e-8,
     atol: float = 1e-12,
     max_steps: int = 2_000_000,
-    growth_limit: float = 1e6,
+    divergence_norm: FloatArray | float = np.inf,
 ) -> tuple[FloatArray, np.ndarray]:
     """Integrate a batch of trajectories of ``x' = rhs(t, x; p)``.
 
@@ -186,9 +185,9 @@ def integrate(
         Relative and absolute error tolerances per step.
     max_steps
         Step budget per trajectory.
-    growth_limit
-        A trajectory whose state norm grows beyond this factor of its
-        initial norm is stopped and marked ``DIVERGED``.
+    divergence_norm
+        Per trajectory (or for all), the state norm beyond which it is
+        stopped and marked ``DIVERGED``.
 
     Returns
     -------
@@ -205,8 +204,8 @@ def integrate(
         raise ValueError("times must be increasing and start at or after 0")
     out = np.empty((x0.shape[0], t.size, x0.shape[1]))
     status = np.empty(x0.shape[0], dtype=np.int64)
-    _batch(rhs, x0, p, t, float(rtol), float(atol), int(max_steps), float(growth_limit), out,
-           status)
+    limits = np.broadcast_to(np.asarray(divergence_norm, dtype=float), (x0.shape[0],)).copy()
+    _batch(rhs, x0, p, t, float(rtol), float(atol), int(max_steps), limits, out, status)
     return out, status
 
 

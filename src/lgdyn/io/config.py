@@ -118,16 +118,23 @@ def parse_config(data: dict[str, Any]) -> Config:
     tire, tire_si = _component(data, "tire", TIRES)
     run = _table(data, "run", required=False)
     run_si: dict[str, Any] = {}
+    kinematics = run.get("kinematics", "small_angle")
     for key, value in run.items():
+        if key == "kinematics":
+            continue
         if key not in _RUN_KEYS:
-            raise ParameterError(f"run.{key}", f"unknown key; valid: {', '.join(_RUN_KEYS)}")
+            raise ParameterError(
+                f"run.{key}", f"unknown key; valid: {', '.join([*_RUN_KEYS, 'kinematics'])}"
+            )
         spec = _RUN_KEYS[key]
         number = parse_quantity(value, spec.unit, f"run.{key}")
         try:
             run_si[key] = spec.check(number)
         except ParameterError as error:
             raise error.within("run") from None
-    model = GearModel(gear=gear, tire=tire)  # type: ignore[arg-type]
+    model = GearModel(gear=gear, tire=tire, kinematics=kinematics)  # type: ignore[arg-type]
+    if "kinematics" in run:
+        run_si["kinematics"] = kinematics
     si = {"title": title, "gear": gear_si, "tire": tire_si, "run": run_si}
     speed = run_si.get("speed")
     return Config(model=model, speed=None if speed is None else float(speed), title=title, si=si)
@@ -155,12 +162,19 @@ def _component(
     except ParameterError as error:
         raise error.within(section) from None
     specs = cls.parameter_specs()
-    values: dict[str, float] = {}
+    options = cls.option_specs()
+    values: dict[str, Any] = {}
     for key, raw in table.items():
         if key == "type":
             continue
+        if key in options:
+            try:
+                values[key] = options[key].check(raw)
+            except ParameterError as error:
+                raise error.within(section) from None
+            continue
         if key not in specs:
-            valid = ", ".join(specs) or "none"
+            valid = ", ".join([*specs, *options]) or "none"
             raise ParameterError(
                 f"{section}.{key}", f"unknown key for {section} type {table['type']!r}; "
                 f"valid: {valid}"
@@ -177,5 +191,7 @@ def _component(
         component = cls(**values)
     except ParameterError as error:
         raise error.within(section) from None
-    si = {"type": table["type"], **{k: getattr(component, k) for k in specs}}
+    si = {"type": table["type"],
+          **{k: getattr(component, k) for k in [*specs, *options]
+             if getattr(component, k) is not None}}
     return component, si

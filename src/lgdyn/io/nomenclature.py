@@ -19,6 +19,8 @@ def nomenclature_markdown() -> str:
         "|---|---|---|---|---|",
         f"| `run.speed` | {SPEED.symbol} | {SPEED.unit} | {SPEED.bound.value} | "
         f"{SPEED.description} |",
+        '| `run.kinematics` | | | "small_angle" or "large_angle" | time-domain kinematics: '
+        "linearised, or with sin and cos of the yaw |",
     ]
     for section, registry in (("gear", STRUCTURES), ("tire", TIRES)):
         for name in registry:
@@ -31,6 +33,10 @@ def nomenclature_markdown() -> str:
                 continue
             lines += ["", "| key | symbol | unit | valid | meaning |", "|---|---|---|---|---|"]
             for spec in specs.values():
+                valid = spec.bound.value + (", optional" if spec.optional else "")
                 lines.append(f"| `{spec.name}` | {spec.symbol} | {spec.unit} | "
-                             f"{spec.bound.value} | {spec.description} |")
+                             f"{valid} | {spec.description} |")
+            for choice in cls.option_specs().values():
+                choices = " or ".join(f'"{c}"' for c in choice.choices)
+                lines.append(f"| `{choice.name}` | | | {choices} | {choice.description} |")
     return "\n".join(lines) + "\n"

@@ -2,10 +2,11 @@
 
 Every run of a batch (speeds, parameter values, initial states, broadcast
 together) is integrated by the compiled Dormand-Prince 5(4) scheme of
-:mod:`lgdyn.core.integrate` with error control.  Today's components are
-linear about straight running, so the right-hand side is ``x' = A x`` with
-the assembled ``A``; nonlinear components will supply their own compiled
-right-hand side behind the same entry point.
+:mod:`lgdyn.core.integrate` with error control.  Where both components have
+compiled nonlinear kernels (the torsion gear on the relaxation tire) the
+right-hand side is their nonlinear one (:mod:`lgdyn.system.dynamics`);
+other pairs, linear by construction, integrate ``x' = A x`` with the
+assembled ``A``.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from lgdyn.core.integrate import STATUS_NAMES, integrate, linear_rhs
 from lgdyn.core.types import Value
 from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
+from lgdyn.system.dynamics import parameter_vectors, right_hand_side, supports_time_domain
 
 
 def simulate(
@@ -31,6 +33,7 @@ def simulate(
     rtol: float = 1e-8,
     atol: float = 1e-12,
     growth_limit: float = 1e6,
+    torque_pulse: tuple[float, float, float] | None = None,
 ) -> TimeHistory:
     """Simulate the gear from an initial state.
 
@@ -50,8 +53,11 @@ def simulate(
     rtol, atol
         Error tolerances of the integrator.
     growth_limit
-        A run whose state norm exceeds this multiple of its initial norm is
-        stopped and reported as ``"diverged"``.
+        A run whose state norm exceeds this multiple of its initial norm (of
+        1e-3 for a run started at rest by a torque pulse) is stopped and
+        reported as ``"diverged"``.
+    torque_pulse
+        ``(moment [N m], start [s], duration [s])`` of a yaw torque impulse.
 
     Returns
     -------
@@ -83,12 +89,34 @@ def simulate(
     x0 = np.zeros((*batch, n))
     for key, value in values.items():
         x0[..., names.index(key)] = value
-    if not np.any(x0):
-        raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg")
-    matrices = np.broadcast_to(system.matrix, (*batch, n, n)).reshape(-1, n * n)
+    pulse = (0.0, 0.0, 0.0) if torque_pulse is None else tuple(map(float, torque_pulse))
+    if len(pulse) != 3 or not all(np.isfinite(pulse)) or pulse[1] < 0.0 or pulse[2] < 0.0:
+        raise ParameterError("torque_pulse", "give (moment N*m, start >= 0 s, duration >= 0 s)")
+    if not np.any(x0) and pulse[0] * pulse[2] == 0.0:
+        raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg, "
+                                        "or a torque pulse")
     times = np.linspace(0.0, float(t_end), int(samples))
-    states, codes = integrate(linear_rhs, x0.reshape(-1, n), matrices, times, rtol=rtol,
-                              atol=atol, growth_limit=growth_limit)
+    if supports_time_domain(model.gear, model.tire):
+        rhs = right_hand_side(model.gear, model.tire)
+        params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
+                                   model.kinematics == "large_angle", pulse)
+        batch = np.broadcast_shapes(batch, params.shape[:-1])
+        x0 = np.broadcast_to(x0, (*batch, n))
+        params = np.broadcast_to(params, (*batch, params.shape[-1])).reshape(-1, params.shape[-1])
+    else:
+        if model.kinematics != "small_angle" or torque_pulse is not None:
+            raise ParameterError(
+                "run.kinematics", f"large-angle kinematics and torque pulses need a gear and "
+                f"tire with nonlinear kernels; {model.gear.type_name!r} on "
+                f"{model.tire.type_name!r} simulates its linear model only"
+            )
+        rhs = linear_rhs
+        params = np.broadcast_to(system.matrix, (*batch, n, n)).reshape(-1, n * n)
+    flat = x0.reshape(-1, n)
+    norms = np.linalg.norm(flat, axis=-1)
+    limits = growth_limit * np.where(norms > 0.0, norms, 1e-3)
+    states, codes = integrate(rhs, flat, params, times, rtol=rtol, atol=atol,
+                              divergence_norm=limits)
     status = np.array([STATUS_NAMES[c] for c in codes]).reshape(batch)
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), batch).copy()
     return TimeHistory(times=times, states=states.reshape(*batch, times.size, n),

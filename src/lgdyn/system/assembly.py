@@ -42,6 +42,8 @@ SPEED = ParameterSpec(
 )
 #: From this many points on, constraint-free systems use the compiled assembly.
 COMPILED_BATCH = 4096
+#: Kinematics of the time domain: linearised, or with sin and cos of the yaw.
+KINEMATICS = ("small_angle", "large_angle")
 #: Accepted spellings of the speed in parameter paths.
 SPEED_PATHS = ("speed", "run.speed")
 
@@ -185,6 +187,14 @@ class GearModel:
 
     gear: Structure
     tire: Tire
+    kinematics: str = "small_angle"
+
+    def __post_init__(self) -> None:
+        if self.kinematics not in KINEMATICS:
+            raise ParameterError(
+                "run.kinematics",
+                f"must be one of {', '.join(KINEMATICS)} (got {self.kinematics!r})",
+            )
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -200,7 +210,7 @@ class GearModel:
 
     def linearise(self, speed: Value) -> LinearSystem:
         """Linear system about straight running at ``speed`` [m/s] (scalar or array)."""
-        checked = SPEED.check(speed)
+        checked = SPEED.require(speed)
         return assemble(self.gear, self.tire, checked)
 
     def _split(self, path: str) -> tuple[str, Structure | Tire, str]:
@@ -252,4 +262,4 @@ class GearModel:
             tire = dataclasses.replace(self.tire, **changes["tire"])  # type: ignore[type-var]
         except ParameterError as error:
             raise error.within("tire") from None
-        return GearModel(gear=gear, tire=tire)
+        return GearModel(gear=gear, tire=tire, kinematics=self.kinematics)

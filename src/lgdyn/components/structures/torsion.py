@@ -1,27 +1,45 @@
-"""Rigid nose gear in torsion about its strut (Somieski 1997).
+"""Rigid nose gear in torsion about its strut (Somieski 1997), with steering nonlinearities.
 
 G. Somieski, "Shimmy analysis of a simple aircraft nose landing gear model
 using different mathematical methods", Aerospace Science and Technology
 1(8), 1997.  One coordinate, the yaw ``psi`` of the wheel fork about the
 strut axis:
 
-    I_z psi'' + c_psi psi' + k_psi psi = -e F_y + M_z
+    I_z psi'' = M_spring + M_damper + M_friction - e F_y + M_z (+ M_ext)
 
 with ``e`` the caster (pivot to contact centre, positive aft).  The
-tread-width moment ``-kappa/V psi'`` belongs to the tire.
+tread-width moment ``-kappa/V psi'`` belongs to the tire.  The steering
+nonlinearities are seed 001's: a linear (eq 8) and a squared (eq 9) damper,
+both acting only beyond a steering clearance (eq 10), plus Coulomb friction
+and a freeplay in the torsional spring path (see
+:mod:`lgdyn.components.nonlinear.steering` for each law and its describing
+function).
+
+With large-angle kinematics the contact centre lies at ``-e (cos psi, sin psi)``
+from the pivot, so ``y_c = -e sin psi``, ``dy_c/dt = -e cos psi psi'`` and the
+contact moves forward at ``V + e sin psi psi'``; the side force, normal to the
+wheel plane, keeps the lever arm ``e``.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from lgdyn.components.base import Structure, StructureMatrices
 from lgdyn.components.catalogue import STRUCTURES
+from lgdyn.components.nonlinear.steering import (
+    clearance_factor,
+    coulomb_moment,
+    freeplay_moment,
+    squared_damper_moment,
+)
 from lgdyn.components.parameters import Bound, parameter
 from lgdyn.core.batch import matrix, vector
-from lgdyn.core.types import Value
+from lgdyn.core.types import FloatArray, Value
 
 
 def torsion_matrices(
@@ -54,6 +72,37 @@ def torsion_matrices(
     )
 
 
+@numba.njit(cache=True)
+def torsion_kinematics(x: FloatArray, p: FloatArray, speed: float,
+                       large: bool) -> tuple[float, float, float, float, float]:  # pragma: no cover
+    """Port inputs ``(y_c, dy_c/dt, dx_c/dt, psi, psi')`` of the torsion gear."""
+    psi, rate = x[0], x[1]
+    e = p[3]
+    if large:
+        return -e * math.sin(psi), -e * math.cos(psi) * rate, speed + e * math.sin(psi) * rate, \
+            psi, rate
+    return -e * psi, -e * rate, speed, psi, rate
+
+
+@numba.njit(cache=True)
+def torsion_dynamics(t: float, x: FloatArray, p: FloatArray, side_force: float,
+                     aligning_moment: float, external: float,
+                     dx: FloatArray) -> None:  # pragma: no cover
+    """``(psi', psi'')`` of the torsion gear.
+
+    Parameter layout of :meth:`Torsion.kernel_parameters`.
+    """
+    psi, rate = x[0], x[1]
+    inertia, k, c, e, c2, clearance, friction, smoothing, freeplay = (
+        p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8])
+    spring = freeplay_moment(psi, k, freeplay)
+    active = 1.0 if clearance <= 0.0 else clearance_factor(psi, clearance)
+    damper = active * (-c * rate + squared_damper_moment(rate, c2))
+    rub = coulomb_moment(rate, friction, smoothing) if friction > 0.0 else 0.0
+    dx[0] = rate
+    dx[1] = (spring + damper + rub - e * side_force + aligning_moment + external) / inertia
+
+
 @STRUCTURES.register("torsion")
 @dataclass(frozen=True, kw_only=True)
 class Torsion(Structure):
@@ -67,14 +116,53 @@ class Torsion(Structure):
     )
     torsional_stiffness: Value = parameter("N*m/rad", "torsional spring", symbol="k_psi")
     torsional_damping: Value = parameter(
-        "N*m*s/rad", "torsional (shimmy) damper", symbol="c_psi", default=0.0
+        "N*m*s/rad", "linear torsional (shimmy) damper, seed 001 eq 8", symbol="c_psi",
+        default=0.0,
     )
     caster: Value = parameter(
         "m", "strut axis to contact centre, positive aft", bound=Bound.SIGNED, symbol="e"
     )
+    squared_damping: Value = parameter(
+        "N*m*s**2/rad**2", "squared-law damper, moment -C psi' abs(psi') (seed 001 eq 9)",
+        symbol="C_d", default=0.0,
+    )
+    clearance_angle: Value | None = parameter(
+        "rad", "steering clearance: the dampers act only beyond it (seed 001 eq 10)",
+        symbol="epsilon", optional=True,
+    )
+    friction_torque: Value = parameter(
+        "N*m", "Coulomb friction torque in the steering", symbol="T_f", default=0.0
+    )
+    friction_smoothing_rate: Value = parameter(
+        "rad/s", "rate over which Coulomb friction is smoothed, -T tanh(psi'/w_s)",
+        bound=Bound.POSITIVE, symbol="w_s", default=1.0e-3,
+    )
+    freeplay: Value | None = parameter(
+        "rad", "half-width of the freeplay in the torsional spring path", symbol="delta_f",
+        optional=True,
+    )
 
     def matrices(self) -> StructureMatrices:
-        """Linear matrices; see :func:`torsion_matrices`."""
-        return torsion_matrices(
-            self.yaw_inertia, self.torsional_stiffness, self.torsional_damping, self.caster
-        )
+        """Linear matrices about straight running.
+
+        The squared damper has no slope at rest; a damper behind a clearance
+        and a spring behind a freeplay act on nothing there; smoothed Coulomb
+        friction adds its slope ``T / w_s``.
+        """
+        active = 1.0 if self.clearance_angle is None else np.less_equal(self.clearance_angle, 0.0)
+        damping = np.multiply(active, self.torsional_damping)
+        damping = damping + np.divide(self.friction_torque, self.friction_smoothing_rate)
+        stiffness = self.torsional_stiffness
+        if self.freeplay is not None:
+            stiffness = np.where(np.asarray(self.freeplay) > 0.0, 0.0, stiffness)
+        return torsion_matrices(self.yaw_inertia, stiffness, damping, self.caster)
+
+    def kernel_parameters(self) -> FloatArray:
+        """Parameter vectors of :func:`torsion_dynamics`, shape ``(*batch, 9)``."""
+        clearance = 0.0 if self.clearance_angle is None else self.clearance_angle
+        freeplay = 0.0 if self.freeplay is None else self.freeplay
+        return vector([self.yaw_inertia, self.torsional_stiffness, self.torsional_damping,
+                       self.caster, self.squared_damping, clearance, self.friction_torque,
+                       self.friction_smoothing_rate, freeplay])
+
+    kernels = (torsion_kinematics, torsion_dynamics)

@@ -17,20 +17,37 @@ which for a gear whose contact centre lies ``e`` aft of the pivot reads
 with ``C_Malpha > 0`` restoring and the tread-width moment ``kappa/V``
 damping (Somieski 1997; Pacejka, chapter 5, on the moment from the finite
 tread width of a yawing tire).
+
+In the time domain the model can be nonlinear, after Somieski (1997):
+
+* large-angle kinematics: the source is the leading point's lateral velocity
+  in the wheel frame, ``v_lat = dy_c/dt cos psi - dx_c/dt sin psi + a psi'``,
+  and the string relaxes with the wheel-frame forward speed
+  ``v_long = dx_c/dt cos psi + dy_c/dt sin psi``:
+  ``w' = -v_lat - (|v_long|/sigma) w``;
+* ``slip_kinematics = "atan"``: ``alpha = atan(w/sigma)``;
+* ``saturation_angle``: the side force stays at ``C_Falpha delta`` beyond ``delta``;
+* ``aligning_cutoff_angle``: the aligning moment is the half sine
+  ``-C_Malpha (alpha_g/pi) sin(pi alpha/alpha_g)``, zero beyond ``alpha_g``.
+
+All have the linear model above as their linearisation about straight running.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.nonlinear.tire_forces import aligning_half_sine, saturated_side_force
+from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._ports import empty, slip_source
-from lgdyn.core.batch import batch_shape
-from lgdyn.core.types import Value
+from lgdyn.core.batch import batch_shape, vector
+from lgdyn.core.types import FloatArray, Value
 
 
 def relaxation_ports(
@@ -82,6 +99,30 @@ def relaxation_ports(
     return TirePorts(a=a, b=b, c=c, d=d, g=empty(shape, 0, 4), e=empty(shape, 2, 0))
 
 
+@numba.njit(cache=True)
+def relaxation_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_c: float,
+                      dx_c: float, psi: float, rate: float, speed: float, large: bool,
+                      dx: FloatArray) -> tuple[float, float]:  # pragma: no cover
+    """Nonlinear relaxation tire: writes ``w'`` and returns ``(F_y, M_z)``.
+
+    Parameter layout of :meth:`Relaxation.kernel_parameters`.
+    """
+    c_f, c_m, sigma, a, kappa, delta, alpha_g, atan_slip = (
+        p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7])
+    w = x[offset]
+    if large:
+        lateral = dy_c * math.cos(psi) - dx_c * math.sin(psi) + a * rate
+        forward = dx_c * math.cos(psi) + dy_c * math.sin(psi)
+    else:
+        lateral = dy_c - speed * psi + a * rate
+        forward = speed
+    dx[offset] = -lateral - abs(forward) / sigma * w
+    alpha = math.atan(w / sigma) if atan_slip > 0.5 else w / sigma
+    force = saturated_side_force(alpha, c_f, delta)
+    moment = aligning_half_sine(alpha, c_m, alpha_g) - kappa / speed * rate
+    return force, moment
+
+
 @TIRES.register("relaxation")
 @dataclass(frozen=True, kw_only=True)
 class Relaxation(Tire):
@@ -107,6 +148,28 @@ class Relaxation(Tire):
         "N*m**2/rad", "tread-width moment constant (moment -kappa/V dpsi/dt)",
         symbol="kappa", default=0.0,
     )
+    saturation_angle: Value | None = parameter(
+        "rad", "slip angle beyond which the side force saturates (time domain)",
+        bound=Bound.POSITIVE, symbol="delta", optional=True,
+    )
+    aligning_cutoff_angle: Value | None = parameter(
+        "rad", "slip angle beyond which the aligning moment vanishes, half sine (time domain)",
+        bound=Bound.POSITIVE, symbol="alpha_g", optional=True,
+    )
+    slip_kinematics: str = option(("linear", "atan"),
+                                  "slip angle w/sigma, or atan(w/sigma) (time domain)")
+
+    kernel = staticmethod(relaxation_kernel)
+
+    def kernel_parameters(self) -> FloatArray:
+        """Parameter vectors of :func:`relaxation_kernel`, shape ``(*batch, 8)``."""
+        return vector([
+            self.cornering_stiffness, self.aligning_stiffness, self.relaxation_length,
+            self.half_contact_length, self.tread_width_moment,
+            0.0 if self.saturation_angle is None else self.saturation_angle,
+            0.0 if self.aligning_cutoff_angle is None else self.aligning_cutoff_angle,
+            1.0 if self.slip_kinematics == "atan" else 0.0,
+        ])
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`relaxation_ports`."""

@@ -1,0 +1,100 @@
+"""Steering nonlinearities and their describing functions (seed 001, eqs 8-10).
+
+Signs: each moment acts on the steering (yaw) coordinate ``theta`` [rad] and
+opposes the motion for positive coefficients.  A describing function is
+returned as an equivalent linear coefficient, the ratio of the first
+harmonic of the moment to that of ``theta`` or ``theta'`` under
+``theta = A sin(omega t)``; all here are odd and memoryless in (theta,
+theta'), so the first harmonic has no quadrature part beyond the one given.
+References: Gelb & Vander Velde, *Multiple-Input Describing Functions and
+Nonlinear System Design*, McGraw-Hill 1968, for the dead zone and Coulomb
+friction; the clearance damper's is derived in its docstring.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+
+@numba.njit(cache=True)
+def squared_damper_moment(rate: float, coefficient: float) -> float:  # pragma: no cover
+    """Squared-law damper, seed 001 eq 9 written ``-C theta' |theta'|`` [N m].
+
+    Parameters
+    ----------
+    rate
+        ``theta'`` [rad/s].
+    coefficient
+        ``C`` [N m s^2/rad^2], >= 0.
+    """
+    return -coefficient * rate * abs(rate)
+
+
+def squared_damper_describing(amplitude: float, frequency: float, coefficient: float) -> float:
+    """Equivalent viscous coefficient of the squared damper [N m s/rad].
+
+    With ``theta' = A w cos(w t)``, the first harmonic of ``C theta'|theta'|`` is
+    ``(8/(3 pi)) C A w`` times ``cos(w t)``: ``c_eq = 8 C A w / (3 pi)``.
+    """
+    return 8.0 * coefficient * amplitude * frequency / (3.0 * math.pi)
+
+
+@numba.njit(cache=True)
+def clearance_factor(angle: float, clearance: float) -> float:  # pragma: no cover
+    """Seed 001 eq 10's unit step ``1(|theta| - eps)``: the damper acts beyond ``eps``."""
+    return 1.0 if abs(angle) > clearance else 0.0
+
+
+def clearance_damper_describing(amplitude: float, coefficient: float, clearance: float) -> float:
+    """Equivalent viscous coefficient of a linear damper behind a clearance [N m s/rad].
+
+    The moment ``-k theta' 1(|theta| - eps)`` under ``theta = A sin(phi)`` acts
+    where ``|sin phi| > eps/A``.  With ``phi_0 = asin(eps/A)`` its first cosine
+    harmonic is ``(k A w/pi) [(pi - 2 phi_0) - sin(2 phi_0)]``, so
+
+        c_eq = k [1 - (2 phi_0 + sin 2 phi_0) / pi]   (A > eps),   0 otherwise.
+    """
+    if amplitude <= clearance:
+        return 0.0
+    phi0 = math.asin(clearance / amplitude)
+    return coefficient * (1.0 - (2.0 * phi0 + math.sin(2.0 * phi0)) / math.pi)
+
+
+@numba.njit(cache=True)
+def coulomb_moment(rate: float, torque: float, smoothing_rate: float) -> float:  # pragma: no cover
+    """Coulomb friction ``-T tanh(theta'/w_s)`` [N m], smoothed over ``w_s`` [rad/s].
+
+    The smoothing makes the right-hand side Lipschitz for the adaptive
+    integrator; as ``w_s -> 0`` it tends to ``-T sign(theta')`` (tested).
+    """
+    if smoothing_rate <= 0.0:
+        return -torque * (1.0 if rate > 0.0 else (-1.0 if rate < 0.0 else 0.0))
+    return -torque * math.tanh(rate / smoothing_rate)
+
+
+def coulomb_describing(amplitude: float, frequency: float, torque: float) -> float:
+    """Equivalent viscous coefficient of Coulomb friction, ``4 T / (pi A w)`` [N m s/rad]."""
+    return 4.0 * torque / (math.pi * amplitude * frequency)
+
+
+@numba.njit(cache=True)
+def freeplay_moment(angle: float, stiffness: float, freeplay: float) -> float:  # pragma: no cover
+    """Spring behind a freeplay (dead zone) of half-width ``delta`` [N m]: 0 within it."""
+    if angle > freeplay:
+        return -stiffness * (angle - freeplay)
+    if angle < -freeplay:
+        return -stiffness * (angle + freeplay)
+    return 0.0
+
+
+def freeplay_describing(amplitude: float, stiffness: float, freeplay: float) -> float:
+    """Equivalent stiffness of a spring with freeplay [N m/rad] (dead-zone describing function).
+
+        k_eq = k [1 - (2/pi)(asin(d/A) + (d/A) sqrt(1 - (d/A)^2))]   (A > d), 0 otherwise.
+    """
+    if amplitude <= freeplay:
+        return 0.0
+    ratio = freeplay / amplitude
+    return stiffness * (1.0 - 2.0 / math.pi * (math.asin(ratio) + ratio * math.sqrt(1 - ratio**2)))

@@ -1,0 +1,75 @@
+"""Compiled nonlinear right-hand sides, composed from component kernels.
+
+A structure that supports the time domain gives ``kernels = (kinematics,
+dynamics)`` and ``kernel_parameters()``; a tire gives ``kernel`` and
+``kernel_parameters()`` (see :mod:`lgdyn.components.structures.torsion` and
+:mod:`lgdyn.components.tires.relaxation`).  :func:`right_hand_side` joins
+one pair into ``rhs(t, x, p, dx)`` for :mod:`lgdyn.core.integrate`, compiled
+once per pair of types.  The parameter vector of a run is
+
+    p = (V, large_angle, M_ext, t_ext, T_ext, structure params..., tire params...)
+
+with the external yaw moment ``M_ext`` [N m] applied from ``t_ext`` for
+``T_ext`` seconds (a torque impulse).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import Any
+
+import numba
+import numpy as np
+
+from lgdyn.components.base import Structure, Tire
+from lgdyn.core.types import FloatArray
+
+HEADER = 5
+
+
+def supports_time_domain(structure: Structure, tire: Tire) -> bool:
+    """Whether both components provide compiled kernels."""
+    return hasattr(type(structure), "kernels") and hasattr(type(tire), "kernel")
+
+
+@functools.cache
+def _compose(kinematics: Any, dynamics: Any, tire_kernel: Any, n: int, structure_size: int
+             ) -> Callable[..., None]:
+    offset = 2 * n
+    tire_start = HEADER + structure_size
+
+    @numba.njit
+    def rhs(t: float, x: FloatArray, p: FloatArray, dx: FloatArray) -> None:  # pragma: no cover
+        speed = p[0]
+        large = p[1] > 0.5
+        external = p[2] if p[3] <= t < p[3] + p[4] else 0.0
+        ps = p[HEADER:tire_start]
+        pt = p[tire_start:]
+        y_c, dy_c, dx_c, psi, rate = kinematics(x, ps, speed, large)
+        force, moment = tire_kernel(x, offset, pt, y_c, dy_c, dx_c, psi, rate, speed, large, dx)
+        dynamics(t, x, ps, force, moment, external, dx)
+
+    return rhs
+
+
+def right_hand_side(structure: Structure, tire: Tire) -> Callable[..., None]:
+    """The compiled ``rhs(t, x, p, dx)`` of a structure on a tire."""
+    kinematics, dynamics = type(structure).kernels  # type: ignore[attr-defined]
+    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    return _compose(kinematics, dynamics, type(tire).kernel,  # type: ignore[attr-defined]
+                    len(structure.coordinate_names), size)
+
+
+def parameter_vectors(structure: Structure, tire: Tire, speed: Any, large_angle: bool,
+                      torque_pulse: tuple[float, float, float]) -> FloatArray:
+    """Parameter vectors ``p`` (see the module docstring), shape ``(*batch, P)``."""
+    ps = structure.kernel_parameters()  # type: ignore[attr-defined]
+    pt = tire.kernel_parameters()  # type: ignore[attr-defined]
+    shape = np.broadcast_shapes(np.shape(speed), ps.shape[:-1], pt.shape[:-1])
+    header = np.empty((*shape, HEADER))
+    header[..., 0] = speed
+    header[..., 1] = 1.0 if large_angle else 0.0
+    header[..., 2:5] = torque_pulse
+    return np.concatenate([header, np.broadcast_to(ps, (*shape, ps.shape[-1])),
+                           np.broadcast_to(pt, (*shape, pt.shape[-1]))], axis=-1)
