@@ -130,3 +130,9 @@ def test_ranges(text: str, count: bool) -> None:
 def test_bad_ranges(text: str) -> None:
     with pytest.raises(ParameterError):
         parse_range(text, "m/s", "--speeds", with_count=text.count(":") >= 2)
+
+
+@pytest.mark.parametrize("text", ["0:", "1 (m", "1 m)", "1 m**", "1 **2"])
+def test_malformed_units_are_named_not_raised(text: str) -> None:
+    with pytest.raises(ParameterError, match=r"gear\.caster"):
+        parse_quantity(text, "m", "gear.caster")

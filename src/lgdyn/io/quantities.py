@@ -64,8 +64,7 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
     ureg = registry()
     try:
         parsed = ureg.parse_units(unit_text)
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError,
-            KeyError, IndexError, ZeroDivisionError):
+    except Exception:  # pint's parser raises many types (even AssertionError) on bad text
         raise ParameterError(key, f"unknown unit {unit_text!r} in {value!r}; "
                                   f"expected something convertible to {unit}") from None
     try:
