@@ -46,3 +46,52 @@ def test_slow_speed_needs_no_damper_and_unstable_runs_fail_the_criterion() -> No
     unstable = simulate(somieski(torsional_damping=0.0), 60.0, 3.0,
                         {"gear.yaw": math.radians(3.0)}, growth_limit=50.0)
     assert decay_ratios(unstable, "gear.yaw", 3) == np.inf
+
+
+def test_quasi_stable_criterion_on_a_squared_damper() -> None:
+    # Seed 001, section 3.2: with a squared damper the oscillation settles at an
+    # amplitude set by the damper, and the decay criterion's answer depends on the
+    # initial amplitude (Fig. 12): a larger start needs a smaller coefficient.
+    from lgdyn.analysis.decay import quasi_stable_ratios
+
+    model = somieski(torsional_damping=0.0)
+    speeds = np.array([40.0])
+    small = critical_damping_decay(model, "gear.squared_damping", speeds,
+                                   initial={"gear.yaw": math.radians(2.0)})
+    large = critical_damping_decay(model, "gear.squared_damping", speeds,
+                                   initial={"gear.yaw": math.radians(4.0)})
+    assert small.points[0].critical_value > 1.5 * large.points[0].critical_value
+    quasi = critical_damping_decay(model, "gear.squared_damping", speeds,
+                                   criterion="quasi_stable")
+    assert quasi.method == "quasi_stable" and quasi.points[0].status == "found"
+    tuned = model.with_values({"gear.squared_damping": quasi.points[0].critical_value})
+    history = simulate(tuned, 40.0, 0.6, {"gear.yaw": math.radians(3.0)})
+    assert quasi_stable_ratios(history, "gear.yaw", ) == pytest.approx(0.25, rel=0.02)
+    assert history.to_dict()["quasi_stable_amplitude"]["gear.yaw"] > 0
+
+
+def test_criterion_study_linear_damper_curves_coincide_clearance_spreads_them() -> None:
+    # Seed 001, Fig. 11: with a linear damper and no clearance the critical coefficient
+    # hardly depends on the initial amplitude (here exactly: the gear is linear);
+    # Fig. 16: a clearance makes it depend on the amplitude.
+    from lgdyn.analysis import criterion_study
+
+    speeds = np.array([20.0, 50.0])
+    amplitudes = [math.radians(3.0), math.radians(6.0)]
+    study = criterion_study(somieski(), DAMPER, speeds, amplitudes,
+                            clearances=[0.0, math.radians(0.2)])
+    assert study.values.shape == (2, 2, 2)
+    no_clearance = study.values[:, 0, :]
+    assert no_clearance[0] == pytest.approx(no_clearance[1], rel=2e-3)
+    with_clearance = study.values[:, 1, :]
+    assert np.all(np.isfinite(with_clearance))
+    assert np.all(with_clearance[0] > 1.05 * with_clearance[1])
+    # A clearance of 0.5 deg leaves a limit cycle of ~0.6 deg that no damper behind it
+    # can remove: from a 2 deg start the criterion is unreachable (reported, not NaN'd).
+    wide = critical_damping_decay(somieski().with_values({"gear.clearance_angle":
+                                                          math.radians(0.5)}),
+                                  DAMPER, np.array([50.0]), initial={"gear.yaw":
+                                                                    math.radians(2.0)})
+    assert wide.points[0].status == "unreachable"
+    ds = study.to_xarray()
+    assert ds["critical_value"].dims == ("initial_amplitude", "clearance_angle", "speed")

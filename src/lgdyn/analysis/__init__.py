@@ -3,8 +3,10 @@
 Their figures are drawn by :mod:`lgdyn.plotting`.
 """
 
+from lgdyn.analysis.criterion_study import CriterionStudy, criterion_study
 from lgdyn.analysis.critical_damping import CriticalDamping, CriticalPoint, critical_damping
 from lgdyn.analysis.critical_speed import CriticalSpeeds, Crossing, critical_speeds
+from lgdyn.analysis.decay import critical_damping_decay
 from lgdyn.analysis.eigen import Eigen, Mode, eigen_analysis
 from lgdyn.analysis.root_locus import RootLocus, root_locus
 from lgdyn.analysis.spectrum import spectrum
@@ -12,6 +14,7 @@ from lgdyn.analysis.stability_map import StabilityMap, stability_map
 from lgdyn.analysis.sweep import Sweep
 
 __all__ = [
+    "CriterionStudy",
     "CriticalDamping",
     "CriticalPoint",
     "CriticalSpeeds",
@@ -21,7 +24,9 @@ __all__ = [
     "RootLocus",
     "StabilityMap",
     "Sweep",
+    "criterion_study",
     "critical_damping",
+    "critical_damping_decay",
     "critical_speeds",
     "eigen_analysis",
     "root_locus",

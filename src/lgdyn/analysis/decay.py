@@ -39,6 +39,10 @@ from lgdyn.simulation import TimeHistory, simulate
 from lgdyn.system import GearModel
 
 FAILED = "failed"
+#: Seed 001's "stable amplitude": the mean of the 8th, 9th and 10th amplitudes
+#: (one period apart) after the initial one.
+QUASI_STABLE_PERIODS = (8, 9, 10)
+CRITERIA = ("decay", "quasi_stable")
 
 
 def decay_ratios(history: TimeHistory, state: str, periods: int) -> FloatArray:
@@ -48,7 +52,18 @@ def decay_ratios(history: TimeHistory, state: str, periods: int) -> FloatArray:
     show ``2 * periods`` further extrema while still oscillating above the
     first amplitude's one-thousandth.
     """
+    return amplitude_ratios(history, state, (periods,))
+
+
+def quasi_stable_ratios(history: TimeHistory, state: str) -> FloatArray:
+    """Seed 001's stable amplitude (mean of the 8th-10th) over the initial one, per run."""
+    return amplitude_ratios(history, state, QUASI_STABLE_PERIODS)
+
+
+def amplitude_ratios(history: TimeHistory, state: str, periods: tuple[int, ...]) -> FloatArray:
+    """Mean amplitude at the given periods after the first extremum, over the first."""
     ratios = []
+    last = 2 * max(periods)
     signals = history.signal(state).reshape(-1, history.times.size)
     for status, amplitudes, signal in zip(history.status.reshape(-1),
                                           history.peak_amplitudes(state), signals,
@@ -57,8 +72,8 @@ def decay_ratios(history: TimeHistory, state: str, periods: int) -> FloatArray:
             ratios.append(np.inf)
         elif status != "ok" or amplitudes.size == 0:
             ratios.append(np.nan)
-        elif amplitudes.size > 2 * periods:
-            ratios.append(amplitudes[2 * periods] / amplitudes[0])
+        elif amplitudes.size > last:
+            ratios.append(np.mean(amplitudes[[2 * k for k in periods]]) / amplitudes[0])
         elif np.abs(signal[-1]) < 1e-3 * amplitudes[0]:
             ratios.append(0.0)  # it stopped oscillating and decayed: it passes
         else:
@@ -76,6 +91,7 @@ def critical_damping_decay(
     periods: int = 3,
     amplitude_ratio: float = 0.25,
     t_end: float | None = None,
+    criterion: str = "decay",
     bisection_steps: int = 12,
     upper_limit: float = 1.0e9,
     progress: Callable[[int, int], None] | None = None,
@@ -94,8 +110,13 @@ def critical_damping_decay(
     periods, amplitude_ratio
         The criterion: amplitude after ``periods`` periods over the initial.
     t_end
-        Duration of each run [s]; default ``2 periods + 4`` periods of the
-        slowest least-damped mode of the linearised gear over the speeds.
+        Duration of each run [s]; default ``2 n + 4`` periods of the slowest
+        oscillatory mode of the linearised gear over the speeds, with ``n``
+        the last period the criterion looks at.
+    criterion
+        ``"decay"``: the amplitude ``periods`` periods on; ``"quasi_stable"``:
+        seed 001's stable amplitude, the mean of the 8th-10th; either must
+        not exceed ``amplitude_ratio`` times the initial amplitude.
     bisection_steps
         Halvings of the bracket per speed; 12 bound the error by
         ``upper bracket / 4096``, below 0.1 % of the value.
@@ -114,19 +135,22 @@ def critical_damping_decay(
         raise ParameterError(parameter, "the decay criterion searches a non-negative coefficient")
     if not (isinstance(periods, int) and periods >= 1):
         raise ParameterError("periods", f"must be a whole number >= 1 (got {periods!r})")
+    if criterion not in CRITERIA:
+        raise ParameterError("criterion", f"must be one of {', '.join(CRITERIA)}")
+    watched = (periods,) if criterion == "decay" else QUASI_STABLE_PERIODS
     target = decay_criterion_damping_ratio(periods, amplitude_ratio)
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if speeds.ndim != 1 or not np.all(np.isfinite(speeds) & (speeds > 0)):
         raise ParameterError("speeds", "need one or more finite speeds > 0 [m/s]")
     excitation = dict(initial) if initial is not None else {"gear.yaw": np.deg2rad(3.0)}
-    duration = t_end if t_end is not None else _window(model, speeds, periods)
+    duration = t_end if t_end is not None else _window(model, speeds, max(watched))
 
     def ratio(values: FloatArray) -> FloatArray:
         trial = model.with_values({parameter: values})
         history = simulate(trial, speeds, duration, excitation,
                            samples=max(4001, int(400 * duration * _top_frequency(model,
                                                                                  speeds))))
-        return decay_ratios(history, state, periods)
+        return amplitude_ratios(history, state, watched)
 
     zero = ratio(np.zeros_like(speeds))
     lo = np.zeros_like(speeds)
@@ -172,7 +196,8 @@ def critical_damping_decay(
                                         status=FOUND))
     return CriticalDamping(parameter=parameter, unit=model.spec(parameter).unit,
                            target_damping_ratio=target, upper_limit=float(upper_limit),
-                           points=tuple(points), method="decay")
+                           points=tuple(points),
+                           method="decay" if criterion == "decay" else "quasi_stable")
 
 
 def _frequencies(model: GearModel, speeds: FloatArray) -> FloatArray:

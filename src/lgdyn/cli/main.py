@@ -18,6 +18,7 @@ import numpy as np
 from lgdyn._version import __version__
 from lgdyn.analysis import (
     Sweep,
+    criterion_study,
     critical_damping,
     critical_speeds,
     eigen_analysis,
@@ -31,6 +32,7 @@ from lgdyn.core.modal import decay_criterion_damping_ratio
 from lgdyn.io import Config, load_config, parse_option, parse_range, save_dataset
 from lgdyn.io.nomenclature import nomenclature_markdown
 from lgdyn.plotting import (
+    criterion_study_plot,
     critical_damping_plot,
     critical_speeds_plot,
     root_locus_plot,
@@ -177,7 +179,8 @@ def _cmd_critical_damping(args: argparse.Namespace) -> None:
             result = critical_damping_decay(
                 config.model, args.param, speeds, initial=_initial(args, config) or None,
                 periods=int(args.periods), amplitude_ratio=args.amplitude_ratio, t_end=t_end,
-                upper_limit=upper, progress=progress)
+                criterion=args.criterion.replace("-", "_"), upper_limit=upper,
+                progress=progress)
         else:
             result = critical_damping(config.model, args.param, speeds,
                                       target_damping_ratio=_target(args), upper_limit=upper,
@@ -210,6 +213,33 @@ def _cmd_simulate(args: argparse.Namespace) -> None:
             f"frequency {data['frequency_hz'] or 0.0:.4g} Hz, final-tenth amplitude "
             f"{data['steady_amplitude'].get('gear.yaw')} rad")
     _emit(args, data, text)
+
+
+def _angles(text: str, option: str) -> list[float]:
+    return [parse_option(part, "rad", option) for part in text.split(",") if part.strip()]
+
+
+def _cmd_criterion_study(args: argparse.Namespace) -> None:
+    config = _config(args)
+    start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
+    amplitudes = _angles(args.amplitudes, "--amplitudes")
+    clearances = _angles(args.clearances, "--clearances") if args.clearances else [0.0]
+    with progress_bar("criterion study", not args.json) as progress:
+        result = criterion_study(config.model, args.param, np.linspace(start, stop, count),
+                                 amplitudes, clearances=clearances,
+                                 criterion=args.criterion.replace("-", "_"), progress=progress)
+    if args.out:
+        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
+    if args.png:
+        save_figure(criterion_study_plot(result), args.png)
+    values = result.values
+    data = {"param": result.parameter, "criterion": result.criterion,
+            "speeds": result.speeds.tolist(), "initial_amplitudes": result.amplitudes.tolist(),
+            "clearances": result.clearances.tolist(),
+            "critical_values": [[[None if np.isnan(v) else float(v) for v in row]
+                                 for row in plane] for plane in values]}
+    _emit(args, data, f"criterion study: {values.size} critical values; wrote "
+          + (", ".join(str(p) for p in (args.out, args.png) if p) or "nothing"))
 
 
 def _cmd_root_locus(args: argparse.Namespace) -> None:
@@ -282,6 +312,9 @@ def build_parser() -> argparse.ArgumentParser:
     damp.add_argument("--initial", action="append", metavar="STATE=VALUE",
                       help="decay: initial excitation (default gear.yaw=3deg)")
     damp.add_argument("--t-end", help="decay: duration of each run (default from the modes)")
+    damp.add_argument("--criterion", choices=["decay", "quasi-stable"], default="decay",
+                      help="decay: amplitude after --periods; quasi-stable: mean of the "
+                      "8th-10th amplitudes (seed 001, section 3.2)")
     damp.add_argument("--periods", type=float, default=3.0,
                       help="decay criterion: periods (default 3, seed 001)")
     damp.add_argument("--amplitude-ratio", type=float, default=0.25,
@@ -301,6 +334,17 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", help="NetCDF file of the time history")
     sim.add_argument("--png", help="PNG figure of gear.yaw")
     sim.set_defaults(run=_cmd_simulate)
+
+    study = command("criterion-study", "critical coefficient against speed for several "
+                    "initial amplitudes and clearances (seed 001 Figs 11, 12, 16)")
+    study.add_argument("--param", required=True, help="e.g. gear.squared_damping")
+    study.add_argument("--speeds", required=True, metavar="START:STOP:N")
+    study.add_argument("--amplitudes", required=True, help="e.g. '2 deg,4 deg,6 deg'")
+    study.add_argument("--clearances", help="e.g. '0,0.2 deg,0.5 deg' (default none)")
+    study.add_argument("--criterion", choices=["decay", "quasi-stable"], default="decay")
+    study.add_argument("--out", help="NetCDF file")
+    study.add_argument("--png", help="PNG figure")
+    study.set_defaults(run=_cmd_criterion_study)
 
     locus = command("root-locus", "eigenvalues against speed")
     locus.add_argument("--speeds", required=True, metavar="START:STOP:N")

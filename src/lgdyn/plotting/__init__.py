@@ -1,6 +1,7 @@
 """Figures for the result objects.  Plot functions never compute."""
 
 from lgdyn.plotting.figures import (
+    criterion_study_plot,
     critical_damping_plot,
     critical_speeds_plot,
     eigen_plot,
@@ -11,6 +12,7 @@ from lgdyn.plotting.figures import (
 )
 
 __all__ = [
+    "criterion_study_plot",
     "critical_damping_plot",
     "critical_speeds_plot",
     "eigen_plot",

@@ -17,6 +17,7 @@ from matplotlib.axes import Axes
 from matplotlib.colors import TwoSlopeNorm
 
 from lgdyn.analysis import (
+    CriterionStudy,
     CriticalDamping,
     CriticalSpeeds,
     Eigen,
@@ -131,6 +132,25 @@ def critical_damping_plot(result: CriticalDamping, ax: Axes | None = None) -> Ax
     ax.set_xlabel("speed [m/s]")
     ax.set_ylabel(_label(f"critical {result.parameter}", result.unit))
     ax.set_title("critical damping against speed")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best")
+    _knots(ax, "x")
+    return ax
+
+
+def criterion_study_plot(result: CriterionStudy, ax: Axes | None = None) -> Axes:
+    """Critical coefficient against speed, one curve per amplitude and clearance."""
+    ax = _axes(ax)
+    for j, clearance in enumerate(result.clearances):
+        for i, amplitude in enumerate(result.amplitudes):
+            label = f"initial {np.degrees(amplitude):.3g} deg"
+            if result.clearances.size > 1 or clearance > 0:
+                label += f", clearance {np.degrees(clearance):.3g} deg"
+            ax.plot(result.speeds, result.values[i, j], "o-", ms=3, label=label)
+    ax.set_xlabel("speed [m/s]")
+    ax.set_ylabel(_label(f"critical {result.parameter}", result.unit))
+    ax.set_title(f"critical coefficient, {result.criterion.replace('_', '-')} criterion "
+                 "(stable above)")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best")
     _knots(ax, "x")

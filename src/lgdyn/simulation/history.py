@@ -79,7 +79,13 @@ class TimeHistory:
         return [np.abs(extrema(s, self.times)[1]) for s in signals]
 
     def to_dict(self, oscillating_state: str = "gear.yaw") -> dict[str, Any]:
-        """JSON projection of a single run, every value in SI."""
+        """JSON projection of a single run, every value in SI.
+
+        ``steady_amplitude`` is the largest ``|x|`` over the final tenth of the
+        run; ``quasi_stable_amplitude`` seed 001's stable amplitude, the mean
+        of the 8th-10th amplitudes (one period apart) after the first extremum,
+        ``null`` if the run shows fewer.
+        """
         if self.status.size != 1:
             raise ValueError("to_dict describes one run; index the batch first")
         tail = self.times >= 0.9 * self.times[-1]
@@ -92,12 +98,18 @@ class TimeHistory:
         for name in self.state_names:
             values = self.signal(name).reshape(-1)[tail]
             steady[name] = float(np.max(np.abs(values))) if np.all(np.isfinite(values)) else None
+        stable = {}
+        for name in self.state_names:
+            amplitudes = self.peak_amplitudes(name)[0]
+            stable[name] = (float(np.mean(amplitudes[[16, 18, 20]])) if amplitudes.size > 20
+                            else None)
         return {
             "status": str(self.status.reshape(-1)[0]),
             "speed": float(self.speed.reshape(-1)[0]),
             "frequency_hz": frequency,
             "peak_amplitudes": peaks,
             "steady_amplitude": steady,
+            "quasi_stable_amplitude": stable,
         }
 
     def to_xarray(self) -> xr.Dataset:
