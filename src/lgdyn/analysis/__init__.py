@@ -9,6 +9,13 @@ from lgdyn.analysis.critical_speed import CriticalSpeeds, Crossing, critical_spe
 from lgdyn.analysis.decay import critical_damping_decay
 from lgdyn.analysis.eigen import Eigen, Mode, eigen_analysis
 from lgdyn.analysis.root_locus import RootLocus, root_locus
+from lgdyn.analysis.sensitivity import (
+    Derivatives,
+    SensitivityTable,
+    critical_damping_derivatives,
+    critical_speed_derivatives,
+    sensitivity_table,
+)
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.analysis.stability_map import StabilityMap, stability_map
 from lgdyn.analysis.sweep import Sweep
@@ -19,17 +26,22 @@ __all__ = [
     "CriticalPoint",
     "CriticalSpeeds",
     "Crossing",
+    "Derivatives",
     "Eigen",
     "Mode",
     "RootLocus",
+    "SensitivityTable",
     "StabilityMap",
     "Sweep",
     "criterion_study",
     "critical_damping",
     "critical_damping_decay",
+    "critical_damping_derivatives",
+    "critical_speed_derivatives",
     "critical_speeds",
     "eigen_analysis",
     "root_locus",
+    "sensitivity_table",
     "spectrum",
     "stability_map",
 ]

@@ -20,9 +20,12 @@ from lgdyn.analysis import (
     Sweep,
     criterion_study,
     critical_damping,
+    critical_damping_derivatives,
+    critical_speed_derivatives,
     critical_speeds,
     eigen_analysis,
     root_locus,
+    sensitivity_table,
     stability_map,
 )
 from lgdyn.analysis.decay import critical_damping_decay
@@ -242,6 +245,41 @@ def _cmd_criterion_study(args: argparse.Namespace) -> None:
           + (", ".join(str(p) for p in (args.out, args.png) if p) or "nothing"))
 
 
+def _cmd_sensitivity(args: argparse.Namespace) -> None:
+    config = _config(args)
+    model = config.model
+    lines: list[str] = []
+    data: dict[str, Any] = {}
+    if args.param is None:
+        start, stop, _ = parse_range(args.speeds, "m/s", "--speeds", with_count=False)
+        crossings = critical_speeds(model, start, stop).crossings
+        results = [critical_speed_derivatives(model, c.speed) for c in crossings]
+        data["critical_speeds"] = [r.to_dict() for r in results]
+        if not results:
+            lines.append(f"no critical speed in {start:g}..{stop:g} m/s")
+    else:
+        start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
+        speeds = np.linspace(start, stop, count)
+        points = critical_damping(model, args.param, speeds).points
+        results = [critical_damping_derivatives(model, args.param, p.speed, p.critical_value)
+                   for p in points if p.status == "found" and p.critical_value]
+        data["critical_damping"] = [dict(r.to_dict(), speed=p.speed) for r, p in
+                                    zip(results, [p for p in points if p.status == "found"
+                                                  and p.critical_value], strict=True)]
+        if args.table:
+            factors = [float(f) for f in args.factors.split(",")]
+            table = sensitivity_table(model, args.param, speeds, args.table.split(","),
+                                      factors)
+            data["table"] = {"factors": factors, "speeds": speeds.tolist(),
+                             "ratios": {p: table.ratios[i].tolist()
+                                        for i, p in enumerate(table.parameters)}}
+            lines.append(table.to_text())
+    for result in results:
+        lines.append(f"{result.quantity} = {result.value:.6g}: elasticities (% per %)")
+        lines += [f"  {path:32s} {value:+.4f}" for path, value in result.elasticities.items()]
+    _emit(args, data, "\n".join(lines))
+
+
 def _cmd_root_locus(args: argparse.Namespace) -> None:
     config = _config(args)
     start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
@@ -345,6 +383,17 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--out", help="NetCDF file")
     study.add_argument("--png", help="PNG figure")
     study.set_defaults(run=_cmd_criterion_study)
+
+    sens = command("sensitivity", "exact derivatives of critical speeds or critical damping; "
+                   "seed 001's Tables 4-5")
+    sens.add_argument("--param", help="damper path: derivatives of its critical value; "
+                      "omit for the critical speeds")
+    sens.add_argument("--speeds", required=True,
+                      metavar="START:STOP[:N]", help="START:STOP:N with --param, else START:STOP")
+    sens.add_argument("--table", help="comma-separated paths for the ratio table, "
+                      "e.g. tire.aligning_stiffness,tire.relaxation_length")
+    sens.add_argument("--factors", default="0.8,0.9,1.1,1.2", help="table factors")
+    sens.set_defaults(run=_cmd_sensitivity)
 
     locus = command("root-locus", "eigenvalues against speed")
     locus.add_argument("--speeds", required=True, metavar="START:STOP:N")

@@ -16,10 +16,10 @@ def batch_shape(*values: Value | FloatArray) -> tuple[int, ...]:
 
 def matrix(rows: Sequence[Sequence[Value]]) -> FloatArray:
     """Stack broadcasting entries into an array of shape ``(*batch, rows, cols)``."""
-    flat = [np.asarray(entry, dtype=float) for row in rows for entry in row]
+    flat = [np.asarray(entry) for row in rows for entry in row]
     shape = np.broadcast_shapes(*(entry.shape for entry in flat))
     ncols = len(rows[0]) if rows else 0
-    out = np.empty((*shape, len(rows), ncols))
+    out = np.empty((*shape, len(rows), ncols), dtype=np.result_type(float, *flat))
     for i, row in enumerate(rows):
         if len(row) != ncols:
             raise ValueError("matrix rows must have equal length")
@@ -33,9 +33,9 @@ def vector(entries: Sequence[Value]) -> FloatArray:
     return matrix([list(entries)])[..., 0, :]
 
 
-def zeros(shape: tuple[int, ...], rows: int, cols: int) -> FloatArray:
-    """A stack of zero matrices of shape ``(*shape, rows, cols)``."""
-    return np.zeros((*shape, rows, cols))
+def dtype_of(*values: object) -> np.dtype:
+    """Float, or complex where any value is complex (complex-step derivatives)."""
+    return np.result_type(float, *(np.asarray(v) for v in values))
 
 
 def matmul(x: FloatArray, y: FloatArray) -> FloatArray:

@@ -23,16 +23,17 @@ equations: the Jacobian about straight running, not a finite difference.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 from lgdyn.components.base import Structure, StructureMatrices, Tire, TirePorts
 from lgdyn.components.parameters import Bound, ParameterSpec
 from lgdyn.core.assembly_kernel import assemble_free
-from lgdyn.core.batch import matmul
+from lgdyn.core.batch import dtype_of, matmul
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray, Value
 
@@ -83,8 +84,11 @@ def assemble(structure: Structure, tire: Tire, speed: Value) -> LinearSystem:
     )
 
     loads = np.stack(np.broadcast_arrays(sm.contact, sm.yaw), axis=-1)  # P, (n, 2)
-    mass_inv = np.asarray(np.linalg.inv(sm.mass), dtype=np.float64)
-    if not k and len(shape) <= 2 and int(np.prod(shape)) >= COMPILED_BATCH:
+    # Float, or complex for a complex-step derivative (see GearModel.matrix_derivative).
+    mass_inv = cast(FloatArray, np.linalg.inv(sm.mass))
+    real = all(np.isrealobj(v) for v in (sm.mass, sm.stiffness, sm.damping, sm.contact,
+                                          tp.a, tp.b, tp.c, tp.d))
+    if real and not k and len(shape) <= 2 and int(np.prod(shape)) >= COMPILED_BATCH:
         a = assemble_free(mass_inv, sm.stiffness, sm.damping, sm.contact, sm.yaw,
                           tp.a, tp.b, tp.c, tp.d, shape)
     else:
@@ -123,10 +127,12 @@ def _assemble_numpy(
     ports = _ports(sm, size)
     outputs = matmul(tp.d, ports)  # (F_y, M_z) in terms of x
     outputs[..., 2 * n :] += tp.c
-    a = np.zeros((*shape, size, size))
+    kind = dtype_of(sm.mass, sm.stiffness, sm.damping, sm.contact, tp.a, tp.b, tp.c, tp.d)
+    a = np.zeros((*shape, size, size), dtype=kind)
     a[..., :n, n : 2 * n] = np.eye(n)
     structural = np.zeros(
-        (*np.broadcast_shapes(sm.stiffness.shape[:-2], sm.damping.shape[:-2]), n, size)
+        (*np.broadcast_shapes(sm.stiffness.shape[:-2], sm.damping.shape[:-2]), n, size),
+        dtype=kind,
     )
     structural[..., :n] = sm.stiffness
     structural[..., n : 2 * n] = sm.damping
@@ -141,7 +147,7 @@ def _ports(sm: StructureMatrices, size: int) -> FloatArray:
     """``T``: port inputs ``u = T x``, in the structure's batch shape."""
     n = sm.mass.shape[-1]
     shape = np.broadcast_shapes(sm.contact.shape[:-1], sm.yaw.shape[:-1])
-    ports = np.zeros((*shape, 4, size))
+    ports = np.zeros((*shape, 4, size), dtype=dtype_of(sm.contact, sm.yaw))
     ports[..., 0, :n] = sm.contact
     ports[..., 1, n : 2 * n] = sm.contact
     ports[..., 2, :n] = sm.yaw
@@ -154,7 +160,7 @@ def _eliminate_constraints(
 ) -> tuple[FloatArray, FloatArray]:
     """Remove constraint multipliers, then deflate their spurious zero eigenvalues."""
     size = a0.shape[-1]
-    b = np.zeros((*rows.shape[:-2], size, rows.shape[-2]))
+    b = np.zeros((*rows.shape[:-2], size, rows.shape[-2]), dtype=dtype_of(rows, reaction))
     b[..., n : 2 * n, :] = reaction  # x' = A0 x + b lambda
     lb = rows @ b
     scale = np.linalg.norm(rows, axis=(-2, -1)) * np.linalg.norm(b, axis=(-2, -1))
@@ -212,6 +218,30 @@ class GearModel:
         """Linear system about straight running at ``speed`` [m/s] (scalar or array)."""
         checked = SPEED.require(speed)
         return assemble(self.gear, self.tire, checked)
+
+    def matrix_derivative(self, path: str, speed: float) -> FloatArray:
+        """Exact ``dA/d theta`` of the system matrix at ``speed`` [SI], by the complex step.
+
+        ``A(theta + i h)`` for ``h = 1e-20 max(1, |theta|)`` has imaginary part
+        ``h dA/d theta`` to rounding, with no subtractive cancellation (Squire &
+        Trapp, SIAM Review 40, 1998): every formula of the assembly is analytic
+        in its parameters.  The deflation rate of a constrained system is held
+        real; it multiplies a projector that annihilates every physical right
+        eigenvector, so eigenvalue derivatives from this matrix are exact.
+        """
+        if path in SPEED_PATHS:
+            step = 1e-20 * max(1.0, abs(speed))
+            return assemble(self.gear, self.tire, speed + 1j * step).matrix.imag / step  # type: ignore[arg-type]
+        section, component, name = self._split(path)
+        value = getattr(component, name)
+        if value is None or np.ndim(value) != 0:
+            raise ParameterError(path, "derivatives need a scalar value that is set")
+        step = 1e-20 * max(1.0, abs(float(value)))
+        shifted = copy.copy(component)
+        object.__setattr__(shifted, name, float(value) + 1j * step)
+        gear = shifted if section == "gear" else self.gear
+        tire = shifted if section == "tire" else self.tire
+        return assemble(gear, tire, float(speed)).matrix.imag / step  # type: ignore[arg-type]
 
     def _split(self, path: str) -> tuple[str, Structure | Tire, str]:
         section, _, name = path.partition(".")

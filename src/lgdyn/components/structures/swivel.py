@@ -64,13 +64,13 @@ def swivel_matrices(
         and ``J_psi = (0, 1)``.
     """
     m, a_m, i_m = mass, cg_offset, radius_of_gyration
-    zero = np.zeros_like(np.asarray(m, dtype=float))
+    zero = np.zeros(np.shape(m))
     return StructureMatrices(
         mass=matrix([[m, -np.multiply(m, a_m)], [-np.multiply(m, a_m),
                      np.multiply(m, np.square(a_m) + np.square(i_m))]]),
         damping=matrix([[lateral_damping, zero], [zero, yaw_damping]]),
         stiffness=matrix([[lateral_stiffness, zero], [zero, yaw_stiffness]]),
-        contact=vector([1.0, -np.asarray(caster, dtype=float)]),
+        contact=vector([1.0, -np.asarray(caster)]),
         yaw=vector([0.0, 1.0]),
     )
 

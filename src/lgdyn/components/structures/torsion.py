@@ -67,7 +67,7 @@ def torsion_matrices(
         mass=matrix([[yaw_inertia]]),
         damping=matrix([[torsional_damping]]),
         stiffness=matrix([[torsional_stiffness]]),
-        contact=vector([-np.asarray(caster, dtype=float)]),
+        contact=vector([-np.asarray(caster)]),
         yaw=vector([1.0]),
     )
 

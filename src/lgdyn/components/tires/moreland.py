@@ -32,7 +32,7 @@ from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.parameters import Bound, parameter
 from lgdyn.components.tires._ports import empty, slip_source
-from lgdyn.core.batch import batch_shape
+from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.types import Value
 
 
@@ -75,17 +75,17 @@ def moreland_ports(
     source = slip_source(v, shape)  # V psi - dy_c/dt
     # Delta' = -V psi_t + source . u ; F = K1 Delta + C_L Delta'
     force_state = np.stack([np.broadcast_to(k1, shape), -np.multiply(cl, v)], axis=-1)
-    force_input = np.multiply(np.asarray(cl, dtype=float)[..., None], source)
+    force_input = np.multiply(np.asarray(cl)[..., None], source)
     # psi_t' = (C F - psi_t) / c1
-    lag_state = (np.multiply(np.asarray(c, dtype=float)[..., None], force_state)
-                 - np.array([0.0, 1.0])) / np.asarray(c1, dtype=float)[..., None]
+    lag_state = (np.multiply(np.asarray(c)[..., None], force_state)
+                 - np.array([0.0, 1.0])) / np.asarray(c1)[..., None]
     lag_input = np.multiply(np.divide(c, c1)[..., None], force_input)
-    a = empty(shape, 2, 2)
+    a = empty(shape, 2, 2, dtype_of(speed, k1, cl, c, c1))
     a[..., 0, 1] = -v
     a[..., 1, :] = lag_state
     b = np.stack([source, lag_input], axis=-2)
-    mu1 = np.asarray(torsional_stiffness, dtype=float)[..., None]
-    mud = np.asarray(torsional_damping, dtype=float)[..., None]
+    mu1 = np.asarray(torsional_stiffness)[..., None]
+    mud = np.asarray(torsional_damping)[..., None]
     moment_state = -mu1 * np.array([0.0, 1.0]) - mud * lag_state
     moment_input = -mud * lag_input
     cmat = np.stack([force_state, np.broadcast_to(moment_state, (*shape, 2))], axis=-2)

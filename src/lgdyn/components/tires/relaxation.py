@@ -46,7 +46,7 @@ from lgdyn.components.catalogue import TIRES
 from lgdyn.components.nonlinear.tire_forces import aligning_half_sine, saturated_side_force
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._ports import empty, slip_source
-from lgdyn.core.batch import batch_shape, vector
+from lgdyn.core.batch import batch_shape, dtype_of, vector
 from lgdyn.core.types import FloatArray, Value
 
 
@@ -87,14 +87,16 @@ def relaxation_ports(
         speed, cornering_stiffness, aligning_stiffness, sigma, half_contact_length,
         tread_width_moment,
     )
-    a = empty(shape, 1, 1)
+    kind = dtype_of(speed, cornering_stiffness, aligning_stiffness, sigma, half_contact_length,
+                    tread_width_moment)
+    a = empty(shape, 1, 1, kind)
     a[..., 0, 0] = -np.divide(speed, sigma)
-    b = slip_source(np.broadcast_to(speed, shape), shape)[..., None, :]
+    b = slip_source(np.broadcast_to(speed, shape), shape).astype(kind)[..., None, :]
     b[..., 0, 3] = -np.broadcast_to(half_contact_length, shape)
-    c = empty(shape, 2, 1)
+    c = empty(shape, 2, 1, kind)
     c[..., 0, 0] = np.divide(cornering_stiffness, sigma)
     c[..., 1, 0] = -np.divide(aligning_stiffness, sigma)
-    d = empty(shape, 2, 4)
+    d = empty(shape, 2, 4, kind)
     d[..., 1, 3] = -np.divide(tread_width_moment, speed)
     return TirePorts(a=a, b=b, c=c, d=d, g=empty(shape, 0, 4), e=empty(shape, 2, 0))
 
