@@ -18,7 +18,7 @@ from lgdyn import critical_damping
 from lgdyn.components import nonlinear as nl
 from lgdyn.io import load_config
 from lgdyn.simulation import simulate
-from lgdyn.system.dynamics import parameter_vectors, right_hand_side
+from lgdyn.system.dynamics import array_right_hand_side, parameter_vectors
 from tests.conftest import somieski
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -43,7 +43,7 @@ def test_jacobian_of_nonlinear_rhs_at_rest_is_the_linear_model(speed: float) -> 
     # Central differences of the compiled rhs (a check only: lgdyn's Jacobian is
     # analytic).  Step 1e-7 of each state's scale; error O(h^2) ~ 1e-9 relative.
     model = nonlinear_model()
-    rhs = right_hand_side(model.gear, model.tire)
+    rhs = array_right_hand_side(model.gear, model.tire)
     p = parameter_vectors(model.gear, model.tire, speed, True, (0.0, 0.0, 0.0))
     n = 3
     jac = np.empty((n, n))

@@ -94,6 +94,8 @@ def critical_damping_decay(
     criterion: str = "decay",
     bisection_steps: int = 12,
     upper_limit: float = 1.0e9,
+    rtol: float = 1e-8,
+    atol: float = 1e-12,
     progress: Callable[[int, int], None] | None = None,
 ) -> CriticalDamping:
     """Critical coefficient by seed 001's decay criterion in the time domain.
@@ -122,6 +124,8 @@ def critical_damping_decay(
         ``upper bracket / 4096``, below 0.1 % of the value.
     upper_limit
         Largest coefficient tried [SI].
+    rtol, atol
+        Integrator tolerances.
     progress
         Optional callback ``progress(done, total)`` over the bisection steps.
 
@@ -144,42 +148,17 @@ def critical_damping_decay(
         raise ParameterError("speeds", "need one or more finite speeds > 0 [m/s]")
     excitation = dict(initial) if initial is not None else {"gear.yaw": np.deg2rad(3.0)}
     duration = t_end if t_end is not None else _window(model, speeds, max(watched))
+    samples = output_samples(model, speeds, duration)
 
     def ratio(values: FloatArray) -> FloatArray:
         trial = model.with_values({parameter: values})
-        history = simulate(trial, speeds, duration, excitation,
-                           samples=max(4001, int(400 * duration * _top_frequency(model,
-                                                                                 speeds))))
+        history = simulate(trial, speeds, duration, excitation, samples=samples, rtol=rtol,
+                           atol=atol)
         return amplitude_ratios(history, state, watched)
 
-    zero = ratio(np.zeros_like(speeds))
-    lo = np.zeros_like(speeds)
-    hi = np.full_like(speeds, max(1.0, 1e-9 * upper_limit))
-    passing = zero <= amplitude_ratio
-    open_ = ~passing & np.isfinite(zero) | np.isinf(zero)
-    total = bisection_steps + 40
-    done = 0
-    while np.any(open_) and done < 40:
-        trial_ratio = ratio(np.where(open_, hi, 0.0))
-        met = open_ & (trial_ratio <= amplitude_ratio)
-        open_ &= ~met
-        hi = np.where(open_, hi * 4.0, hi)
-        open_ &= hi <= upper_limit
-        done += 1
-        if progress is not None:
-            progress(done, total)
-    unreachable = ~passing & (hi > upper_limit)
-    failed = np.isnan(zero) & ~np.isinf(zero)
-    active = ~passing & ~unreachable & ~failed
-    for step in range(bisection_steps):
-        mid = 0.5 * (lo + hi)
-        trial_ratio = ratio(np.where(active, mid, hi))
-        meets = trial_ratio <= amplitude_ratio
-        failed |= active & np.isnan(trial_ratio)
-        hi = np.where(active & meets, mid, hi)
-        lo = np.where(active & ~meets, mid, lo)
-        if progress is not None:
-            progress(total - bisection_steps + step + 1, total)
+    lo, hi, passing, unreachable, failed = bisect_critical(
+        ratio, speeds.size, amplitude_ratio, bisection_steps=bisection_steps,
+        upper_limit=upper_limit, progress=progress)
     points = []
     for i, speed in enumerate(speeds):
         if failed[i]:
@@ -200,6 +179,61 @@ def critical_damping_decay(
                            method="decay" if criterion == "decay" else "quasi_stable")
 
 
+def bisect_critical(
+    ratio: Callable[[FloatArray], FloatArray],
+    count: int,
+    amplitude_ratio: float,
+    *,
+    bisection_steps: int = 12,
+    upper_limit: float = 1.0e9,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[FloatArray, FloatArray, np.ndarray, np.ndarray, np.ndarray]:
+    """The bracket search shared by every time-domain criterion.
+
+    ``ratio(values)`` gives, for one coefficient per speed, the measured ratio
+    (``inf`` diverged, ``NaN`` failed or inconclusive).  Each speed passes at 0, or its upper
+    bound grows fourfold from ``max(1, 1e-9 upper_limit)`` until it passes,
+    then ``bisection_steps`` halvings narrow ``[lo, hi]``.
+
+    Returns
+    -------
+    lo, hi, passing, unreachable, failed
+        Final brackets [SI] and, per speed, whether 0 already passes, whether
+        no coefficient up to ``upper_limit`` does, and whether a run failed.
+    """
+    zero = ratio(np.zeros(count))
+    lo = np.zeros(count)
+    hi = np.full(count, max(1.0, 1e-9 * upper_limit))
+    passing = zero <= amplitude_ratio
+    failed = np.isnan(zero)
+    open_ = ~passing & ~failed
+    total = bisection_steps + 40
+    done = 0
+    while np.any(open_) and done < 40:
+        trial_ratio = ratio(np.where(open_, hi, 0.0))
+        # An inconclusive run here (NaN: too few extrema, still deflected) does not
+        # pass; the search goes on to larger coefficients.
+        met = open_ & (trial_ratio <= amplitude_ratio)
+        open_ &= ~met
+        hi = np.where(open_, hi * 4.0, hi)
+        open_ &= hi <= upper_limit
+        done += 1
+        if progress is not None:
+            progress(done, total)
+    unreachable = ~passing & ~failed & (hi > upper_limit)
+    active = ~passing & ~unreachable & ~failed
+    for step in range(bisection_steps):
+        mid = 0.5 * (lo + hi)
+        trial_ratio = ratio(np.where(active, mid, hi))
+        meets = trial_ratio <= amplitude_ratio
+        failed |= active & np.isnan(trial_ratio)
+        hi = np.where(active & meets, mid, hi)
+        lo = np.where(active & ~meets, mid, lo)
+        if progress is not None:
+            progress(total - bisection_steps + step + 1, total)
+    return lo, hi, passing, unreachable, failed
+
+
 def _frequencies(model: GearModel, speeds: FloatArray) -> FloatArray:
     values = []
     for speed in (float(speeds.min()), float(speeds.max())):
@@ -213,5 +247,6 @@ def _window(model: GearModel, speeds: FloatArray, periods: int) -> float:
     return float((2 * periods + 4) / _frequencies(model, speeds).min())
 
 
-def _top_frequency(model: GearModel, speeds: FloatArray) -> float:
-    return float(_frequencies(model, speeds).max())
+def output_samples(model: GearModel, speeds: FloatArray, duration: float) -> int:
+    """Output points for 400 a period of the fastest oscillatory mode, at least 4001."""
+    return max(4001, int(400 * duration * float(_frequencies(model, speeds).max())))

@@ -18,18 +18,29 @@ thread slot.  A trajectory ends early with a status:
 * ``FAILED`` when the step size falls below ``1e-14 (1 + |t|)`` or
   ``max_steps`` are used up.
 
-The right-hand side is any numba-compiled ``rhs(t, x, p, dx)`` that writes
-``dx = f(t, x; p)``.
+The right-hand side is a numba ``cfunc`` of :data:`RHS_SIGNATURE`,
+``rhs(t, x, p, dx, n, n_p)`` with pointers to the state, the parameters and
+the derivative, writing ``dx = f(t, x; p)``; :func:`rhs_cfunc` makes one
+from a jitted ``f(t, x, p, dx)`` on arrays.  Passing it as a C function
+pointer lets the integrator compile once and be cached on disk.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numba
 import numpy as np
+from numba import types
 
 from lgdyn.core.types import FloatArray
+
+#: C signature of a right-hand side: (t, x*, p*, dx*, n, n_p).
+RHS_SIGNATURE = types.void(types.float64, types.CPointer(types.float64),
+                           types.CPointer(types.float64), types.CPointer(types.float64),
+                           types.intp, types.intp)
 
 OK, DIVERGED, FAILED = 0, 1, 2
 STATUS_NAMES = ("ok", "diverged", "failed")
@@ -62,7 +73,7 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma:
     x, xs, xn = work[7], work[8], work[9]
     x[:] = x0
     t = 0.0
-    rhs(t, x, p, k1)
+    rhs(t, x.ctypes, p.ctypes, k1.ctypes, n, p.size)
     # Initial step: Hairer, Norsett & Wanner II.4, the simple estimate.
     d0 = 0.0
     d1 = 0.0
@@ -87,24 +98,24 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma:
             h = t_end - t
         for i in range(n):
             xs[i] = x[i] + h * _A21 * k1[i]
-        rhs(t + _C2 * h, xs, p, k2)
+        rhs(t + _C2 * h, xs.ctypes, p.ctypes, k2.ctypes, n, p.size)
         for i in range(n):
             xs[i] = x[i] + h * (_A31 * k1[i] + _A32 * k2[i])
-        rhs(t + _C3 * h, xs, p, k3)
+        rhs(t + _C3 * h, xs.ctypes, p.ctypes, k3.ctypes, n, p.size)
         for i in range(n):
             xs[i] = x[i] + h * (_A41 * k1[i] + _A42 * k2[i] + _A43 * k3[i])
-        rhs(t + _C4 * h, xs, p, k4)
+        rhs(t + _C4 * h, xs.ctypes, p.ctypes, k4.ctypes, n, p.size)
         for i in range(n):
             xs[i] = x[i] + h * (_A51 * k1[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
-        rhs(t + _C5 * h, xs, p, k5)
+        rhs(t + _C5 * h, xs.ctypes, p.ctypes, k5.ctypes, n, p.size)
         for i in range(n):
             xs[i] = x[i] + h * (_A61 * k1[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i]
                                 + _A65 * k5[i])
-        rhs(t + h, xs, p, k6)
+        rhs(t + h, xs.ctypes, p.ctypes, k6.ctypes, n, p.size)
         for i in range(n):
             xn[i] = x[i] + h * (_B1 * k1[i] + _B3 * k3[i] + _B4 * k4[i] + _B5 * k5[i]
                                 + _B6 * k6[i])
-        rhs(t + h, xn, p, k7)
+        rhs(t + h, xn.ctypes, p.ctypes, k7.ctypes, n, p.size)
         err = 0.0
         for i in range(n):
             e = h * (_E1 * k1[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i]
@@ -174,7 +185,7 @@ def integrate(
     Parameters
     ----------
     rhs
-        A numba-compiled ``rhs(t, x, p, dx)``.
+        A right-hand-side cfunc of :data:`RHS_SIGNATURE` (see :func:`rhs_cfunc`).
     initial
         Initial states, ``(B, N)``.
     params
@@ -209,12 +220,27 @@ def integrate(
     return out, status
 
 
+def rhs_cfunc(function: Callable[..., None]) -> Any:
+    """Wrap a jitted ``function(t, x, p, dx)`` on arrays as a right-hand-side cfunc."""
+
+    def pointer_rhs(t, x_ptr, p_ptr, dx_ptr, n, n_p):
+        function(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),
+                 numba.carray(dx_ptr, (n,)))  # pragma: no cover
+
+    return numba.cfunc(RHS_SIGNATURE)(pointer_rhs)
+
+
 @numba.njit(cache=True)
-def linear_rhs(t: float, x: FloatArray, p: FloatArray, dx: FloatArray) -> None:  # pragma: no cover
-    """``dx = A x`` with ``A`` stored row by row in ``p`` (``N*N`` entries)."""
+def _linear(t: float, x: FloatArray, p: FloatArray, dx: FloatArray) -> None:  # pragma: no cover
     n = x.size
     for i in range(n):
         total = 0.0
         for j in range(n):
             total += p[i * n + j] * x[j]
         dx[i] = total
+
+
+@numba.cfunc(RHS_SIGNATURE, cache=True)
+def linear_rhs(t, x_ptr, p_ptr, dx_ptr, n, n_p):  # pragma: no cover
+    """``dx = A x`` with ``A`` stored row by row in ``p`` (``N*N`` entries)."""
+    _linear(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)), numba.carray(dx_ptr, (n,)))

@@ -4,8 +4,8 @@ A structure that supports the time domain gives ``kernels = (kinematics,
 dynamics)`` and ``kernel_parameters()``; a tire gives ``kernel`` and
 ``kernel_parameters()`` (see :mod:`lgdyn.components.structures.torsion` and
 :mod:`lgdyn.components.tires.relaxation`).  :func:`right_hand_side` joins
-one pair into ``rhs(t, x, p, dx)`` for :mod:`lgdyn.core.integrate`, compiled
-once per pair of types.  The parameter vector of a run is
+one pair into a right-hand side for :mod:`lgdyn.core.integrate` (a C function
+pointer), compiled once per pair of types and process.  The parameter vector of a run is
 
     p = (V, large_angle, M_ext, t_ext, T_ext, structure params..., tire params...)
 
@@ -23,6 +23,7 @@ import numba
 import numpy as np
 
 from lgdyn.components.base import Structure, Tire
+from lgdyn.core.integrate import rhs_cfunc
 from lgdyn.core.types import FloatArray
 
 HEADER = 5
@@ -40,7 +41,8 @@ def _compose(kinematics: Any, dynamics: Any, tire_kernel: Any, n: int, structure
     tire_start = HEADER + structure_size
 
     @numba.njit
-    def rhs(t: float, x: FloatArray, p: FloatArray, dx: FloatArray) -> None:  # pragma: no cover
+    def gear_rhs(t: float, x: FloatArray, p: FloatArray,
+                 dx: FloatArray) -> None:  # pragma: no cover
         speed = p[0]
         large = p[1] > 0.5
         external = p[2] if p[3] <= t < p[3] + p[4] else 0.0
@@ -50,15 +52,25 @@ def _compose(kinematics: Any, dynamics: Any, tire_kernel: Any, n: int, structure
         force, moment = tire_kernel(x, offset, pt, y_c, dy_c, dx_c, psi, rate, speed, large, dx)
         dynamics(t, x, ps, force, moment, external, dx)
 
-    return rhs
+    return gear_rhs
 
 
-def right_hand_side(structure: Structure, tire: Tire) -> Callable[..., None]:
-    """The compiled ``rhs(t, x, p, dx)`` of a structure on a tire."""
+@functools.cache
+def _pointer(function: Any) -> Any:
+    return rhs_cfunc(function)
+
+
+def array_right_hand_side(structure: Structure, tire: Tire) -> Callable[..., None]:
+    """The jitted ``rhs(t, x, p, dx)`` on arrays of a structure on a tire."""
     kinematics, dynamics = type(structure).kernels  # type: ignore[attr-defined]
     size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
     return _compose(kinematics, dynamics, type(tire).kernel,  # type: ignore[attr-defined]
                     len(structure.coordinate_names), size)
+
+
+def right_hand_side(structure: Structure, tire: Tire) -> Any:
+    """The right-hand side of a structure on a tire, as the integrator's cfunc."""
+    return _pointer(array_right_hand_side(structure, tire))
 
 
 def parameter_vectors(structure: Structure, tire: Tire, speed: Any, large_angle: bool,
