@@ -93,3 +93,36 @@ def test_tire_force_laws() -> None:
     assert nl.seed001_slip_angle(0.5, 50.0, v_eps) == pytest.approx(
         math.atan(0.01) * 0.5 / (v_eps + 0.5))
     assert nl.seed001_slip_angle(0.0, 0.0, v_eps) == 0.0
+
+
+def test_magic_formula_slope_peak_and_shape() -> None:
+    c_alpha, peak, shape = 2.0e5, 2.4e4, 1.3
+    small = 1e-7
+    assert nl.magic_formula_side_force(small, c_alpha, peak, shape, 0.0) == pytest.approx(
+        c_alpha * small, rel=1e-6)
+    # With E = 0 the peak D is reached where C atan(B a) = pi/2.
+    b = c_alpha / (shape * peak)
+    at_peak = math.tan(math.pi / (2 * shape)) / b
+    assert nl.magic_formula_side_force(at_peak, c_alpha, peak, shape, 0.0) == pytest.approx(peak)
+    assert nl.magic_formula_side_force(-at_peak, c_alpha, peak, shape, 0.0) == pytest.approx(-peak)
+
+
+def test_relaxation_side_force_laws_in_the_time_domain() -> None:
+    from lgdyn import ParameterError
+    from lgdyn.simulation import simulate
+    from tests.conftest import somieski
+
+    base = somieski(torsional_damping=0.0)
+    for law in ("cubic", "magic_formula"):
+        model = base.with_values({"tire.normal_force": 9000.0,
+                                  "tire.friction_coefficient": 0.8})
+        model = type(model)(gear=model.gear, tire=type(model.tire)(
+            **{**model.tire.__dict__, "side_force_law": law}), kinematics="large_angle")
+        history = simulate(model, 60.0, 1.0, {"gear.yaw": math.radians(1.0)})
+        # The undamped gear is unstable; the saturating law keeps the motion bounded
+        # (a large castering oscillation) instead of diverging.
+        assert history.status == "ok"
+        steady = history.to_dict()["steady_amplitude"]["gear.yaw"]
+        assert math.radians(1.0) < steady < 2 * math.pi
+    with pytest.raises(ParameterError, match="normal_force"):
+        type(base.tire)(**{**base.tire.__dict__, "side_force_law": "cubic"})

@@ -17,6 +17,7 @@ from lgdyn.components.nonlinear.steering import (
 )
 from lgdyn.components.nonlinear.tire_forces import (
     aligning_half_sine,
+    magic_formula_side_force,
     saturated_side_force,
     seed001_cubic_side_force,
     seed001_slip_angle,
@@ -30,6 +31,7 @@ __all__ = [
     "coulomb_moment",
     "freeplay_describing",
     "freeplay_moment",
+    "magic_formula_side_force",
     "saturated_side_force",
     "seed001_cubic_side_force",
     "seed001_slip_angle",

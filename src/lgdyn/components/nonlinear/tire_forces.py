@@ -70,3 +70,20 @@ def seed001_slip_angle(lateral_velocity: float, forward_velocity: float,
     """
     scale = lateral_velocity / (v_eps + abs(lateral_velocity))
     return math.atan(abs(lateral_velocity / max(forward_velocity, v_eps))) * scale
+
+
+@numba.njit(cache=True)
+def magic_formula_side_force(slip: float, cornering_stiffness: float, peak: float,
+                             shape: float, curvature: float) -> float:  # pragma: no cover
+    """Pacejka's Magic Formula lateral force [N].
+
+    ``F = D sin(C atan(B a - E (B a - atan(B a))))`` with peak ``D`` [N], shape
+    factor ``C`` and curvature factor ``E``; the stiffness factor
+    ``B = C_Falpha / (C D)`` makes the slope at zero slip ``C_Falpha``
+    (Pacejka, *Tyre and Vehicle Dynamics*, 3rd ed., section 4.3.2).
+    """
+    if peak <= 0.0 or shape <= 0.0:
+        return cornering_stiffness * slip
+    b = cornering_stiffness / (shape * peak)
+    x = b * slip
+    return peak * math.sin(shape * math.atan(x - curvature * (x - math.atan(x))))

@@ -26,7 +26,12 @@ In the time domain the model can be nonlinear, after Somieski (1997):
   ``v_long = dx_c/dt cos psi + dy_c/dt sin psi``:
   ``w' = -v_lat - (|v_long|/sigma) w``;
 * ``slip_kinematics = "atan"``: ``alpha = atan(w/sigma)``;
-* ``saturation_angle``: the side force stays at ``C_Falpha delta`` beyond ``delta``;
+* ``side_force_law``: ``"linear"``, linear up to an optional ``saturation_angle``
+  ``delta`` and constant beyond (Somieski); ``"cubic"``, seed 001's cubic
+  (eqs 4, 6, 7) through ``mu F_z`` at ``alpha_n = 2.5 F_z / C_Falpha``;
+  ``"magic_formula"``, Pacejka's Magic Formula with peak ``mu F_z``, shape
+  factor ``C`` and curvature ``E``.  The cubic and the Magic Formula depend on
+  the vertical load ``normal_force``;
 * ``aligning_cutoff_angle``: the aligning moment is the half sine
   ``-C_Malpha (alpha_g/pi) sin(pi alpha/alpha_g)``, zero beyond ``alpha_g``.
 
@@ -43,10 +48,16 @@ import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.nonlinear.tire_forces import aligning_half_sine, saturated_side_force
+from lgdyn.components.nonlinear.tire_forces import (
+    aligning_half_sine,
+    magic_formula_side_force,
+    saturated_side_force,
+    seed001_cubic_side_force,
+)
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._ports import empty, slip_source
 from lgdyn.core.batch import batch_shape, dtype_of, vector
+from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray, Value
 
 
@@ -111,6 +122,7 @@ def relaxation_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_
     """
     c_f, c_m, sigma, a, kappa, delta, alpha_g, atan_slip = (
         p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7])
+    law, normal, friction, shape, curvature = p[8], p[9], p[10], p[11], p[12]
     w = x[offset]
     if large:
         lateral = dy_c * math.cos(psi) - dx_c * math.sin(psi) + a * rate
@@ -120,7 +132,12 @@ def relaxation_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_
         forward = speed
     dx[offset] = -lateral - abs(forward) / sigma * w
     alpha = math.atan(w / sigma) if atan_slip > 0.5 else w / sigma
-    force = saturated_side_force(alpha, c_f, delta)
+    if law == 1.0:
+        force = seed001_cubic_side_force(alpha, c_f, normal, friction)
+    elif law == 2.0:
+        force = magic_formula_side_force(alpha, c_f, friction * normal, shape, curvature)
+    else:
+        force = saturated_side_force(alpha, c_f, delta)
     moment = aligning_half_sine(alpha, c_m, alpha_g) - kappa / speed * rate
     return force, moment
 
@@ -160,17 +177,48 @@ class Relaxation(Tire):
     )
     slip_kinematics: str = option(("linear", "atan"),
                                   "slip angle w/sigma, or atan(w/sigma) (time domain)")
+    side_force_law: str = option(("linear", "cubic", "magic_formula"),
+                                 "side force against slip (time domain); see the module")
+    normal_force: Value | None = parameter(
+        "N", "vertical load on the tire (cubic and Magic Formula laws)", bound=Bound.POSITIVE,
+        symbol="F_z", optional=True,
+    )
+    friction_coefficient: Value | None = parameter(
+        "1", "nominal friction coefficient, peak side force mu F_z", bound=Bound.POSITIVE,
+        symbol="mu", optional=True,
+    )
+    shape_factor: Value = parameter(
+        "1", "Magic Formula shape factor C", bound=Bound.POSITIVE, symbol="C", default=1.3
+    )
+    curvature_factor: Value = parameter(
+        "1", "Magic Formula curvature factor E (<= 1)", bound=Bound.SIGNED, symbol="E",
+        default=0.0,
+    )
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.side_force_law != "linear":
+            for name in ("normal_force", "friction_coefficient"):
+                if getattr(self, name) is None:
+                    raise ParameterError(
+                        name, f"the {self.side_force_law!r} side-force law needs {name}")
+        if self.side_force_law != "linear" and self.saturation_angle is not None:
+            raise ParameterError("saturation_angle", "belongs to the 'linear' side-force law")
 
     kernel = staticmethod(relaxation_kernel)
 
     def kernel_parameters(self) -> FloatArray:
-        """Parameter vectors of :func:`relaxation_kernel`, shape ``(*batch, 8)``."""
+        """Parameter vectors of :func:`relaxation_kernel`, shape ``(*batch, 13)``."""
         return vector([
             self.cornering_stiffness, self.aligning_stiffness, self.relaxation_length,
             self.half_contact_length, self.tread_width_moment,
             0.0 if self.saturation_angle is None else self.saturation_angle,
             0.0 if self.aligning_cutoff_angle is None else self.aligning_cutoff_angle,
             1.0 if self.slip_kinematics == "atan" else 0.0,
+            float(("linear", "cubic", "magic_formula").index(self.side_force_law)),
+            1.0 if self.normal_force is None else self.normal_force,
+            1.0 if self.friction_coefficient is None else self.friction_coefficient,
+            self.shape_factor, self.curvature_factor,
         ])
 
     def ports(self, speed: Value) -> TirePorts:
