@@ -29,6 +29,7 @@ from lgdyn.analysis import (
     stability_map,
 )
 from lgdyn.analysis.decay import critical_damping_decay
+from lgdyn.analysis.model_check import model_check
 from lgdyn.cli.progress import progress_bar
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.modal import decay_criterion_damping_ratio
@@ -280,6 +281,14 @@ def _cmd_sensitivity(args: argparse.Namespace) -> None:
     _emit(args, data, "\n".join(lines))
 
 
+def _cmd_check(args: argparse.Namespace) -> None:
+    config = _config(args)
+    if not config.checks:
+        raise ParameterError("check", "the configuration has no [[check]] tables")
+    result = model_check(config.model, config.checks)
+    _emit(args, result.to_dict(), result.to_text())
+
+
 def _cmd_root_locus(args: argparse.Namespace) -> None:
     config = _config(args)
     start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
@@ -394,6 +403,10 @@ def build_parser() -> argparse.ArgumentParser:
                       "e.g. tire.aligning_stiffness,tire.relaxation_length")
     sens.add_argument("--factors", default="0.8,0.9,1.1,1.2", help="table factors")
     sens.set_defaults(run=_cmd_sensitivity)
+
+    check = command("check", "static and modal model checks against ground tests "
+                    "([[check]] tables; seed 001 Tables 1-2)")
+    check.set_defaults(run=_cmd_check)
 
     locus = command("root-locus", "eigenvalues against speed")
     locus.add_argument("--speeds", required=True, metavar="START:STOP:N")

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from lgdyn.analysis.model_check import CheckCase
 from lgdyn.components import STRUCTURES, TIRES
 from lgdyn.components.base import Component
 from lgdyn.components.parameters import required_of
@@ -56,6 +57,7 @@ class Config:
     speed: float | None
     title: str
     si: dict[str, Any]
+    checks: tuple[CheckCase, ...] = ()
 
     def as_json(self) -> str:
         """The SI configuration as one ASCII JSON string (for file attributes)."""
@@ -107,7 +109,7 @@ def apply_override(data: dict[str, Any], item: str) -> None:
 def parse_config(data: dict[str, Any]) -> Config:
     """Build a :class:`Config` from parsed TOML data."""
     for key in data:
-        if key not in (*_SECTIONS, "title"):
+        if key not in (*_SECTIONS, "title", "check"):
             raise ParameterError(
                 key, f"unknown top-level key; use {', '.join(_SECTIONS)} or title"
             )
@@ -137,7 +139,44 @@ def parse_config(data: dict[str, Any]) -> Config:
         run_si["kinematics"] = kinematics
     si = {"title": title, "gear": gear_si, "tire": tire_si, "run": run_si}
     speed = run_si.get("speed")
-    return Config(model=model, speed=None if speed is None else float(speed), title=title, si=si)
+    checks = _checks(data.get("check", []), model)
+    return Config(model=model, speed=None if speed is None else float(speed), title=title, si=si,
+                  checks=checks)
+
+
+_CHECK_KEYS = {"label", "kind", "quantity", "test", "lateral_force", "yaw_moment", "set"}
+
+
+def _checks(entries: Any, model: GearModel) -> tuple[CheckCase, ...]:
+    """``[[check]]`` tables: model checks against ground tests (seed 001, section 2.7)."""
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        raise ParameterError("check", "write model checks as [[check]] tables")
+    cases = []
+    for number, entry in enumerate(entries, start=1):
+        key = f"check[{number}]"
+        unknown = set(entry) - _CHECK_KEYS
+        if unknown:
+            raise ParameterError(f"{key}.{sorted(unknown)[0]}",
+                                 f"unknown key; valid: {', '.join(sorted(_CHECK_KEYS))}")
+        kind, quantity = entry.get("kind"), entry.get("quantity")
+        if kind not in ("static", "modal") or not isinstance(quantity, str):
+            raise ParameterError(key, "needs kind = 'static' or 'modal' and a quantity")
+        if "test" not in entry:
+            raise ParameterError(f"{key}.test", "missing: the measured value")
+        unit = "Hz" if kind == "modal" else ("rad" if quantity == "yaw" else "m")
+        changes = entry.get("set", {})
+        if not isinstance(changes, dict):
+            raise ParameterError(f"{key}.set", "must be a table of PATH = VALUE")
+        cases.append(CheckCase(
+            label=str(entry.get("label", key)), kind=kind, quantity=quantity,
+            test=parse_quantity(entry["test"], unit, f"{key}.test"),
+            lateral_force=parse_quantity(entry.get("lateral_force", 0.0), "N",
+                                         f"{key}.lateral_force"),
+            yaw_moment=parse_quantity(entry.get("yaw_moment", 0.0), "N*m", f"{key}.yaw_moment"),
+            changes={path: parse_quantity(value, model.spec(path).unit, f"{key}.set.{path}")
+                     for path, value in changes.items()},
+        ))
+    return tuple(cases)
 
 
 def _table(data: dict[str, Any], name: str, *, required: bool) -> dict[str, Any]:
