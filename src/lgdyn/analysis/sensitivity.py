@@ -64,7 +64,10 @@ class Derivatives:
 
 def _scalar_parameters(model: GearModel) -> list[str]:
     paths = []
-    for section, component in (("gear", model.gear), ("tire", model.tire)):
+    sections = [("gear", model.gear), ("tire", model.tire)]
+    if model.dual is not None:
+        sections.append(("dual_wheels", model.dual))
+    for section, component in sections:
         for name in component.parameter_specs():
             value = getattr(component, name)
             if value is not None and np.ndim(value) == 0:

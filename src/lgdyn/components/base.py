@@ -21,6 +21,7 @@ constraints ``G u = 0`` whose multipliers enter the outputs through ``E``.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -49,6 +50,15 @@ class Component:
     def parameter_specs(cls) -> dict[str, ParameterSpec]:
         """Declared parameters of this component, by name."""
         return specs_of(cls)
+
+    #: Parameters and options whose non-default values make the component nonlinear.
+    nonlinear_settings: ClassVar[tuple[str, ...]] = ()
+
+    def nonlinear_in_use(self) -> list[str]:
+        """Names of the nonlinear settings that differ from their linear defaults."""
+        defaults = {f.name: f.default for f in dataclasses.fields(self)}  # type: ignore[arg-type]
+        return [name for name in self.nonlinear_settings
+                if getattr(self, name) is not None and getattr(self, name) != defaults[name]]
 
     @classmethod
     def option_specs(cls) -> dict[str, OptionSpec]:

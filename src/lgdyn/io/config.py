@@ -27,13 +27,14 @@ from typing import Any
 from lgdyn.analysis.model_check import CheckCase
 from lgdyn.components import STRUCTURES, TIRES
 from lgdyn.components.base import Component
+from lgdyn.components.elements import DualWheels
 from lgdyn.components.parameters import required_of
 from lgdyn.components.registry import Registry
 from lgdyn.core.errors import ParameterError
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system import SPEED, GearModel
 
-_SECTIONS = ("gear", "tire", "run")
+_SECTIONS = ("gear", "tire", "run", "dual_wheels")
 _RUN_KEYS = {"speed": SPEED}
 
 
@@ -134,10 +135,14 @@ def parse_config(data: dict[str, Any]) -> Config:
             run_si[key] = spec.check(number)
         except ParameterError as error:
             raise error.within("run") from None
-    model = GearModel(gear=gear, tire=tire, kinematics=kinematics)  # type: ignore[arg-type]
+    dual, dual_si = _dual(data)
+    model = GearModel(gear=gear, tire=tire, kinematics=kinematics,  # type: ignore[arg-type]
+                      dual=dual)
     if "kinematics" in run:
         run_si["kinematics"] = kinematics
     si = {"title": title, "gear": gear_si, "tire": tire_si, "run": run_si}
+    if dual is not None:
+        si["dual_wheels"] = dual_si
     speed = run_si.get("speed")
     checks = _checks(data.get("check", []), model)
     return Config(model=model, speed=None if speed is None else float(speed), title=title, si=si,
@@ -177,6 +182,29 @@ def _checks(entries: Any, model: GearModel) -> tuple[CheckCase, ...]:
                      for path, value in changes.items()},
         ))
     return tuple(cases)
+
+
+def _dual(data: dict[str, Any]) -> tuple[DualWheels | None, dict[str, Any]]:
+    """``[dual_wheels]``: two wheels on one axle and the corotation moment (seed 000 eq 28)."""
+    table = _table(data, "dual_wheels", required=False)
+    if "dual_wheels" not in data:
+        return None, {}
+    specs = DualWheels.parameter_specs()
+    values = {}
+    for key, raw in table.items():
+        if key not in specs:
+            raise ParameterError(f"dual_wheels.{key}",
+                                 f"unknown key; valid: {', '.join(specs)}")
+        values[key] = parse_quantity(raw, specs[key].unit, f"dual_wheels.{key}")
+    missing = [name for name in required_of(DualWheels) if name not in values]
+    if missing:
+        raise ParameterError(f"dual_wheels.{missing[0]}", "missing; [dual_wheels] needs "
+                             + ", ".join(f"{m} [{specs[m].unit}]" for m in missing))
+    try:
+        dual = DualWheels(**values)
+    except ParameterError as error:
+        raise error.within("dual_wheels") from None
+    return dual, {k: getattr(dual, k) for k in specs}
 
 
 def _table(data: dict[str, Any], name: str, *, required: bool) -> dict[str, Any]:

@@ -96,7 +96,7 @@ def simulate(
         raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg, "
                                         "or a torque pulse")
     times = np.linspace(0.0, float(t_end), int(samples))
-    if supports_time_domain(model.gear, model.tire):
+    if model.dual is None and supports_time_domain(model.gear, model.tire):
         rhs = right_hand_side(model.gear, model.tire)
         params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
                                    model.kinematics == "large_angle", pulse)
@@ -104,6 +104,12 @@ def simulate(
         x0 = np.broadcast_to(x0, (*batch, n))
         params = np.broadcast_to(params, (*batch, params.shape[-1])).reshape(-1, params.shape[-1])
     else:
+        settings = model.gear.nonlinear_in_use() + model.tire.nonlinear_in_use()
+        if settings:
+            raise ParameterError(
+                settings[0], "this nonlinear setting needs the single-wheel torsion gear on "
+                "the relaxation tire in the time domain; this model simulates linearly only"
+            )
         if model.kinematics != "small_angle" or torque_pulse is not None:
             raise ParameterError(
                 "run.kinematics", f"large-angle kinematics and torque pulses need a gear and "

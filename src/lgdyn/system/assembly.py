@@ -31,6 +31,7 @@ from typing import Any, cast
 import numpy as np
 
 from lgdyn.components.base import Structure, StructureMatrices, Tire, TirePorts
+from lgdyn.components.elements import DualWheels
 from lgdyn.components.parameters import Bound, ParameterSpec
 from lgdyn.core.assembly_kernel import assemble_free
 from lgdyn.core.batch import dtype_of, matmul
@@ -71,10 +72,55 @@ class LinearSystem:
     deflation_rate: FloatArray
 
 
-def assemble(structure: Structure, tire: Tire, speed: Value) -> LinearSystem:
+def combine_ports(parts: list[TirePorts]) -> TirePorts:
+    """Several port components side by side: states stacked, outputs summed."""
+    if len(parts) == 1:
+        return parts[0]
+    shape = np.broadcast_shapes(*(p.a.shape[:-2] for p in parts), *(p.d.shape[:-2] for p in parts))
+    kind = dtype_of(*(p.a for p in parts), *(p.b for p in parts), *(p.c for p in parts),
+                    *(p.d for p in parts))
+    m = sum(p.a.shape[-1] for p in parts)
+    k = sum(p.g.shape[-2] for p in parts)
+    a = np.zeros((*shape, m, m), dtype=kind)
+    b = np.zeros((*shape, m, 4), dtype=kind)
+    c = np.zeros((*shape, 2, m), dtype=kind)
+    g = np.zeros((*shape, k, 4), dtype=kind)
+    e = np.zeros((*shape, 2, k), dtype=kind)
+    d = sum((p.d for p in parts[1:]), start=parts[0].d) + np.zeros((*shape, 2, 4), dtype=kind)
+    i = j = 0
+    for p in parts:
+        mi, ki = p.a.shape[-1], p.g.shape[-2]
+        a[..., i : i + mi, i : i + mi] = p.a
+        b[..., i : i + mi, :] = p.b
+        c[..., :, i : i + mi] = p.c
+        g[..., j : j + ki, :] = p.g
+        e[..., :, j : j + ki] = p.e
+        i += mi
+        j += ki
+    return TirePorts(a=a, b=b, c=c, d=d, g=g, e=e)
+
+
+def port_components(tire: Tire, dual: DualWheels | None) -> list[tuple[str, Tire | DualWheels]]:
+    """The port components of a gear, by state prefix.
+
+    A dual-wheel gear has two copies of an elastic tire (``tire_right``,
+    ``tire_left``) and the corotation element (``dual_wheels``); two rigid wheels on
+    one axle impose a single rolling constraint, so a rigid tire is not doubled.
+    The element's states are ``dual_wheels.spin_difference`` and ``dual_wheels.twist``.
+    """
+    if dual is None:
+        return [("tire", tire)]
+    if tire.state_names:
+        return [("tire_right", tire), ("tire_left", tire), ("dual_wheels", dual)]
+    return [("tire", tire), ("dual_wheels", dual)]
+
+
+def assemble(structure: Structure, tire: Tire, speed: Value,
+             dual: DualWheels | None = None) -> LinearSystem:
     """Linearise ``structure`` on ``tire`` at ``speed`` [m/s]; see the module docstring."""
     sm = structure.matrices()
-    tp = tire.ports(speed)
+    components = port_components(tire, dual)
+    tp = combine_ports([component.ports(speed) for _, component in components])
     n = sm.mass.shape[-1]
     k = tp.g.shape[-2]
     shape = np.broadcast_shapes(
@@ -102,18 +148,20 @@ def assemble(structure: Structure, tire: Tire, speed: Value) -> LinearSystem:
             "parameters", "the assembled system matrix is not finite; check for extreme values"
         )
     return LinearSystem(
-        matrix=a, state_names=state_names(structure, tire), constraint_count=k,
+        matrix=a, state_names=state_names(structure, tire, dual), constraint_count=k,
         deflation_rate=beta,
     )
 
 
-def state_names(structure: Structure, tire: Tire) -> tuple[str, ...]:
+def state_names(structure: Structure, tire: Tire,
+                dual: DualWheels | None = None) -> tuple[str, ...]:
     """Names ``component.state`` of the assembled states, in the order of ``x``."""
     coordinates = structure.coordinate_names
     return (
         tuple(f"gear.{c}" for c in coordinates)
         + tuple(f"gear.{c}_rate" for c in coordinates)
-        + tuple(f"tire.{s}" for s in tire.state_names)
+        + tuple(f"{prefix}.{s}" for prefix, component in port_components(tire, dual)
+                for s in component.state_names)
     )
 
 
@@ -194,6 +242,7 @@ class GearModel:
     gear: Structure
     tire: Tire
     kinematics: str = "small_angle"
+    dual: DualWheels | None = None
 
     def __post_init__(self) -> None:
         if self.kinematics not in KINEMATICS:
@@ -205,19 +254,21 @@ class GearModel:
     @property
     def state_names(self) -> tuple[str, ...]:
         """Names of the states, ``component.state``."""
-        return state_names(self.gear, self.tire)
+        return state_names(self.gear, self.tire, self.dual)
 
     @property
     def state_units(self) -> dict[str, str]:
         """SI unit of each state, by name."""
         units = self.gear.coordinate_units
         rates = tuple(f"{u}/s" for u in units)
-        return dict(zip(self.state_names, units + rates + self.tire.state_units, strict=True))
+        ports = tuple(u for _, component in port_components(self.tire, self.dual)
+                      for u in component.state_units)
+        return dict(zip(self.state_names, units + rates + ports, strict=True))
 
     def linearise(self, speed: Value) -> LinearSystem:
         """Linear system about straight running at ``speed`` [m/s] (scalar or array)."""
         checked = SPEED.require(speed)
-        return assemble(self.gear, self.tire, checked)
+        return assemble(self.gear, self.tire, checked, self.dual)
 
     def matrix_derivative(self, path: str, speed: float) -> FloatArray:
         """Exact ``dA/d theta`` of the system matrix at ``speed`` [SI], by the complex step.
@@ -231,7 +282,9 @@ class GearModel:
         """
         if path in SPEED_PATHS:
             step = 1e-20 * max(1.0, abs(speed))
-            return assemble(self.gear, self.tire, speed + 1j * step).matrix.imag / step  # type: ignore[arg-type]
+            shifted_speed = speed + 1j * step
+            return assemble(self.gear, self.tire, shifted_speed,  # type: ignore[arg-type]
+                            self.dual).matrix.imag / step
         section, component, name = self._split(path)
         value = getattr(component, name)
         if value is None or np.ndim(value) != 0:
@@ -241,17 +294,23 @@ class GearModel:
         object.__setattr__(shifted, name, float(value) + 1j * step)
         gear = shifted if section == "gear" else self.gear
         tire = shifted if section == "tire" else self.tire
-        return assemble(gear, tire, float(speed)).matrix.imag / step  # type: ignore[arg-type]
+        dual = shifted if section == "dual_wheels" else self.dual
+        return assemble(gear, tire, float(speed),  # type: ignore[arg-type]
+                        dual).matrix.imag / step  # type: ignore[arg-type]
 
-    def _split(self, path: str) -> tuple[str, Structure | Tire, str]:
+    def _split(self, path: str) -> tuple[str, Structure | Tire | DualWheels, str]:
         section, _, name = path.partition(".")
-        component: Structure | Tire
+        component: Structure | Tire | DualWheels
         if section == "gear":
             component = self.gear
         elif section == "tire":
             component = self.tire
+        elif section == "dual_wheels" and self.dual is not None:
+            component = self.dual
         else:
-            raise ParameterError(path, "a parameter path is 'gear.NAME', 'tire.NAME' or 'speed'")
+            raise ParameterError(
+                path, "a parameter path is 'gear.NAME', 'tire.NAME', 'dual_wheels.NAME' "
+                "(with [dual_wheels]) or 'speed'")
         if name not in component.parameter_specs():
             valid = ", ".join(component.parameter_specs()) or "none"
             raise ParameterError(
@@ -280,7 +339,7 @@ class GearModel:
         ParameterError
             For an unknown path or an invalid value, naming the path.
         """
-        changes: dict[str, dict[str, Any]] = {"gear": {}, "tire": {}}
+        changes: dict[str, dict[str, Any]] = {"gear": {}, "tire": {}, "dual_wheels": {}}
         for path, value in values.items():
             section, _, name = self._split(path)
             changes[section][name] = value
@@ -292,4 +351,11 @@ class GearModel:
             tire = dataclasses.replace(self.tire, **changes["tire"])  # type: ignore[type-var]
         except ParameterError as error:
             raise error.within("tire") from None
-        return GearModel(gear=gear, tire=tire, kinematics=self.kinematics)
+        dual = self.dual
+        if changes["dual_wheels"]:
+            try:
+                dual = dataclasses.replace(self.dual,  # type: ignore[type-var]
+                                           **changes["dual_wheels"])
+            except ParameterError as error:
+                raise error.within("dual_wheels") from None
+        return GearModel(gear=gear, tire=tire, kinematics=self.kinematics, dual=dual)

@@ -110,6 +110,7 @@ class Torsion(Structure):
 
     coordinate_names = ("yaw",)
     coordinate_units = ("rad",)
+    nonlinear_settings = ("squared_damping", "clearance_angle", "friction_torque", "freeplay")
 
     yaw_inertia: Value = parameter(
         "kg*m**2", "yaw inertia about the strut axis", bound=Bound.POSITIVE, symbol="I_z"

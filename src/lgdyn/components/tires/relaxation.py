@@ -149,6 +149,8 @@ class Relaxation(Tire):
 
     state_names = ("deflection",)
     state_units = ("m",)
+    nonlinear_settings = ("saturation_angle", "aligning_cutoff_angle", "slip_kinematics",
+                          "side_force_law")
 
     cornering_stiffness: Value = parameter(
         "N/rad", "side force per slip angle", symbol="C_Falpha"

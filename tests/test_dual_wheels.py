@@ -1,0 +1,77 @@
+"""Dual wheels and the corotation moment (seed 000 eq 28, reconstructed)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lgdyn import GearModel, eigen_analysis
+from lgdyn.components.elements import DualWheels
+from lgdyn.components.tires import Relaxation
+from tests.conftest import somieski
+
+DUAL = dict(wheel_polar_inertia=0.6, wheel_separation=0.35, axle_stiffness=2.0e4,
+            slip_stiffness=1.5e5, rolling_radius=0.3, loaded_radius=0.28)
+
+
+def test_corotation_transfer_function_is_eq_28() -> None:
+    # Eq 28: (s + a + b/s) M = -(c s^2 + d) Psi, with a = C_w R_r R_g/(V I_p),
+    # b = 2 K_w/I_p, c = C_w l_s^2/(2V), d = K_w C_w l_s^2/(V I_p).
+    element = DualWheels(**DUAL)
+    speed, s = 40.0, 2.0 + 55.0j
+    ports = element.ports(speed)
+    h = ports.c @ np.linalg.solve(s * np.eye(2) - ports.a, ports.b) + ports.d
+    moment_per_yaw = h[1, 2] + s * h[1, 3]  # psi and psi' = s psi
+    ip, ls, kw, cw, rr, rg = (DUAL[k] for k in ("wheel_polar_inertia", "wheel_separation",
+                                                "axle_stiffness", "slip_stiffness",
+                                                "rolling_radius", "loaded_radius"))
+    a, b = cw * rr * rg / (speed * ip), 2 * kw / ip
+    c, d = cw * ls**2 / (2 * speed), kw * cw * ls**2 / (speed * ip)
+    assert moment_per_yaw == pytest.approx(-(c * s**2 + d) / (s + a + b / s), rel=1e-12)
+    assert np.all(h[0] == 0.0)  # no side force
+
+
+def test_locked_axle_is_a_yaw_damper() -> None:
+    # K_w -> inf locks the wheels together: M_w = -(C_w l_s^2 / 2V) psi'.
+    base = somieski()
+    speed = 60.0
+    locked = GearModel(gear=base.gear, tire=base.tire,
+                       dual=DualWheels(**{**DUAL, "axle_stiffness": 1e11}))
+    cw, ls = DUAL["slip_stiffness"], DUAL["wheel_separation"]
+    doubled = base.with_values({"tire.cornering_stiffness": 2 * 180000.0,
+                                "tire.aligning_stiffness": 2 * 18000.0,
+                                "tire.tread_width_moment": 2 * 270.0,
+                                "gear.torsional_damping": 50.0 + cw * ls**2 / (2 * speed)})
+    reference = eigen_analysis(doubled, speed).eigenvalues
+    values = eigen_analysis(locked, speed).eigenvalues
+    # Every root of the doubled single-wheel gear with the damper appears; the extra
+    # roots are the tires' antisymmetric relaxation (-V/sigma) and the stiff axle.
+    for root in reference:
+        assert np.min(np.abs(values - root)) < 1e-3 * abs(root)
+    assert np.min(np.abs(values + speed / 0.3)) < 1e-6 * speed / 0.3
+
+
+def test_dual_wheel_states_and_config(tmp_path) -> None:
+    from lgdyn.io import load_config
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "somieski_nlg.toml").read_text()
+    config = tmp_path / "dual.toml"
+    config.write_text(text + """
+[dual_wheels]
+wheel_polar_inertia = "0.6 kg*m^2"
+wheel_separation = "35 cm"
+axle_stiffness = "2e4 N*m/rad"
+slip_stiffness = "1.5e5 N"
+rolling_radius = "0.30 m"
+loaded_radius = "0.28 m"
+""")
+    model = load_config(config).model
+    assert model.state_names == ("gear.yaw", "gear.yaw_rate", "tire_right.deflection",
+                                 "tire_left.deflection", "dual_wheels.spin_difference",
+                                 "dual_wheels.twist")
+    result = eigen_analysis(model.with_values({"dual_wheels.axle_stiffness": 0.0}), 50.0)
+    assert np.all(np.isfinite(result.eigenvalues))
+    assert isinstance(model.tire, Relaxation)
+
