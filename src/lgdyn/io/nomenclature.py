@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from lgdyn.components import STRUCTURES, TIRES
+from lgdyn.components.elements import DualWheels
 from lgdyn.system import SPEED
 
 
@@ -39,4 +40,9 @@ def nomenclature_markdown() -> str:
             for choice in cls.option_specs().values():
                 choices = " or ".join(f'"{c}"' for c in choice.choices)
                 lines.append(f"| `{choice.name}` | | | {choices} | {choice.description} |")
+    lines += ["", "## `[dual_wheels]`", "", (DualWheels.__doc__ or "").strip().splitlines()[0],
+              "", "| key | symbol | unit | valid | meaning |", "|---|---|---|---|---|"]
+    for spec in DualWheels.parameter_specs().values():
+        lines.append(f"| `{spec.name}` | {spec.symbol} | {spec.unit} | {spec.bound.value} | "
+                     f"{spec.description} |")
     return "\n".join(lines) + "\n"
