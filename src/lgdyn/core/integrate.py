@@ -92,6 +92,12 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma:
         index += 1
     steps = 0
     while index < times.size:
+        if t_end - t <= 1e-13 * (1.0 + abs(t_end)):
+            # Within rounding of the end: the remaining output times are this instant.
+            while index < times.size:
+                out[index, :] = x
+                index += 1
+            break
         if steps >= max_steps or h < 1e-14 * (1.0 + abs(t)):
             return FAILED, index
         if t + h > t_end:
