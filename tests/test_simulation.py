@@ -44,7 +44,7 @@ def test_error_follows_tolerance_like_a_4_5_pair() -> None:
     reference = exact(model, 60.0, times, x0[0])
     errors = []
     for rtol in (1e-5, 1e-7, 1e-9):
-        out, status = integrate(linear_rhs, x0, a, times, rtol=rtol, atol=rtol * 1e-4)
+        out, status, _ = integrate(linear_rhs, x0, a, times, rtol=rtol, atol=rtol * 1e-4)
         assert status[0] == 0
         errors.append(np.max(np.abs(out[0] - reference)))
     for coarse, fine in itertools.pairwise(errors):
@@ -74,7 +74,7 @@ def test_unstable_gear_is_reported_diverged_not_returned() -> None:
 
 def test_exhausted_step_budget_is_reported_failed() -> None:
     a = somieski().linearise(60.0).matrix.reshape(1, -1)
-    out, status = integrate(linear_rhs, np.array([[YAW, 0.0, 0.0]]), a,
+    out, status, _ = integrate(linear_rhs, np.array([[YAW, 0.0, 0.0]]), a,
                             np.linspace(0, 1.0, 11), max_steps=10)
     assert status[0] == 2 and np.isnan(out[0, -1]).all()
 
@@ -99,3 +99,24 @@ def test_simulate_rejects_bad_requests() -> None:
         simulate(somieski(), 50.0, 1.0, {"gear.yaw": 0.0})
     with pytest.raises(ParameterError, match="rolling constraint"):
         simulate(swivel(), 50.0, 1.0, {"gear.yaw": YAW})
+
+
+def test_events_locate_clearance_edges_and_keep_accuracy() -> None:
+    # A damper behind a 0.5 deg clearance switches on and off as |psi| passes it.
+    # Located events match the crossings seen in the output, and with them no step
+    # straddles a switch: at rtol 1e-6 the error against a 1e-11 reference is
+    # about 2e-5 of the amplitude, against 3e-4 when the error control alone copes.
+    model = somieski(torsional_damping=150.0).with_values(
+        {"gear.clearance_angle": math.radians(0.5)})
+    reference = simulate(model, 60.0, 0.3, {"gear.yaw": YAW}, rtol=1e-11, atol=1e-15)
+    yaw = reference.signal("gear.yaw")
+    crossings = int(np.sum(np.diff(np.sign(np.abs(yaw) - math.radians(0.5))) != 0))
+    errors = {}
+    for located in (True, False):
+        run = simulate(model, 60.0, 0.3, {"gear.yaw": YAW}, rtol=1e-6, atol=1e-10,
+                       events=located)
+        errors[located] = np.max(np.abs(run.signal("gear.yaw") - yaw))
+        if located:
+            assert abs(int(run.events) - crossings) <= 1
+    assert errors[True] < 1e-4 * YAW
+    assert errors[True] < 0.5 * errors[False]

@@ -18,6 +18,11 @@ thread slot.  A trajectory ends early with a status:
 * ``FAILED`` when the step size falls below ``1e-14 (1 + |t|)`` or
   ``max_steps`` are used up.
 
+Optional switching functions mark the discontinuities of non-smooth
+elements; a switch is located by bisection on the trial step's interpolant
+and the step is retried to end just past it, so no accepted step straddles
+one (event location, as in Hairer, Norsett & Wanner, section II.6).
+
 The right-hand side is a numba ``cfunc`` of :data:`RHS_SIGNATURE`,
 ``rhs(t, x, p, dx, n, n_p)`` with pointers to the state, the parameters and
 the derivative, writing ``dx = f(t, x; p)``; :func:`rhs_cfunc` makes one
@@ -41,6 +46,9 @@ from lgdyn.core.types import FloatArray
 RHS_SIGNATURE = types.void(types.float64, types.CPointer(types.float64),
                            types.CPointer(types.float64), types.CPointer(types.float64),
                            types.intp, types.intp)
+#: C signature of switching functions: (t, x*, p*, g*, n, n_p); it writes the
+#: ``k`` values whose sign changes mark the right-hand side's discontinuities.
+SWITCH_SIGNATURE = RHS_SIGNATURE
 
 OK, DIVERGED, FAILED = 0, 1, 2
 STATUS_NAMES = ("ok", "diverged", "failed")
@@ -66,14 +74,39 @@ def _norm(x: FloatArray) -> float:  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma: no cover
+def _hermite(theta, h, x, k1, xn, k7, out):  # pragma: no cover
+    """Cubic Hermite between (t, x, k1) and (t + h, xn, k7) at t + theta h."""
+    h00 = (1 + 2 * theta) * (1 - theta) ** 2
+    h10 = theta * (1 - theta) ** 2
+    h01 = theta * theta * (3 - 2 * theta)
+    h11 = theta * theta * (theta - 1)
+    for i in range(x.size):
+        out[i] = h00 * x[i] + h10 * h * k1[i] + h01 * xn[i] + h11 * h * k7[i]
+
+
+@numba.njit(cache=True)
+def _crossed(g_old, g_new):  # noqa: SIM110  # pragma: no cover - a loop numba compiles
+    for j in range(g_old.size):
+        if (g_old[j] < 0.0) != (g_new[j] < 0.0):
+            return True
+    return False
+
+
+@numba.njit(cache=True)
+def _one(rhs, switch, x0, p, times, rtol, atol, max_steps, limit, out, work,
+         gwork):  # pragma: no cover
     n = x0.size
+    k = gwork.shape[1]
+    g_old, g_new, g_mid = gwork[0], gwork[1], gwork[2]
+    located = False
     k1, k2, k3, k4, k5, k6, k7 = (work[0], work[1], work[2], work[3], work[4], work[5],
                                   work[6])
     x, xs, xn = work[7], work[8], work[9]
     x[:] = x0
     t = 0.0
     rhs(t, x.ctypes, p.ctypes, k1.ctypes, n, p.size)
+    if k:
+        switch(t, x.ctypes, p.ctypes, g_old.ctypes, n, p.size)
     # Initial step: Hairer, Norsett & Wanner II.4, the simple estimate.
     d0 = 0.0
     d1 = 0.0
@@ -91,6 +124,7 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma:
         out[index, :] = x0
         index += 1
     steps = 0
+    events = 0
     while index < times.size:
         if t_end - t <= 1e-13 * (1.0 + abs(t_end)):
             # Within rounding of the end: the remaining output times are this instant.
@@ -99,7 +133,7 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma:
                 index += 1
             break
         if steps >= max_steps or h < 1e-14 * (1.0 + abs(t)):
-            return FAILED, index
+            return FAILED, index, steps, events
         if t + h > t_end:
             h = t_end - t
         for i in range(n):
@@ -122,6 +156,28 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma:
             xn[i] = x[i] + h * (_B1 * k1[i] + _B3 * k3[i] + _B4 * k4[i] + _B5 * k5[i]
                                 + _B6 * k6[i])
         rhs(t + h, xn.ctypes, p.ctypes, k7.ctypes, n, p.size)
+        if k:
+            switch(t + h, xn.ctypes, p.ctypes, g_new.ctypes, n, p.size)
+            if not located and _crossed(g_old, g_new):
+                # Event location, on every trial step (a step across a switch is also
+                # one the error control would reject): bisect the step's interpolant
+                # for the first switch and retry the step to end just past it.
+                lo, hi = 0.0, 1.0
+                for _ in range(40):
+                    mid = 0.5 * (lo + hi)
+                    _hermite(mid, h, x, k1, xn, k7, xs)
+                    switch(t + mid * h, xs.ctypes, p.ctypes, g_mid.ctypes, n, p.size)
+                    if _crossed(g_old, g_mid):
+                        hi = mid
+                    else:
+                        lo = mid
+                # A switch at the very start of the step is the one just passed (the
+                # interpolant placed it a hair early): take the step as it is.
+                if hi * h > 1e-12 * (1.0 + abs(t)):
+                    h = hi * h * (1.0 + 1e-6)
+                    located = True
+                    steps += 1
+                    continue
         err = 0.0
         for i in range(n):
             e = h * (_E1 * k1[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i]
@@ -132,47 +188,48 @@ def _one(rhs, x0, p, times, rtol, atol, max_steps, limit, out, work):  # pragma:
         steps += 1
         if not math.isfinite(err):
             if not math.isfinite(_norm(xn)) and h < 1e-6 * (1.0 + abs(t)):
-                return DIVERGED, index
+                return DIVERGED, index, steps, events
             h *= 0.2
             continue
         if err <= 1.0:
+            located = False
             t_new = t + h
             while index < times.size and times[index] <= t_new:
-                # Cubic Hermite between (t, x, k1) and (t_new, xn, k7).
-                theta = (times[index] - t) / h
-                h00 = (1 + 2 * theta) * (1 - theta) ** 2
-                h10 = theta * (1 - theta) ** 2
-                h01 = theta * theta * (3 - 2 * theta)
-                h11 = theta * theta * (theta - 1)
-                for i in range(n):
-                    out[index, i] = (h00 * x[i] + h10 * h * k1[i] + h01 * xn[i]
-                                     + h11 * h * k7[i])
+                _hermite((times[index] - t) / h, h, x, k1, xn, k7, out[index])
                 index += 1
             t = t_new
             x[:] = xn
             k1[:] = k7
+            if k:
+                if _crossed(g_old, g_new):
+                    events += 1  # a switch passed at the end of a located step
+                g_old[:] = g_new
             size = _norm(x)
             if not (size <= limit):
-                return DIVERGED, index
+                return DIVERGED, index, steps, events
             factor = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.2))
         else:
             factor = max(0.2, 0.9 * err ** -0.2)
+            located = False
         h *= factor
-    return OK, index
+    return OK, index, steps, events
 
 
 @numba.njit(cache=True, parallel=True)
-def _batch(rhs, x0, params, times, rtol, atol, max_steps, limits, out,
-           status):  # pragma: no cover
+def _batch(rhs, switch, switch_count, x0, params, times, rtol, atol, max_steps, limits, out,
+           status, counts):  # pragma: no cover
     count, n = x0.shape
     for b in numba.prange(count):
         work = np.empty((10, n))
-        code, reached = _one(rhs, x0[b], params[b], times, rtol, atol, max_steps,
-                             limits[b], out[b], work)
+        gwork = np.empty((3, switch_count))
+        code, reached, steps, events = _one(rhs, switch, x0[b], params[b], times, rtol, atol,
+                                            max_steps, limits[b], out[b], work, gwork)
         for j in range(reached, times.size):
             for i in range(n):
                 out[b, j, i] = np.nan
         status[b] = code
+        counts[b, 0] = steps
+        counts[b, 1] = events
 
 
 def integrate(
@@ -185,7 +242,9 @@ def integrate(
     atol: float = 1e-12,
     max_steps: int = 2_000_000,
     divergence_norm: FloatArray | float = np.inf,
-) -> tuple[FloatArray, np.ndarray]:
+    switches: object = None,
+    switch_count: int = 0,
+) -> tuple[FloatArray, np.ndarray, np.ndarray]:
     """Integrate a batch of trajectories of ``x' = rhs(t, x; p)``.
 
     Parameters
@@ -205,12 +264,18 @@ def integrate(
     divergence_norm
         Per trajectory (or for all), the state norm beyond which it is
         stopped and marked ``DIVERGED``.
+    switches, switch_count
+        Optional switching-function cfunc of :data:`SWITCH_SIGNATURE` writing
+        ``switch_count`` values.  Where one changes sign within an accepted
+        step, the crossing is located by bisection on the step's interpolant
+        and the step is redone to end just past it (event location).
 
     Returns
     -------
-    states, status
+    states, status, counts
         ``(B, T, N)`` states, NaN after a trajectory stopped; ``(B,)`` codes
-        ``OK``, ``DIVERGED`` or ``FAILED``.
+        ``OK``, ``DIVERGED`` or ``FAILED``; ``(B, 2)`` steps tried and events
+        located.
     """
     x0 = np.ascontiguousarray(initial, dtype=float)
     p = np.ascontiguousarray(params, dtype=float)
@@ -222,8 +287,11 @@ def integrate(
     out = np.empty((x0.shape[0], t.size, x0.shape[1]))
     status = np.empty(x0.shape[0], dtype=np.int64)
     limits = np.broadcast_to(np.asarray(divergence_norm, dtype=float), (x0.shape[0],)).copy()
-    _batch(rhs, x0, p, t, float(rtol), float(atol), int(max_steps), limits, out, status)
-    return out, status
+    counts = np.zeros((x0.shape[0], 2), dtype=np.int64)
+    switch = no_switches if switches is None or switch_count == 0 else switches
+    _batch(rhs, switch, int(switch_count if switches is not None else 0), x0, p, t,
+           float(rtol), float(atol), int(max_steps), limits, out, status, counts)
+    return out, status, counts
 
 
 def rhs_cfunc(function: Callable[..., None]) -> Any:
@@ -234,6 +302,11 @@ def rhs_cfunc(function: Callable[..., None]) -> Any:
                  numba.carray(dx_ptr, (n,)))  # pragma: no cover
 
     return numba.cfunc(RHS_SIGNATURE)(pointer_rhs)
+
+
+@numba.cfunc(SWITCH_SIGNATURE, cache=True)
+def no_switches(t, x_ptr, p_ptr, g_ptr, n, n_p):  # pragma: no cover
+    """No switching functions."""
 
 
 @numba.njit(cache=True)

@@ -59,6 +59,8 @@ class TimeHistory:
         ``"ok"``, ``"diverged"`` or ``"failed"`` per run, shape ``batch``.
     speed
         Forward speed of each run [m/s], shape ``batch``.
+    steps, events
+        Integration steps tried and switching events located, per run (or ``None``).
     """
 
     times: FloatArray = field(repr=False)
@@ -66,6 +68,8 @@ class TimeHistory:
     state_names: tuple[str, ...]
     status: np.ndarray = field(repr=False)
     speed: FloatArray = field(repr=False)
+    steps: np.ndarray | None = field(default=None, repr=False)
+    events: np.ndarray | None = field(default=None, repr=False)
 
     def signal(self, state: str) -> FloatArray:
         """History of one state, ``(*batch, T)``."""

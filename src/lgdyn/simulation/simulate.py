@@ -20,7 +20,12 @@ from lgdyn.core.integrate import STATUS_NAMES, integrate, linear_rhs
 from lgdyn.core.types import Value
 from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
-from lgdyn.system.dynamics import parameter_vectors, right_hand_side, supports_time_domain
+from lgdyn.system.dynamics import (
+    parameter_vectors,
+    right_hand_side,
+    supports_time_domain,
+    switching_functions,
+)
 
 
 def simulate(
@@ -34,6 +39,7 @@ def simulate(
     atol: float = 1e-12,
     growth_limit: float = 1e6,
     torque_pulse: tuple[float, float, float] | None = None,
+    events: bool = True,
 ) -> TimeHistory:
     """Simulate the gear from an initial state.
 
@@ -58,6 +64,10 @@ def simulate(
         reported as ``"diverged"``.
     torque_pulse
         ``(moment [N m], start [s], duration [s])`` of a yaw torque impulse.
+    events
+        Locate the switches of non-smooth elements (clearance and freeplay
+        edges, saturation knees, aligning cutoff) so that no step straddles
+        one; without, the error control merely shrinks steps across them.
 
     Returns
     -------
@@ -98,6 +108,9 @@ def simulate(
     times = np.linspace(0.0, float(t_end), int(samples))
     if model.dual is None and supports_time_domain(model.gear, model.tire):
         rhs = right_hand_side(model.gear, model.tire)
+        switches, switch_count = switching_functions(model.gear, model.tire)
+        if not events:
+            switches, switch_count = None, 0
         params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
                                    model.kinematics == "large_angle", pulse)
         batch = np.broadcast_shapes(batch, params.shape[:-1])
@@ -116,14 +129,16 @@ def simulate(
                 f"tire with nonlinear kernels; {model.gear.type_name!r} on "
                 f"{model.tire.type_name!r} simulates its linear model only"
             )
-        rhs = linear_rhs
+        rhs, switches, switch_count = linear_rhs, None, 0
         params = np.broadcast_to(system.matrix, (*batch, n, n)).reshape(-1, n * n)
     flat = x0.reshape(-1, n)
     norms = np.linalg.norm(flat, axis=-1)
     limits = growth_limit * np.where(norms > 0.0, norms, 1e-3)
-    states, codes = integrate(rhs, flat, params, times, rtol=rtol, atol=atol,
-                              divergence_norm=limits)
+    states, codes, counts = integrate(rhs, flat, params, times, rtol=rtol, atol=atol,
+                                      divergence_norm=limits, switches=switches,
+                                      switch_count=switch_count)
     status = np.array([STATUS_NAMES[c] for c in codes]).reshape(batch)
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), batch).copy()
     return TimeHistory(times=times, states=states.reshape(*batch, times.size, n),
-                       state_names=names, status=status, speed=speeds)
+                       state_names=names, status=status, speed=speeds,
+                       steps=counts[:, 0].reshape(batch), events=counts[:, 1].reshape(batch))

@@ -60,6 +60,30 @@ def _pointer(function: Any) -> Any:
     return rhs_cfunc(function)
 
 
+@functools.cache
+def _switches(structure_switch: Any, structure_count: int, tire_switch: Any, n: int,
+              structure_size: int) -> Any:
+    offset = 2 * n
+    tire_start = HEADER + structure_size
+
+    @numba.njit
+    def gear_switches(t: float, x: FloatArray, p: FloatArray,
+                      g: FloatArray) -> None:  # pragma: no cover
+        structure_switch(x, p[HEADER:tire_start], g, 0)
+        tire_switch(x, offset, p[tire_start:], g, structure_count)
+
+    return rhs_cfunc(gear_switches)
+
+
+def switching_functions(structure: Structure, tire: Tire) -> tuple[Any, int]:
+    """The switching-function cfunc of a structure on a tire, and how many values it writes."""
+    structure_switch, structure_count = type(structure).switch_kernel  # type: ignore[attr-defined]
+    tire_switch, tire_count = type(tire).switch_kernel  # type: ignore[attr-defined]
+    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    return (_switches(structure_switch, structure_count, tire_switch,
+                      len(structure.coordinate_names), size), structure_count + tire_count)
+
+
 def array_right_hand_side(structure: Structure, tire: Tire) -> Callable[..., None]:
     """The jitted ``rhs(t, x, p, dx)`` on arrays of a structure on a tire."""
     kinematics, dynamics = type(structure).kernels  # type: ignore[attr-defined]

@@ -103,6 +103,15 @@ def torsion_dynamics(t: float, x: FloatArray, p: FloatArray, side_force: float,
     dx[1] = (spring + damper + rub - e * side_force + aligning_moment + external) / inertia
 
 
+@numba.njit(cache=True)
+def torsion_switches(x: FloatArray, p: FloatArray, g: FloatArray,
+                     start: int) -> None:  # pragma: no cover
+    """Switching functions: the clearance edges and the freeplay edges (``|psi| - angle``)."""
+    psi = abs(x[0])
+    g[start] = psi - p[5] if p[5] > 0.0 else 1.0
+    g[start + 1] = psi - p[8] if p[8] > 0.0 else 1.0
+
+
 @STRUCTURES.register("torsion")
 @dataclass(frozen=True, kw_only=True)
 class Torsion(Structure):
@@ -167,3 +176,4 @@ class Torsion(Structure):
                        self.friction_smoothing_rate, freeplay])
 
     kernels = (torsion_kinematics, torsion_dynamics)
+    switch_kernel = (torsion_switches, 2)

@@ -142,6 +142,16 @@ def relaxation_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_
     return force, moment
 
 
+@numba.njit(cache=True)
+def relaxation_switches(x: FloatArray, offset: int, p: FloatArray, g: FloatArray,
+                        start: int) -> None:  # pragma: no cover
+    """Switching functions: the saturation knee and the aligning cutoff (``|alpha| - angle``)."""
+    w, sigma = x[offset], p[2]
+    alpha = abs(math.atan(w / sigma) if p[7] > 0.5 else w / sigma)
+    g[start] = alpha - p[5] if (p[5] > 0.0 and p[8] == 0.0) else 1.0
+    g[start + 1] = alpha - p[6] if p[6] > 0.0 else 1.0
+
+
 @TIRES.register("relaxation")
 @dataclass(frozen=True, kw_only=True)
 class Relaxation(Tire):
@@ -208,6 +218,7 @@ class Relaxation(Tire):
             raise ParameterError("saturation_angle", "belongs to the 'linear' side-force law")
 
     kernel = staticmethod(relaxation_kernel)
+    switch_kernel = (relaxation_switches, 2)
 
     def kernel_parameters(self) -> FloatArray:
         """Parameter vectors of :func:`relaxation_kernel`, shape ``(*batch, 13)``."""
