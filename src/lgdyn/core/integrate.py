@@ -85,8 +85,9 @@ def _hermite(theta, h, x, k1, xn, k7, out):  # pragma: no cover
 
 
 @numba.njit(cache=True)
-def _crossed(g_old, g_new):  # noqa: SIM110  # pragma: no cover - a loop numba compiles
-    for j in range(g_old.size):
+def _crossed(g_old, g_new):  # pragma: no cover - compiled
+    # A plain loop: numba compiles it, not a generator passed to any().
+    for j in range(g_old.size):  # noqa: SIM110
         if (g_old[j] < 0.0) != (g_new[j] < 0.0):
             return True
     return False
