@@ -125,7 +125,8 @@ def test_simulate_json_contract(tmp_path: Path, capsys) -> None:
     assert set(data) >= {"status", "frequency_hz", "peak_amplitudes", "steady_amplitude"}
     assert data["status"] == "ok"
     assert data["frequency_hz"] == pytest.approx(53.69, rel=1e-3)  # 337.34 rad/s / 2 pi
-    assert set(data["peak_amplitudes"]) == {"gear.yaw", "gear.yaw_rate", "tire.deflection"}
+    assert set(data["peak_amplitudes"]) == {"gear.yaw", "gear.yaw_rate", "tire.deflection",
+                                            "tire.side_force", "tire.aligning_moment"}
     assert 0.0 < data["steady_amplitude"]["gear.yaw"] < 3 * 3.14159 / 180
     assert nc.exists() and png.exists()
 

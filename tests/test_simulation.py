@@ -120,3 +120,25 @@ def test_events_locate_clearance_edges_and_keep_accuracy() -> None:
             assert abs(int(run.events) - crossings) <= 1
     assert errors[True] < 1e-4 * YAW
     assert errors[True] < 0.5 * errors[False]
+
+
+def test_tire_forces_of_the_history_follow_the_force_laws() -> None:
+    # Linear gear: F_y = C_Falpha w / sigma, the port model; the compiled kernel and
+    # the linear port outputs agree to rounding.
+    history = simulate(somieski(), 60.0, 0.1, {"gear.yaw": YAW})
+    w = history.signal("tire.deflection")
+    assert np.allclose(history.signal("tire.side_force"), 180000.0 * w / 0.3, rtol=1e-12)
+    ds = history.to_xarray()
+    assert ds["side_force"].attrs["units"] == "N"
+    # Saturated tire: the side force never exceeds C_Falpha * delta.
+    from pathlib import Path
+
+    from lgdyn.io import load_config
+
+    model = load_config(Path(__file__).resolve().parents[1] / "examples"
+                        / "somieski_nlg_nonlinear.toml").model.with_values(
+        {"gear.torsional_damping": 0.0})
+    history = simulate(model, 60.0, 1.0, {"gear.yaw": math.radians(1.0)})
+    limit = 180000.0 * math.radians(5.0)
+    assert np.max(np.abs(history.signal("tire.side_force"))) <= limit * (1 + 1e-12)
+    assert np.max(np.abs(history.signal("tire.side_force"))) > 0.99 * limit

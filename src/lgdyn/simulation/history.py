@@ -61,7 +61,12 @@ class TimeHistory:
         Forward speed of each run [m/s], shape ``batch``.
     steps, events
         Integration steps tried and switching events located, per run (or ``None``).
+    forces
+        Tire side force [N] and aligning moment [N m] on the gear, ``(*batch, T, 2)``.
     """
+
+    #: Names of the two force outputs, by their index in ``forces``.
+    FORCE_NAMES = ("tire.side_force", "tire.aligning_moment")
 
     times: FloatArray = field(repr=False)
     states: FloatArray = field(repr=False)
@@ -70,9 +75,12 @@ class TimeHistory:
     speed: FloatArray = field(repr=False)
     steps: np.ndarray | None = field(default=None, repr=False)
     events: np.ndarray | None = field(default=None, repr=False)
+    forces: FloatArray | None = field(default=None, repr=False)
 
     def signal(self, state: str) -> FloatArray:
-        """History of one state, ``(*batch, T)``."""
+        """History of one state or force output, ``(*batch, T)``."""
+        if self.forces is not None and state in self.FORCE_NAMES:
+            return self.forces[..., self.FORCE_NAMES.index(state)]
         if state not in self.state_names:
             raise ParameterError(state, f"no such state; states: {', '.join(self.state_names)}")
         return self.states[..., self.state_names.index(state)]
@@ -93,17 +101,18 @@ class TimeHistory:
         if self.status.size != 1:
             raise ValueError("to_dict describes one run; index the batch first")
         tail = self.times >= 0.9 * self.times[-1]
-        peaks = {name: self.peak_amplitudes(name)[0].tolist() for name in self.state_names}
+        names = self.state_names + (self.FORCE_NAMES if self.forces is not None else ())
+        peaks = {name: self.peak_amplitudes(name)[0].tolist() for name in names}
         times, _ = extrema(self.signal(oscillating_state).reshape(-1), self.times)
         frequency = None
         if times.size >= 3:
             frequency = float(1.0 / (2.0 * np.mean(np.diff(times))))
         steady = {}
-        for name in self.state_names:
+        for name in names:
             values = self.signal(name).reshape(-1)[tail]
             steady[name] = float(np.max(np.abs(values))) if np.all(np.isfinite(values)) else None
         stable = {}
-        for name in self.state_names:
+        for name in names:
             amplitudes = self.peak_amplitudes(name)[0]
             stable[name] = (float(np.mean(amplitudes[[16, 18, 20]])) if amplitudes.size > 20
                             else None)
@@ -119,13 +128,18 @@ class TimeHistory:
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``run``, ``time`` and ``state``."""
         runs = self.status.size
+        variables: dict[str, Any] = {
+            "state_value": (("run", "time", "state"),
+                            self.states.reshape(runs, self.times.size, -1)),
+            "status": ("run", self.status.reshape(-1).astype(str)),
+            "speed": ("run", self.speed.reshape(-1), {"units": "m/s"}),
+        }
+        if self.forces is not None:
+            forces = self.forces.reshape(runs, self.times.size, 2)
+            variables["side_force"] = (("run", "time"), forces[..., 0], {"units": "N"})
+            variables["aligning_moment"] = (("run", "time"), forces[..., 1], {"units": "N*m"})
         return xr.Dataset(
-            {
-                "state_value": (("run", "time", "state"),
-                                self.states.reshape(runs, self.times.size, -1)),
-                "status": ("run", self.status.reshape(-1).astype(str)),
-                "speed": ("run", self.speed.reshape(-1), {"units": "m/s"}),
-            },
+            variables,
             coords={"time": ("time", self.times, {"units": "s"}),
                     "state": list(self.state_names), "run": np.arange(runs)},
             attrs={"note": "state units: m, rad, m/s, rad/s by state name (SI)"},

@@ -20,11 +20,13 @@ from lgdyn.core.integrate import STATUS_NAMES, integrate, linear_rhs
 from lgdyn.core.types import Value
 from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
+from lgdyn.system.assembly import port_outputs
 from lgdyn.system.dynamics import (
     parameter_vectors,
     right_hand_side,
     supports_time_domain,
     switching_functions,
+    tire_outputs,
 )
 
 
@@ -138,7 +140,14 @@ def simulate(
                                       divergence_norm=limits, switches=switches,
                                       switch_count=switch_count)
     status = np.array([STATUS_NAMES[c] for c in codes]).reshape(batch)
+    if rhs is linear_rhs:
+        forces = port_outputs(model, np.asarray(speed, dtype=float),
+                              states.reshape(*batch, times.size, n))
+    else:
+        forces = tire_outputs(model.gear, model.tire, states, params).reshape(
+            *batch, times.size, 2)
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), batch).copy()
     return TimeHistory(times=times, states=states.reshape(*batch, times.size, n),
                        state_names=names, status=status, speed=speeds,
-                       steps=counts[:, 0].reshape(batch), events=counts[:, 1].reshape(batch))
+                       steps=counts[:, 0].reshape(batch), events=counts[:, 1].reshape(batch),
+                       forces=np.broadcast_to(forces, (*batch, times.size, 2)).copy())

@@ -153,6 +153,23 @@ def assemble(structure: Structure, tire: Tire, speed: Value,
     )
 
 
+def port_outputs(model: GearModel, speed: Value, states: FloatArray) -> FloatArray:
+    """Side force [N] and aligning moment [N m] of the linear port model, ``(*batch, T, 2)``.
+
+    ``states`` is ``(*batch, T, N)``; with dual wheels the forces of both tires
+    and the corotation moment are summed, as they act on the gear.
+    """
+    sm = model.gear.matrices()
+    tp = combine_ports([c.ports(speed) for _, c in port_components(model.tire, model.dual)])
+    n = sm.mass.shape[-1]
+    q, rates, z = states[..., :n], states[..., n : 2 * n], states[..., 2 * n :]
+    contact, yaw = sm.contact[..., None, :], sm.yaw[..., None, :]
+    u = np.stack([(q * contact).sum(-1), (rates * contact).sum(-1), (q * yaw).sum(-1),
+                  (rates * yaw).sum(-1)], axis=-1)
+    c, d = tp.c[..., None, :, :], tp.d[..., None, :, :]
+    return (c @ z[..., None])[..., 0] + (d @ u[..., None])[..., 0]
+
+
 def state_names(structure: Structure, tire: Tire,
                 dual: DualWheels | None = None) -> tuple[str, ...]:
     """Names ``component.state`` of the assembled states, in the order of ``x``."""

@@ -56,6 +56,45 @@ def _compose(kinematics: Any, dynamics: Any, tire_kernel: Any, n: int, structure
 
 
 @functools.cache
+def _outputs(kinematics: Any, tire_kernel: Any, n: int, structure_size: int) -> Any:
+    offset = 2 * n
+    tire_start = HEADER + structure_size
+
+    @numba.njit
+    def gear_outputs(states: FloatArray, params: FloatArray,
+                     out: FloatArray) -> None:  # pragma: no cover
+        scratch = np.empty(states.shape[2])
+        for b in range(states.shape[0]):
+            p = params[b]
+            ps, pt = p[HEADER:tire_start], p[tire_start:]
+            for j in range(states.shape[1]):
+                x = states[b, j]
+                if not np.isfinite(x[0]):
+                    out[b, j, 0] = np.nan
+                    out[b, j, 1] = np.nan
+                    continue
+                y_c, dy_c, dx_c, psi, rate = kinematics(x, ps, p[0], p[1] > 0.5)
+                force, moment = tire_kernel(x, offset, pt, y_c, dy_c, dx_c, psi, rate, p[0],
+                                            p[1] > 0.5, scratch)
+                out[b, j, 0] = force
+                out[b, j, 1] = moment
+
+    return gear_outputs
+
+
+def tire_outputs(structure: Structure, tire: Tire, states: FloatArray,
+                 params: FloatArray) -> FloatArray:
+    """Side force [N] and aligning moment [N m] of the nonlinear tire, ``(B, T, 2)``."""
+    kinematics, _ = type(structure).kernels  # type: ignore[attr-defined]
+    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    function = _outputs(kinematics, type(tire).kernel,  # type: ignore[attr-defined]
+                        len(structure.coordinate_names), size)
+    out = np.empty((*states.shape[:2], 2))
+    function(np.ascontiguousarray(states), np.ascontiguousarray(params), out)
+    return out
+
+
+@functools.cache
 def _pointer(function: Any) -> Any:
     return rhs_cfunc(function)
 
