@@ -50,7 +50,7 @@ def _compose(kinematics: Any, dynamics: Any, tire_kernel: Any, n: int, structure
         pt = p[tire_start:]
         y_c, dy_c, dx_c, psi, rate = kinematics(x, ps, speed, large)
         force, moment = tire_kernel(x, offset, pt, y_c, dy_c, dx_c, psi, rate, speed, large, dx)
-        dynamics(t, x, ps, force, moment, external, dx)
+        dynamics(t, x, ps, force, moment, external, large, dx)
 
     return gear_rhs
 

@@ -15,19 +15,32 @@ The viscous dampers ``d_y`` and ``d_psi`` are the optional additions that
 make this also seed 002's model (Esmailzadeh & Farzaneh 1999: strut spring
 and damper, trail, CG at a/b, rotational shimmy damper); see
 ``docs/models.md``.
+
+In the time domain (large-angle kinematics) the contact centre lies at
+``(-a_R cos psi, y - a_R sin psi)`` from G's forward position and the CG at
+``a_M`` behind G; Lagrange's equations with G driven forward at ``V`` give
+
+    m y'' - m a_M cos(psi) psi''            = F_y cos(psi) - m a_M sin(psi) psi'^2 + Q_y
+    -m a_M cos(psi) y'' + m (a_M^2 + i_M^2) psi'' = -a_R F_y + M_z + Q_psi
+
+with the side force ``F_y`` normal to the wheel plane and the springs and
+dampers in ``Q``; for small angles they are the equations above.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from lgdyn.components.base import Structure, StructureMatrices
 from lgdyn.components.catalogue import STRUCTURES
+from lgdyn.components.nonlinear.steering import freeplay_moment
 from lgdyn.components.parameters import Bound, parameter
 from lgdyn.core.batch import matrix, vector
-from lgdyn.core.types import Value
+from lgdyn.core.types import FloatArray, Value
 
 
 def swivel_matrices(
@@ -75,6 +88,51 @@ def swivel_matrices(
     )
 
 
+@numba.njit(cache=True)
+def swivel_kinematics(x: FloatArray, p: FloatArray, speed: float,
+                      large: bool) -> tuple[float, float, float, float, float]:  # pragma: no cover
+    """Port inputs ``(y_c, dy_c/dt, dx_c/dt, psi, psi')`` of the swivelling wheel."""
+    y, psi, dy, rate = x[0], x[1], x[2], x[3]
+    caster = p[3]
+    if large:
+        return (y - caster * math.sin(psi), dy - caster * math.cos(psi) * rate,
+                speed + caster * math.sin(psi) * rate, psi, rate)
+    return y - caster * psi, dy - caster * rate, speed, psi, rate
+
+
+@numba.njit(cache=True)
+def swivel_dynamics(t: float, x: FloatArray, p: FloatArray, side_force: float,
+                    aligning_moment: float, external: float, large: bool,
+                    dx: FloatArray) -> None:  # pragma: no cover
+    """Accelerations of the swivelling wheel (and the main gear); see the module docstring.
+
+    Parameter layout of :meth:`Swivel.kernel_parameters`: ``m, i_M, a_M, a_R, c_y,
+    c_psi, d_y, d_psi, k_ypsi, delta_f``; the coupling ``k_ypsi`` and the freeplay
+    ``delta_f`` of the yaw spring are the main gear's.
+    """
+    y, psi, dy, rate = x[0], x[1], x[2], x[3]
+    m, i, a_m, a_r, c_y, c_psi, d_y, d_psi, coupling, freeplay = (
+        p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9])
+    cos, sin = (math.cos(psi), math.sin(psi)) if large else (1.0, 0.0)
+    force_y = side_force * cos - m * a_m * sin * rate * rate - c_y * y - d_y * dy - coupling * psi
+    moment = (-a_r * side_force + aligning_moment + freeplay_moment(psi, c_psi, freeplay)
+              - d_psi * rate - coupling * y + external)
+    m11, m12, m22 = m, -m * a_m * cos, m * (a_m * a_m + i * i)
+    det = m11 * m22 - m12 * m12
+    dx[0] = dy
+    dx[1] = rate
+    dx[2] = (m22 * force_y - m12 * moment) / det
+    dx[3] = (m11 * moment - m12 * force_y) / det
+
+
+@numba.njit(cache=True)
+def swivel_switches(x: FloatArray, p: FloatArray, g: FloatArray,
+                    start: int) -> None:  # pragma: no cover
+    """Switching functions: the freeplay edges of the yaw spring."""
+    g[start] = abs(x[1]) - p[9] if p[9] > 0.0 else 1.0
+    g[start + 1] = 1.0
+
+
 @STRUCTURES.register("swivel")
 @dataclass(frozen=True, kw_only=True)
 class Swivel(Structure):
@@ -109,3 +167,62 @@ class Swivel(Structure):
             self.mass, self.radius_of_gyration, self.cg_offset, self.caster,
             self.lateral_stiffness, self.yaw_stiffness, self.lateral_damping, self.yaw_damping,
         )
+
+    def kernel_parameters(self) -> FloatArray:
+        """Parameter vectors of :func:`swivel_dynamics`, shape ``(*batch, 10)``."""
+        return vector([self.mass, self.radius_of_gyration, self.cg_offset, self.caster,
+                       self.lateral_stiffness, self.yaw_stiffness, self.lateral_damping,
+                       self.yaw_damping, 0.0, 0.0])
+
+    kernels = (swivel_kinematics, swivel_dynamics)
+    switch_kernel = (swivel_switches, 2)
+
+
+@STRUCTURES.register("main_gear")
+@dataclass(frozen=True, kw_only=True)
+class MainGear(Swivel):
+    """Main gear: strut bending and torque-link twist, coupled, with freeplay (seed 000).
+
+    The swivelling-wheel equations with G at the strut's lateral flexibility
+    and the yaw spring as the torque link: ``lateral_stiffness`` is the strut's
+    lateral bending stiffness at the axle, ``yaw_stiffness`` the torque link's
+    torsional stiffness, ``yaw_damping`` an optional torque-arm damper, and
+    ``caster`` the mechanical trail (negative: forward trail, one of seed 000's
+    MLG shimmy fixes).  ``twist_coupling`` ``k_ypsi`` [N/rad] couples side load
+    and twist through a symmetric stiffness term, as a side brace attached to
+    the forward part of the strut does (seed 000, main landing gear shimmy);
+    ``torque_link_freeplay`` is a dead zone in the torque link.
+    """
+
+    twist_coupling: Value = parameter(
+        "N/rad", "lateral-twist coupling stiffness of the strut and side brace",
+        bound=Bound.SIGNED, symbol="k_ypsi", default=0.0,
+    )
+    torque_link_freeplay: Value | None = parameter(
+        "rad", "half-width of the freeplay in the torque link", symbol="delta_f",
+        optional=True,
+    )
+
+    nonlinear_settings = ("torque_link_freeplay",)
+
+    def matrices(self) -> StructureMatrices:
+        """Linear matrices with the coupling; a torque link in freeplay has no stiffness at rest."""
+        yaw = self.yaw_stiffness
+        if self.torque_link_freeplay is not None:
+            yaw = np.where(np.asarray(self.torque_link_freeplay) > 0.0, 0.0, yaw)
+        base = swivel_matrices(
+            self.mass, self.radius_of_gyration, self.cg_offset, self.caster,
+            self.lateral_stiffness, yaw, self.lateral_damping, self.yaw_damping,
+        )
+        coupling = np.asarray(self.twist_coupling)
+        zero = np.zeros(np.shape(coupling))
+        stiffness = base.stiffness + matrix([[zero, coupling], [coupling, zero]])
+        return StructureMatrices(mass=base.mass, damping=base.damping, stiffness=stiffness,
+                                 contact=base.contact, yaw=base.yaw)
+
+    def kernel_parameters(self) -> FloatArray:
+        """Parameter vectors of :func:`swivel_dynamics`, shape ``(*batch, 10)``."""
+        freeplay = 0.0 if self.torque_link_freeplay is None else self.torque_link_freeplay
+        return vector([self.mass, self.radius_of_gyration, self.cg_offset, self.caster,
+                       self.lateral_stiffness, self.yaw_stiffness, self.lateral_damping,
+                       self.yaw_damping, self.twist_coupling, freeplay])

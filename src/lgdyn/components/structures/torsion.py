@@ -86,7 +86,7 @@ def torsion_kinematics(x: FloatArray, p: FloatArray, speed: float,
 
 @numba.njit(cache=True)
 def torsion_dynamics(t: float, x: FloatArray, p: FloatArray, side_force: float,
-                     aligning_moment: float, external: float,
+                     aligning_moment: float, external: float, large: bool,
                      dx: FloatArray) -> None:  # pragma: no cover
     """``(psi', psi'')`` of the torsion gear.
 
