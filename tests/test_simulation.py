@@ -142,3 +142,23 @@ def test_tire_forces_of_the_history_follow_the_force_laws() -> None:
     limit = 180000.0 * math.radians(5.0)
     assert np.max(np.abs(history.signal("tire.side_force"))) <= limit * (1 + 1e-12)
     assert np.max(np.abs(history.signal("tire.side_force"))) > 0.99 * limit
+
+
+def test_runway_profile_forces_the_gear_at_v_over_wavelength() -> None:
+    # A lateral unevenness of wavelength 3 m run over at 30 m/s forces at 10 Hz,
+    # away from the 50 Hz shimmy mode; the damped gear settles into a forced
+    # oscillation at that frequency whose amplitude is linear in the unevenness.
+    wavelength, speed = 3.0, 30.0
+    distance = np.linspace(0.0, 60.0, 6001)
+    amplitudes = []
+    for depth in (1e-3, 2e-3):
+        profile = (distance, depth * np.sin(2 * np.pi * distance / wavelength))
+        history = simulate(somieski(), speed, 1.5, {}, runway_profile=profile)
+        assert history.status == "ok"
+        late = history.times > 0.5
+        times, values = extrema(history.signal("gear.yaw")[late], history.times[late])
+        assert 1.0 / (2 * np.mean(np.diff(times))) == pytest.approx(speed / wavelength, rel=1e-3)
+        amplitudes.append(np.mean(np.abs(values)))
+    assert amplitudes[1] / amplitudes[0] == pytest.approx(2.0, rel=1e-6)
+    with pytest.raises(ParameterError, match="runway_profile"):
+        simulate(somieski(), speed, 1.0, {}, runway_profile=(distance[::-1], distance))

@@ -17,7 +17,7 @@ import numpy as np
 
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.integrate import STATUS_NAMES, integrate, linear_rhs
-from lgdyn.core.types import Value
+from lgdyn.core.types import FloatArray, Value
 from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
 from lgdyn.system.assembly import port_outputs
@@ -42,6 +42,7 @@ def simulate(
     growth_limit: float = 1e6,
     torque_pulse: tuple[float, float, float] | None = None,
     events: bool = True,
+    runway_profile: tuple[FloatArray, FloatArray] | None = None,
 ) -> TimeHistory:
     """Simulate the gear from an initial state.
 
@@ -66,6 +67,10 @@ def simulate(
         reported as ``"diverged"``.
     torque_pulse
         ``(moment [N m], start [s], duration [s])`` of a yaw torque impulse.
+    runway_profile
+        ``(distance [m], lateral offset [m])`` of the runway's lateral
+        unevenness, distances increasing from 0; it is resampled evenly at its
+        smallest spacing and run over at the forward speed.
     events
         Locate the switches of non-smooth elements (clearance and freeplay
         edges, saturation knees, aligning cutoff) so that no step straddles
@@ -104,7 +109,7 @@ def simulate(
     pulse = (0.0, 0.0, 0.0) if torque_pulse is None else tuple(map(float, torque_pulse))
     if len(pulse) != 3 or not all(np.isfinite(pulse)) or pulse[1] < 0.0 or pulse[2] < 0.0:
         raise ParameterError("torque_pulse", "give (moment N*m, start >= 0 s, duration >= 0 s)")
-    if not np.any(x0) and pulse[0] * pulse[2] == 0.0:
+    if not np.any(x0) and pulse[0] * pulse[2] == 0.0 and runway_profile is None:
         raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg, "
                                         "or a torque pulse")
     times = np.linspace(0.0, float(t_end), int(samples))
@@ -114,7 +119,8 @@ def simulate(
         if not events:
             switches, switch_count = None, 0
         params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
-                                   model.kinematics == "large_angle", pulse)
+                                   model.kinematics == "large_angle", pulse,
+                                   _profile(runway_profile))
         batch = np.broadcast_shapes(batch, params.shape[:-1])
         x0 = np.broadcast_to(x0, (*batch, n))
         params = np.broadcast_to(params, (*batch, params.shape[-1])).reshape(-1, params.shape[-1])
@@ -125,9 +131,11 @@ def simulate(
                 settings[0], "this nonlinear setting needs the single-wheel torsion gear on "
                 "the relaxation tire in the time domain; this model simulates linearly only"
             )
-        if model.kinematics != "small_angle" or torque_pulse is not None:
+        if (model.kinematics != "small_angle" or torque_pulse is not None
+                or runway_profile is not None):
             raise ParameterError(
-                "run.kinematics", f"large-angle kinematics and torque pulses need a gear and "
+                "run.kinematics", f"large-angle kinematics, torque pulses and runway profiles "
+                f"need a gear and "
                 f"tire with nonlinear kernels; {model.gear.type_name!r} on "
                 f"{model.tire.type_name!r} simulates its linear model only"
             )
@@ -151,3 +159,21 @@ def simulate(
                        state_names=names, status=status, speed=speeds,
                        steps=counts[:, 0].reshape(batch), events=counts[:, 1].reshape(batch),
                        forces=np.broadcast_to(forces, (*batch, times.size, 2)).copy())
+
+
+def _profile(profile: tuple[FloatArray, FloatArray] | None) -> FloatArray | None:
+    """``(ds, y_r...)`` on an even grid, from ``(distance, offset)`` samples."""
+    if profile is None:
+        return None
+    distance, offset = (np.asarray(v, dtype=float) for v in profile)
+    if (distance.ndim != 1 or distance.shape != offset.shape or distance.size < 2
+            or not np.all(np.isfinite(distance)) or not np.all(np.isfinite(offset))
+            or distance[0] != 0.0 or np.any(np.diff(distance) <= 0.0)):
+        raise ParameterError("runway_profile", "give increasing distances from 0 m and as "
+                                               "many finite lateral offsets")
+    spacing = float(np.min(np.diff(distance)))
+    count = int(np.floor(distance[-1] / spacing)) + 1
+    if count > 1_000_000:
+        raise ParameterError("runway_profile", "over a million samples at its finest spacing")
+    grid = np.arange(count) * spacing
+    return np.concatenate([[spacing], np.interp(grid, distance, offset)])
