@@ -25,6 +25,8 @@ import dataclasses
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
+
 from lgdyn.components.parameters import OptionSpec, ParameterSpec, options_of, specs_of, validate
 from lgdyn.core.types import FloatArray, Value
 
@@ -57,8 +59,12 @@ class Component:
     def nonlinear_in_use(self) -> list[str]:
         """Names of the nonlinear settings that differ from their linear defaults."""
         defaults = {f.name: f.default for f in dataclasses.fields(self)}  # type: ignore[arg-type]
-        return [name for name in self.nonlinear_settings
-                if getattr(self, name) is not None and getattr(self, name) != defaults[name]]
+        used = []
+        for name in self.nonlinear_settings:
+            value = getattr(self, name)
+            if value is not None and np.any(np.asarray(value) != defaults[name]):
+                used.append(name)
+        return used
 
     @classmethod
     def option_specs(cls) -> dict[str, OptionSpec]:
