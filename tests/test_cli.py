@@ -138,3 +138,12 @@ def test_critical_damping_decay_method(capsys) -> None:
     assert [p["status"] for p in data["points"]] == ["found", "found"]
     assert main(["critical-damping", NLG, "--param", "gear.torsional_damping", "--speeds",
                  "20:60:2", "--method", "decay", "--initial", "gear.bogus=1"]) == 2
+
+
+def test_every_example_loads_and_solves() -> None:
+    from lgdyn import eigen_analysis
+    from lgdyn.io import load_config
+
+    for path in sorted(EXAMPLES.glob("*.toml")):
+        config = load_config(path)
+        assert eigen_analysis(config.model, config.speed or 10.0).eigenvalues.size > 0, path
