@@ -58,3 +58,83 @@ def moreland_from_relaxation(
         "torsional_stiffness": aligning_stiffness,
         "torsional_damping": 0.0,
     }
+
+
+def relaxation_from_moreland(
+    lateral_stiffness: Value, yaw_coefficient: Value, torsional_stiffness: Value,
+    half_contact_length: Value,
+) -> dict[str, Value]:
+    """Relaxation parameters equivalent to a Moreland tire: the inverse of eqs 20-21.
+
+    ``C_Falpha = 1/C``, ``sigma = C_Falpha / K_1``, ``C_Malpha = mu_1``; the
+    half contact length is not part of Moreland's model and must be given.
+    The yaw time constant has no counterpart (eq 21 ties it to the tire's
+    lateral damping, which the relaxation model leaves out).
+    """
+    cornering = 1.0 / yaw_coefficient
+    return {
+        "cornering_stiffness": cornering,
+        "relaxation_length": cornering / lateral_stiffness,
+        "aligning_stiffness": torsional_stiffness,
+        "half_contact_length": half_contact_length,
+    }
+
+
+def vsd_cornering_stiffness(lateral_stiffness: Value, relaxation_length: Value,
+                            half_contact_length: Value, decay_constant: Value = 1.0) -> Value:
+    """Cornering stiffness of the von Schlippe-Dietrich tire, ``1/C`` of seed 000 eq 20 [N/rad].
+
+    With ``C_lambda = a_1/L`` (eq 4), ``1/C = K_1 (1 + h C_lambda)/C_lambda = K_1 (L/a_1 + h)``.
+    """
+    return lateral_stiffness * (relaxation_length / decay_constant + half_contact_length)
+
+
+def string_stiffnesses(foundation_stiffness: Value, relaxation_length: Value,
+                       half_contact_length: Value) -> dict[str, Value]:
+    """Steady stiffnesses of the stretched string on an elastic foundation (seed 003, sec. 3).
+
+    From the soil reactions of seed 003 eqs 3.5-3.6 with ``L = sqrt(S/c_B)``:
+    the transition curves carry ``c_B L`` times the end deflections, at the arm
+    ``h + L`` for the moment.  For a contact line of length ``2h``:
+
+    * pure lateral deflection ``v``: ``K_1 = 2 c_B (L + h)``;
+    * steady slip ``alpha`` (no sliding, the line straight at ``alpha`` from the
+      leading point, whose deflection is ``L alpha``):
+      ``C_Falpha = 2 c_B (L + h)^2`` and the restoring
+      ``C_Malpha = 2 c_B h (L^2 + h L + h^2/3)``;
+    * pure twist ``gamma`` of the contact line about its centre: the same
+      ``2 c_B h (L^2 + h L + h^2/3)`` (torsional stiffness).
+
+    Parameters
+    ----------
+    foundation_stiffness
+        ``c_B`` [N/m^2].
+    relaxation_length
+        ``L`` [m].
+    half_contact_length
+        ``h`` [m].
+    """
+    c, length, h = foundation_stiffness, relaxation_length, half_contact_length
+    moment = 2.0 * c * h * (length**2 + h * length + h**2 / 3.0)
+    return {
+        "lateral_stiffness": 2.0 * c * (length + h),
+        "cornering_stiffness": 2.0 * c * (length + h) ** 2,
+        "aligning_stiffness": moment,
+        "torsional_stiffness": moment,
+    }
+
+
+def rolling_radius_estimate(unloaded_radius: Value, vertical_deflection: Value) -> Value:
+    """Seed 000 (brake whirl): the undeflected radius less a third of the deflection [m]."""
+    return unloaded_radius - vertical_deflection / 3.0
+
+
+def radial_stiffness_estimate(fore_aft_stiffness: Value, vertical_stiffness: Value) -> Value:
+    """Seed 000 (brake whirl): ``K_r``, the average of fore-aft and vertical stiffness [N/m]."""
+    return 0.5 * (fore_aft_stiffness + vertical_stiffness)
+
+
+#: Seed 000 (brake whirl): loss factor of typical aircraft tires [-].
+TIRE_LOSS_FACTOR = 0.15
+#: Seed 000 (brake whirl): share of the tire's mass that moves with the wheel (bead area).
+BEAD_MASS_FRACTION = 0.30

@@ -1,0 +1,57 @@
+"""Tire parameter conversions and seed 000's estimates."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from lgdyn.components.tires import conversion as cv
+
+
+def test_string_stiffnesses_against_quadrature_of_eqs_3_5_and_3_6() -> None:
+    # Independent check: integrate seed 003's soil reactions numerically for the
+    # steady contact lines, with the transition curves' contributions of eqs 3.5-3.6.
+    c, length, h = 4.0e5, 0.35, 0.12
+    result = cv.string_stiffnesses(c, length, h)
+
+    def reactions(eta):  # eta(xi) on 0 <= xi <= 2h, xi = 0 at the rear
+        force = c * length * (eta(2 * h) + eta(0.0)) + c * quad(eta, 0.0, 2 * h)[0]
+        moment = (c * length * (h + length) * (eta(2 * h) - eta(0.0))
+                  + c * quad(lambda x: eta(x) * (x - h), 0.0, 2 * h)[0])
+        return force, moment
+
+    force, _ = reactions(lambda x: 1.0)  # unit lateral deflection
+    assert result["lateral_stiffness"] == pytest.approx(force, rel=1e-12)
+    alpha = 1e-3  # steady slip: leading point (xi = 2h) at L alpha, line at slope alpha
+    force, moment = reactions(lambda x: length * alpha + (2 * h - x) * alpha)
+    assert result["cornering_stiffness"] == pytest.approx(force / alpha, rel=1e-12)
+    assert result["aligning_stiffness"] == pytest.approx(-moment / alpha, rel=1e-12)
+    gamma = 1e-3  # twist about the centre
+    _, moment = reactions(lambda x: (x - h) * gamma)
+    assert result["torsional_stiffness"] == pytest.approx(moment / gamma, rel=1e-12)
+
+
+def test_string_cornering_matches_seed000_eq20() -> None:
+    c, length, h = 4.0e5, 0.35, 0.12
+    s = cv.string_stiffnesses(c, length, h)
+    assert cv.vsd_cornering_stiffness(s["lateral_stiffness"], length, h) == pytest.approx(
+        s["cornering_stiffness"], rel=1e-12)
+
+
+def test_moreland_relaxation_round_trip() -> None:
+    moreland = cv.moreland_from_relaxation(1.8e5, 0.3, 0.1, 1.8e4, 5.0)
+    back = cv.relaxation_from_moreland(moreland["lateral_stiffness"],
+                                       moreland["yaw_coefficient"],
+                                       moreland["torsional_stiffness"], 0.1)
+    assert back["cornering_stiffness"] == pytest.approx(1.8e5, rel=1e-12)
+    assert back["relaxation_length"] == pytest.approx(0.3, rel=1e-12)
+    assert back["aligning_stiffness"] == pytest.approx(1.8e4, rel=1e-12)
+    assert moreland["yaw_time_constant"] == pytest.approx(5.0 / (1.8e5 / 0.3), rel=1e-12)
+
+
+def test_seed000_estimates() -> None:
+    assert cv.rolling_radius_estimate(0.6, 0.09) == pytest.approx(0.57)
+    assert cv.radial_stiffness_estimate(1e6, 3e6) == pytest.approx(2e6)
+    assert cv.TIRE_LOSS_FACTOR == 0.15 and cv.BEAD_MASS_FRACTION == 0.30
+    assert np.allclose(cv.rolling_radius_estimate(np.array([0.6, 0.5]), 0.03), [0.59, 0.49])
