@@ -121,6 +121,8 @@ class Tire(Component):
     state_names: ClassVar[tuple[str, ...]] = ()
     #: SI unit of each state.
     state_units: ClassVar[tuple[str, ...]] = ()
+    #: Whether the tire imposes a rolling constraint (the rigid wheel) rather than a force law.
+    rolling_constraint: ClassVar[bool] = False
 
     def ports(self, speed: Value) -> TirePorts:
         """Linear port model at forward speed ``speed`` [m/s]."""

@@ -110,7 +110,7 @@ def port_components(tire: Tire, dual: DualWheels | None) -> list[tuple[str, Tire
     """
     if dual is None:
         return [("tire", tire)]
-    if tire.state_names:
+    if not tire.rolling_constraint:
         return [("tire_right", tire), ("tire_left", tire), ("dual_wheels", dual)]
     return [("tire", tire), ("dual_wheels", dual)]
 

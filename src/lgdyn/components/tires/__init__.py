@@ -3,12 +3,15 @@
 from lgdyn.components.tires.moreland import Moreland, moreland_ports
 from lgdyn.components.tires.relaxation import Relaxation, relaxation_ports
 from lgdyn.components.tires.rigid import Rigid, rigid_ports
+from lgdyn.components.tires.slip import Slip, slip_ports
 
 __all__ = [
     "Moreland",
     "Relaxation",
     "Rigid",
+    "Slip",
     "moreland_ports",
     "relaxation_ports",
     "rigid_ports",
+    "slip_ports",
 ]

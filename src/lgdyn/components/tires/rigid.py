@@ -52,6 +52,7 @@ class Rigid(Tire):
     """Rigid wheel on a rigid runway: the rolling constraint of seed 003 eq 2.3."""
 
     state_names = ()
+    rolling_constraint = True
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`rigid_ports`."""

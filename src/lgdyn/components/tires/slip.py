@@ -1,0 +1,159 @@
+"""Slip theory: a point contact whose side force follows its slip angle at once.
+
+Sperling (seed 003, Figures 3.3 and 3.5, theory 1): the contact point R slides
+sideways with a finite slip velocity proportional to the side force, so the
+tire has no states of its own:
+
+    alpha = psi - (dy_c/dt) / V,   F_y = C_Falpha alpha,   M_z = -C_Malpha alpha
+
+(Sperling's slip theory has ``M_z = 0``: ``aligning_stiffness = 0``, the
+default).  As ``C_Falpha -> inf`` the contact stops sliding and the model
+becomes the rigid wheel of eq 2.3 (tested).
+
+In the time domain the slip angle may be ``atan`` of the wheel-frame
+velocities, or seed 001's eq 5, ``alpha = atan(|V_lat / max(V, V_eps)|)
+V_lat / (V_eps + |V_lat|)`` with ``V_eps = g/400`` (its sign that of the
+side force it causes); the side force may follow seed 001's cubic or the
+Magic Formula, as on the relaxation tire.  Seed 001's slip angle vanishes
+quadratically below ``V_eps``, "to prevent stiffness of the equations at
+small lateral velocity": its linearisation about straight running has no
+cornering stiffness at all, and lgdyn's linear model of it says so.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.catalogue import TIRES
+from lgdyn.components.nonlinear.tire_forces import (
+    magic_formula_side_force,
+    seed001_cubic_side_force,
+    seed001_slip_angle,
+)
+from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.tires._ports import empty
+from lgdyn.core.batch import batch_shape, dtype_of, vector
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import FloatArray, Value
+
+#: Seed 001 eq 5: V_eps = g / 400 [m/s], "about an inch per second".
+V_EPS = 9.80665 / 400.0
+
+
+def slip_ports(speed: Value, cornering_stiffness: Value, aligning_stiffness: Value) -> TirePorts:
+    """Port model of the slip theory: no states, ``D`` only.
+
+    ``F_y = C_Falpha (psi - y_c'/V)``, ``M_z = -C_Malpha (psi - y_c'/V)``.
+    """
+    shape = batch_shape(speed, cornering_stiffness, aligning_stiffness)
+    kind = dtype_of(speed, cornering_stiffness, aligning_stiffness)
+    d = empty(shape, 2, 4, kind)
+    d[..., 0, 1] = -np.divide(cornering_stiffness, speed)
+    d[..., 0, 2] = cornering_stiffness
+    d[..., 1, 1] = np.divide(aligning_stiffness, speed)
+    d[..., 1, 2] = -np.asarray(aligning_stiffness)
+    return TirePorts(a=empty(shape, 0, 0), b=empty(shape, 0, 4), c=empty(shape, 2, 0), d=d,
+                     g=empty(shape, 0, 4), e=empty(shape, 2, 0))
+
+
+@numba.njit(cache=True)
+def slip_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_c: float,
+                dx_c: float, psi: float, rate: float, speed: float, large: bool,
+                dx: FloatArray) -> tuple[float, float]:  # pragma: no cover
+    """Side force and aligning moment of the slip tire (no states to write)."""
+    c_f, c_m, kinematics, law, normal, friction, shape, curvature = (
+        p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7])
+    if large:
+        lateral = dy_c * math.cos(psi) - dx_c * math.sin(psi)
+        forward = dx_c * math.cos(psi) + dy_c * math.sin(psi)
+    else:
+        lateral = dy_c - speed * psi
+        forward = speed
+    if kinematics == 2.0:
+        alpha = seed001_slip_angle(-lateral, abs(forward), V_EPS)
+    elif kinematics == 1.0:
+        alpha = math.atan2(-lateral, abs(forward))
+    else:
+        alpha = -lateral / speed
+    if law == 1.0:
+        force = seed001_cubic_side_force(alpha, c_f, normal, friction)
+    elif law == 2.0:
+        force = magic_formula_side_force(alpha, c_f, friction * normal, shape, curvature)
+    else:
+        force = c_f * alpha
+    return force, -c_m * alpha
+
+
+@numba.njit(cache=True)
+def slip_switches(x: FloatArray, offset: int, p: FloatArray, g: FloatArray,
+                  start: int) -> None:  # pragma: no cover
+    """No switches: the slip laws are smooth."""
+    g[start] = 1.0
+    g[start + 1] = 1.0
+
+
+@TIRES.register("slip")
+@dataclass(frozen=True, kw_only=True)
+class Slip(Tire):
+    """Slip theory (seed 003, theory 1): side force proportional to the slip angle, no lag."""
+
+    state_names = ()
+    state_units = ()
+    nonlinear_settings = ("slip_kinematics", "side_force_law")
+
+    cornering_stiffness: Value = parameter("N/rad", "side force per slip angle",
+                                           symbol="C_Falpha")
+    aligning_stiffness: Value = parameter(
+        "N*m/rad", "aligning moment per slip angle, positive restores (0 in Sperling)",
+        symbol="C_Malpha", default=0.0,
+    )
+    slip_kinematics: str = option(("linear", "atan", "seed001"),
+                                  "slip angle: -v_lat/V, atan of the velocities, or seed 001 "
+                                  "eq 5 with V_eps = g/400 (time domain)")
+    side_force_law: str = option(("linear", "cubic", "magic_formula"),
+                                 "side force against slip (time domain)")
+    normal_force: Value | None = parameter(
+        "N", "vertical load (cubic and Magic Formula laws)", bound=Bound.POSITIVE,
+        symbol="F_z", optional=True,
+    )
+    friction_coefficient: Value | None = parameter(
+        "1", "nominal friction coefficient", bound=Bound.POSITIVE, symbol="mu", optional=True
+    )
+    shape_factor: Value = parameter("1", "Magic Formula shape factor C", bound=Bound.POSITIVE,
+                                    symbol="C", default=1.3)
+    curvature_factor: Value = parameter("1", "Magic Formula curvature factor E",
+                                        bound=Bound.SIGNED, symbol="E", default=0.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.side_force_law != "linear":
+            for name in ("normal_force", "friction_coefficient"):
+                if getattr(self, name) is None:
+                    raise ParameterError(
+                        name, f"the {self.side_force_law!r} side-force law needs {name}")
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Port model; see :func:`slip_ports` (zero slopes for seed 001's slip angle)."""
+        if self.slip_kinematics == "seed001":
+            return slip_ports(speed, 0.0 * np.asarray(self.cornering_stiffness),
+                              0.0 * np.asarray(self.aligning_stiffness))
+        return slip_ports(speed, self.cornering_stiffness, self.aligning_stiffness)
+
+    kernel = staticmethod(slip_kernel)
+    switch_kernel = (slip_switches, 2)
+
+    def kernel_parameters(self) -> FloatArray:
+        """Parameter vectors of :func:`slip_kernel`, shape ``(*batch, 8)``."""
+        return vector([
+            self.cornering_stiffness, self.aligning_stiffness,
+            float(("linear", "atan", "seed001").index(self.slip_kinematics)),
+            float(("linear", "cubic", "magic_formula").index(self.side_force_law)),
+            1.0 if self.normal_force is None else self.normal_force,
+            1.0 if self.friction_coefficient is None else self.friction_coefficient,
+            self.shape_factor, self.curvature_factor,
+        ])
