@@ -1,0 +1,115 @@
+"""Sperling's modified and improved modified Moreland theories (seed 003, theories 7 and 8).
+
+Seed 003 puts these in the group with linear spring laws and the rolling
+constraint "velocity of point R perpendicular to the contact line in R is
+zero" (Figures 3.3 and 3.5):
+
+    lambda_1 = c_lambda1 eta_R,     M_zeta = c_Mzeta gamma_R,
+    eta_R' = V (psi + gamma_R) - dy_c/dt,
+
+and gives their additional equations in Figure 3.8:
+
+* modified Moreland (a distance lag):
+  ``gamma_R'/V = -(c_M0 c_lambda1 / c_M01) eta_R - gamma_R / c_M01``;
+* improved modified Moreland (the wheel plane may turn about the vertical):
+  ``(psi' + gamma_R')/V = -(c_M0 c_lambda1 / c_M01) eta_R - gamma_R / c_M01``.
+
+Reconstruction, in lgdyn's axes: ``eta_R`` [m] is the lateral deflection of
+R and ``gamma_R`` [rad] the angle of the contact line to the wheel plane, so
+that in steady cornering ``gamma_R = -alpha`` and ``lambda_1 = alpha/c_M0``:
+``c_M0`` is Moreland's coefficient of yaw [rad/N] and ``c_M01`` a lag length
+[m].  With ``c_M01 = c_1 V`` the modified theory is Moreland's time-lag model
+(seed 000 eqs 1, 25-27) without tire damping (tested).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.catalogue import TIRES
+from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.tires._ports import empty, slip_source
+from lgdyn.core.batch import batch_shape, dtype_of
+from lgdyn.core.types import Value
+
+
+def moreland_family_ports(
+    speed: Value, lateral_stiffness: Value, yaw_coefficient: Value, lag_length: Value,
+    aligning_stiffness: Value, improved: bool,
+) -> TirePorts:
+    """Port model; states ``(eta_R, gamma_R)``.
+
+    Parameters
+    ----------
+    speed
+        ``V`` [m/s].
+    lateral_stiffness
+        ``c_lambda1`` [N/m].
+    yaw_coefficient
+        ``c_M0`` [rad/N].
+    lag_length
+        ``c_M01`` [m], > 0.
+    aligning_stiffness
+        ``c_Mzeta`` [N m/rad], positive restores.
+    improved
+        Whether the wheel plane's yaw rate enters the lag (theory 8).
+    """
+    v, k, c, ell, cm = speed, lateral_stiffness, yaw_coefficient, lag_length, aligning_stiffness
+    shape = batch_shape(v, k, c, ell, cm)
+    kind = dtype_of(v, k, c, ell, cm)
+    rate = np.divide(v, ell)
+    a = empty(shape, 2, 2, kind)
+    a[..., 0, 1] = v
+    a[..., 1, 0] = -rate * np.multiply(c, k)
+    a[..., 1, 1] = -rate
+    b = empty(shape, 2, 4, kind)
+    b[..., 0, :] = slip_source(np.broadcast_to(v, shape), shape)
+    if improved:
+        b[..., 1, 3] = -1.0
+    cmat = empty(shape, 2, 2, kind)
+    cmat[..., 0, 0] = k
+    cmat[..., 1, 1] = cm
+    return TirePorts(a=a, b=b, c=cmat, d=empty(shape, 2, 4, kind), g=empty(shape, 0, 4),
+                     e=empty(shape, 2, 0))
+
+
+@dataclass(frozen=True, kw_only=True)
+class _MorelandFamily(Tire):
+    state_names = ("deflection", "contact_angle")
+    state_units = ("m", "rad")
+    improved = False
+
+    lateral_stiffness: Value = parameter("N/m", "lateral spring law of the contact point R",
+                                         symbol="c_lambda1")
+    yaw_coefficient: Value = parameter(
+        "rad/N", "Moreland's coefficient of yaw: steady slip angle per side force",
+        symbol="c_M0",
+    )
+    lag_length: Value = parameter("m", "distance lag of the contact-line angle",
+                                  bound=Bound.POSITIVE, symbol="c_M01")
+    aligning_stiffness: Value = parameter(
+        "N*m/rad", "moment per contact-line angle, positive restores", symbol="c_Mzeta",
+        default=0.0,
+    )
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Port model; see :func:`moreland_family_ports`."""
+        return moreland_family_ports(speed, self.lateral_stiffness, self.yaw_coefficient,
+                                     self.lag_length, self.aligning_stiffness, self.improved)
+
+
+@TIRES.register("modified_moreland")
+@dataclass(frozen=True, kw_only=True)
+class ModifiedMoreland(_MorelandFamily):
+    """Modified Moreland theory: Moreland's lag as a distance (seed 003, theory 7)."""
+
+
+@TIRES.register("improved_moreland")
+@dataclass(frozen=True, kw_only=True)
+class ImprovedMoreland(_MorelandFamily):
+    """Improved modified Moreland theory: the wheel may turn about the vertical (theory 8)."""
+
+    improved = True

@@ -1,0 +1,54 @@
+"""Sperling's modified and improved modified Moreland theories."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lgdyn import GearModel, eigen_analysis
+from lgdyn.components.tires import ImprovedMoreland, ModifiedMoreland, Moreland
+from tests.conftest import somieski
+
+K, C, ELL, CM = 6.0e5, 1.0 / 1.8e5, 0.3, 1.8e4
+
+
+def transfer(tire, speed: float, s: complex) -> np.ndarray:
+    ports = tire.ports(speed)
+    return ports.c @ np.linalg.solve(s * np.eye(2) - ports.a, ports.b) + ports.d
+
+
+def test_modified_moreland_is_moreland_with_a_distance_lag() -> None:
+    gear = somieski().gear
+    for speed in (10.0, 60.0):
+        modified = ModifiedMoreland(lateral_stiffness=K, yaw_coefficient=C, lag_length=ELL,
+                                    aligning_stiffness=CM)
+        moreland = Moreland(lateral_stiffness=K, yaw_coefficient=C,
+                            yaw_time_constant=ELL / speed, torsional_stiffness=CM)
+        a = eigen_analysis(GearModel(gear=gear, tire=modified), speed).eigenvalues
+        b = eigen_analysis(GearModel(gear=gear, tire=moreland), speed).eigenvalues
+        assert np.sort_complex(a) == pytest.approx(np.sort_complex(b), rel=1e-10)
+
+
+@pytest.mark.parametrize("improved", [False, True])
+def test_transfer_functions(improved: bool) -> None:
+    # From the equations of the module docstring in the Laplace domain:
+    # eta [s + V^2 k C / (l (s + V/l))] = V Psi g(s) - s Y_c, g = 1 (modified) or
+    # (V/l)/(s + V/l) (improved); F = k eta.
+    tire = (ImprovedMoreland if improved else ModifiedMoreland)(
+        lateral_stiffness=K, yaw_coefficient=C, lag_length=ELL, aligning_stiffness=CM)
+    speed, s = 40.0, 3.0 + 90.0j
+    h = transfer(tire, speed, s)
+    lag = s + speed / ELL
+    denominator = s + speed**2 * K * C / (ELL * lag)
+    gain = (speed / ELL) / lag if improved else 1.0
+    per_yaw = h[0, 2] + s * h[0, 3]  # yaw and yaw-rate ports together
+    assert per_yaw == pytest.approx(K * speed * gain / denominator, rel=1e-12)
+    assert h[0, 1] == pytest.approx(-K / denominator, rel=1e-12)
+
+
+def test_steady_cornering_stiffness_is_one_over_c_m0() -> None:
+    for cls in (ModifiedMoreland, ImprovedMoreland):
+        tire = cls(lateral_stiffness=K, yaw_coefficient=C, lag_length=ELL, aligning_stiffness=CM)
+        h = transfer(tire, 30.0, 1e-9)
+        assert h[0, 2] == pytest.approx(1.0 / C, rel=1e-6)  # force per unit steady yaw
+        assert h[1, 2] == pytest.approx(-CM, rel=1e-6)  # restoring moment
