@@ -52,3 +52,17 @@ def test_steady_cornering_stiffness_is_one_over_c_m0() -> None:
         h = transfer(tire, 30.0, 1e-9)
         assert h[0, 2] == pytest.approx(1.0 / C, rel=1e-6)  # force per unit steady yaw
         assert h[1, 2] == pytest.approx(-CM, rel=1e-6)  # restoring moment
+
+
+def test_curvature_theory_is_the_improved_form_with_mapped_constants() -> None:
+    from lgdyn.components.tires import Curvature
+
+    kappa_f, kappa_m = 2.0e-5, 4.0e-4
+    curvature = Curvature(lateral_stiffness=K, aligning_stiffness=CM,
+                          curvature_per_force=kappa_f, curvature_per_moment=kappa_m)
+    improved = ImprovedMoreland(lateral_stiffness=K, yaw_coefficient=kappa_f / (kappa_m * CM),
+                                lag_length=1.0 / (kappa_m * CM), aligning_stiffness=CM)
+    s = 2.0 + 70.0j
+    assert transfer(curvature, 30.0, s) == pytest.approx(transfer(improved, 30.0, s), rel=1e-12)
+    steady = transfer(curvature, 30.0, 1e-9)
+    assert steady[0, 2] == pytest.approx(kappa_m * CM / kappa_f, rel=1e-6)

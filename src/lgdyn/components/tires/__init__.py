@@ -1,12 +1,13 @@
 """Tire models."""
 
 from lgdyn.components.tires.moreland import Moreland, moreland_ports
-from lgdyn.components.tires.moreland_family import ImprovedMoreland, ModifiedMoreland
+from lgdyn.components.tires.moreland_family import Curvature, ImprovedMoreland, ModifiedMoreland
 from lgdyn.components.tires.relaxation import Relaxation, relaxation_ports
 from lgdyn.components.tires.rigid import Rigid, rigid_ports
 from lgdyn.components.tires.slip import Slip, slip_ports
 
 __all__ = [
+    "Curvature",
     "ImprovedMoreland",
     "ModifiedMoreland",
     "Moreland",

@@ -113,3 +113,45 @@ class ImprovedMoreland(_MorelandFamily):
     """Improved modified Moreland theory: the wheel may turn about the vertical (theory 8)."""
 
     improved = True
+
+
+@TIRES.register("curvature")
+@dataclass(frozen=True, kw_only=True)
+class Curvature(Tire):
+    """Curvature theory with tire elasticity (seed 003, theory 5; Figs 3.7-3.9).
+
+    The curvature formula (seed 003 eq 3.8) makes the path curvature of the
+    contact line proportional to side force and moment; with the linear spring
+    laws and the rolling constraint of its group (Figure 3.9):
+
+        (psi' + gamma_R')/V = -kappa_lambda1 c_lambda1 eta_R - kappa_Mzeta c_Mzeta gamma_R.
+
+    It has the improved modified Moreland theory's form (Figure 3.10) with
+    ``c_M0 / c_M01 = kappa_lambda1`` and ``1 / c_M01 = kappa_Mzeta c_Mzeta``;
+    :meth:`ports` uses that mapping.  Its steady cornering stiffness is
+    ``kappa_Mzeta c_Mzeta / kappa_lambda1``.
+    """
+
+    state_names = ("deflection", "contact_angle")
+    state_units = ("m", "rad")
+
+    lateral_stiffness: Value = parameter("N/m", "lateral spring law of the contact point R",
+                                         symbol="c_lambda1")
+    aligning_stiffness: Value = parameter(
+        "N*m/rad", "moment per contact-line angle, positive restores", bound=Bound.POSITIVE,
+        symbol="c_Mzeta",
+    )
+    curvature_per_force: Value = parameter(
+        "1/(N*m)", "path curvature per side force", symbol="kappa_lambda1"
+    )
+    curvature_per_moment: Value = parameter(
+        "1/(N*m**2)", "path curvature per aligning moment", bound=Bound.POSITIVE,
+        symbol="kappa_Mzeta",
+    )
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Port model through the improved modified Moreland form."""
+        lag = 1.0 / np.multiply(self.curvature_per_moment, self.aligning_stiffness)
+        coefficient = np.multiply(self.curvature_per_force, lag)
+        return moreland_family_ports(speed, self.lateral_stiffness, coefficient, lag,
+                                     self.aligning_stiffness, improved=True)
