@@ -75,6 +75,11 @@ def _scalar_parameters(model: GearModel) -> list[str]:
     return paths
 
 
+def _acting(model: GearModel, paths: list[str], speed: float) -> list[str]:
+    """The paths whose parameter enters the linear model at all (``dA/d theta != 0``)."""
+    return [p for p in paths if np.any(model.matrix_derivative(p, speed) != 0.0)]
+
+
 def _eigen(model: GearModel, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     system = model.linearise(speed)
     values, left, right = scipy.linalg.eig(system.matrix, left=True, right=True)
@@ -108,7 +113,8 @@ def critical_speed_derivatives(
     critical_speed
         A crossing speed, from :func:`lgdyn.analysis.critical_speeds`.
     parameters
-        Paths; default every scalar parameter of the gear and the tire.
+        Paths; default every scalar parameter of the gear and the tire that
+        enters the linear model.
     """
     values, left, right = _eigen(model, critical_speed)
     k = int(np.argmin(np.abs(values.real) + 1e-12 * np.where(values.imag < 0, 1.0, 0.0)))
@@ -120,7 +126,7 @@ def critical_speed_derivatives(
     if d_speed == 0.0:
         raise ParameterError("critical_speed", "the root touches the axis without crossing")
     out, elastic = {}, {}
-    for path in parameters or _scalar_parameters(model):
+    for path in parameters or _acting(model, _scalar_parameters(model), critical_speed):
         d = -_derivative(model, path, critical_speed, left[:, k], right[:, k]).real / d_speed
         out[path] = d
         elastic[path] = _elasticity(model, path, critical_speed, critical_speed, d)
@@ -150,7 +156,8 @@ def critical_damping_derivatives(
     critical_value
         The critical coefficient there, from :func:`lgdyn.analysis.critical_damping`.
     parameters
-        Paths; default every other scalar parameter, and the speed.
+        Paths; default every other scalar parameter that enters the linear
+        model, and the speed.
     """
     tuned = model.with_values({damper: critical_value})
     values, left, right = _eigen(tuned, speed)
@@ -159,8 +166,8 @@ def critical_damping_derivatives(
     d_c = _zeta_derivative(s, _derivative(tuned, damper, speed, left[:, k], right[:, k]))
     if d_c == 0.0:
         raise ParameterError(damper, "the damper does not act on the least-damped mode")
-    paths = list(parameters) if parameters else [
-        p for p in _scalar_parameters(tuned) if p != damper] + ["speed"]
+    paths = list(parameters) if parameters else _acting(
+        tuned, [p for p in _scalar_parameters(tuned) if p != damper], speed) + ["speed"]
     out, elastic = {}, {}
     for path in paths:
         d = -_zeta_derivative(s, _derivative(tuned, path, speed, left[:, k], right[:, k])) / d_c
