@@ -166,8 +166,8 @@ def critical_damping_derivatives(
     d_c = _zeta_derivative(s, _derivative(tuned, damper, speed, left[:, k], right[:, k]))
     if d_c == 0.0:
         raise ParameterError(damper, "the damper does not act on the least-damped mode")
-    paths = list(parameters) if parameters else _acting(
-        tuned, [p for p in _scalar_parameters(tuned) if p != damper], speed) + ["speed"]
+    others = [p for p in _scalar_parameters(tuned) if p != damper]
+    paths = list(parameters) if parameters else [*_acting(tuned, others, speed), "speed"]
     out, elastic = {}, {}
     for path in paths:
         d = -_zeta_derivative(s, _derivative(tuned, path, speed, left[:, k], right[:, k])) / d_c
