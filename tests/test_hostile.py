@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from lgdyn import (
@@ -100,6 +100,10 @@ def test_hostile_overrides(text: str) -> None:
 
 
 def valid_value(spec) -> st.SearchStrategy[float]:
+    if spec.name == "pade_order":
+        return st.integers(1, 8).map(float)
+    if spec.unit == "1":  # dimensionless factors: a_1, friction, Magic Formula shape
+        return st.floats(0.05, 1.0)
     low = {Bound.POSITIVE: 1e-3, Bound.NONNEGATIVE: 0.0, Bound.SIGNED: -1.0}[spec.bound]
     high = 1.0 if spec.unit == "m" else (1.0 if spec.unit == "s" else 1e7)
     if spec.unit == "rad/N":
@@ -113,16 +117,23 @@ def random_model(draw) -> GearModel:
     tire_cls = TIRES.get(draw(st.sampled_from(list(TIRES))))
     gear = {n: draw(valid_value(s)) for n, s in gear_cls.parameter_specs().items()}
     tire = {n: draw(valid_value(s)) for n, s in tire_cls.parameter_specs().items()}
-    return GearModel(gear=gear_cls(**gear), tire=tire_cls(**tire))
+    try:
+        return GearModel(gear=gear_cls(**gear), tire=tire_cls(**tire))
+    except ParameterError as error:
+        # A component's own rule (a whole Pade order, a_1 <= 1) refused the draw, with
+        # a message naming the key: that is the behaviour wanted; draw again.
+        assert error.key
+        assume(False)
+        raise
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(model=random_model(), speed=st.floats(0.1, 400.0))
 def test_random_valid_gears_give_finite_answers(model: GearModel, speed: float) -> None:
     check_answers(model, speed)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(model=random_model(), speed=st.floats(1.0, 200.0))
 def test_maps_and_critical_damping_are_finite(model: GearModel, speed: float) -> None:
     damper = next(f"gear.{n}" for n, s in model.gear.parameter_specs().items()

@@ -4,6 +4,7 @@ from lgdyn.components.tires.moreland import Moreland, moreland_ports
 from lgdyn.components.tires.moreland_family import Curvature, ImprovedMoreland, ModifiedMoreland
 from lgdyn.components.tires.relaxation import Relaxation, relaxation_ports
 from lgdyn.components.tires.rigid import Rigid, rigid_ports
+from lgdyn.components.tires.schlippe import Schlippe, pade_delay, schlippe_ports
 from lgdyn.components.tires.slip import Slip, slip_ports
 
 __all__ = [
@@ -13,9 +14,12 @@ __all__ = [
     "Moreland",
     "Relaxation",
     "Rigid",
+    "Schlippe",
     "Slip",
     "moreland_ports",
+    "pade_delay",
     "relaxation_ports",
     "rigid_ports",
+    "schlippe_ports",
     "slip_ports",
 ]

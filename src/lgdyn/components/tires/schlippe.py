@@ -1,0 +1,158 @@
+"""Von Schlippe-Dietrich tire in seed 000's form (eqs 2-15), the delay by Pade approximants.
+
+Seed 000: outside the footprint the string's deflection decays as
+``lambda_p (a_1 exp(-s/L) + 1 - a_1)`` (eq 2), so the footprint's leading
+point moves by ``C_lambda lambda ds`` as the wheel rolls ``ds``, with
+``C_lambda = a_1/L`` (eqs 3-4); its ground position ``y_1`` obeys eq 11 and
+the footprint centre, half a footprint ``h`` behind, lies where the leading
+point was ``h/V`` earlier (eqs 13-14: no sliding).  In lgdyn's axes (the
+seed's lateral axis is reversed):
+
+    y_1'  = V C_lambda (y_c - y_1) + V (1 + C_lambda h) psi         (eq 11)
+    y_f(t) = y_1(t - h/V)                                           (eqs 13-14)
+    Delta = y_f - y_c,   F_y = K_1 Delta + C_L Delta'                (eq 25)
+    psi_t = psi - y_f'/V,   M_z = -(mu_1 psi_t + mu_D psi_t')        (eqs 26-27)
+
+Here the delay ``exp(-s h/V)`` is the ``[n/n]`` Pade approximant, realised
+exactly as ``n`` filter states in the dimensionless time ``t V/h``; the
+series and the exact delay are issue 3's further forms.  In steady cornering
+``F_y = K_1 (L/a_1 + h) psi``: the cornering stiffness ``1/C`` of eq 20.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.catalogue import TIRES
+from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.tires._ports import empty
+from lgdyn.core.batch import batch_shape, dtype_of
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import FloatArray, Value
+
+
+def pade_delay(order: int) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+    """State-space ``(A, B, C, D)`` of the ``[n/n]`` Pade approximant of ``exp(-x)``.
+
+    Coefficients ``c_k = (2n-k)! n! / ((2n)! k! (n-k)!)``: numerator
+    ``sum c_k (-x)^k``, denominator ``sum c_k x^k`` (Baker & Graves-Morris,
+    *Pade Approximants*, 1996); controllable canonical form in ``x``.
+    """
+    n = order
+    c = np.array([math.factorial(2 * n - k) * math.factorial(n)
+                  / (math.factorial(2 * n) * math.factorial(k) * math.factorial(n - k))
+                  for k in range(n + 1)])
+    den = c / c[n]  # monic in x^n
+    num = c * (-1.0) ** np.arange(n + 1) / c[n]
+    d = num[n]
+    a = np.zeros((n, n))
+    a[:-1, 1:] = np.eye(n - 1)
+    a[-1, :] = -den[:n]
+    b = np.zeros(n)
+    b[-1] = 1.0
+    cc = num[:n] - d * den[:n]
+    return a, b, cc, float(d)
+
+
+def schlippe_ports(
+    speed: Value, lateral_stiffness: Value, lateral_damping: Value, relaxation_length: Value,
+    decay_constant: Value, half_contact_length: Value, torsional_stiffness: Value,
+    torsional_damping: Value, order: int,
+) -> TirePorts:
+    """Port model; states ``(y_1, Pade states...)``; see the module docstring."""
+    v, k1, cl, length, a1, h = (speed, lateral_stiffness, lateral_damping, relaxation_length,
+                                decay_constant, half_contact_length)
+    shape = batch_shape(v, k1, cl, length, a1, h, torsional_stiffness, torsional_damping)
+    kind = dtype_of(v, k1, cl, length, a1, h, torsional_stiffness, torsional_damping)
+    af, bf, cf, df = pade_delay(order)
+    m = 1 + order
+    width = m + 4  # rows over (z, u): z = (y_1, x_p), u = (y_c, y_c', psi, psi')
+
+    def row() -> np.ndarray:
+        return np.zeros((*shape, width), dtype=kind)
+
+    def col(x: Value) -> np.ndarray:  # broadcast a parameter against (*shape, width) rows
+        return np.asarray(x)[..., None]
+
+    c_lambda = np.divide(a1, length)
+    gain = np.multiply(v, np.add(1.0, np.multiply(c_lambda, h)))  # V (1 + C_lambda h)
+    scale = np.divide(v, h)[..., None, None]  # d/dt = (V/h) d/d(t V/h) for the filter
+    y1 = row()
+    y1[..., 0] = 1.0
+    dy1 = row()
+    dy1[..., 0] = -np.multiply(v, c_lambda)
+    dy1[..., m + 0] = np.multiply(v, c_lambda)
+    dy1[..., m + 2] = gain
+    ddy1 = -col(np.multiply(v, c_lambda)) * dy1
+    ddy1[..., m + 1] += np.multiply(v, c_lambda)
+    ddy1[..., m + 3] += gain
+    xp = np.zeros((*shape, order, width), dtype=kind)
+    xp[..., :, 1:m] = np.eye(order)
+    dxp = scale * (af @ xp + bf[:, None] * y1[..., None, :])
+    ddxp = scale * (af @ dxp + bf[:, None] * dy1[..., None, :])
+    yf = cf @ xp + df * y1
+    dyf = cf @ dxp + df * dy1
+    ddyf = cf @ ddxp + df * ddy1
+    yc, dyc, psi, dpsi = (np.eye(width)[m + i] for i in range(4))
+    delta, ddelta = yf - yc, dyf - dyc
+    force = col(k1) * delta + col(cl) * ddelta
+    slip = psi - dyf / col(v)
+    dslip = dpsi - ddyf / col(v)
+    moment = -(col(torsional_stiffness) * slip + col(torsional_damping) * dslip)
+    states = np.concatenate([dy1[..., None, :], dxp], axis=-2)  # (*shape, m, width)
+    outputs = np.stack([force, moment], axis=-2)
+    return TirePorts(a=states[..., :m], b=states[..., m:], c=outputs[..., :m],
+                     d=outputs[..., m:], g=empty(shape, 0, 4), e=empty(shape, 2, 0))
+
+
+@TIRES.register("schlippe")
+@dataclass(frozen=True, kw_only=True)
+class Schlippe(Tire):
+    """Von Schlippe-Dietrich tire of seed 000 (eq 15), the footprint delay as a Pade approximant."""
+
+    lateral_stiffness: Value = parameter("N/m", "lateral spring rate of the tire", symbol="K_1")
+    lateral_damping: Value = parameter("N*s/m", "lateral equivalent viscous damping",
+                                       symbol="C_L", default=0.0)
+    relaxation_length: Value = parameter("m", "relaxation length of the free string",
+                                         bound=Bound.POSITIVE, symbol="L")
+    decay_constant: Value = parameter("1", "a_1 of eq 2, in (0, 1]", bound=Bound.POSITIVE,
+                                      symbol="a_1", default=1.0)
+    half_contact_length: Value = parameter("m", "half length of the footprint",
+                                           bound=Bound.POSITIVE, symbol="h")
+    torsional_stiffness: Value = parameter(
+        "N*m/rad", "rolling-tire torsional spring rate, positive restores", symbol="mu_1",
+        default=0.0,
+    )
+    torsional_damping: Value = parameter("N*m*s/rad", "rolling-tire torsional damping",
+                                         symbol="mu_D", default=0.0)
+    pade_order: Value = parameter("1", "order n of the [n/n] Pade approximant of the delay",
+                                  bound=Bound.POSITIVE, symbol="n", default=4.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        order = self.pade_order
+        if np.ndim(order) or order != int(order) or not 1 <= order <= 16:
+            raise ParameterError("pade_order", f"must be a whole number from 1 to 16 (got {order})")
+        if np.any(np.asarray(self.decay_constant) > 1.0):
+            raise ParameterError("decay_constant", "a_1 lies in (0, 1] (seed 000, eq 2)")
+
+    @property
+    def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
+        """The leading point's ground position and the Pade filter states."""
+        return ("leading_point", *(f"delay_{i + 1}" for i in range(int(self.pade_order))))
+
+    @property
+    def state_units(self) -> tuple[str, ...]:  # type: ignore[override]
+        """All in metres."""
+        return ("m",) * (1 + int(self.pade_order))
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Port model; see :func:`schlippe_ports`."""
+        return schlippe_ports(speed, self.lateral_stiffness, self.lateral_damping,
+                              self.relaxation_length, self.decay_constant,
+                              self.half_contact_length, self.torsional_stiffness,
+                              self.torsional_damping, int(self.pade_order))
