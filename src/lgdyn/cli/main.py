@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
@@ -29,6 +30,7 @@ from lgdyn.analysis import (
     stability_map,
 )
 from lgdyn.analysis.decay import critical_damping_decay
+from lgdyn.analysis.delay import delay_study
 from lgdyn.analysis.model_check import model_check
 from lgdyn.cli.progress import progress_bar
 from lgdyn.core.errors import ParameterError
@@ -39,6 +41,7 @@ from lgdyn.plotting import (
     criterion_study_plot,
     critical_damping_plot,
     critical_speeds_plot,
+    delay_study_plot,
     root_locus_plot,
     save_figure,
     stability_map_plot,
@@ -289,6 +292,28 @@ def _cmd_check(args: argparse.Namespace) -> None:
     _emit(args, result.to_dict(), result.to_text())
 
 
+def _cmd_delay_study(args: argparse.Namespace) -> None:
+    config = _config(args)
+    speed = _speed(args, config)
+    start, stop, _ = parse_range(args.orders, "1", "--orders", with_count=False)
+    result = delay_study(config.model, speed, range(int(start), int(stop) + 1))
+    if args.png:
+        save_figure(delay_study_plot(result), args.png)
+    ds = result.to_xarray()
+    data = {"speed": speed, "orders": list(result.orders),
+            "spurious_series_roots": ds["spurious_series_roots"].values.tolist(),
+            "unstable_spurious_series_roots":
+                ds["unstable_spurious_series_roots"].values.tolist(),
+            "pade_critical_root_error": ds["pade_critical_root_error"].values.tolist(),
+            "exact_roots": [[s.real, s.imag] for s in result.exact]}
+    lines = [f"{'order':>5} {'spurious':>9} {'unstable':>9} {'Pade error':>11}"]
+    for i, n in enumerate(result.orders):
+        lines.append(f"{n:5d} {data['spurious_series_roots'][i]:9d} "
+                     f"{data['unstable_spurious_series_roots'][i]:9d} "
+                     f"{data['pade_critical_root_error'][i]:11.2e}")
+    _emit(args, data, "\n".join(lines))
+
+
 def _cmd_root_locus(args: argparse.Namespace) -> None:
     config = _config(args)
     start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
@@ -408,6 +433,13 @@ def build_parser() -> argparse.ArgumentParser:
                     "([[check]] tables; seed 001 Tables 1-2)")
     check.set_defaults(run=_cmd_check)
 
+    delay = command("delay-study", "the von Schlippe delay: truncated series against Pade "
+                    "and the exact roots (the jumping phenomenon)")
+    delay.add_argument("--orders", default="1:8", metavar="FIRST:LAST")
+    delay.add_argument("--speed", help="speed (default: [run] speed)")
+    delay.add_argument("--png", help="PNG figure")
+    delay.set_defaults(run=_cmd_delay_study)
+
     locus = command("root-locus", "eigenvalues against speed")
     locus.add_argument("--speeds", required=True, metavar="START:STOP:N")
     locus.add_argument("--out", help="NetCDF file")
@@ -424,8 +456,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _warning_line(message: Warning | str, category: type[Warning], filename: str,
+                  lineno: int, line: str | None = None) -> str:
+    return f"lgdyn: warning: {message}\n"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``lgdyn`` console script."""
+    warnings.formatwarning = _warning_line  # one line per warning, no source echo
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -24,6 +24,7 @@ from lgdyn.analysis import (
     RootLocus,
     StabilityMap,
 )
+from lgdyn.analysis.delay import DelayStudy
 from lgdyn.simulation import TimeHistory
 
 KNOT = 1852.0 / 3600.0  # [m/s]
@@ -154,6 +155,29 @@ def criterion_study_plot(result: CriterionStudy, ax: Axes | None = None) -> Axes
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best")
     _knots(ax, "x")
+    return ax
+
+
+def delay_study_plot(result: DelayStudy, ax: Axes | None = None) -> Axes:
+    """The jumping phenomenon: spurious series roots and Pade errors against order."""
+    ax = _axes(ax)
+    ds = result.to_xarray()
+    orders = ds["order"].values
+    ax.bar(orders - 0.2, ds["spurious_series_roots"], width=0.4, color="tab:orange",
+           label="series: spurious roots")
+    ax.bar(orders + 0.2, ds["unstable_spurious_series_roots"], width=0.4, color="tab:red",
+           label="series: unstable spurious roots")
+    ax.set_xlabel("order n of the delay approximation")
+    ax.set_ylabel("number of roots")
+    twin = ax.twinx()
+    twin.semilogy(orders, ds["pade_critical_root_error"], "bo-",
+                  label="Pade [n/n]: error of the critical root")
+    twin.set_ylabel("relative error of the Pade root")
+    ax.set_title(f"von Schlippe delay at {result.speed:g} m/s: series vs Pade")
+    lines = ax.get_legend_handles_labels()
+    more = twin.get_legend_handles_labels()
+    ax.legend(lines[0] + more[0], lines[1] + more[1], loc="upper left")
+    ax.grid(True, alpha=0.3)
     return ax
 
 

@@ -156,3 +156,34 @@ class Schlippe(Tire):
                               self.relaxation_length, self.decay_constant,
                               self.half_contact_length, self.torsional_stiffness,
                               self.torsional_damping, int(self.pade_order))
+
+
+def delay_series(order: int, tau: float) -> np.ndarray:
+    """Taylor polynomial of ``exp(-s tau)`` to ``s^order``, coefficients highest first."""
+    return np.array([(-tau) ** k / math.factorial(k) for k in range(order, -1, -1)])
+
+
+def schlippe_polynomial_transfer(
+    tire: Schlippe, speed: float, delay: np.ndarray,
+) -> tuple[list[list[np.ndarray]], np.ndarray]:
+    """Side force and moment per ``(Y_c, Psi)`` as polynomials over a common denominator.
+
+    ``delay`` is a polynomial standing for ``exp(-s h/V)`` (the truncated series
+    of seed 000 eq 15).  Returns ``num[i][j]`` (output ``i`` = F_y, M_z; input
+    ``j`` = ``Y_c``, ``Psi``) and ``den`` with ``output = (num / den) input``;
+    coefficients highest power first (``numpy.polyval`` order).
+    """
+    v = speed
+    k1, cl = float(tire.lateral_stiffness), float(tire.lateral_damping)
+    c_lambda = float(tire.decay_constant) / float(tire.relaxation_length)
+    h = float(tire.half_contact_length)
+    mu1, mud = float(tire.torsional_stiffness), float(tire.torsional_damping)
+    den = np.array([1.0, v * c_lambda])
+    stiff = np.array([cl, k1])
+    s = np.array([1.0, 0.0])
+    force_y = np.polymul(stiff, np.polysub(delay * v * c_lambda, den))
+    force_psi = np.polymul(stiff, delay * v * (1.0 + c_lambda * h))
+    twist = -np.array([mud, mu1])
+    moment_psi = np.polymul(twist, np.polysub(den, np.polymul(s, delay) * (1.0 + c_lambda * h)))
+    moment_y = np.polymul(twist, -np.polymul(s, delay) * c_lambda)
+    return [[force_y, force_psi], [moment_y, moment_psi]], den

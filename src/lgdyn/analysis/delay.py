@@ -1,0 +1,203 @@
+"""The footprint delay of the von Schlippe-Dietrich tire: series, Pade and exact roots.
+
+Seed 000 eq 15 carries the delay ``exp(-s h/V)`` of the footprint as an
+infinite series; practice truncates it.  Sperling (seed 003, section 5) lists
+the "jumping phenomenon" of the truncated series (Brosinger 1981; Collins
+1971) for future research.  This module shows it: on any gear with the
+``schlippe`` tire it computes
+
+* the **exact** roots: Newton on ``det(M s^2 + C s + K - J^T H(s) J) = 0``
+  with the delay itself, started from the [8/8] Pade roots;
+* the roots with the delay replaced by its **Taylor** polynomial of order n,
+  from the characteristic polynomial (its degree grows with n);
+* the roots with the delay replaced by the **[n/n] Pade** approximant, from
+  the state-space model.
+
+A root of an approximation is *spurious* when no exact root lies within a
+relative 1e-2 of it.  The series adds such roots, and they can be unstable;
+the Pade approximants' roots converge to the exact ones (their extra filter
+roots stay in the left half-plane).
+"""
+
+from __future__ import annotations
+
+import cmath
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import xarray as xr
+
+from lgdyn.analysis.spectrum import spectrum
+from lgdyn.components.tires.schlippe import (
+    Schlippe,
+    delay_series,
+    schlippe_polynomial_transfer,
+)
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import ComplexArray
+from lgdyn.system import GearModel
+
+MATCH = 1e-2
+
+
+class SpuriousRootWarning(UserWarning):
+    """A truncated delay series produced roots that the exact model does not have."""
+
+
+def _structure(model: GearModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                          np.ndarray]:
+    sm = model.gear.matrices()
+    return (np.asarray(sm.mass, float), np.asarray(sm.damping, float),
+            np.asarray(sm.stiffness, float), np.asarray(sm.contact, float),
+            np.asarray(sm.yaw, float))
+
+
+def _series_polynomial(model: GearModel, speed: float, order: int) -> np.ndarray:
+    """Characteristic polynomial with the delay truncated at ``s^order``."""
+    mass, damping, stiffness, jc, jy = _structure(model)
+    tau = float(model.tire.half_contact_length) / speed  # type: ignore[attr-defined]
+    num, den = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
+                                            delay_series(order, tau))
+    n = mass.shape[0]
+
+    def entry(i: int, j: int) -> np.ndarray:
+        """(M s^2 + C s + K) den - P [num] J at (i, j), as a polynomial."""
+        structural = np.polymul(np.array([mass[i, j], damping[i, j], stiffness[i, j]]), den)
+        tire = np.zeros(1)
+        for out, weight in ((0, jc[i]), (1, jy[i])):
+            for inp, column in ((0, jc[j]), (1, jy[j])):
+                tire = np.polyadd(tire, weight * column * num[out][inp])
+        return np.asarray(np.polysub(structural, tire), dtype=float)
+
+    entries = [[entry(i, j) for j in range(n)] for i in range(n)]
+    if n == 1:
+        return np.trim_zeros(entries[0][0], "f")
+    if n == 2:
+        determinant: np.ndarray = np.polysub(np.polymul(entries[0][0], entries[1][1]),
+                                 np.polymul(entries[0][1], entries[1][0]))
+        return np.trim_zeros(np.asarray(determinant, dtype=float), "f")
+    raise ParameterError("gear", "the delay study takes gears of one or two coordinates")
+
+
+def _exact_function(model: GearModel, speed: float) -> Callable[[complex], complex]:
+    mass, damping, stiffness, jc, jy = _structure(model)
+    tau = float(model.tire.half_contact_length) / speed  # type: ignore[attr-defined]
+
+    def f(s: complex) -> complex:
+        num, den = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
+                                                np.array([1.0]))
+        delay = cmath.exp(-s * tau)
+        # The transfer is affine in the delay: evaluate with delay = 1 and 0 and combine.
+        num0, _ = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
+                                               np.array([0.0]))
+        d = np.polyval(den, s)
+        h = np.array([[(np.polyval(num0[o][i], s)
+                        + delay * (np.polyval(num[o][i], s) - np.polyval(num0[o][i], s))) / d
+                       for i in range(2)] for o in range(2)])
+        loads = np.stack([jc, jy], axis=1)  # (n, 2)
+        ports = np.stack([jc, jy], axis=0)  # (2, n)
+        matrix = mass * s**2 + damping * s + stiffness - loads @ h @ ports
+        return complex(np.linalg.det(matrix))
+
+    return f
+
+
+def exact_roots(model: GearModel, speed: float, guesses: ComplexArray) -> ComplexArray:
+    """Roots of the exact-delay quasi-polynomial near ``guesses`` (Newton; converged ones)."""
+    f = _exact_function(model, speed)
+    found: list[complex] = []
+    for guess in guesses:
+        s = complex(guess)
+        for _ in range(60):
+            value = f(s)
+            step = 1e-7 * max(1.0, abs(s))
+            slope = (f(s + step) - f(s - step)) / (2 * step)
+            if slope == 0:
+                break
+            delta = value / slope
+            s -= delta
+            if abs(delta) < 1e-13 * max(1.0, abs(s)):
+                if not any(abs(s - r) < 1e-8 * max(1.0, abs(r)) for r in found):
+                    found.append(s)
+                break
+    return np.array(found)
+
+
+@dataclass(frozen=True)
+class DelayStudy:
+    """Roots of the exact model and of its approximations, by order."""
+
+    speed: float
+    orders: tuple[int, ...]
+    exact: ComplexArray = field(repr=False)
+    taylor: tuple[ComplexArray, ...] = field(repr=False)
+    pade: tuple[ComplexArray, ...] = field(repr=False)
+
+    @staticmethod
+    def _spurious(roots: ComplexArray, exact: ComplexArray) -> ComplexArray:
+        return np.array([r for r in roots
+                         if np.min(np.abs(exact - r)) > MATCH * max(1.0, abs(r))])
+
+    def spurious_taylor(self, index: int) -> ComplexArray:
+        """Roots of the order-``orders[index]`` series that the exact model lacks."""
+        return self._spurious(self.taylor[index], self.exact)
+
+    def pade_error(self, index: int, critical_only: bool = False) -> float:
+        """Largest relative distance from an exact root to the nearest Pade root.
+
+        With ``critical_only``, for the exact root of largest real part alone.
+        """
+        roots = self.pade[index]
+        targets = [self.exact[np.argmax(self.exact.real)]] if critical_only else self.exact
+        return float(max(np.min(np.abs(roots - r)) / abs(r) for r in targets))
+
+    def to_xarray(self) -> xr.Dataset:
+        """Counts of spurious and unstable spurious series roots, and Pade errors, by order."""
+        spurious = [self.spurious_taylor(i) for i in range(len(self.orders))]
+        return xr.Dataset(
+            {"spurious_series_roots": ("order", [s.size for s in spurious]),
+             "unstable_spurious_series_roots": ("order", [int(np.sum(s.real > 0))
+                                                          for s in spurious]),
+             "pade_relative_error": ("order", [self.pade_error(i)
+                                               for i in range(len(self.orders))]),
+             "pade_critical_root_error": ("order", [self.pade_error(i, critical_only=True)
+                                                    for i in range(len(self.orders))])},
+            coords={"order": list(self.orders)}, attrs={"speed": self.speed},
+        )
+
+
+def delay_study(model: GearModel, speed: float, orders: Sequence[int]) -> DelayStudy:
+    """Roots of the exact, series and Pade forms of the Schlippe tire at ``speed`` [m/s].
+
+    Warns with :class:`SpuriousRootWarning` when a series order gives unstable
+    roots that the exact model does not have.
+    """
+    if not isinstance(model.tire, Schlippe):
+        raise ParameterError("tire.type", "the delay study needs the 'schlippe' tire")
+    if not (np.isfinite(speed) and speed > 0):
+        raise ParameterError("speed", "must be > 0 m/s")
+    chosen = tuple(int(n) for n in orders)
+    if not chosen or min(chosen) < 1 or max(chosen) > 16:
+        raise ParameterError("orders", "give series orders from 1 to 16")
+    reference = model.with_values({"tire.pade_order": 8.0})
+    guesses = spectrum(reference.linearise(speed))
+    exact = exact_roots(model, speed, guesses)
+    taylor: list[ComplexArray] = []
+    pade: list[ComplexArray] = []
+    for n in chosen:
+        taylor.append(np.roots(_series_polynomial(model, speed, n)).astype(complex))
+        pade.append(spectrum(model.with_values({"tire.pade_order": float(n)}).linearise(speed)))
+    study = DelayStudy(speed=float(speed), orders=chosen, exact=exact, taylor=tuple(taylor),
+                       pade=tuple(pade))
+    for i, n in enumerate(chosen):
+        unstable = study.spurious_taylor(i)
+        unstable = unstable[unstable.real > 0] if unstable.size else unstable
+        if unstable.size:
+            warnings.warn(
+                f"the delay series truncated at order {n} has {unstable.size} unstable "
+                f"root(s) the exact model lacks (largest growth rate "
+                f"{unstable.real.max():.4g} 1/s): use the Pade form",
+                SpuriousRootWarning, stacklevel=2)
+    return study

@@ -1,0 +1,52 @@
+"""The jumping phenomenon: truncated delay series against Pade and the exact delay."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lgdyn import ParameterError
+from lgdyn.analysis.delay import SpuriousRootWarning, delay_study, exact_roots
+from lgdyn.io import load_config
+from tests.conftest import somieski
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "schlippe_nlg.toml"
+
+
+def test_series_adds_unstable_spurious_roots_while_pade_converges() -> None:
+    # Seed 003, section 5 (Brosinger 1981): raising the series order makes roots
+    # "jump" in.  On this gear orders 4 and up bring unstable roots the exact model
+    # does not have, while the [n/n] Pade roots close on the exact ones (measured
+    # 9e-4, 5e-6, 1e-8, 1e-11 for n = 1..4, then rounding).
+    model = load_config(EXAMPLE).model
+    with pytest.warns(SpuriousRootWarning):
+        study = delay_study(model, 60.0, range(1, 9))
+    ds = study.to_xarray()
+    unstable = ds["unstable_spurious_series_roots"].values
+    assert np.all(unstable[:3] == 0) and np.all(unstable[3:] > 0)
+    assert ds["spurious_series_roots"].values[-1] > ds["spurious_series_roots"].values[1]
+    error = ds["pade_critical_root_error"].values
+    assert np.all(np.diff(error[:4]) < 0) and error[4] < 1e-12
+    # Every exact root is a root of the exact quasi-polynomial (Newton's residual) and
+    # the critical one is stable: the instability of the series is spurious.
+    assert study.exact.real.max() < 0
+
+
+def test_exact_roots_satisfy_the_quasi_polynomial_and_no_warning_for_low_orders() -> None:
+    model = load_config(EXAMPLE).model
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SpuriousRootWarning)
+        study = delay_study(model, 60.0, [1, 2, 3])
+    again = exact_roots(model, 60.0, study.exact * (1 + 1e-6))
+    for root in study.exact:
+        assert np.min(np.abs(again - root)) < 1e-9 * abs(root)
+
+
+def test_delay_study_needs_the_schlippe_tire() -> None:
+    with pytest.raises(ParameterError, match="schlippe"):
+        delay_study(somieski(), 60.0, [1, 2])
+    with pytest.raises(ParameterError, match="orders"):
+        delay_study(load_config(EXAMPLE).model, 60.0, [0])
