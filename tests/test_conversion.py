@@ -55,3 +55,28 @@ def test_seed000_estimates() -> None:
     assert cv.radial_stiffness_estimate(1e6, 3e6) == pytest.approx(2e6)
     assert cv.TIRE_LOSS_FACTOR == 0.15 and cv.BEAD_MASS_FRACTION == 0.30
     assert np.allclose(cv.rolling_radius_estimate(np.array([0.6, 0.5]), 0.03), [0.59, 0.49])
+
+
+def test_pacejka_ii_soil_reactions_on_the_tangent_line() -> None:
+    # The straight line through the leading point with slope gamma_1 = -eta_1/L
+    # (eq 3.9), put through eqs 3.5-3.6 by quadrature, gives the port model's
+    # force and moment per leading-point deflection.
+    from lgdyn.components.tires import PacejkaII
+
+    c, length, h = 4.0e5, 0.35, 0.12
+    tire = PacejkaII(foundation_stiffness=c, relaxation_length=length, half_contact_length=h)
+    ports = tire.ports(30.0)
+    eta1 = 1e-3
+    gamma1 = -eta1 / length
+
+    def eta(x: float) -> float:  # xi = 2h is the leading point, as in seed 003 Fig. 3.4
+        return eta1 + gamma1 * (x - 2 * h)
+
+    force = c * length * (eta(2 * h) + eta(0.0)) + c * quad(eta, 0.0, 2 * h)[0]
+    moment = (c * length * (h + length) * (eta(2 * h) - eta(0.0))
+              + c * quad(lambda x: eta(x) * (x - h), 0.0, 2 * h)[0])
+    assert ports.c[0, 0] * eta1 == pytest.approx(force, rel=1e-12)
+    # The moment of eq 3.6 comes out negative for a positive deflection: restoring,
+    # the same sign as lgdyn's M_z = -C_Malpha alpha.
+    assert moment < 0.0
+    assert ports.c[1, 0] * eta1 == pytest.approx(moment, rel=1e-12)

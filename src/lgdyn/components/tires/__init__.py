@@ -2,6 +2,7 @@
 
 from lgdyn.components.tires.moreland import Moreland, moreland_ports
 from lgdyn.components.tires.moreland_family import Curvature, ImprovedMoreland, ModifiedMoreland
+from lgdyn.components.tires.pacejka import PacejkaII
 from lgdyn.components.tires.relaxation import Relaxation, relaxation_ports
 from lgdyn.components.tires.rigid import Rigid, rigid_ports
 from lgdyn.components.tires.schlippe import Schlippe, pade_delay, schlippe_ports
@@ -12,6 +13,7 @@ __all__ = [
     "ImprovedMoreland",
     "ModifiedMoreland",
     "Moreland",
+    "PacejkaII",
     "Relaxation",
     "Rigid",
     "Schlippe",
