@@ -66,3 +66,20 @@ def test_curvature_theory_is_the_improved_form_with_mapped_constants() -> None:
     assert transfer(curvature, 30.0, s) == pytest.approx(transfer(improved, 30.0, s), rel=1e-12)
     steady = transfer(curvature, 30.0, 1e-9)
     assert steady[0, 2] == pytest.approx(kappa_m * CM / kappa_f, rel=1e-6)
+
+
+def test_de_carbon_elementary_equations() -> None:
+    # eta' = V psi - y_c' - V (c/kappa) eta; F = c eta; M = -(c_M/kappa) F.
+    from lgdyn.components.tires import DeCarbon
+
+    c, kappa, cm = 4.0e5, 1.6e5, 9.0e3
+    tire = DeCarbon(lateral_stiffness=c, side_slip_stiffness=kappa, aligning_stiffness=cm)
+    speed, s = 35.0, 1.0 + 60.0j
+    ports = tire.ports(speed)
+    h = ports.c @ np.linalg.solve(s * np.eye(1) - ports.a, ports.b) + ports.d
+    eta_per_slip_velocity = 1.0 / (s + speed * c / kappa)
+    assert h[0, 2] == pytest.approx(c * speed * eta_per_slip_velocity, rel=1e-12)
+    assert h[0, 1] == pytest.approx(-c * eta_per_slip_velocity, rel=1e-12)
+    assert h[1, 2] == pytest.approx(-(cm / kappa) * h[0, 2], rel=1e-12)
+    steady = ports.c @ np.linalg.solve(1e-9 * np.eye(1) - ports.a, ports.b) + ports.d
+    assert steady[0, 2] == pytest.approx(kappa, rel=1e-6)  # cornering stiffness

@@ -1,7 +1,12 @@
 """Tire models."""
 
 from lgdyn.components.tires.moreland import Moreland, moreland_ports
-from lgdyn.components.tires.moreland_family import Curvature, ImprovedMoreland, ModifiedMoreland
+from lgdyn.components.tires.moreland_family import (
+    Curvature,
+    DeCarbon,
+    ImprovedMoreland,
+    ModifiedMoreland,
+)
 from lgdyn.components.tires.pacejka import PacejkaII
 from lgdyn.components.tires.relaxation import Relaxation, relaxation_ports
 from lgdyn.components.tires.rigid import Rigid, rigid_ports
@@ -10,6 +15,7 @@ from lgdyn.components.tires.slip import Slip, slip_ports
 
 __all__ = [
     "Curvature",
+    "DeCarbon",
     "ImprovedMoreland",
     "ModifiedMoreland",
     "Moreland",

@@ -32,6 +32,7 @@ from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.parameters import Bound, parameter
 from lgdyn.components.tires._ports import empty, slip_source
+from lgdyn.components.tires.relaxation import relaxation_ports
 from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.types import Value
 
@@ -155,3 +156,45 @@ class Curvature(Tire):
         coefficient = np.multiply(self.curvature_per_force, lag)
         return moreland_family_ports(speed, self.lateral_stiffness, coefficient, lag,
                                      self.aligning_stiffness, improved=True)
+
+
+@TIRES.register("de_carbon")
+@dataclass(frozen=True, kw_only=True)
+class DeCarbon(Tire):
+    """B. de Carbon's elementary theory with the tire's elasticity (seed 003, theory 3).
+
+    Reconstruction from seed 003: the linear spring law ``lambda_1 = c_lambda1
+    eta_R`` and the rolling constraint of the contact line at R (Figures 3.3
+    and 3.5), closed by the side-slip formula (eq 3.7, Figure 3.8)
+    ``gamma_R = -lambda_1 / kappa_seta``:
+
+        eta_R' = V psi - dy_c/dt - V (c_lambda1 / kappa_seta) eta_R,
+        F_y = c_lambda1 eta_R,   M_z = c_Mzeta gamma_R = -(c_Mzeta / kappa_seta) F_y.
+
+    It is the first-order string at the contact centre (no leading-point
+    offset) with relaxation length ``kappa_seta / c_lambda1`` and cornering
+    stiffness ``kappa_seta`` (tested).  Neglecting the elasticity
+    (``c_lambda1 -> inf``) leaves the slip theory, as Figure 3.8's
+    reduction of the curvature formula to the side-slip formula suggests: use
+    the ``slip`` tire for that variant.
+    """
+
+    state_names = ("deflection",)
+    state_units = ("m",)
+
+    lateral_stiffness: Value = parameter("N/m", "lateral spring law of the contact point R",
+                                         bound=Bound.POSITIVE, symbol="c_lambda1")
+    side_slip_stiffness: Value = parameter(
+        "N/rad", "side force per contact-line angle, the side-slip formula (eq 3.7)",
+        bound=Bound.POSITIVE, symbol="kappa_seta",
+    )
+    aligning_stiffness: Value = parameter(
+        "N*m/rad", "moment per contact-line angle, positive restores", symbol="c_Mzeta",
+        default=0.0,
+    )
+
+    def ports(self, speed: Value) -> TirePorts:
+        """The first-order string at R: see the class docstring."""
+        sigma = np.divide(self.side_slip_stiffness, self.lateral_stiffness)
+        return relaxation_ports(speed, self.side_slip_stiffness, self.aligning_stiffness,
+                                sigma, 0.0, 0.0)
