@@ -147,3 +147,22 @@ def test_every_example_loads_and_solves() -> None:
     for path in sorted(EXAMPLES.glob("*.toml")):
         config = load_config(path)
         assert eigen_analysis(config.model, config.speed or 10.0).eigenvalues.size > 0, path
+
+
+def test_compare_json_contract(tmp_path: Path, capsys) -> None:
+    data = run_json(capsys, "compare", str(EXAMPLES / "string_nlg.toml"), "--speeds", "2:100",
+                    "--png", str(tmp_path / "c.png"))
+    names = [t["name"] for t in data["theories"]]
+    assert names[0] == "rigid" and "schlippe" in names and "pacejka_ii" in names
+    for theory in data["theories"]:
+        assert set(theory) >= {"name", "crossings", "min_damping_ratio"}
+        for crossing in theory["crossings"]:
+            assert set(crossing) >= {"speed", "frequency_hz", "direction"}
+    by_name = {t["name"]: t for t in data["theories"]}
+    # Pacejka II is the relaxation model with the string's stiffnesses (seed 003 eq 3.9),
+    # and the curvature theory has the improved Moreland form (Figure 3.10).
+    assert by_name["pacejka_ii"]["crossings"] == by_name["relaxation"]["crossings"]
+    assert by_name["curvature"]["min_damping_ratio"] == pytest.approx(
+        by_name["improved_moreland"]["min_damping_ratio"], rel=1e-9)
+    assert (tmp_path / "c.png").exists()
+    assert main(["compare", NLG, "--speeds", "2:100"]) == 2  # not string parameters

@@ -29,10 +29,12 @@ from lgdyn.analysis import (
     sensitivity_table,
     stability_map,
 )
+from lgdyn.analysis.compare import THEORIES, compare_theories
 from lgdyn.analysis.decay import critical_damping_decay
 from lgdyn.analysis.delay import delay_study
 from lgdyn.analysis.model_check import model_check
 from lgdyn.cli.progress import progress_bar
+from lgdyn.components.tires import PacejkaII
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.modal import decay_criterion_damping_ratio
 from lgdyn.io import Config, load_config, parse_option, parse_range, save_dataset
@@ -45,6 +47,7 @@ from lgdyn.plotting import (
     root_locus_plot,
     save_figure,
     stability_map_plot,
+    theory_comparison_plot,
     time_history_plot,
 )
 from lgdyn.simulation import simulate
@@ -314,6 +317,35 @@ def _cmd_delay_study(args: argparse.Namespace) -> None:
     _emit(args, data, "\n".join(lines))
 
 
+def _cmd_compare(args: argparse.Namespace) -> None:
+    config = _config(args)
+    tire = config.model.tire
+    if not isinstance(tire, PacejkaII):
+        raise ParameterError("tire.type", "compare feeds every theory from the string "
+                             "parameters: use [tire] type = 'pacejka_ii' (c_B, L, h)")
+    start, stop, _ = parse_range(args.speeds, "m/s", "--speeds", with_count=False)
+    names = THEORIES if args.theories == "all" else tuple(args.theories.split(","))
+    result = compare_theories(config.model.gear, float(tire.foundation_stiffness),
+                              float(tire.relaxation_length), float(tire.half_contact_length),
+                              start, stop, names)
+    if args.png:
+        save_figure(theory_comparison_plot(result), args.png)
+    if args.out:
+        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
+    data = result.to_dict()
+    lines = [f"{'theory':18s} {'critical speeds [m/s] (frequency Hz, +/- direction)':52s} "
+             f"{'min zeta':>8s}"]
+    for entry in data["theories"]:
+        crossings = ", ".join(
+            f"{c['speed']:.4g} ({c['frequency_hz']:.3g}, "
+            f"{'+' if c['direction'] == 'destabilising' else '-'})" for c in entry["crossings"])
+        if not crossings:
+            crossings = "none, " + ("stable" if entry["stable_at_start"] else "unstable") \
+                + " throughout"
+        lines.append(f"{entry['name']:18s} {crossings:52s} {entry['min_damping_ratio']:8.4f}")
+    _emit(args, data, "\n".join(lines))
+
+
 def _cmd_root_locus(args: argparse.Namespace) -> None:
     config = _config(args)
     start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
@@ -439,6 +471,14 @@ def build_parser() -> argparse.ArgumentParser:
     delay.add_argument("--speed", help="speed (default: [run] speed)")
     delay.add_argument("--png", help="PNG figure")
     delay.set_defaults(run=_cmd_delay_study)
+
+    compare = command("compare", "every tire theory on the same gear, from the string "
+                      "parameters (Sperling's synoptic table)")
+    compare.add_argument("--theories", default="all", help="'all' or comma-separated names")
+    compare.add_argument("--speeds", required=True, metavar="START:STOP")
+    compare.add_argument("--png", help="PNG figure")
+    compare.add_argument("--out", help="NetCDF file")
+    compare.set_defaults(run=_cmd_compare)
 
     locus = command("root-locus", "eigenvalues against speed")
     locus.add_argument("--speeds", required=True, metavar="START:STOP:N")

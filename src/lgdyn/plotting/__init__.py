@@ -9,6 +9,7 @@ from lgdyn.plotting.figures import (
     root_locus_plot,
     save_figure,
     stability_map_plot,
+    theory_comparison_plot,
     time_history_plot,
 )
 
@@ -21,5 +22,6 @@ __all__ = [
     "root_locus_plot",
     "save_figure",
     "stability_map_plot",
+    "theory_comparison_plot",
     "time_history_plot",
 ]

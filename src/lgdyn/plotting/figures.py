@@ -24,6 +24,7 @@ from lgdyn.analysis import (
     RootLocus,
     StabilityMap,
 )
+from lgdyn.analysis.compare import TheoryComparison
 from lgdyn.analysis.delay import DelayStudy
 from lgdyn.simulation import TimeHistory
 
@@ -178,6 +179,24 @@ def delay_study_plot(result: DelayStudy, ax: Axes | None = None) -> Axes:
     more = twin.get_legend_handles_labels()
     ax.legend(lines[0] + more[0], lines[1] + more[1], loc="upper left")
     ax.grid(True, alpha=0.3)
+    return ax
+
+
+def theory_comparison_plot(result: TheoryComparison, ax: Axes | None = None) -> Axes:
+    """Smallest damping ratio against speed for each theory (unstable below zero)."""
+    ax = _axes(ax)
+    for name, zeta in zip(result.names, result.min_damping_ratio, strict=True):
+        ax.plot(result.speeds, zeta, lw=1.5, label=name)
+    ax.axhline(0.0, color="k", lw=1.0)
+    values = result.min_damping_ratio
+    top = float(min(1.02, max(0.1, 2.0 * np.percentile(values, 75))))
+    ax.set_ylim(float(values.min()) - 0.1 * top, top)  # the margins near zero, legibly
+    ax.set_xlabel("speed [m/s]")
+    ax.set_ylabel("smallest damping ratio [-]")
+    ax.set_title("the theories side by side on one gear (seed 003)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    _knots(ax, "x")
     return ax
 
 

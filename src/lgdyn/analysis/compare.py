@@ -1,0 +1,163 @@
+"""Sperling's synoptic comparison, made executable: every theory on the same gear.
+
+All theories are fed from one set of string parameters (seed 003, Figure
+3.2: foundation stiffness ``c_B``, relaxation length ``L``, half contact
+length ``h``), converted by the steady stiffnesses of eqs 3.5-3.6
+(:func:`lgdyn.components.tires.conversion.string_stiffnesses`):
+``K_1 = 2 c_B (L + h)``, ``C_Falpha = 2 c_B (L + h)^2``,
+``C_Malpha = 2 c_B h (L^2 + h L + h^2/3)``.  Each theory then gets:
+
+* ``rigid``: nothing (the limit of infinite stiffness);
+* ``slip``: ``C_Falpha``, ``C_Malpha``;
+* ``de_carbon``: ``c_lambda1 = K_1``, ``kappa_seta = C_Falpha``, ``c_Mzeta = C_Malpha``;
+* ``relaxation``: ``C_Falpha``, ``C_Malpha``, ``sigma = L``, ``a = h``;
+* ``pacejka_ii``: ``c_B``, ``L``, ``h`` themselves;
+* ``modified_moreland`` and ``improved_moreland``: ``c_lambda1 = K_1``,
+  ``c_M0 = 1/C_Falpha``, ``c_Mzeta = C_Malpha`` and the lag length
+  ``c_M01 = L`` (the contact-line angle relaxes over the string's
+  relaxation length: a choice, stated here);
+* ``curvature``: the improved form's constants (``kappa_lambda1 = c_M0/c_M01``,
+  ``kappa_Mzeta = 1/(c_M01 c_Mzeta)``);
+* ``schlippe``: ``K_1``, ``L``, ``h``, ``mu_1 = C_Malpha``, Pade order 6.
+
+Moreland's time-lag theory needs a time constant that the string does not
+give (seed 000 eq 21 ties it to the tire's lateral damping) and is left out.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from lgdyn.analysis.critical_speed import CriticalSpeeds, critical_speeds
+from lgdyn.analysis.spectrum import spectrum
+from lgdyn.components.base import Structure, Tire
+from lgdyn.components.tires import (
+    Curvature,
+    DeCarbon,
+    ImprovedMoreland,
+    ModifiedMoreland,
+    PacejkaII,
+    Relaxation,
+    Rigid,
+    Schlippe,
+    Slip,
+)
+from lgdyn.components.tires.conversion import string_stiffnesses
+from lgdyn.core import modal
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import FloatArray
+from lgdyn.system import GearModel
+
+
+def _theories() -> dict[str, Callable[[float, float, float], Tire]]:
+    def stiff(c: float, length: float, h: float) -> dict[str, float]:
+        return {k: float(v) for k, v in string_stiffnesses(c, length, h).items()}
+
+    def moreland_family(cls: type, c: float, length: float, h: float) -> Tire:
+        s = stiff(c, length, h)
+        return cls(lateral_stiffness=s["lateral_stiffness"],
+                   yaw_coefficient=1.0 / s["cornering_stiffness"], lag_length=length,
+                   aligning_stiffness=s["aligning_stiffness"])
+
+    def curvature(c: float, length: float, h: float) -> Tire:
+        s = stiff(c, length, h)
+        return Curvature(lateral_stiffness=s["lateral_stiffness"],
+                         aligning_stiffness=s["aligning_stiffness"],
+                         curvature_per_force=1.0 / (s["cornering_stiffness"] * length),
+                         curvature_per_moment=1.0 / (length * s["aligning_stiffness"]))
+
+    return {
+        "rigid": lambda c, length, h: Rigid(),
+        "slip": lambda c, length, h: Slip(
+            cornering_stiffness=stiff(c, length, h)["cornering_stiffness"],
+            aligning_stiffness=stiff(c, length, h)["aligning_stiffness"]),
+        "de_carbon": lambda c, length, h: DeCarbon(
+            lateral_stiffness=stiff(c, length, h)["lateral_stiffness"],
+            side_slip_stiffness=stiff(c, length, h)["cornering_stiffness"],
+            aligning_stiffness=stiff(c, length, h)["aligning_stiffness"]),
+        "relaxation": lambda c, length, h: Relaxation(
+            cornering_stiffness=stiff(c, length, h)["cornering_stiffness"],
+            aligning_stiffness=stiff(c, length, h)["aligning_stiffness"],
+            relaxation_length=length, half_contact_length=h),
+        "pacejka_ii": lambda c, length, h: PacejkaII(
+            foundation_stiffness=c, relaxation_length=length, half_contact_length=h),
+        "modified_moreland": lambda c, length, h: moreland_family(ModifiedMoreland, c, length, h),
+        "improved_moreland": lambda c, length, h: moreland_family(ImprovedMoreland, c, length, h),
+        "curvature": curvature,
+        "schlippe": lambda c, length, h: Schlippe(
+            lateral_stiffness=stiff(c, length, h)["lateral_stiffness"], relaxation_length=length,
+            half_contact_length=h, torsional_stiffness=stiff(c, length, h)["aligning_stiffness"],
+            pade_order=6.0),
+    }
+
+
+#: The theories :func:`compare_theories` can put side by side, by name.
+THEORIES = tuple(_theories())
+
+
+@dataclass(frozen=True)
+class TheoryComparison:
+    """Critical speeds and damping margins of several theories on one gear."""
+
+    names: tuple[str, ...]
+    results: tuple[CriticalSpeeds, ...] = field(repr=False)
+    speeds: FloatArray = field(repr=False)
+    min_damping_ratio: FloatArray = field(repr=False)  # (theory, speed)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON projection: ``{"theories": [{"name", "crossings", "min_damping_ratio"}]}``."""
+        return {"theories": [
+            {"name": name,
+             "crossings": result.to_dict()["crossings"],
+             "stable_at_start": result.stable_at_start,
+             "min_damping_ratio": float(np.min(self.min_damping_ratio[i]))}
+            for i, (name, result) in enumerate(zip(self.names, self.results, strict=True))]}
+
+    def to_xarray(self) -> xr.Dataset:
+        """The smallest damping ratio by theory and speed."""
+        return xr.Dataset(
+            {"min_damping_ratio": (("theory", "speed"), self.min_damping_ratio, {"units": "1"})},
+            coords={"theory": list(self.names),
+                    "speed": ("speed", self.speeds, {"units": "m/s"})},
+        )
+
+
+def compare_theories(
+    gear: Structure, foundation_stiffness: float, relaxation_length: float,
+    half_contact_length: float, start: float, stop: float,
+    names: Sequence[str] = THEORIES, samples: int = 60,
+) -> TheoryComparison:
+    """Put the theories on ``gear`` from one set of string parameters.
+
+    Parameters
+    ----------
+    gear
+        The structure.
+    foundation_stiffness, relaxation_length, half_contact_length
+        ``c_B`` [N/m^2], ``L`` [m], ``h`` [m].
+    start, stop
+        Speed range [m/s].
+    names
+        Theories, from :data:`THEORIES`.
+    samples
+        Speeds at which the damping ratios are reported.
+    """
+    builders = _theories()
+    unknown = [n for n in names if n not in builders]
+    if unknown:
+        raise ParameterError("theories", f"unknown theory {unknown[0]!r}; choose from "
+                             + ", ".join(THEORIES))
+    speeds = np.linspace(start, stop, samples)
+    results, damping = [], []
+    for name in names:
+        tire = builders[name](foundation_stiffness, relaxation_length, half_contact_length)
+        model = GearModel(gear=gear, tire=tire)
+        results.append(critical_speeds(model, start, stop))
+        damping.append(modal.damping_ratio(spectrum(model.linearise(speeds))).min(axis=-1))
+    return TheoryComparison(names=tuple(names), results=tuple(results), speeds=speeds,
+                            min_damping_ratio=np.array(damping))
