@@ -48,13 +48,9 @@ import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.nonlinear.tire_forces import (
-    aligning_half_sine,
-    magic_formula_side_force,
-    saturated_side_force,
-    seed001_cubic_side_force,
-)
+from lgdyn.components.nonlinear.tire_forces import aligning_half_sine
 from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.tires._force_law import SideForceLaw, side_force
 from lgdyn.components.tires._ports import empty, slip_source
 from lgdyn.core.batch import batch_shape, dtype_of, vector
 from lgdyn.core.errors import ParameterError
@@ -132,12 +128,7 @@ def relaxation_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_
         forward = speed
     dx[offset] = -lateral - abs(forward) / sigma * w
     alpha = math.atan(w / sigma) if atan_slip > 0.5 else w / sigma
-    if law == 1.0:
-        force = seed001_cubic_side_force(alpha, c_f, normal, friction)
-    elif law == 2.0:
-        force = magic_formula_side_force(alpha, c_f, friction * normal, shape, curvature)
-    else:
-        force = saturated_side_force(alpha, c_f, delta)
+    force = side_force(alpha, c_f, delta, law, normal, friction, shape, curvature)
     moment = aligning_half_sine(alpha, c_m, alpha_g) - kappa / speed * rate
     return force, moment
 
@@ -154,7 +145,7 @@ def relaxation_switches(x: FloatArray, offset: int, p: FloatArray, g: FloatArray
 
 @TIRES.register("relaxation")
 @dataclass(frozen=True, kw_only=True)
-class Relaxation(Tire):
+class Relaxation(SideForceLaw, Tire):
     """First-order stretched-string tire with leading-point kinematics."""
 
     state_names = ("deflection",)
@@ -189,31 +180,9 @@ class Relaxation(Tire):
     )
     slip_kinematics: str = option(("linear", "atan"),
                                   "slip angle w/sigma, or atan(w/sigma) (time domain)")
-    side_force_law: str = option(("linear", "cubic", "magic_formula"),
-                                 "side force against slip (time domain); see the module")
-    normal_force: Value | None = parameter(
-        "N", "vertical load on the tire (cubic and Magic Formula laws)", bound=Bound.POSITIVE,
-        symbol="F_z", optional=True,
-    )
-    friction_coefficient: Value | None = parameter(
-        "1", "nominal friction coefficient, peak side force mu F_z", bound=Bound.POSITIVE,
-        symbol="mu", optional=True,
-    )
-    shape_factor: Value = parameter(
-        "1", "Magic Formula shape factor C", bound=Bound.POSITIVE, symbol="C", default=1.3
-    )
-    curvature_factor: Value = parameter(
-        "1", "Magic Formula curvature factor E (<= 1)", bound=Bound.SIGNED, symbol="E",
-        default=0.0,
-    )
-
     def __post_init__(self) -> None:
         super().__post_init__()
-        if self.side_force_law != "linear":
-            for name in ("normal_force", "friction_coefficient"):
-                if getattr(self, name) is None:
-                    raise ParameterError(
-                        name, f"the {self.side_force_law!r} side-force law needs {name}")
+        self.check_law()
         if self.side_force_law != "linear" and self.saturation_angle is not None:
             raise ParameterError("saturation_angle", "belongs to the 'linear' side-force law")
 
@@ -228,10 +197,7 @@ class Relaxation(Tire):
             0.0 if self.saturation_angle is None else self.saturation_angle,
             0.0 if self.aligning_cutoff_angle is None else self.aligning_cutoff_angle,
             1.0 if self.slip_kinematics == "atan" else 0.0,
-            float(("linear", "cubic", "magic_formula").index(self.side_force_law)),
-            1.0 if self.normal_force is None else self.normal_force,
-            1.0 if self.friction_coefficient is None else self.friction_coefficient,
-            self.shape_factor, self.curvature_factor,
+            *self.law_parameters(),
         ])
 
     def ports(self, speed: Value) -> TirePorts:

@@ -30,15 +30,11 @@ import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.nonlinear.tire_forces import (
-    magic_formula_side_force,
-    seed001_cubic_side_force,
-    seed001_slip_angle,
-)
-from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.nonlinear.tire_forces import seed001_slip_angle
+from lgdyn.components.parameters import option, parameter
+from lgdyn.components.tires._force_law import SideForceLaw, side_force
 from lgdyn.components.tires._ports import empty
 from lgdyn.core.batch import batch_shape, dtype_of, vector
-from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray, Value
 
 #: Seed 001 eq 5: V_eps = g / 400 [m/s], "about an inch per second".
@@ -80,12 +76,7 @@ def slip_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_c: flo
         alpha = math.atan2(-lateral, abs(forward))
     else:
         alpha = -lateral / speed
-    if law == 1.0:
-        force = seed001_cubic_side_force(alpha, c_f, normal, friction)
-    elif law == 2.0:
-        force = magic_formula_side_force(alpha, c_f, friction * normal, shape, curvature)
-    else:
-        force = c_f * alpha
+    force = side_force(alpha, c_f, 0.0, law, normal, friction, shape, curvature)
     return force, -c_m * alpha
 
 
@@ -99,7 +90,7 @@ def slip_switches(x: FloatArray, offset: int, p: FloatArray, g: FloatArray,
 
 @TIRES.register("slip")
 @dataclass(frozen=True, kw_only=True)
-class Slip(Tire):
+class Slip(SideForceLaw, Tire):
     """Slip theory (seed 003, theory 1): side force proportional to the slip angle, no lag."""
 
     state_names = ()
@@ -115,27 +106,9 @@ class Slip(Tire):
     slip_kinematics: str = option(("linear", "atan", "seed001"),
                                   "slip angle: -v_lat/V, atan of the velocities, or seed 001 "
                                   "eq 5 with V_eps = g/400 (time domain)")
-    side_force_law: str = option(("linear", "cubic", "magic_formula"),
-                                 "side force against slip (time domain)")
-    normal_force: Value | None = parameter(
-        "N", "vertical load (cubic and Magic Formula laws)", bound=Bound.POSITIVE,
-        symbol="F_z", optional=True,
-    )
-    friction_coefficient: Value | None = parameter(
-        "1", "nominal friction coefficient", bound=Bound.POSITIVE, symbol="mu", optional=True
-    )
-    shape_factor: Value = parameter("1", "Magic Formula shape factor C", bound=Bound.POSITIVE,
-                                    symbol="C", default=1.3)
-    curvature_factor: Value = parameter("1", "Magic Formula curvature factor E",
-                                        bound=Bound.SIGNED, symbol="E", default=0.0)
-
     def __post_init__(self) -> None:
         super().__post_init__()
-        if self.side_force_law != "linear":
-            for name in ("normal_force", "friction_coefficient"):
-                if getattr(self, name) is None:
-                    raise ParameterError(
-                        name, f"the {self.side_force_law!r} side-force law needs {name}")
+        self.check_law()
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`slip_ports` (zero slopes for seed 001's slip angle)."""
@@ -152,8 +125,5 @@ class Slip(Tire):
         return vector([
             self.cornering_stiffness, self.aligning_stiffness,
             float(("linear", "atan", "seed001").index(self.slip_kinematics)),
-            float(("linear", "cubic", "magic_formula").index(self.side_force_law)),
-            1.0 if self.normal_force is None else self.normal_force,
-            1.0 if self.friction_coefficient is None else self.friction_coefficient,
-            self.shape_factor, self.curvature_factor,
+            *self.law_parameters(),
         ])

@@ -1,0 +1,77 @@
+"""The side-force law shared by the tires with a slip angle (relaxation, slip).
+
+One declaration of the law's fields and checks, one parameter layout, one
+compiled evaluation: ``"linear"`` (``C_Falpha alpha``, saturated beyond an
+optional angle where the tire offers one), seed 001's ``"cubic"`` (eqs 4, 6,
+7) and Pacejka's ``"magic_formula"``, both through ``mu F_z``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+
+from lgdyn.components.nonlinear.tire_forces import (
+    magic_formula_side_force,
+    saturated_side_force,
+    seed001_cubic_side_force,
+)
+from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import Value
+
+LAWS = ("linear", "cubic", "magic_formula")
+#: Entries the law adds to a tire's kernel parameters, in :func:`side_force`'s order.
+LAW_SIZE = 5
+
+
+@dataclass(frozen=True, kw_only=True)
+class SideForceLaw:
+    """Fields of the side-force law (time domain); mixed into a tire dataclass."""
+
+    side_force_law: str = option(LAWS, "side force against slip (time domain): linear, "
+                                 "seed 001's cubic, or the Magic Formula")
+    normal_force: Value | None = parameter(
+        "N", "vertical load on the tire (cubic and Magic Formula laws)", bound=Bound.POSITIVE,
+        symbol="F_z", optional=True,
+    )
+    friction_coefficient: Value | None = parameter(
+        "1", "nominal friction coefficient, peak side force mu F_z", bound=Bound.POSITIVE,
+        symbol="mu", optional=True,
+    )
+    shape_factor: Value = parameter(
+        "1", "Magic Formula shape factor C", bound=Bound.POSITIVE, symbol="C", default=1.3
+    )
+    curvature_factor: Value = parameter(
+        "1", "Magic Formula curvature factor E (<= 1)", bound=Bound.SIGNED, symbol="E",
+        default=0.0,
+    )
+
+    def check_law(self) -> None:
+        """The cubic and the Magic Formula need the vertical load and the friction."""
+        if self.side_force_law != "linear":
+            for name in ("normal_force", "friction_coefficient"):
+                if getattr(self, name) is None:
+                    raise ParameterError(
+                        name, f"the {self.side_force_law!r} side-force law needs {name}")
+
+    def law_parameters(self) -> list[Value]:
+        """The law's entries of the kernel parameters (see :func:`side_force`)."""
+        return [float(LAWS.index(self.side_force_law)),
+                1.0 if self.normal_force is None else self.normal_force,
+                1.0 if self.friction_coefficient is None else self.friction_coefficient,
+                self.shape_factor, self.curvature_factor]
+
+
+@numba.njit(cache=True)
+def side_force(alpha: float, cornering_stiffness: float, saturation: float, law: float,
+               normal: float, friction: float, shape: float,
+               curvature: float) -> float:  # pragma: no cover
+    """Side force [N] at slip ``alpha`` [rad] by the law of code ``law``."""
+    if law == 1.0:
+        return seed001_cubic_side_force(alpha, cornering_stiffness, normal, friction)
+    if law == 2.0:
+        return magic_formula_side_force(alpha, cornering_stiffness, friction * normal, shape,
+                                        curvature)
+    return saturated_side_force(alpha, cornering_stiffness, saturation)
