@@ -151,7 +151,8 @@ def test_every_example_loads_and_solves() -> None:
 
 def test_compare_json_contract(tmp_path: Path, capsys) -> None:
     data = run_json(capsys, "compare", str(EXAMPLES / "string_nlg.toml"), "--speeds", "2:100",
-                    "--png", str(tmp_path / "c.png"))
+                    "--png", str(tmp_path / "c.png"), "--yaw-response", str(tmp_path / "y.png"))
+    assert (tmp_path / "y.png").stat().st_size > 10_000
     names = [t["name"] for t in data["theories"]]
     assert names[0] == "rigid" and "schlippe" in names and "pacejka_ii" in names
     for theory in data["theories"]:

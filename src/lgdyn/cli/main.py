@@ -29,9 +29,10 @@ from lgdyn.analysis import (
     sensitivity_table,
     stability_map,
 )
-from lgdyn.analysis.compare import THEORIES, compare_theories
+from lgdyn.analysis.compare import THEORIES, _theories, compare_theories
 from lgdyn.analysis.decay import critical_damping_decay
 from lgdyn.analysis.delay import delay_study
+from lgdyn.analysis.frequency_response import compare_yaw_response
 from lgdyn.analysis.model_check import model_check
 from lgdyn.cli.progress import progress_bar
 from lgdyn.components.tires import PacejkaII
@@ -49,6 +50,7 @@ from lgdyn.plotting import (
     stability_map_plot,
     theory_comparison_plot,
     time_history_plot,
+    yaw_response_plot,
 )
 from lgdyn.simulation import simulate
 from lgdyn.system import SPEED
@@ -333,6 +335,15 @@ def _cmd_compare(args: argparse.Namespace) -> None:
     if args.out:
         save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
     data = result.to_dict()
+    if args.yaw_response:
+        speed = _speed(args, config)
+        builders = _theories()
+        tires = {name: builders[name](float(tire.foundation_stiffness),
+                                      float(tire.relaxation_length),
+                                      float(tire.half_contact_length)) for name in names}
+        response = compare_yaw_response(tires, speed, float(tire.relaxation_length),
+                                        np.geomspace(0.01, 10.0, 80))
+        save_figure(yaw_response_plot(response), args.yaw_response)
     lines = [f"{'theory':18s} {'critical speeds [m/s] (frequency Hz, +/- direction)':52s} "
              f"{'min zeta':>8s}"]
     for entry in data["theories"]:
@@ -478,6 +489,9 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--speeds", required=True, metavar="START:STOP")
     compare.add_argument("--png", help="PNG figure")
     compare.add_argument("--out", help="NetCDF file")
+    compare.add_argument("--yaw-response", metavar="PNG",
+                         help="figure of each theory's response to harmonic yaw")
+    compare.add_argument("--speed", help="speed of the yaw response (default: [run] speed)")
     compare.set_defaults(run=_cmd_compare)
 
     locus = command("root-locus", "eigenvalues against speed")

@@ -11,6 +11,7 @@ from lgdyn.plotting.figures import (
     stability_map_plot,
     theory_comparison_plot,
     time_history_plot,
+    yaw_response_plot,
 )
 
 __all__ = [
@@ -24,4 +25,5 @@ __all__ = [
     "stability_map_plot",
     "theory_comparison_plot",
     "time_history_plot",
+    "yaw_response_plot",
 ]

@@ -26,6 +26,7 @@ from lgdyn.analysis import (
 )
 from lgdyn.analysis.compare import TheoryComparison
 from lgdyn.analysis.delay import DelayStudy
+from lgdyn.analysis.frequency_response import YawResponse
 from lgdyn.simulation import TimeHistory
 
 KNOT = 1852.0 / 3600.0  # [m/s]
@@ -197,6 +198,25 @@ def theory_comparison_plot(result: TheoryComparison, ax: Axes | None = None) -> 
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize="small")
     _knots(ax, "x")
+    return ax
+
+
+def yaw_response_plot(result: YawResponse, ax: Axes | None = None) -> Axes:
+    """Side force per unit yaw of each theory: magnitude and phase lag against frequency."""
+    ax = _axes(ax)
+    twin = ax.twinx()
+    for i, name in enumerate(result.names):
+        line, = ax.semilogx(result.reduced_frequency, np.abs(result.side_force[i]), lw=1.5,
+                            label=name)
+        twin.semilogx(result.reduced_frequency,
+                      np.degrees(np.unwrap(np.angle(result.side_force[i]))),
+                      "--", lw=1.0, color=line.get_color())
+    ax.set_xlabel("reduced frequency omega L / V [-]")
+    ax.set_ylabel("|F_y / psi| [N/rad] (solid)")
+    twin.set_ylabel("phase of F_y / psi [deg] (dashed)")
+    ax.set_title(f"harmonically yawed wheel at {result.speed:g} m/s")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower left", fontsize="small")
     return ax
 
 
