@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lgdyn import ParameterError
-from lgdyn.analysis.compare import _theories
+from lgdyn.analysis.compare import theory_tires
 from lgdyn.analysis.frequency_response import compare_yaw_response, yaw_response
 from lgdyn.components.tires import Relaxation, Rigid
 
@@ -24,7 +24,7 @@ def test_relaxation_closed_form() -> None:
 
 
 def test_theories_share_the_steady_stiffnesses_and_differ_in_phase() -> None:
-    tires = {name: build(4e5, 0.25, 0.1) for name, build in _theories().items()}
+    tires = theory_tires(4e5, 0.25, 0.1)
     result = compare_yaw_response(tires, 40.0, 0.25, [1e-6, 0.5, 2.0])
     assert "rigid" not in result.names
     steady = result.side_force[:, 0]

@@ -54,50 +54,52 @@ from lgdyn.core.types import FloatArray
 from lgdyn.system import GearModel
 
 
-def _theories() -> dict[str, Callable[[float, float, float], Tire]]:
-    def stiff(c: float, length: float, h: float) -> dict[str, float]:
-        return {k: float(v) for k, v in string_stiffnesses(c, length, h).items()}
+def _moreland_family(cls: type, k: dict[str, float], length: float) -> Tire:
+    return cls(lateral_stiffness=k["lateral_stiffness"],
+               yaw_coefficient=1.0 / k["cornering_stiffness"], lag_length=length,
+               aligning_stiffness=k["aligning_stiffness"])
 
-    def moreland_family(cls: type, c: float, length: float, h: float) -> Tire:
-        s = stiff(c, length, h)
-        return cls(lateral_stiffness=s["lateral_stiffness"],
-                   yaw_coefficient=1.0 / s["cornering_stiffness"], lag_length=length,
-                   aligning_stiffness=s["aligning_stiffness"])
 
-    def curvature(c: float, length: float, h: float) -> Tire:
-        s = stiff(c, length, h)
-        return Curvature(lateral_stiffness=s["lateral_stiffness"],
-                         aligning_stiffness=s["aligning_stiffness"],
-                         curvature_per_force=1.0 / (s["cornering_stiffness"] * length),
-                         curvature_per_moment=1.0 / (length * s["aligning_stiffness"]))
-
-    return {
-        "rigid": lambda c, length, h: Rigid(),
-        "slip": lambda c, length, h: Slip(
-            cornering_stiffness=stiff(c, length, h)["cornering_stiffness"],
-            aligning_stiffness=stiff(c, length, h)["aligning_stiffness"]),
-        "de_carbon": lambda c, length, h: DeCarbon(
-            lateral_stiffness=stiff(c, length, h)["lateral_stiffness"],
-            side_slip_stiffness=stiff(c, length, h)["cornering_stiffness"],
-            aligning_stiffness=stiff(c, length, h)["aligning_stiffness"]),
-        "relaxation": lambda c, length, h: Relaxation(
-            cornering_stiffness=stiff(c, length, h)["cornering_stiffness"],
-            aligning_stiffness=stiff(c, length, h)["aligning_stiffness"],
-            relaxation_length=length, half_contact_length=h),
-        "pacejka_ii": lambda c, length, h: PacejkaII(
-            foundation_stiffness=c, relaxation_length=length, half_contact_length=h),
-        "modified_moreland": lambda c, length, h: moreland_family(ModifiedMoreland, c, length, h),
-        "improved_moreland": lambda c, length, h: moreland_family(ImprovedMoreland, c, length, h),
-        "curvature": curvature,
-        "schlippe": lambda c, length, h: Schlippe(
-            lateral_stiffness=stiff(c, length, h)["lateral_stiffness"], relaxation_length=length,
-            half_contact_length=h, torsional_stiffness=stiff(c, length, h)["aligning_stiffness"],
-            pade_order=6.0),
-    }
-
+# Each builder takes the string stiffnesses k and the string parameters (c_B, L, h).
+_BUILDERS: dict[str, Callable[[dict[str, float], float, float, float], Tire]] = {
+    "rigid": lambda k, c, length, h: Rigid(),
+    "slip": lambda k, c, length, h: Slip(cornering_stiffness=k["cornering_stiffness"],
+                                         aligning_stiffness=k["aligning_stiffness"]),
+    "de_carbon": lambda k, c, length, h: DeCarbon(
+        lateral_stiffness=k["lateral_stiffness"], side_slip_stiffness=k["cornering_stiffness"],
+        aligning_stiffness=k["aligning_stiffness"]),
+    "relaxation": lambda k, c, length, h: Relaxation(
+        cornering_stiffness=k["cornering_stiffness"], aligning_stiffness=k["aligning_stiffness"],
+        relaxation_length=length, half_contact_length=h),
+    "pacejka_ii": lambda k, c, length, h: PacejkaII(
+        foundation_stiffness=c, relaxation_length=length, half_contact_length=h),
+    "modified_moreland": lambda k, c, length, h: _moreland_family(ModifiedMoreland, k, length),
+    "improved_moreland": lambda k, c, length, h: _moreland_family(ImprovedMoreland, k, length),
+    "curvature": lambda k, c, length, h: Curvature(
+        lateral_stiffness=k["lateral_stiffness"], aligning_stiffness=k["aligning_stiffness"],
+        curvature_per_force=1.0 / (k["cornering_stiffness"] * length),
+        curvature_per_moment=1.0 / (length * k["aligning_stiffness"])),
+    "schlippe": lambda k, c, length, h: Schlippe(
+        lateral_stiffness=k["lateral_stiffness"], relaxation_length=length,
+        half_contact_length=h, torsional_stiffness=k["aligning_stiffness"], pade_order=6.0),
+}
 
 #: The theories :func:`compare_theories` can put side by side, by name.
-THEORIES = tuple(_theories())
+THEORIES = tuple(_BUILDERS)
+
+
+def theory_tires(foundation_stiffness: float, relaxation_length: float,
+                 half_contact_length: float,
+                 names: Sequence[str] = THEORIES) -> dict[str, Tire]:
+    """Each named theory's tire, fed from one set of string parameters (module docstring)."""
+    unknown = [n for n in names if n not in _BUILDERS]
+    if unknown:
+        raise ParameterError("theories", f"unknown theory {unknown[0]!r}; choose from "
+                             + ", ".join(THEORIES))
+    k = {key: float(value) for key, value in string_stiffnesses(
+        foundation_stiffness, relaxation_length, half_contact_length).items()}
+    return {name: _BUILDERS[name](k, foundation_stiffness, relaxation_length,
+                                  half_contact_length) for name in names}
 
 
 @dataclass(frozen=True)
@@ -147,15 +149,10 @@ def compare_theories(
     samples
         Speeds at which the damping ratios are reported.
     """
-    builders = _theories()
-    unknown = [n for n in names if n not in builders]
-    if unknown:
-        raise ParameterError("theories", f"unknown theory {unknown[0]!r}; choose from "
-                             + ", ".join(THEORIES))
+    tires = theory_tires(foundation_stiffness, relaxation_length, half_contact_length, names)
     speeds = np.linspace(start, stop, samples)
     results, damping = [], []
-    for name in names:
-        tire = builders[name](foundation_stiffness, relaxation_length, half_contact_length)
+    for tire in tires.values():
         model = GearModel(gear=gear, tire=tire)
         results.append(critical_speeds(model, start, stop))
         damping.append(modal.damping_ratio(spectrum(model.linearise(speeds))).min(axis=-1))

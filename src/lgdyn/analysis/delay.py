@@ -84,20 +84,21 @@ def _series_polynomial(model: GearModel, speed: float, order: int) -> np.ndarray
 def _exact_function(model: GearModel, speed: float) -> Callable[[complex], complex]:
     mass, damping, stiffness, jc, jy = _structure(model)
     tau = float(model.tire.half_contact_length) / speed  # type: ignore[attr-defined]
+    # The transfer is affine in the delay: its polynomials with delay = 1 and delay = 0,
+    # formed once, combine with exp(-s tau) at each s.
+    num1, den = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
+                                             np.array([1.0]))
+    num0, _ = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
+                                           np.array([0.0]))
+    loads = np.stack([jc, jy], axis=1)  # (n, 2)
+    ports = np.stack([jc, jy], axis=0)  # (2, n)
 
     def f(s: complex) -> complex:
-        num, den = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
-                                                np.array([1.0]))
         delay = cmath.exp(-s * tau)
-        # The transfer is affine in the delay: evaluate with delay = 1 and 0 and combine.
-        num0, _ = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
-                                               np.array([0.0]))
         d = np.polyval(den, s)
         h = np.array([[(np.polyval(num0[o][i], s)
-                        + delay * (np.polyval(num[o][i], s) - np.polyval(num0[o][i], s))) / d
+                        + delay * (np.polyval(num1[o][i], s) - np.polyval(num0[o][i], s))) / d
                        for i in range(2)] for o in range(2)])
-        loads = np.stack([jc, jy], axis=1)  # (n, 2)
-        ports = np.stack([jc, jy], axis=0)  # (2, n)
         matrix = mass * s**2 + damping * s + stiffness - loads @ h @ ports
         return complex(np.linalg.det(matrix))
 

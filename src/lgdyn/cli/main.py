@@ -29,7 +29,7 @@ from lgdyn.analysis import (
     sensitivity_table,
     stability_map,
 )
-from lgdyn.analysis.compare import THEORIES, _theories, compare_theories
+from lgdyn.analysis.compare import THEORIES, compare_theories, theory_tires
 from lgdyn.analysis.decay import critical_damping_decay
 from lgdyn.analysis.delay import delay_study
 from lgdyn.analysis.frequency_response import compare_yaw_response
@@ -337,10 +337,8 @@ def _cmd_compare(args: argparse.Namespace) -> None:
     data = result.to_dict()
     if args.yaw_response:
         speed = _speed(args, config)
-        builders = _theories()
-        tires = {name: builders[name](float(tire.foundation_stiffness),
-                                      float(tire.relaxation_length),
-                                      float(tire.half_contact_length)) for name in names}
+        tires = theory_tires(float(tire.foundation_stiffness), float(tire.relaxation_length),
+                             float(tire.half_contact_length), names)
         response = compare_yaw_response(tires, speed, float(tire.relaxation_length),
                                         np.geomspace(0.01, 10.0, 80))
         save_figure(yaw_response_plot(response), args.yaw_response)
