@@ -185,6 +185,9 @@ def delay_study(model: GearModel, speed: float, orders: Sequence[int]) -> DelayS
     reference = model.with_values({"tire.pade_order": 8.0})
     guesses = spectrum(reference.linearise(speed))
     exact = exact_roots(model, speed, guesses)
+    if exact.size == 0:
+        raise ParameterError("speed", "Newton found no root of the exact-delay model from the "
+                                      "Pade roots at this speed; the study has no reference")
     taylor: list[ComplexArray] = []
     pade: list[ComplexArray] = []
     for n in chosen:
