@@ -7,7 +7,10 @@ a crossing pair).  In each interval where the count changes, the sorted
 real parts ``r_1 >= r_2 >= ...`` are continuous functions of speed: if the
 count rises from ``c`` to more, ``r_(c+1)`` changes sign, and Brent's method
 finds that root to the requested relative tolerance.  Intervals with more
-than one change are split at each root and searched again.
+than one change are split at each root and searched again.  For a tire
+that its state space only realises (a delay, the exact string), every
+solve is of the exact characteristic equation, refined from the
+realisation's roots (:func:`lgdyn.analysis.exact.exact_spectrum`).
 """
 
 from __future__ import annotations
@@ -19,12 +22,14 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from lgdyn.analysis.exact import exact_spectrum
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.roots import bracketed_root
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
+from lgdyn.system.transfer import has_exact_transfer
 
 DESTABILISING = "destabilising"
 STABILISING = "stabilising"
@@ -66,6 +71,9 @@ class CriticalSpeeds:
         The scan grid [m/s] and the largest growth rate there [1/s].
     stable_at_start
         Whether the gear is stable at ``start``.
+    exact
+        Whether the roots are the exact ones of a tire that its state space
+        only realises (:func:`lgdyn.analysis.exact.exact_spectrum`).
     """
 
     start: float
@@ -75,6 +83,7 @@ class CriticalSpeeds:
     scan_speeds: FloatArray = field(repr=False)
     scan_max_growth_rate: FloatArray = field(repr=False)
     stable_at_start: bool = True
+    exact: bool = False
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready projection in SI."""
@@ -86,6 +95,7 @@ class CriticalSpeeds:
             "speed_range": [self.start, self.stop],
             "stable_at_start": self.stable_at_start,
             "eigen_solves": self.eigen_solves,
+            "exact": self.exact,
         }
 
     def to_xarray(self) -> xr.Dataset:
@@ -109,13 +119,16 @@ class CriticalSpeeds:
 class _Counter:
     """Eigen-solves at given speeds, counted."""
 
-    def __init__(self, model: GearModel) -> None:
+    def __init__(self, model: GearModel, exact: bool) -> None:
         self.model = model
+        self.exact = exact
         self.solves = 0
 
     def __call__(self, speeds: FloatArray) -> ComplexArray:
         speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
         self.solves += speeds.size
+        if self.exact:
+            return exact_spectrum(self.model, speeds)
         return spectrum(self.model.linearise(speeds))
 
 
@@ -155,6 +168,7 @@ def critical_speeds(
     rtol: float = 1e-9,
     refinements: int = 6,
     progress: Callable[[int, int], None] | None = None,
+    realisation_only: bool = False,
 ) -> CriticalSpeeds:
     """Every speed in ``[start, stop]`` where a root crosses the imaginary axis.
 
@@ -173,6 +187,9 @@ def critical_speeds(
         Rounds of local refinement of the scan near grazing roots.
     progress
         Optional callback ``progress(done, total)`` over the scan.
+    realisation_only
+        For a tire that its state space only realises: scan the realisation's
+        eigenvalues instead of the exact roots.
 
     Returns
     -------
@@ -185,7 +202,7 @@ def critical_speeds(
         )
     if samples < 3:
         raise ParameterError("samples", f"need at least 3 scan samples (got {samples})")
-    solve = _Counter(model)
+    solve = _Counter(model, not realisation_only and has_exact_transfer(model, float(start)))
     speeds = np.linspace(start, stop, samples)
     values = solve(speeds)
     for _ in range(refinements):
@@ -211,6 +228,7 @@ def critical_speeds(
         scan_speeds=speeds,
         scan_max_growth_rate=values.real.max(axis=-1),
         stable_at_start=bool(counts[0] == 0),
+        exact=solve.exact,
     )
 
 
@@ -222,11 +240,18 @@ def _locate(
         return []
     index = min(ca, cb)
 
-    def f(speed: float) -> float:
+    def banded(speed: float) -> float:
         values = solve(np.array([speed]))[0]
         return float(_sorted_real(values)[index] - modal.neutral_band(values))
 
-    root = bracketed_root(f, a, b, rtol)
+    def real(speed: float) -> float:
+        return float(_sorted_real(solve(np.array([speed]))[0])[index])
+
+    # The root itself is where the real part vanishes; the neutral band (which
+    # grows with the largest |s|, hence with a realisation's order) only
+    # counts roots, unless the real part alone does not change sign.
+    root = bracketed_root(real if real(a) * real(b) < 0.0 else banded, a, b, rtol)
+    counted = root if banded(a) * banded(b) >= 0.0 else bracketed_root(banded, a, b, rtol)
     values = solve(np.array([root]))[0]
     nearest = values[np.argmin(np.abs(values.real))]
     direction = DESTABILISING if cb > ca else STABILISING
@@ -234,7 +259,7 @@ def _locate(
         speed=root, frequency_hz=float(modal.frequency_hz(nearest)), direction=direction
     )
     step = max(4.0 * rtol * root, 1e-12 * b)
-    left, right = root - step, root + step
+    left, right = min(root, counted) - step, max(root, counted) + step
     out: list[Crossing] = []
     if left > a:
         c_left = int(modal.unstable_count(solve(np.array([left])))[0])

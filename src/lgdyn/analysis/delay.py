@@ -7,7 +7,8 @@ the "jumping phenomenon" of the truncated series (Brosinger 1981; Collins
 ``schlippe`` tire it computes
 
 * the **exact** roots: Newton on ``det(M s^2 + C s + K - J^T H(s) J) = 0``
-  with the delay itself, started from the [8/8] Pade roots;
+  with the delay itself (:mod:`lgdyn.analysis.exact`), started from the
+  [8/8] Pade roots;
 * the roots with the delay replaced by its **Taylor** polynomial of order n,
   from the characteristic polynomial (its degree grows with n);
 * the roots with the delay replaced by the **[n/n] Pade** approximant, from
@@ -21,14 +22,15 @@ roots stay in the left half-plane).
 
 from __future__ import annotations
 
-import cmath
+import dataclasses
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import xarray as xr
 
+from lgdyn.analysis.exact import refine_roots
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.tires.schlippe import (
     Schlippe,
@@ -81,49 +83,13 @@ def _series_polynomial(model: GearModel, speed: float, order: int) -> np.ndarray
     raise ParameterError("gear", "the delay study takes gears of one or two coordinates")
 
 
-def _exact_function(model: GearModel, speed: float) -> Callable[[complex], complex]:
-    mass, damping, stiffness, jc, jy = _structure(model)
-    tau = float(model.tire.half_contact_length) / speed  # type: ignore[attr-defined]
-    # The transfer is affine in the delay: its polynomials with delay = 1 and delay = 0,
-    # formed once, combine with exp(-s tau) at each s.
-    num1, den = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
-                                             np.array([1.0]))
-    num0, _ = schlippe_polynomial_transfer(model.tire, speed,  # type: ignore[arg-type]
-                                           np.array([0.0]))
-    loads = np.stack([jc, jy], axis=1)  # (n, 2)
-    ports = np.stack([jc, jy], axis=0)  # (2, n)
-
-    def f(s: complex) -> complex:
-        delay = cmath.exp(-s * tau)
-        d = np.polyval(den, s)
-        h = np.array([[(np.polyval(num0[o][i], s)
-                        + delay * (np.polyval(num1[o][i], s) - np.polyval(num0[o][i], s))) / d
-                       for i in range(2)] for o in range(2)])
-        matrix = mass * s**2 + damping * s + stiffness - loads @ h @ ports
-        return complex(np.linalg.det(matrix))
-
-    return f
-
-
 def exact_roots(model: GearModel, speed: float, guesses: ComplexArray) -> ComplexArray:
-    """Roots of the exact-delay quasi-polynomial near ``guesses`` (Newton; converged ones)."""
-    f = _exact_function(model, speed)
-    found: list[complex] = []
-    for guess in guesses:
-        s = complex(guess)
-        for _ in range(60):
-            value = f(s)
-            step = 1e-7 * max(1.0, abs(s))
-            slope = (f(s + step) - f(s - step)) / (2 * step)
-            if slope == 0:
-                break
-            delta = value / slope
-            s -= delta
-            if abs(delta) < 1e-13 * max(1.0, abs(s)):
-                if not any(abs(s - r) < 1e-8 * max(1.0, abs(r)) for r in found):
-                    found.append(s)
-                break
-    return np.array(found)
+    """Roots of the exact-delay quasi-polynomial near ``guesses`` (Newton; converged ones).
+
+    The tire is taken with ``delay = "exact"``; see :mod:`lgdyn.analysis.exact`.
+    """
+    tire = dataclasses.replace(model.tire, delay="exact")  # type: ignore[type-var]
+    return refine_roots(dataclasses.replace(model, tire=tire), speed, guesses).roots
 
 
 @dataclass(frozen=True)

@@ -9,10 +9,12 @@ import numpy as np
 import numpy.typing as npt
 import xarray as xr
 
+from lgdyn.analysis.exact import refine_roots
 from lgdyn.analysis.spectrum import eigensystem
 from lgdyn.core import modal
-from lgdyn.core.types import ComplexArray
+from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
+from lgdyn.system.transfer import has_exact_transfer
 
 
 @dataclass(frozen=True)
@@ -60,12 +62,22 @@ class Eigen:
         Normalised right eigenvectors, ``(state, eigenvalue)``.
     state_names
         Names of the states.
+    root_errors
+        For a tire realised only approximately (a delay, the exact string):
+        the last relative Newton correction of each exact root [-]; ``None``
+        where the eigenvalues are those of the state space itself.
     """
 
     speed: float
     eigenvalues: ComplexArray
     shapes: ComplexArray
     state_names: tuple[str, ...]
+    root_errors: FloatArray | None = None
+
+    @property
+    def exact(self) -> bool:
+        """Whether the eigenvalues solve a tire's exact characteristic equation."""
+        return self.root_errors is not None
 
     @property
     def modes(self) -> list[Mode]:
@@ -105,13 +117,19 @@ class Eigen:
                 for mode in self.modes
             ],
             "stable": self.stable,
+            "exact": self.exact,
+            **({} if self.root_errors is None
+               else {"root_errors": [float(e) for e in self.root_errors]}),
         }
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``mode`` and ``state``, complex values split in real and imaginary."""
         s = self.eigenvalues
+        errors = ({} if self.root_errors is None
+                  else {"root_error": ("mode", self.root_errors, {"units": "1"})})
         return xr.Dataset(
             {
+                **errors,
                 "eigenvalue_real": ("mode", s.real, {"units": "1/s"}),
                 "eigenvalue_imag": ("mode", s.imag, {"units": "rad/s"}),
                 "frequency": ("mode", modal.frequency_hz(s), {"units": "Hz"}),
@@ -120,7 +138,7 @@ class Eigen:
                 "shape_imag": (("state", "mode"), self.shapes.imag),
             },
             coords={"mode": np.arange(s.size), "state": list(self.state_names)},
-            attrs={"speed": self.speed, "speed_units": "m/s"},
+            attrs={"speed": self.speed, "speed_units": "m/s", "exact": int(self.exact)},
         )
 
 
@@ -150,13 +168,23 @@ def eigen_analysis(model: GearModel, speed: float) -> Eigen:
     -------
     Eigen
         The physical eigenvalues, least stable first, with normalised shapes.
+        Where the tire's ports only realise it (:meth:`Tire.exact_transfer`),
+        the eigenvalues are the exact roots refined from the realisation's by
+        :func:`lgdyn.analysis.exact.refine_roots`, with their errors; roots of
+        the realisation that refine to no exact root are left out, and the
+        shapes are the realisation's eigenvectors from which each root started.
     """
     system = model.linearise(float(speed))
     values, vectors = eigensystem(system)
+    errors = None
+    if has_exact_transfer(model, float(speed)):
+        refined = refine_roots(model, float(speed), values)
+        values, vectors, errors = refined.roots, vectors[:, refined.sources], refined.errors
     index = order(values)
     return Eigen(
         speed=float(speed),
         eigenvalues=values[index],
         shapes=_normalise(vectors[:, index]),
         state_names=system.state_names,
+        root_errors=None if errors is None else errors[index],
     )

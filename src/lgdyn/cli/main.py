@@ -89,11 +89,15 @@ def _cmd_eig(args: argparse.Namespace) -> None:
     config = _config(args)
     speed = _speed(args, config)
     result = eigen_analysis(config.model, speed)
-    lines = [f"eigenvalues at {speed:g} m/s ({speed / (1852 / 3600):.4g} kn):",
+    kind = " (exact roots)" if result.exact else ""
+    lines = [f"eigenvalues at {speed:g} m/s ({speed / (1852 / 3600):.4g} kn){kind}:",
              f"{'growth [1/s]':>14} {'freq [Hz]':>11} {'damping':>9}"]
     for mode in result.modes:
         lines.append(f"{mode.growth_rate:14.6g} {mode.frequency_hz:11.6g} "
                      f"{mode.damping_ratio:9.4f}")
+    if result.root_errors is not None:
+        lines.append(f"Newton on the exact characteristic equation; largest relative root "
+                     f"error {result.root_errors.max():.1e}")
     lines.append("stable" if result.stable else "UNSTABLE")
     _emit(args, result.to_dict(), "\n".join(lines))
 

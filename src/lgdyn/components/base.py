@@ -28,7 +28,7 @@ from typing import ClassVar
 import numpy as np
 
 from lgdyn.components.parameters import OptionSpec, ParameterSpec, options_of, specs_of, validate
-from lgdyn.core.types import FloatArray, Value
+from lgdyn.core.types import ComplexArray, FloatArray, Value
 
 #: Names of the tire port inputs, in the order of the columns of ``B``, ``D``, ``G``.
 PORT_INPUTS = ("contact_lateral", "contact_lateral_rate", "yaw", "yaw_rate")
@@ -127,3 +127,12 @@ class Tire(Component):
     def ports(self, speed: Value) -> TirePorts:
         """Linear port model at forward speed ``speed`` [m/s]."""
         raise NotImplementedError
+
+    def exact_transfer(self, speed: float, s: ComplexArray) -> ComplexArray | None:
+        """Closed-form transfer ``(*s, 2, 2)`` from ``(y_c, psi)`` to ``(F_y, M_z)``.
+
+        ``None`` (the default) where :meth:`ports` is the model itself; a tire
+        with a delay or a distributed contact line, whose ports only realise it
+        to some order, returns its exact transfer at the Laplace variable ``s``.
+        """
+        return None

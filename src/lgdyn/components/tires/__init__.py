@@ -1,5 +1,6 @@
 """Tire models."""
 
+from lgdyn.components.tires.exact_string import ExactString, string_ports, string_transfer
 from lgdyn.components.tires.moreland import Moreland, moreland_ports
 from lgdyn.components.tires.moreland_family import (
     Curvature,
@@ -16,6 +17,7 @@ from lgdyn.components.tires.slip import Slip, slip_ports
 __all__ = [
     "Curvature",
     "DeCarbon",
+    "ExactString",
     "ImprovedMoreland",
     "ModifiedMoreland",
     "Moreland",
@@ -30,4 +32,6 @@ __all__ = [
     "rigid_ports",
     "schlippe_ports",
     "slip_ports",
+    "string_ports",
+    "string_transfer",
 ]

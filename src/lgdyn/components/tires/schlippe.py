@@ -14,8 +14,12 @@ seed's lateral axis is reversed):
     psi_t = psi - y_f'/V,   M_z = -(mu_1 psi_t + mu_D psi_t')        (eqs 26-27)
 
 Here the delay ``exp(-s h/V)`` is the ``[n/n]`` Pade approximant, realised
-exactly as ``n`` filter states in the dimensionless time ``t V/h``; the
-series and the exact delay are issue 3's further forms.  In steady cornering
+exactly as ``n`` filter states in the dimensionless time ``t V/h``.  With
+``delay = "exact"`` that realisation only seeds the roots: the eigen-analysis
+refines them by Newton on the exact quasi-polynomial
+(:meth:`Schlippe.exact_transfer`, :mod:`lgdyn.analysis.exact`).  The
+truncated Taylor series is :func:`delay_series`, studied in
+:mod:`lgdyn.analysis.delay`.  In steady cornering
 ``F_y = K_1 (L/a_1 + h) psi``: the cornering stiffness ``1/C`` of eq 20.
 """
 
@@ -28,33 +32,59 @@ import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._ports import empty
 from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.errors import ParameterError
-from lgdyn.core.types import FloatArray, Value
+from lgdyn.core.types import ComplexArray, FloatArray, Value
 
 
-def pade_delay(order: int) -> tuple[FloatArray, FloatArray, FloatArray, float]:
-    """State-space ``(A, B, C, D)`` of the ``[n/n]`` Pade approximant of ``exp(-x)``.
+def pade_coefficients(order: int) -> tuple[FloatArray, FloatArray, float]:
+    """Denominator ``Q`` and numerator ``N`` of the ``[n/n]`` Pade approximant of ``exp(-x)``.
 
-    Coefficients ``c_k = (2n-k)! n! / ((2n)! k! (n-k)!)``: numerator
-    ``sum c_k (-x)^k``, denominator ``sum c_k x^k`` (Baker & Graves-Morris,
-    *Pade Approximants*, 1996); controllable canonical form in ``x``.
+    Coefficients ``c_k = (2n-k)! n! / ((2n)! k! (n-k)!)``: ``N = sum c_k (-x)^k``,
+    ``Q = sum c_k x^k`` (Baker & Graves-Morris, *Pade Approximants*, 1996).
+    Returned ascending and made monic in ``Q``, together with the geometric
+    mean ``rho = Q(0)^(1/n)`` of the moduli of the poles.
     """
     n = order
     c = np.array([math.factorial(2 * n - k) * math.factorial(n)
                   / (math.factorial(2 * n) * math.factorial(k) * math.factorial(n - k))
                   for k in range(n + 1)])
-    den = c / c[n]  # monic in x^n
+    den = c / c[n]
     num = c * (-1.0) ** np.arange(n + 1) / c[n]
-    d = num[n]
+    return den, num, float(den[0] ** (1.0 / n))
+
+
+def scaled_companion(order: int, rho: float, den: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``(A, b)`` in ``x`` of the companion form of ``1/Q`` in ``zeta = x/rho``.
+
+    The states are ``zeta^k U/Q~(zeta)``, with ``Q~(zeta) = Q(rho zeta)/rho^n``,
+    whose coefficients are of one size: the eigenvalues of the assembled
+    system then keep their accuracy at high orders, where the plain companion
+    form of ``Q`` (coefficients from 1 to ``(2n)!/n!``) loses digits.  An
+    output row ``r`` of a transfer ``R(x)/Q(x)`` is ``r_k rho^(k-n)``.
+    """
+    n = order
+    scaled = den[:n] * rho ** (np.arange(n) - n)
     a = np.zeros((n, n))
     a[:-1, 1:] = np.eye(n - 1)
-    a[-1, :] = -den[:n]
+    a[-1, :] = -scaled
     b = np.zeros(n)
     b[-1] = 1.0
-    cc = num[:n] - d * den[:n]
+    return rho * a, rho * b
+
+
+def pade_delay(order: int) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+    """State-space ``(A, B, C, D)`` of the ``[n/n]`` Pade approximant of ``exp(-x)``.
+
+    In the scaled companion form of :func:`scaled_companion`.
+    """
+    n = order
+    den, num, rho = pade_coefficients(n)
+    a, b = scaled_companion(n, rho, den)
+    d = num[n]
+    cc = (num[:n] - d * den[:n]) * rho ** (np.arange(n) - n)
     return a, b, cc, float(d)
 
 
@@ -131,6 +161,8 @@ class Schlippe(Tire):
                                          symbol="mu_D", default=0.0)
     pade_order: Value = parameter("1", "order n of the [n/n] Pade approximant of the delay",
                                   bound=Bound.POSITIVE, symbol="n", default=4.0)
+    delay: str = option(("pade", "exact"),
+                        "eigenvalues of the Pade model, or exact ones refined from them")
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -156,6 +188,22 @@ class Schlippe(Tire):
                               self.relaxation_length, self.decay_constant,
                               self.half_contact_length, self.torsional_stiffness,
                               self.torsional_damping, int(self.pade_order))
+
+    def exact_transfer(self, speed: float, s: ComplexArray) -> ComplexArray | None:
+        """With ``delay = "exact"``: eqs 11-15 with ``exp(-s h/V)`` itself, ``(*s, 2, 2)``."""
+        if self.delay != "exact":
+            return None
+        s = np.asarray(s, dtype=complex)
+        delay = np.exp(-s * float(self.half_contact_length) / speed)
+        with_delay, den = schlippe_polynomial_transfer(self, speed, np.array([1.0]))
+        without, _ = schlippe_polynomial_transfer(self, speed, np.array([0.0]))
+        d = np.polyval(den, s)
+        out = np.empty((*s.shape, 2, 2), dtype=complex)
+        for i in range(2):
+            for j in range(2):
+                base = np.polyval(without[i][j], s)
+                out[..., i, j] = (base + delay * (np.polyval(with_delay[i][j], s) - base)) / d
+        return out
 
 
 def delay_series(order: int, tau: float) -> np.ndarray:

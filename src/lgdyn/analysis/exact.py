@@ -1,0 +1,154 @@
+"""Exact roots of a gear whose tire is only approximated by its state space.
+
+A delay tire (``schlippe`` with ``delay = "exact"``) or the exact string has
+an infinite-dimensional characteristic equation, ``det K(s) = 0`` with
+``K(s)`` of :func:`lgdyn.system.transfer.characteristic_matrix`.  Its roots
+are found by Newton's method, started from the eigenvalues of the tire's
+realisation: the step is ``-1 / tr(K(s)^-1 K'(s))`` (Jacobi's formula), with
+``K'`` by a central difference of step ``1e-6 |s|`` (its error only slows the
+last iteration; the root itself solves the exact equation).  A root is
+accepted when the correction falls below ``tolerance |s|`` and ``K(s)`` is
+singular to a relative 1e-9 (:func:`residual`); that last correction is
+reported as its error, which bounds the distance to the exact
+root once Newton converges quadratically.  Starting values whose iteration
+wanders off (the realisation's far, unresolved memory roots) are dropped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import ComplexArray, FloatArray
+from lgdyn.system import GearModel
+from lgdyn.system.transfer import characteristic_matrix
+
+#: Newton iterations at most.
+ITERATIONS = 60
+#: A converged root must lie within this relative distance of its starting value.
+CAPTURE = 0.25
+#: And make ``K(s)`` singular to this relative size (see :func:`residual`).
+RESIDUAL = 1e-9
+
+
+@dataclass(frozen=True)
+class ExactRoots:
+    """Refined roots of the exact characteristic equation.
+
+    Attributes
+    ----------
+    roots
+        Roots [1/s], in the order of the starting values that found them.
+    errors
+        Last relative Newton correction of each root [-].
+    sources
+        Index of the starting value of each root.
+    dropped
+        Number of starting values that found no new root.
+    """
+
+    roots: ComplexArray
+    errors: FloatArray
+    sources: np.ndarray
+    dropped: int
+
+
+def _step(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
+    """Newton corrections ``1 / tr(K^-1 K')`` at ``s``."""
+    delta = 1e-6 * np.maximum(np.abs(s), 1e-3)
+    k = characteristic_matrix(model, speed, s)
+    slope = (characteristic_matrix(model, speed, s + delta)
+             - characteristic_matrix(model, speed, s - delta)) / (2.0 * delta)[..., None, None]
+    with np.errstate(all="ignore"):
+        trace = np.trace(np.linalg.solve(k, slope), axis1=-2, axis2=-1)
+        return np.where(np.isfinite(trace), 1.0 / trace, np.nan)
+
+
+def residual(model: GearModel, speed: float, s: ComplexArray) -> FloatArray:
+    """Smallest singular value of ``K(s)`` over the size of its terms [-]: 0 at a root."""
+    s = np.asarray(s, dtype=complex)
+    sm = model.gear.matrices()
+    k = characteristic_matrix(model, speed, s)
+    magnitude = (np.linalg.norm(sm.mass, 2) * np.abs(s) ** 2
+                 + np.linalg.norm(sm.damping, 2) * np.abs(s) + np.linalg.norm(sm.stiffness, 2)
+                 + np.linalg.norm(k - (sm.mass * s[..., None, None] ** 2
+                                       + sm.damping * s[..., None, None] + sm.stiffness),
+                                  2, axis=(-2, -1)))
+    return np.asarray(np.linalg.svd(k, compute_uv=False)[..., -1] / magnitude)
+
+
+def refine_roots(model: GearModel, speed: float, guesses: ComplexArray,
+                 tolerance: float = 1e-12) -> ExactRoots:
+    """Newton from each of ``guesses`` [1/s] to a root of the exact equation at ``speed``.
+
+    Raises
+    ------
+    ParameterError
+        When no starting value converges.
+    """
+    if not (np.isfinite(speed) and speed > 0):
+        raise ParameterError("speed", "must be > 0 m/s")
+    start = np.asarray(guesses, dtype=complex).ravel()
+    s = start.copy()
+    error = np.full(s.shape, np.inf)
+    active = np.ones(s.shape, dtype=bool)
+    for _ in range(ITERATIONS):
+        if not active.any():
+            break
+        try:
+            step = _step(model, speed, s[active])
+        except np.linalg.LinAlgError:  # exactly singular: s is a root
+            step = np.zeros(int(active.sum()), dtype=complex)
+        s[active] = s[active] - step
+        size = np.abs(step) / np.maximum(np.abs(s[active]), 1e-3)
+        error[active] = size
+        done = np.zeros(s.shape, dtype=bool)
+        done[active] = size < tolerance
+        lost = np.zeros(s.shape, dtype=bool)
+        lost[active] = ~np.isfinite(size)
+        active &= ~done & ~lost
+    real = np.abs(s.imag) <= 1e-12 * np.abs(s)
+    s = np.where(real, s.real + 0j, s)
+    good = (error < tolerance) & (np.abs(s - start) <= CAPTURE * np.maximum(np.abs(start), 1.0))
+    if good.any():
+        good[good] = residual(model, speed, s[good]) < RESIDUAL
+    roots: list[complex] = []
+    errors: list[float] = []
+    sources: list[int] = []
+    for i in np.argsort(np.where(good, np.abs(s - start), np.inf)):
+        if not good[i]:
+            continue
+        if any(abs(s[i] - r) <= 1e-8 * max(abs(r), 1e-3) for r in roots):
+            continue
+        roots.append(complex(s[i]))
+        errors.append(float(error[i]))
+        sources.append(int(i))
+    if not roots:
+        raise ParameterError("speed", "Newton found no root of the exact characteristic "
+                                      "equation from the realisation's roots at this speed; "
+                                      "raise the tire's pade_order")
+    order = np.argsort(sources)
+    return ExactRoots(roots=np.array(roots)[order], errors=np.array(errors)[order],
+                      sources=np.array(sources)[order], dropped=start.size - len(roots))
+
+
+def exact_spectrum(model: GearModel, speeds: FloatArray) -> ComplexArray:
+    """Exact roots at each of ``speeds`` [m/s], ``(speeds, N)``.
+
+    Each row starts from the realisation's eigenvalues; where fewer exact roots
+    are found than the realisation has, the row is padded with its most
+    damped root, which leaves the count of unstable roots and the largest real
+    parts unchanged.
+    """
+    from lgdyn.analysis.spectrum import spectrum  # the state-space seeds
+
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    seeds = spectrum(model.linearise(speeds))
+    out = np.empty(seeds.shape, dtype=complex)
+    for i, speed in enumerate(speeds):
+        roots = refine_roots(model, float(speed), seeds[i]).roots
+        out[i, : roots.size] = roots
+        out[i, roots.size :] = roots[np.argmin(roots.real)]
+    return out

@@ -1,0 +1,257 @@
+"""The exact string: seed 003's generalisation of von Schlippe's theory (section 3.4e).
+
+A prestressed string on an elastic foundation of stiffness ``c_B`` [N/m^2]
+touches the runway along ``-h <= x <= h`` (``x`` forward from the contact
+centre).  No point of the contact line slides (Figure 3.5, last line), and
+the free string ahead decays over the relaxation length ``L = sqrt(S/c_B)``,
+so at the leading point the slope is ``dv/dx = -v/L`` (eq 3.11, a boundary
+condition).  In lgdyn's axes, with ``v(x, t)`` the string's deflection from
+the wheel plane (positive left), the rolling constraint
+``dv/dt - V dv/dx + dy_c/dt + x dpsi/dt - V psi = 0`` integrates (eq 3.10) to
+
+    v_1' + (V/L) v_1 = V psi - dy_c/dt - h dpsi/dt         (at x = h, by eq 3.11)
+    v(x, t) = Y_1(t - (h - x)/V) - y_c(t) - x psi(t),       Y_1 = y_c + h psi + v_1
+
+the contact line being the ground trace that the leading point laid down in
+the last ``2h/V`` seconds.  The soil reactions are seed 003 eqs 3.5-3.6:
+the transition curves ahead and behind carry ``c_B L v_1`` and ``c_B L v_2``
+(``v_2 = v(-h)``) at the arms ``+-(h + L)``, so
+
+    F_y = c_B [ integral v dx + L (v_1 + v_2) ],
+    M_z = c_B [ integral x v dx + L (h + L) (v_1 - v_2) ].
+
+With ``z = 2 h s / V`` the integrals over the delayed trace are
+``2h phi_1(z) Y_1`` and ``(2h^2 phi_1(z) - 4h^2 phi_2(z)) Y_1``, where
+``phi_1(z) = (1 - e^-z)/z`` and ``phi_2(z) = (1 - (1 + z) e^-z)/z^2``:
+:func:`string_transfer` is this closed form, the model itself.  In steady
+slip it gives the string's cornering and aligning stiffnesses
+(:func:`lgdyn.components.tires.conversion.string_stiffnesses`); as ``h -> 0``
+it is the first-order relaxation tire with ``sigma = L``.
+
+A state-space realisation holds the contact-line memory for the time domain,
+maps and speed scans, to a stated order (``memory``):
+
+* ``"pade"``: ``e^-z`` by its ``[n/n]`` Pade approximant ``N/Q`` (as in
+  :func:`lgdyn.components.tires.schlippe.pade_delay`), and ``phi_1``,
+  ``phi_2`` by ``(Q - N)/(z Q)`` and ``(Q - (1 + z) N)/(z^2 Q)``, which are
+  polynomial over ``Q`` because ``N/Q`` matches ``e^-z`` to ``z^2n``: n
+  states, error ``O(z^(2n+1))``;
+* ``"grid"``: the trace at ``N`` evenly spaced points of the contact line,
+  carried back by first-order upwinding and integrated by the trapezoidal
+  rule: N states, error ``O(1/N)``; the independent check of the others.
+
+``lgdyn eig`` refines the realisation's roots by Newton on the exact
+characteristic function (:mod:`lgdyn.analysis.exact`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.catalogue import TIRES
+from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.tires._ports import empty
+from lgdyn.components.tires.schlippe import pade_coefficients, scaled_companion
+from lgdyn.core.batch import batch_shape, dtype_of
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import ComplexArray, FloatArray, Value
+
+#: Below this ``|z|`` the phi functions are summed as their Taylor series.
+SERIES_RADIUS = 0.25
+#: Most grid points of the ``"grid"`` memory.
+MAX_GRID_POINTS = 5000
+
+
+def phi_functions(z: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
+    """``phi_1(z) = (1 - e^-z)/z`` and ``phi_2(z) = (1 - (1 + z) e^-z)/z^2``.
+
+    Their Taylor series, ``sum (-z)^k/(k+1)!`` and ``sum (-z)^k (k+1)/(k+2)!``,
+    are used for ``|z| < 0.25`` (20 terms: below 1e-17), where the closed
+    forms cancel.
+    """
+    z = np.asarray(z, dtype=complex)
+    small = np.abs(z) < SERIES_RADIUS
+    safe = np.where(small, 1.0, z)
+    decay = np.exp(-safe)
+    phi1 = (1.0 - decay) / safe
+    phi2 = (1.0 - (1.0 + safe) * decay) / safe**2
+    if np.any(small):
+        zs = np.where(small, z, 0.0)
+        term = np.ones_like(zs)
+        series1 = np.zeros_like(zs)
+        series2 = np.zeros_like(zs)
+        for k in range(20):
+            series1 += term / math.factorial(k + 1)
+            series2 += term * (k + 1) / math.factorial(k + 2)
+            term = term * -zs
+        phi1 = np.where(small, series1, phi1)
+        phi2 = np.where(small, series2, phi2)
+    return np.asarray(phi1, dtype=complex), np.asarray(phi2, dtype=complex)
+
+
+def string_transfer(speed: float, s: ComplexArray, foundation_stiffness: float,
+                    relaxation_length: float, half_contact_length: float) -> ComplexArray:
+    """Exact side force and moment per ``(y_c, psi)`` of the string, ``(*s, 2, 2)``.
+
+    ``H[..., i, j]``: output ``i`` (``F_y`` [N], ``M_z`` [N m]) per input ``j``
+    (``y_c`` [m], ``psi`` [rad]) at the Laplace variable ``s`` [1/s]; see the
+    module docstring.
+    """
+    v, c, length, h = speed, foundation_stiffness, relaxation_length, half_contact_length
+    s = np.asarray(s, dtype=complex)
+    phi1, phi2 = phi_functions(2.0 * h * s / v)
+    decay = np.exp(-2.0 * h * s / v)
+    pole = s + v / length
+    lead_y, lead_psi = -s / pole, (v - s * h) / pole  # v_1 per y_c, per psi
+    trace_y, trace_psi = 1.0 + lead_y, h + lead_psi  # Y_1
+    trail_y, trail_psi = decay * trace_y - 1.0, decay * trace_psi + h  # v_2
+    first, second = 2.0 * h * phi1, 2.0 * h**2 * phi1 - 4.0 * h**2 * phi2
+    arm = length * (h + length)
+    out = np.empty((*s.shape, 2, 2), dtype=complex)
+    out[..., 0, 0] = c * (first * trace_y - 2.0 * h + length * (lead_y + trail_y))
+    out[..., 0, 1] = c * (first * trace_psi + length * (lead_psi + trail_psi))
+    out[..., 1, 0] = c * (second * trace_y + arm * (lead_y - trail_y))
+    out[..., 1, 1] = c * (second * trace_psi - 2.0 * h**3 / 3.0 + arm * (lead_psi - trail_psi))
+    return out
+
+
+def pade_memory(order: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Filter ``(A, b)`` in ``z`` and output rows for ``e^-z``, ``phi_1``, ``phi_2``.
+
+    Returns ``A`` ``(n, n)``, ``b`` ``(n,)`` and ``rows`` ``(3, n + 1)``: the
+    last column of ``rows`` is the feedthrough of the filter's input.  The
+    filter is the scaled companion form of
+    :func:`lgdyn.components.tires.schlippe.scaled_companion`.
+    """
+    n = order
+    den, num, rho = pade_coefficients(n)
+    a, b = scaled_companion(n, rho, den)
+    q = np.concatenate([den, [0.0]])  # ascending, monic, padded to z^(n+1)
+    p = np.concatenate([num, [0.0]])
+    shifted = np.concatenate([[0.0], p[:-1]])  # z N
+    weights = rho ** (np.arange(n) - n)
+    rows = np.zeros((3, n + 1))
+    rows[0, :n], rows[0, n] = (num[:n] - num[n] * den[:n]) * weights, num[n]
+    rows[1, :n] = (q - p)[1 : n + 1] * weights  # (Q - N)/z
+    rows[2, :n] = (q - p - shifted)[2 : n + 2] * weights  # (Q - N - z N)/z^2
+    return a, b, rows
+
+
+def grid_memory(points: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """First-order upwind transport over ``points`` cells in the delay ``theta = z/(2hs/V)``.
+
+    Same return convention as :func:`pade_memory`: states are the trace at
+    ``theta_j = j/N``, ``j = 1..N``; the input is the trace at ``theta_0 = 0``.
+    """
+    n = points
+    a = n * (np.eye(n, k=-1) - np.eye(n))
+    b = np.zeros(n)
+    b[0] = float(n)
+    theta = np.arange(n + 1) / n
+    weights = np.full(n + 1, 1.0 / n)
+    weights[[0, -1]] = 0.5 / n  # trapezoidal rule over theta_0 .. theta_N
+    rows = np.zeros((3, n + 1))
+    rows[0, n - 1] = 1.0
+    rows[1, :n], rows[1, n] = weights[1:], weights[0]
+    rows[2, :n], rows[2, n] = (weights * theta)[1:], 0.0
+    return a, b, rows
+
+
+def string_ports(speed: Value, foundation_stiffness: Value, relaxation_length: Value,
+                 half_contact_length: Value, memory: tuple[FloatArray, FloatArray, FloatArray],
+                 ) -> TirePorts:
+    """Port model of the string with a realised memory; states ``(v_1, memory...)``."""
+    v, c, length, h = speed, foundation_stiffness, relaxation_length, half_contact_length
+    shape = batch_shape(v, c, length, h)
+    kind = dtype_of(v, c, length, h)
+    af, bf, rows = memory
+    n = af.shape[0]
+    m = 1 + n
+    width = m + 4  # rows over (z, u): z = (v_1, memory), u = (y_c, y_c', psi, psi')
+
+    def col(x: Value) -> np.ndarray:
+        return np.asarray(x)[..., None]
+
+    eye = np.broadcast_to(np.eye(width, dtype=kind), (*shape, width, width))
+    lead = eye[..., 0, :]
+    yc, psi = eye[..., m + 0, :], eye[..., m + 2, :]
+    dlead = (-col(np.divide(v, length)) * lead + col(v) * psi - eye[..., m + 1, :]
+             - col(h) * eye[..., m + 3, :])
+    trace = yc + col(h) * psi + lead  # Y_1, the filter's input
+    memory_states = eye[..., 1:m, :]
+    scale = np.divide(v, np.multiply(2.0, h))[..., None, None]  # d/dt = (V/2h) d/dtheta
+    dmemory = scale * (af @ memory_states + bf[:, None] * trace[..., None, :])
+    filtered = rows[:, :n] @ memory_states + rows[:, n][:, None] * trace[..., None, :]
+    delayed, integral1, integral2 = (filtered[..., i, :] for i in range(3))
+    trail = delayed - yc + col(h) * psi
+    hh = np.asarray(h)
+    first = col(2.0 * hh) * integral1 - col(2.0 * hh) * yc
+    moment_line = (col(2.0 * hh**2) * integral1 - col(4.0 * hh**2) * integral2
+                   - col(2.0 * hh**3 / 3.0) * psi)
+    force = col(c) * (first + col(length) * (lead + trail))
+    moment = col(c) * (moment_line + col(np.multiply(length, np.add(h, length))) * (lead - trail))
+    states = np.concatenate([dlead[..., None, :], dmemory], axis=-2)
+    outputs = np.stack([force, moment], axis=-2)
+    return TirePorts(a=states[..., :m], b=states[..., m:], c=outputs[..., :m],
+                     d=outputs[..., m:], g=empty(shape, 0, 4, kind), e=empty(shape, 2, 0, kind))
+
+
+@TIRES.register("string")
+@dataclass(frozen=True, kw_only=True)
+class ExactString(Tire):
+    """The exact string of seed 003, section 3.4e: no sliding on the contact line, eq 3.11."""
+
+    foundation_stiffness: Value = parameter(
+        "N/m**2", "lateral stiffness of the string's elastic foundation", symbol="c_B"
+    )
+    relaxation_length: Value = parameter("m", "relaxation length L = sqrt(S/c_B)",
+                                         bound=Bound.POSITIVE, symbol="L")
+    half_contact_length: Value = parameter("m", "half contact length", bound=Bound.POSITIVE,
+                                           symbol="h")
+    memory: str = option(("pade", "grid"),
+                         "realisation of the contact-line memory for maps and time domain")
+    pade_order: Value = parameter("1", "order n of the [n/n] Pade memory (memory='pade')",
+                                  bound=Bound.POSITIVE, symbol="n", default=8.0)
+    grid_points: Value = parameter("1", "points of the upwind contact line (memory='grid')",
+                                   bound=Bound.POSITIVE, symbol="N", default=200.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name, low, high in (("pade_order", 1, 16), ("grid_points", 2, MAX_GRID_POINTS)):
+            value = getattr(self, name)
+            if np.ndim(value) or value != int(value) or not low <= value <= high:
+                raise ParameterError(name, f"must be a whole number from {low} to {high} "
+                                           f"(got {value})")
+
+    @property
+    def memory_size(self) -> int:
+        """Number of memory states of the realisation."""
+        return int(self.pade_order if self.memory == "pade" else self.grid_points)
+
+    @property
+    def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
+        """The leading point's deflection, then the memory of the contact line."""
+        return ("leading_deflection", *(f"memory_{i + 1}" for i in range(self.memory_size)))
+
+    @property
+    def state_units(self) -> tuple[str, ...]:  # type: ignore[override]
+        """All in metres."""
+        return ("m",) * (1 + self.memory_size)
+
+    def ports(self, speed: Value) -> TirePorts:
+        """The realisation chosen by ``memory``; see :func:`string_ports`."""
+        if self.memory == "pade":
+            realised = pade_memory(int(self.pade_order))
+        else:
+            realised = grid_memory(int(self.grid_points))
+        return string_ports(speed, self.foundation_stiffness, self.relaxation_length,
+                            self.half_contact_length, realised)
+
+    def exact_transfer(self, speed: float, s: ComplexArray) -> ComplexArray | None:
+        """The closed form :func:`string_transfer`; the ports only approximate it."""
+        return string_transfer(speed, s, float(self.foundation_stiffness),
+                               float(self.relaxation_length), float(self.half_contact_length))
