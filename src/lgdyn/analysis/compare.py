@@ -18,7 +18,9 @@ length ``h``), converted by the steady stiffnesses of eqs 3.5-3.6
   relaxation length: a choice, stated here);
 * ``curvature``: the improved form's constants (``kappa_lambda1 = c_M0/c_M01``,
   ``kappa_Mzeta = 1/(c_M01 c_Mzeta)``);
-* ``schlippe``: ``K_1``, ``L``, ``h``, ``mu_1 = C_Malpha``, Pade order 6.
+* ``schlippe``: ``K_1``, ``L``, ``h``, ``mu_1 = C_Malpha``, Pade order 6;
+* ``pacejka_i``: ``c_B``, ``L``, ``h`` and the exact delay;
+* ``string``: ``c_B``, ``L``, ``h``: the exact string, exact roots.
 
 Moreland's time-lag theory needs a time constant that the string does not
 give (seed 000 eq 21 ties it to the tire's lateral damping) and is left out.
@@ -34,13 +36,16 @@ import numpy as np
 import xarray as xr
 
 from lgdyn.analysis.critical_speed import CriticalSpeeds, critical_speeds
+from lgdyn.analysis.exact import exact_spectrum
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.base import Structure, Tire
 from lgdyn.components.tires import (
     Curvature,
     DeCarbon,
+    ExactString,
     ImprovedMoreland,
     ModifiedMoreland,
+    PacejkaI,
     PacejkaII,
     Relaxation,
     Rigid,
@@ -52,6 +57,7 @@ from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.system import GearModel
+from lgdyn.system.transfer import has_exact_transfer
 
 
 def _moreland_family(cls: type, k: dict[str, float], length: float) -> Tire:
@@ -82,6 +88,11 @@ _BUILDERS: dict[str, Callable[[dict[str, float], float, float, float], Tire]] = 
     "schlippe": lambda k, c, length, h: Schlippe(
         lateral_stiffness=k["lateral_stiffness"], relaxation_length=length,
         half_contact_length=h, torsional_stiffness=k["aligning_stiffness"], pade_order=6.0),
+    "pacejka_i": lambda k, c, length, h: PacejkaI(
+        foundation_stiffness=c, relaxation_length=length, half_contact_length=h, delay="exact",
+        delay_order=6.0),
+    "string": lambda k, c, length, h: ExactString(
+        foundation_stiffness=c, relaxation_length=length, half_contact_length=h),
 }
 
 #: The theories :func:`compare_theories` can put side by side, by name.
@@ -155,6 +166,8 @@ def compare_theories(
     for tire in tires.values():
         model = GearModel(gear=gear, tire=tire)
         results.append(critical_speeds(model, start, stop))
-        damping.append(modal.damping_ratio(spectrum(model.linearise(speeds))).min(axis=-1))
+        roots = (exact_spectrum(model, speeds) if has_exact_transfer(model, float(start))
+                 else spectrum(model.linearise(speeds)))
+        damping.append(modal.damping_ratio(roots).min(axis=-1))
     return TheoryComparison(names=tuple(names), results=tuple(results), speeds=speeds,
                             min_damping_ratio=np.array(damping))

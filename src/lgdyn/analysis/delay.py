@@ -32,20 +32,18 @@ import xarray as xr
 
 from lgdyn.analysis.exact import refine_roots
 from lgdyn.analysis.spectrum import spectrum
+from lgdyn.components.tires.pacejka import PacejkaI
 from lgdyn.components.tires.schlippe import (
     Schlippe,
     delay_series,
     schlippe_polynomial_transfer,
 )
-from lgdyn.core.errors import ParameterError
+from lgdyn.core.errors import ParameterError, SpuriousRootWarning
 from lgdyn.core.types import ComplexArray
 from lgdyn.system import GearModel
 
 MATCH = 1e-2
-
-
-class SpuriousRootWarning(UserWarning):
-    """A truncated delay series produced roots that the exact model does not have."""
+__all__ = ["MATCH", "SERIES", "DelayStudy", "SpuriousRootWarning", "delay_study", "exact_roots"]
 
 
 def _structure(model: GearModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
@@ -135,21 +133,51 @@ class DelayStudy:
         )
 
 
-def delay_study(model: GearModel, speed: float, orders: Sequence[int]) -> DelayStudy:
-    """Roots of the exact, series and Pade forms of the Schlippe tire at ``speed`` [m/s].
+def _schlippe_series(model: GearModel, speed: float, order: int) -> ComplexArray:
+    """Seed 000 eq 15: the delay's Taylor polynomial in the characteristic polynomial."""
+    return np.roots(_series_polynomial(model, speed, order)).astype(complex)
 
-    Warns with :class:`SpuriousRootWarning` when a series order gives unstable
-    roots that the exact model does not have.
+
+def _advance_series(model: GearModel, speed: float, order: int) -> ComplexArray:
+    """Seed 003 Figure 3.5: the truncated advance series, realised with its poles."""
+    with warnings.catch_warnings():  # the study reports spurious roots itself
+        warnings.simplefilter("ignore", SpuriousRootWarning)
+        tire = dataclasses.replace(model.tire, delay="series",  # type: ignore[type-var]
+                                   delay_order=float(order))
+    return spectrum(dataclasses.replace(model, tire=tire).linearise(speed))
+
+
+def _pade(model: GearModel, speed: float, order: int) -> ComplexArray:
+    """Roots with the delay as its ``[n/n]`` Pade approximant."""
+    if isinstance(model.tire, PacejkaI):
+        tire = dataclasses.replace(model.tire, delay="pade", delay_order=float(order))
+        return spectrum(dataclasses.replace(model, tire=tire).linearise(speed))
+    return spectrum(model.with_values({"tire.pade_order": float(order)}).linearise(speed))
+
+
+#: The truncated series of each delay tire, by class: seed 000's and seed 003's forms.
+SERIES = {Schlippe: _schlippe_series, PacejkaI: _advance_series}
+
+
+def delay_study(model: GearModel, speed: float, orders: Sequence[int]) -> DelayStudy:
+    """Roots of the exact, series and Pade forms of a delay tire at ``speed`` [m/s].
+
+    The tire is ``schlippe`` (seed 000 eq 15: the delay's Taylor polynomial)
+    or ``pacejka_i`` (seed 003 Figure 3.5: the truncated advance series,
+    whose poles are the exponential's Taylor roots).  Warns with
+    :class:`SpuriousRootWarning` when a series order gives unstable roots that
+    the exact model does not have.
     """
-    if not isinstance(model.tire, Schlippe):
-        raise ParameterError("tire.type", "the delay study needs the 'schlippe' tire")
+    series = SERIES.get(type(model.tire))
+    if series is None:
+        raise ParameterError("tire.type", "the delay study needs the 'schlippe' or "
+                                          "'pacejka_i' tire")
     if not (np.isfinite(speed) and speed > 0):
         raise ParameterError("speed", "must be > 0 m/s")
     chosen = tuple(int(n) for n in orders)
     if not chosen or min(chosen) < 1 or max(chosen) > 16:
         raise ParameterError("orders", "give series orders from 1 to 16")
-    reference = model.with_values({"tire.pade_order": 8.0})
-    guesses = spectrum(reference.linearise(speed))
+    guesses = _pade(model, speed, 8)
     exact = exact_roots(model, speed, guesses)
     if exact.size == 0:
         raise ParameterError("speed", "Newton found no root of the exact-delay model from the "
@@ -157,8 +185,8 @@ def delay_study(model: GearModel, speed: float, orders: Sequence[int]) -> DelayS
     taylor: list[ComplexArray] = []
     pade: list[ComplexArray] = []
     for n in chosen:
-        taylor.append(np.roots(_series_polynomial(model, speed, n)).astype(complex))
-        pade.append(spectrum(model.with_values({"tire.pade_order": float(n)}).linearise(speed)))
+        taylor.append(series(model, speed, n))
+        pade.append(_pade(model, speed, n))
     study = DelayStudy(speed=float(speed), orders=chosen, exact=exact, taylor=tuple(taylor),
                        pade=tuple(pade))
     for i, n in enumerate(chosen):

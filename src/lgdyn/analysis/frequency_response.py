@@ -26,9 +26,16 @@ from lgdyn.core.types import ComplexArray, FloatArray
 
 
 def yaw_response(tire: Tire, speed: float, frequencies: FloatArray) -> ComplexArray:
-    """``(F_y, M_z)`` per unit yaw [N/rad, N m/rad] at angular ``frequencies`` [rad/s]."""
+    """``(F_y, M_z)`` per unit yaw [N/rad, N m/rad] at angular ``frequencies`` [rad/s].
+
+    A tire with a closed-form transfer (:meth:`Tire.exact_transfer`: the exact
+    string, exact delays) answers with it, not with its realisation.
+    """
     if tire.rolling_constraint:
         raise ParameterError("tire.type", "the rigid wheel has no force law to respond with")
+    exact = tire.exact_transfer(float(speed), 1j * np.atleast_1d(frequencies).astype(float))
+    if exact is not None:
+        return np.asarray(exact[..., :, 1], dtype=complex)
     ports = tire.ports(float(speed))
     m = ports.a.shape[-1]
     out = np.empty((np.size(frequencies), 2), dtype=complex)

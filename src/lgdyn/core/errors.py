@@ -22,3 +22,7 @@ class ParameterError(ValueError):
     def within(self, prefix: str) -> ParameterError:
         """Return the same error with ``prefix.`` put before its key."""
         return type(self)(f"{prefix}.{self.key}" if self.key else prefix, self.problem)
+
+
+class SpuriousRootWarning(UserWarning):
+    """A truncated delay series produced roots that the exact model does not have."""

@@ -8,7 +8,7 @@ from lgdyn.components.tires.moreland_family import (
     ImprovedMoreland,
     ModifiedMoreland,
 )
-from lgdyn.components.tires.pacejka import PacejkaII
+from lgdyn.components.tires.pacejka import PacejkaI, PacejkaII
 from lgdyn.components.tires.relaxation import Relaxation, relaxation_ports
 from lgdyn.components.tires.rigid import Rigid, rigid_ports
 from lgdyn.components.tires.schlippe import Schlippe, pade_delay, schlippe_ports
@@ -21,6 +21,7 @@ __all__ = [
     "ImprovedMoreland",
     "ModifiedMoreland",
     "Moreland",
+    "PacejkaI",
     "PacejkaII",
     "Relaxation",
     "Rigid",

@@ -1,4 +1,4 @@
-"""Pacejka's approximation II of the string model (seed 003, theory 10).
+"""Pacejka's approximations I and II of the string model (seed 003, theories 9 and 10).
 
 Seed 003 (Figures 3.4-3.6): the contact line is assumed straight,
 ``eta = eta_1 - 2h gamma_1 + gamma_1 xi``, with the rolling constraint at the
@@ -16,14 +16,22 @@ and aligning stiffnesses (:func:`lgdyn.components.tires.conversion.string_stiffn
 
 from __future__ import annotations
 
+import math
+import warnings
 from dataclasses import dataclass
+
+import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.tires._ports import empty
 from lgdyn.components.tires.conversion import string_stiffnesses
 from lgdyn.components.tires.relaxation import relaxation_ports
-from lgdyn.core.types import Value
+from lgdyn.components.tires.schlippe import pade_delay, scaled_companion
+from lgdyn.core.batch import batch_shape, dtype_of
+from lgdyn.core.errors import ParameterError, SpuriousRootWarning
+from lgdyn.core.types import ComplexArray, FloatArray, Value
 
 
 @TIRES.register("pacejka_ii")
@@ -47,3 +55,147 @@ class PacejkaII(Tire):
                                    self.half_contact_length)
         return relaxation_ports(speed, stiff["cornering_stiffness"], stiff["aligning_stiffness"],
                                 self.relaxation_length, self.half_contact_length, 0.0)
+
+
+def advance_series_delay(order: int) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+    """``(A, B, C, D)`` in ``x`` of ``1/T_n(x)``, ``T_n(x) = sum_{k<=n} x^k/k!``.
+
+    Seed 003, Figure 3.5 (theory 9): the leading point's trace reaches the
+    contact centre after rolling ``h``, ``y_1 = y_R + h y_R'/V + h^2 y_R''/(2V^2) + ...``;
+    truncated at order ``n`` this gives ``y_R = y_1 / T_n(s h/V)``, all poles.
+    In the scaled companion form of
+    :func:`lgdyn.components.tires.schlippe.scaled_companion`.
+    """
+    n = order
+    den = np.array([math.factorial(n) / math.factorial(k) for k in range(n + 1)])  # monic
+    rho = float(den[0] ** (1.0 / n))
+    a, b = scaled_companion(n, rho, den)
+    c = np.zeros(n)
+    c[0] = math.factorial(n) * rho**-n
+    return a, b, c, 0.0
+
+
+def pacejka_i_ports(speed: Value, foundation_stiffness: Value, relaxation_length: Value,
+                    half_contact_length: Value,
+                    delay: tuple[FloatArray, FloatArray, FloatArray, float]) -> TirePorts:
+    """Port model of approximation I; states ``(v_1, delay states...)``; see :class:`PacejkaI`."""
+    v, c, length, h = speed, foundation_stiffness, relaxation_length, half_contact_length
+    shape = batch_shape(v, c, length, h)
+    kind = dtype_of(v, c, length, h)
+    af, bf, cf, df = delay
+    n = af.shape[0]
+    m = 1 + n
+    width = m + 4
+
+    def col(x: Value) -> np.ndarray:
+        return np.asarray(x)[..., None]
+
+    eye = np.broadcast_to(np.eye(width, dtype=kind), (*shape, width, width))
+    lead = eye[..., 0, :]
+    yc, psi = eye[..., m + 0, :], eye[..., m + 2, :]
+    dlead = (-col(np.divide(v, length)) * lead + col(v) * psi - eye[..., m + 1, :]
+             - col(h) * eye[..., m + 3, :])
+    trace = yc + col(h) * psi + lead
+    delay_states = eye[..., 1:m, :]
+    scale = np.divide(v, h)[..., None, None]  # d/dt = (V/h) d/d(t V/h)
+    ddelay = scale * (af @ delay_states + bf[:, None] * trace[..., None, :])
+    centre = cf @ delay_states + df * trace - yc  # eta_R
+    stiff = string_stiffnesses(c, length, h)
+    force = col(stiff["lateral_stiffness"]) * centre
+    moment = col(stiff["aligning_stiffness"] / np.asarray(h)) * (lead - centre)
+    states = np.concatenate([dlead[..., None, :], ddelay], axis=-2)
+    outputs = np.stack([force, moment], axis=-2)
+    return TirePorts(a=states[..., :m], b=states[..., m:], c=outputs[..., :m],
+                     d=outputs[..., m:], g=empty(shape, 0, 4, kind), e=empty(shape, 2, 0, kind))
+
+
+@TIRES.register("pacejka_i")
+@dataclass(frozen=True, kw_only=True)
+class PacejkaI(Tire):
+    """Von Schlippe-Dietrich/Smiley/Pacejka approximation I (seed 003, theory 9).
+
+    Seed 003, Figures 3.4-3.5: the contact line is straight through the
+    leading point 1 and the contact centre R, with rolling constraints at
+    both; point 1 obeys the string's boundary condition (eq 3.9), and no point
+    slides, so R lies on the trace that 1 laid down ``h/V`` earlier:
+
+        v_1' + (V/L) v_1 = V psi - dy_c/dt - h dpsi/dt
+        eta_R(t) = Y_1(t - h/V) - y_c,   Y_1 = y_c + h psi + v_1
+
+    The soil reactions of eqs 3.5-3.6 on the straight line
+    ``v(x) = eta_R + (v_1 - eta_R) x/h`` (rear end ``2 eta_R - v_1``) are
+
+        F_y = 2 c_B (L + h) eta_R,
+        M_z = 2 c_B (L^2 + h L + h^2/3) (v_1 - eta_R),
+
+    which in steady slip are the string's ``C_Falpha`` and ``C_Malpha``.
+    The delay is realised by ``delay``: ``"series"``, Sperling's truncated
+    advance series of order n (Figure 3.5), whose poles are the roots of the
+    exponential's Taylor polynomial and leave the left half-plane from n = 5
+    on (the jumping phenomenon); ``"pade"``, the [n/n] Pade approximant; or
+    ``"exact"``, the Pade form refined to the exact roots by Newton
+    (:meth:`exact_transfer`).
+    """
+
+    foundation_stiffness: Value = parameter(
+        "N/m**2", "lateral stiffness of the string's elastic foundation", symbol="c_B"
+    )
+    relaxation_length: Value = parameter("m", "relaxation length L = sqrt(S/c_B)",
+                                         bound=Bound.POSITIVE, symbol="L")
+    half_contact_length: Value = parameter("m", "half contact length", bound=Bound.POSITIVE,
+                                           symbol="h")
+    delay: str = option(("pade", "series", "exact"),
+                        "the centre's delay h/V: Pade, truncated advance series, or exact")
+    delay_order: Value = parameter("1", "order n of the delay's series or Pade form",
+                                   bound=Bound.POSITIVE, symbol="n", default=4.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        order = self.delay_order
+        if np.ndim(order) or order != int(order) or not 1 <= order <= 16:
+            raise ParameterError("delay_order", f"must be a whole number from 1 to 16 "
+                                                f"(got {order})")
+        if self.delay == "series":
+            poles = np.roots(1.0 / np.array([math.factorial(k) for k in range(int(order), -1, -1)]))
+            if np.any(poles.real > 0.0):
+                warnings.warn(
+                    f"tire.delay_order: the advance series truncated at order {int(order)} has "
+                    f"poles in the right half-plane (largest Re(s h/V) = {poles.real.max():.3g}),"
+                    f" so it adds unstable roots the exact model lacks at every speed; use "
+                    f"delay = 'pade' or 'exact', or an order below 5", SpuriousRootWarning,
+                    stacklevel=2)
+
+    @property
+    def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
+        """The leading point's deflection and the delay's states."""
+        return ("leading_deflection", *(f"delay_{i + 1}" for i in range(int(self.delay_order))))
+
+    @property
+    def state_units(self) -> tuple[str, ...]:  # type: ignore[override]
+        """All in metres."""
+        return ("m",) * (1 + int(self.delay_order))
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Port model; see :func:`pacejka_i_ports`."""
+        n = int(self.delay_order)
+        delay = advance_series_delay(n) if self.delay == "series" else pade_delay(n)
+        return pacejka_i_ports(speed, self.foundation_stiffness, self.relaxation_length,
+                               self.half_contact_length, delay)
+
+    def exact_transfer(self, speed: float, s: ComplexArray) -> ComplexArray | None:
+        """With ``delay = "exact"``: the class docstring with ``exp(-s h/V)`` itself."""
+        if self.delay != "exact":
+            return None
+        c, length, h = (float(self.foundation_stiffness), float(self.relaxation_length),
+                        float(self.half_contact_length))
+        s = np.asarray(s, dtype=complex)
+        pole = s + speed / length
+        lead_y, lead_psi = -s / pole, (speed - s * h) / pole
+        decay = np.exp(-s * h / speed)
+        centre_y, centre_psi = decay * (1.0 + lead_y) - 1.0, decay * (h + lead_psi)
+        stiff = string_stiffnesses(c, length, h)
+        k1, km = float(stiff["lateral_stiffness"]), float(stiff["aligning_stiffness"]) / h
+        out = np.empty((*s.shape, 2, 2), dtype=complex)
+        out[..., 0, 0], out[..., 0, 1] = k1 * centre_y, k1 * centre_psi
+        out[..., 1, 0], out[..., 1, 1] = km * (lead_y - centre_y), km * (lead_psi - centre_psi)
+        return out
