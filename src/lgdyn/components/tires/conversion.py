@@ -60,6 +60,35 @@ def moreland_from_relaxation(
     }
 
 
+def moreland_from_schlippe(
+    lateral_stiffness: Value, lateral_damping: Value, relaxation_length: Value,
+    half_contact_length: Value, torsional_stiffness: Value, torsional_damping: Value = 0.0,
+    decay_constant: Value = 1.0,
+) -> dict[str, Value]:
+    """Moreland parameters equivalent to seed 000's von Schlippe-Dietrich tire (eqs 20-21).
+
+    ``C = C_lambda / (K_1 (1 + h C_lambda))`` with ``C_lambda = a_1/L`` (eq 4),
+    ``c_1 = C_L / K_1``; ``K_1``, ``C_L``, ``mu_1`` and ``mu_D`` are shared
+    (eqs 25-26 hold for both models).  Seed 000 derives the equivalence for
+    large V, where the far right-hand term of eq 19 is small.
+
+    Returns
+    -------
+    dict
+        Keyword arguments for :class:`lgdyn.components.tires.Moreland`.
+    """
+    c_lambda = decay_constant / relaxation_length
+    return {
+        "lateral_stiffness": lateral_stiffness,
+        "lateral_damping": lateral_damping,
+        "yaw_coefficient": c_lambda / (lateral_stiffness
+                                       * (1.0 + half_contact_length * c_lambda)),
+        "yaw_time_constant": lateral_damping / lateral_stiffness,
+        "torsional_stiffness": torsional_stiffness,
+        "torsional_damping": torsional_damping,
+    }
+
+
 def relaxation_from_moreland(
     lateral_stiffness: Value, yaw_coefficient: Value, torsional_stiffness: Value,
     half_contact_length: Value,
