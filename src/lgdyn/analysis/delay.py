@@ -48,7 +48,7 @@ __all__ = ["MATCH", "SERIES", "DelayStudy", "SpuriousRootWarning", "delay_study"
 
 def _structure(model: GearModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           np.ndarray]:
-    sm = model.gear.matrices()
+    sm = model.structure_matrices()
     return (np.asarray(sm.mass, float), np.asarray(sm.damping, float),
             np.asarray(sm.stiffness, float), np.asarray(sm.contact, float),
             np.asarray(sm.yaw, float))

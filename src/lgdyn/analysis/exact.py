@@ -69,7 +69,7 @@ def _step(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
 def residual(model: GearModel, speed: float, s: ComplexArray) -> FloatArray:
     """Smallest singular value of ``K(s)`` over the size of its terms [-]: 0 at a root."""
     s = np.asarray(s, dtype=complex)
-    sm = model.gear.matrices()
+    sm = model.structure_matrices()
     k = characteristic_matrix(model, speed, s)
     magnitude = (np.linalg.norm(sm.mass, 2) * np.abs(s) ** 2
                  + np.linalg.norm(sm.damping, 2) * np.abs(s) + np.linalg.norm(sm.stiffness, 2)

@@ -38,7 +38,7 @@ def static_deflection(model: GearModel, lateral_force: float = 0.0,
     ParameterError
         If the structure has no static equilibrium (a zero stiffness).
     """
-    sm = model.gear.matrices()
+    sm = model.structure_matrices()
     stiffness = np.asarray(sm.stiffness, dtype=float)
     if stiffness.ndim != 2:
         raise ParameterError("model", "a model check takes scalar parameters")
@@ -51,7 +51,7 @@ def static_deflection(model: GearModel, lateral_force: float = 0.0,
 
 def structural_frequencies(model: GearModel) -> tuple[FloatArray, FloatArray]:
     """Natural frequencies [Hz], ascending, and mode shapes (columns) of the free structure."""
-    sm = model.gear.matrices()
+    sm = model.structure_matrices()
     mass, stiffness = np.asarray(sm.mass, dtype=float), np.asarray(sm.stiffness, dtype=float)
     if mass.ndim != 2:
         raise ParameterError("model", "a model check takes scalar parameters")

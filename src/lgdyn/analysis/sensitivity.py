@@ -67,6 +67,8 @@ def _scalar_parameters(model: GearModel) -> list[str]:
     sections = [("gear", model.gear), ("tire", model.tire)]
     if model.dual is not None:
         sections.append(("dual_wheels", model.dual))
+    if model.fuselage is not None:
+        sections.append(("fuselage", model.fuselage))
     for section, component in sections:
         for name in component.parameter_specs():
             value = getattr(component, name)

@@ -114,6 +114,19 @@ class Structure(Component):
         """Linear mass, damping and stiffness matrices and contact kinematics."""
         raise NotImplementedError
 
+    def attachment_influence(self, height: Value) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """How a rigid motion of the gear's attachment moves the gear.
+
+        For an attachment displacement ``r_a = (y_a, psi_a, phi_a)`` [m, rad,
+        rad] at ``height`` [m] above the ground, returns ``T`` ``(n, 3)``, the
+        displacement of the coordinates that the motion carries with it, and
+        ``d_c``, ``d_psi`` ``(3,)``, the further displacement of the contact
+        centre and yaw of the wheel plane (parts that no coordinate describes,
+        such as a rigid strut).  Used by
+        :func:`lgdyn.components.elements.fuselage.couple`.
+        """
+        raise NotImplementedError
+
 
 class Tire(Component):
     """A tire model: internal states and a linear port model."""

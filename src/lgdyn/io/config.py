@@ -27,14 +27,14 @@ from typing import Any
 from lgdyn.analysis.model_check import CheckCase
 from lgdyn.components import STRUCTURES, TIRES
 from lgdyn.components.base import Component
-from lgdyn.components.elements import DualWheels
+from lgdyn.components.elements import DualWheels, Fuselage, FuselageMode
 from lgdyn.components.parameters import required_of
 from lgdyn.components.registry import Registry
 from lgdyn.core.errors import ParameterError
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system import SPEED, GearModel
 
-_SECTIONS = ("gear", "tire", "run", "dual_wheels")
+_SECTIONS = ("gear", "tire", "run", "dual_wheels", "fuselage")
 _RUN_KEYS = {"speed": SPEED}
 
 
@@ -136,13 +136,16 @@ def parse_config(data: dict[str, Any]) -> Config:
         except ParameterError as error:
             raise error.within("run") from None
     dual, dual_si = _dual(data)
+    fuselage, fuselage_si = _fuselage(data)
     model = GearModel(gear=gear, tire=tire, kinematics=kinematics,  # type: ignore[arg-type]
-                      dual=dual)
+                      dual=dual, fuselage=fuselage)
     if "kinematics" in run:
         run_si["kinematics"] = kinematics
     si = {"title": title, "gear": gear_si, "tire": tire_si, "run": run_si}
     if dual is not None:
         si["dual_wheels"] = dual_si
+    if fuselage is not None:
+        si["fuselage"] = fuselage_si
     speed = run_si.get("speed")
     checks = _checks(data.get("check", []), model)
     return Config(model=model, speed=None if speed is None else float(speed), title=title, si=si,
@@ -184,27 +187,52 @@ def _checks(entries: Any, model: GearModel) -> tuple[CheckCase, ...]:
     return tuple(cases)
 
 
+def _element(table: dict[str, Any], key: str, cls: type[Component],
+             extra: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+    """One element from a table of quantities, every key checked against its specs."""
+    specs = cls.parameter_specs()
+    values: dict[str, Any] = {}
+    for name, raw in table.items():
+        if name not in specs:
+            raise ParameterError(f"{key}.{name}", f"unknown key; valid: {', '.join(specs)}")
+        values[name] = parse_quantity(raw, specs[name].unit, f"{key}.{name}")
+    missing = [name for name in required_of(cls) if name not in values]
+    if missing:
+        raise ParameterError(f"{key}.{missing[0]}", f"missing; [{key}] needs "
+                             + ", ".join(f"{m} [{specs[m].unit}]" for m in missing))
+    try:
+        element = cls(**values, **(extra or {}))
+    except ParameterError as error:
+        raise error.within(key.split("[")[0]) from None
+    return element, {k: getattr(element, k) for k in specs}
+
+
 def _dual(data: dict[str, Any]) -> tuple[DualWheels | None, dict[str, Any]]:
     """``[dual_wheels]``: two wheels on one axle and the corotation moment (seed 000 eq 28)."""
     table = _table(data, "dual_wheels", required=False)
     if "dual_wheels" not in data:
         return None, {}
-    specs = DualWheels.parameter_specs()
-    values = {}
-    for key, raw in table.items():
-        if key not in specs:
-            raise ParameterError(f"dual_wheels.{key}",
-                                 f"unknown key; valid: {', '.join(specs)}")
-        values[key] = parse_quantity(raw, specs[key].unit, f"dual_wheels.{key}")
-    missing = [name for name in required_of(DualWheels) if name not in values]
-    if missing:
-        raise ParameterError(f"dual_wheels.{missing[0]}", "missing; [dual_wheels] needs "
-                             + ", ".join(f"{m} [{specs[m].unit}]" for m in missing))
-    try:
-        dual = DualWheels(**values)
-    except ParameterError as error:
-        raise error.within("dual_wheels") from None
-    return dual, {k: getattr(dual, k) for k in specs}
+    dual, si = _element(table, "dual_wheels", DualWheels)
+    return dual, si
+
+
+def _fuselage(data: dict[str, Any]) -> tuple[Fuselage | None, dict[str, Any]]:
+    """``[fuselage]`` and its ``[[fuselage.modes]]``: seed 000 eqs 22-24."""
+    table = dict(_table(data, "fuselage", required=False))
+    if "fuselage" not in data:
+        return None, {}
+    entries = table.pop("modes", [])
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        raise ParameterError("fuselage.modes", "write each mode as a [[fuselage.modes]] table "
+                                               "(modal_mass, modal_stiffness, shape_lateral, "
+                                               "shape_yaw, shape_roll)")
+    modes, modes_si = [], []
+    for number, entry in enumerate(entries, start=1):
+        mode, mode_si = _element(entry, f"fuselage.modes[{number}]", FuselageMode)
+        modes.append(mode)
+        modes_si.append(mode_si)
+    fuselage, si = _element(table, "fuselage", Fuselage, {"modes": tuple(modes)})
+    return fuselage, {**si, "modes": modes_si}
 
 
 def _table(data: dict[str, Any], name: str, *, required: bool) -> dict[str, Any]:

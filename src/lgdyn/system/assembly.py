@@ -31,7 +31,7 @@ from typing import Any, cast
 import numpy as np
 
 from lgdyn.components.base import Structure, StructureMatrices, Tire, TirePorts
-from lgdyn.components.elements import DualWheels
+from lgdyn.components.elements import DualWheels, Fuselage, couple
 from lgdyn.components.parameters import Bound, ParameterSpec
 from lgdyn.core.assembly_kernel import assemble_free
 from lgdyn.core.batch import dtype_of, matmul
@@ -115,10 +115,23 @@ def port_components(tire: Tire, dual: DualWheels | None) -> list[tuple[str, Tire
     return [("tire", tire), ("dual_wheels", dual)]
 
 
+def structure_matrices(structure: Structure, fuselage: Fuselage | None = None
+                       ) -> StructureMatrices:
+    """The structure's matrices, joined to the fuselage modes where there are any."""
+    if fuselage is None:
+        return structure.matrices()
+    try:
+        influence = structure.attachment_influence(fuselage.attachment_height)
+    except NotImplementedError:
+        raise ParameterError("fuselage", f"the {structure.type_name!r} structure does not "
+                                         "say how it hangs from the airframe") from None
+    return couple(structure.matrices(), influence, fuselage)
+
+
 def assemble(structure: Structure, tire: Tire, speed: Value,
-             dual: DualWheels | None = None) -> LinearSystem:
+             dual: DualWheels | None = None, fuselage: Fuselage | None = None) -> LinearSystem:
     """Linearise ``structure`` on ``tire`` at ``speed`` [m/s]; see the module docstring."""
-    sm = structure.matrices()
+    sm = structure_matrices(structure, fuselage)
     components = port_components(tire, dual)
     tp = combine_ports([component.ports(speed) for _, component in components])
     n = sm.mass.shape[-1]
@@ -148,7 +161,7 @@ def assemble(structure: Structure, tire: Tire, speed: Value,
             "parameters", "the assembled system matrix is not finite; check for extreme values"
         )
     return LinearSystem(
-        matrix=a, state_names=state_names(structure, tire, dual), constraint_count=k,
+        matrix=a, state_names=state_names(structure, tire, dual, fuselage), constraint_count=k,
         deflation_rate=beta,
     )
 
@@ -159,7 +172,7 @@ def port_outputs(model: GearModel, speed: Value, states: FloatArray) -> FloatArr
     ``states`` is ``(*batch, T, N)``; with dual wheels the forces of both tires
     and the corotation moment are summed, as they act on the gear.
     """
-    sm = model.gear.matrices()
+    sm = model.structure_matrices()
     tp = combine_ports([c.ports(speed) for _, c in port_components(model.tire, model.dual)])
     n = sm.mass.shape[-1]
     q, rates, z = states[..., :n], states[..., n : 2 * n], states[..., 2 * n :]
@@ -170,13 +183,15 @@ def port_outputs(model: GearModel, speed: Value, states: FloatArray) -> FloatArr
     return (c @ z[..., None])[..., 0] + (d @ u[..., None])[..., 0]
 
 
-def state_names(structure: Structure, tire: Tire,
-                dual: DualWheels | None = None) -> tuple[str, ...]:
+def state_names(structure: Structure, tire: Tire, dual: DualWheels | None = None,
+                fuselage: Fuselage | None = None) -> tuple[str, ...]:
     """Names ``component.state`` of the assembled states, in the order of ``x``."""
-    coordinates = structure.coordinate_names
+    coordinates = tuple(f"gear.{c}" for c in structure.coordinate_names)
+    if fuselage is not None:
+        coordinates += tuple(f"fuselage.{c}" for c in fuselage.coordinate_names)
     return (
-        tuple(f"gear.{c}" for c in coordinates)
-        + tuple(f"gear.{c}_rate" for c in coordinates)
+        coordinates
+        + tuple(f"{c}_rate" for c in coordinates)
         + tuple(f"{prefix}.{s}" for prefix, component in port_components(tire, dual)
                 for s in component.state_names)
     )
@@ -260,6 +275,7 @@ class GearModel:
     tire: Tire
     kinematics: str = "small_angle"
     dual: DualWheels | None = None
+    fuselage: Fuselage | None = None
 
     def __post_init__(self) -> None:
         if self.kinematics not in KINEMATICS:
@@ -271,12 +287,18 @@ class GearModel:
     @property
     def state_names(self) -> tuple[str, ...]:
         """Names of the states, ``component.state``."""
-        return state_names(self.gear, self.tire, self.dual)
+        return state_names(self.gear, self.tire, self.dual, self.fuselage)
+
+    def structure_matrices(self) -> StructureMatrices:
+        """The gear's structural matrices, with the fuselage coupled in where given."""
+        return structure_matrices(self.gear, self.fuselage)
 
     @property
     def state_units(self) -> dict[str, str]:
         """SI unit of each state, by name."""
         units = self.gear.coordinate_units
+        if self.fuselage is not None:
+            units = units + self.fuselage.coordinate_units
         rates = tuple(f"{u}/s" for u in units)
         ports = tuple(u for _, component in port_components(self.tire, self.dual)
                       for u in component.state_units)
@@ -285,7 +307,7 @@ class GearModel:
     def linearise(self, speed: Value) -> LinearSystem:
         """Linear system about straight running at ``speed`` [m/s] (scalar or array)."""
         checked = SPEED.require(speed)
-        return assemble(self.gear, self.tire, checked, self.dual)
+        return assemble(self.gear, self.tire, checked, self.dual, self.fuselage)
 
     def matrix_derivative(self, path: str, speed: float) -> FloatArray:
         """Exact ``dA/d theta`` of the system matrix at ``speed`` [SI], by the complex step.
@@ -301,7 +323,7 @@ class GearModel:
             step = 1e-20 * max(1.0, abs(speed))
             shifted_speed = speed + 1j * step
             return assemble(self.gear, self.tire, shifted_speed,  # type: ignore[arg-type]
-                            self.dual).matrix.imag / step
+                            self.dual, self.fuselage).matrix.imag / step
         section, component, name = self._split(path)
         value = getattr(component, name)
         if value is None or np.ndim(value) != 0:
@@ -312,22 +334,25 @@ class GearModel:
         gear = shifted if section == "gear" else self.gear
         tire = shifted if section == "tire" else self.tire
         dual = shifted if section == "dual_wheels" else self.dual
-        return assemble(gear, tire, float(speed),  # type: ignore[arg-type]
-                        dual).matrix.imag / step  # type: ignore[arg-type]
+        fuselage = shifted if section == "fuselage" else self.fuselage
+        return assemble(gear, tire, float(speed), dual,  # type: ignore[arg-type]
+                        fuselage).matrix.imag / step  # type: ignore[arg-type]
 
-    def _split(self, path: str) -> tuple[str, Structure | Tire | DualWheels, str]:
+    def _split(self, path: str) -> tuple[str, Structure | Tire | DualWheels | Fuselage, str]:
         section, _, name = path.partition(".")
-        component: Structure | Tire | DualWheels
+        component: Structure | Tire | DualWheels | Fuselage
         if section == "gear":
             component = self.gear
         elif section == "tire":
             component = self.tire
         elif section == "dual_wheels" and self.dual is not None:
             component = self.dual
+        elif section == "fuselage" and self.fuselage is not None:
+            component = self.fuselage
         else:
             raise ParameterError(
                 path, "a parameter path is 'gear.NAME', 'tire.NAME', 'dual_wheels.NAME' "
-                "(with [dual_wheels]) or 'speed'")
+                "(with [dual_wheels]), 'fuselage.NAME' (with [fuselage]) or 'speed'")
         if name not in component.parameter_specs():
             valid = ", ".join(component.parameter_specs()) or "none"
             raise ParameterError(
@@ -356,7 +381,8 @@ class GearModel:
         ParameterError
             For an unknown path or an invalid value, naming the path.
         """
-        changes: dict[str, dict[str, Any]] = {"gear": {}, "tire": {}, "dual_wheels": {}}
+        changes: dict[str, dict[str, Any]] = {"gear": {}, "tire": {}, "dual_wheels": {},
+                                              "fuselage": {}}
         for path, value in values.items():
             section, _, name = self._split(path)
             changes[section][name] = value
@@ -375,4 +401,12 @@ class GearModel:
                                            **changes["dual_wheels"])
             except ParameterError as error:
                 raise error.within("dual_wheels") from None
-        return GearModel(gear=gear, tire=tire, kinematics=self.kinematics, dual=dual)
+        fuselage = self.fuselage
+        if changes["fuselage"]:
+            try:
+                fuselage = dataclasses.replace(self.fuselage,  # type: ignore[type-var]
+                                               **changes["fuselage"])
+            except ParameterError as error:
+                raise error.within("fuselage") from None
+        return GearModel(gear=gear, tire=tire, kinematics=self.kinematics, dual=dual,
+                         fuselage=fuselage)

@@ -66,7 +66,7 @@ def model_transfer(model: GearModel, speed: float, s: ComplexArray) -> ComplexAr
 
 def characteristic_matrix(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
     """``K(s)`` of the module docstring, shape ``(*s, n, n)``, with the exact tire transfer."""
-    sm = model.gear.matrices()
+    sm = model.structure_matrices()
     if np.ndim(sm.mass) != 2:
         raise ParameterError("parameters", "the exact characteristic matrix takes one model, "
                                            "not a batch")

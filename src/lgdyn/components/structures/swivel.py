@@ -161,6 +161,12 @@ class Swivel(Structure):
         "N*m*s/rad", "yaw viscous damper about G (shimmy damper)", symbol="d_gamma", default=0.0
     )
 
+    def attachment_influence(self, height: Value) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """G's springs hang from the attachment: G moves by ``y_a + H phi_a`` (taken at
+        the ground, ``H`` below it) and the bar yaws by ``psi_a``."""
+        return (np.array([[1.0, 0.0, height], [0.0, 1.0, 0.0]]), np.zeros(3),
+                np.zeros(3))
+
     def matrices(self) -> StructureMatrices:
         """Linear matrices; see :func:`swivel_matrices`."""
         return swivel_matrices(

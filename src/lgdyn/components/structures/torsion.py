@@ -152,6 +152,12 @@ class Torsion(Structure):
         optional=True,
     )
 
+    def attachment_influence(self, height: Value) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The fork yaws with the strut (``T = (0, 1, 0)``); the rigid strut carries the
+        pivot, and with it the contact centre, by ``y_a + H phi_a``."""
+        return (np.array([[0.0, 1.0, 0.0]]), np.array([1.0, 0.0, height]),
+                np.zeros(3))
+
     def matrices(self) -> StructureMatrices:
         """Linear matrices about straight running.
 

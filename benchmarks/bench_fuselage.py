@@ -1,0 +1,75 @@
+"""Benchmark: one second of the dual-wheel nose gear with fuselage modes.
+
+Run with ``python benchmarks/bench_fuselage.py``.  The model is
+``examples/dual_wheel_fuselage.toml`` (Somieski's fork on two relaxation
+tires with seed 000's corotation moment, hung from two fuselage modes through
+the local flexibility matrix: 16 states) at 60 m/s, kicked by a 1 degree
+initial yaw.  lgdyn's ``simulate`` (compiled Dormand-Prince 5(4), rtol 1e-6
+and atol 1e-9 as in bench_decay.py, 4001 output samples) is timed after a
+warm-up run, best of 5; the plain baseline is ``scipy.integrate.solve_ivp`` (RK45, the same
+tolerances and output times) on ``x' = A x`` with the same assembled matrix.
+Target: at least 100x faster than real time.  The cost is set by the
+stiffest mode (attachment yaw, 116 Hz): about 2500 steps per second of
+simulated time at these tolerances, 5900 at rtol 1e-8 (pass ``--rtol``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from lgdyn.io import load_config
+from lgdyn.simulation import simulate
+
+ROOT = Path(__file__).resolve().parents[1]
+SPEED, T_END, RTOL, ATOL, SAMPLES = 60.0, 1.0, 1e-6, 1e-9, 4001
+
+
+def best(function, repeats: int) -> tuple[float, object]:
+    times, result = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = function()
+        times.append(time.perf_counter() - start)
+    return min(times), result
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rtol", type=float, default=RTOL)
+    parser.add_argument("--atol", type=float, default=ATOL)
+    args = parser.parse_args(argv)
+    rtol, atol = args.rtol, args.atol
+    model = load_config(ROOT / "examples" / "dual_wheel_fuselage.toml").model
+    initial = {"gear.yaw": np.deg2rad(1.0)}
+
+    def run():
+        return simulate(model, SPEED, T_END, initial, samples=SAMPLES, rtol=rtol, atol=atol)
+
+    run()  # compile and cache
+    lgdyn_time, history = best(run, 5)
+    matrix = model.linearise(SPEED).matrix
+    x0 = np.zeros(matrix.shape[0])
+    x0[model.state_names.index("gear.yaw")] = initial["gear.yaw"]
+    times = np.linspace(0.0, T_END, SAMPLES)
+    baseline_time, reference = best(lambda: solve_ivp(
+        lambda t, x: matrix @ x, (0.0, T_END), x0, method="RK45", t_eval=times, rtol=rtol,
+        atol=atol), 2)
+    states = np.asarray(history.states).reshape(SAMPLES, -1)  # type: ignore[attr-defined]
+    gap = np.abs(states - reference.y.T).max() / np.abs(reference.y).max()  # type: ignore[attr-defined]
+    print(f"states {matrix.shape[0]}, status {history.status[()]}, "  # type: ignore[attr-defined]
+          f"steps {int(history.steps[()])}")  # type: ignore[attr-defined]
+    print(f"lgdyn simulate       {lgdyn_time * 1e3:8.2f} ms  -> {T_END / lgdyn_time:7.0f}x "
+          f"real time (target >= 100x)")
+    print(f"solve_ivp RK45       {baseline_time * 1e3:8.2f} ms  -> ratio "
+          f"{baseline_time / lgdyn_time:.1f}x; largest difference {gap:.1e} of the peak")
+    return 0 if T_END / lgdyn_time >= 100.0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

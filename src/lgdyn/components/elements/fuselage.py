@@ -1,0 +1,199 @@
+"""Fuselage modes and the local flexibility between them and the gear (seed 000, eqs 22-24).
+
+Seed 000 represents the airframe by the motion of a fuselage reference point,
+lateral ``y_f``, yaw ``psi_f`` and roll ``phi_f``, through the first normal
+modes ``q`` of the fuselage,
+
+    [M] q'' + (1 + i n_f) [K] q = [delta] (F_y, T_psi, T_phi)_ref     (eqs 22-23)
+    (y_f, psi_f, phi_f) = [delta]^T q
+
+and adds the local structure between the reference point and the gear
+attachment as a flexibility matrix,
+``(y_t - y_f, psi_t - psi_f, phi_t - phi_f) = [f] (F_y, T_psi, T_phi)`` (eq 24).
+The text of eqs 22-23 is lost in the extraction; this is their standard
+modal form (reconstruction).  The loss factor ``n_f`` becomes the
+equivalent viscous damping at each mode's own frequency,
+``c_i = n_f sqrt(k_i m_i)`` (damping ratio ``n_f/2``), so that the model
+is also valid in the time domain.
+
+Coupling (:func:`couple`): the gear's coordinates ``q_g`` are taken relative
+to the attachment, whose displacement ``r_a = (y_a, psi_a, phi_a)`` becomes
+three coordinates.  A rigid attachment motion displaces the gear's
+coordinates by ``T r_a`` and its contact centre and wheel yaw further by
+``d_c . r_a`` and ``d_psi . r_a`` (:meth:`Structure.attachment_influence`),
+so by Lagrange's equations, with ``F = [f]^-1`` and ``M_g`` the rigid inertia
+of the gear parts that move with the attachment,
+
+    mass      [[M, M T, 0], [T^T M, T^T M T + M_g, 0], [0, 0, diag m_i]]
+    stiffness [[K, 0, 0], [0, F, -F delta^T], [0, -delta F, diag k_i + delta F delta^T]]
+    damping   [[C, 0, 0], [0, 0, 0], [0, 0, diag c_i]]
+    contact   [J_c, J_c T + d_c, 0],   yaw [J_psi, J_psi T + d_psi, 0].
+
+Axes as everywhere in lgdyn: y left, yaw nose-left, roll right wing down
+(about +x), so that a roll ``phi_a`` moves a point ``H`` below the
+attachment by ``+H phi_a``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lgdyn.components.base import Component, StructureMatrices
+from lgdyn.components.parameters import Bound, parameter
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import FloatArray, Value
+
+#: Names of the attachment's coordinates, in the order of ``r_a``.
+ATTACHMENT = ("attachment_lateral", "attachment_yaw", "attachment_roll")
+ATTACHMENT_UNITS = ("m", "rad", "rad")
+
+
+@dataclass(frozen=True, kw_only=True)
+class FuselageMode(Component):
+    """One normal mode of the fuselage and its deflection at the reference point."""
+
+    type_name = "fuselage_mode"
+
+    modal_mass: Value = parameter("kg", "generalised mass of the mode", bound=Bound.POSITIVE,
+                                  symbol="m_i")
+    modal_stiffness: Value = parameter("N/m", "generalised stiffness of the mode",
+                                       symbol="k_i")
+    shape_lateral: Value = parameter("1", "lateral deflection of the reference point per "
+                                          "modal coordinate", bound=Bound.SIGNED,
+                                     symbol="delta_y", default=0.0)
+    shape_yaw: Value = parameter("rad/m", "yaw of the reference point per modal coordinate",
+                                 bound=Bound.SIGNED, symbol="delta_psi", default=0.0)
+    shape_roll: Value = parameter("rad/m", "roll of the reference point per modal coordinate",
+                                  bound=Bound.SIGNED, symbol="delta_phi", default=0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Fuselage(Component):
+    """Fuselage modes, local flexibility and the gear's rigid inertia at the attachment."""
+
+    type_name = "fuselage"
+
+    modes: tuple[FuselageMode, ...] = ()
+    loss_factor: Value = parameter("1", "structural loss factor of the fuselage modes",
+                                   symbol="n_f", default=0.0)
+    attachment_height: Value = parameter("m", "height of the gear attachment above the ground",
+                                         bound=Bound.POSITIVE, symbol="H")
+    flexibility_lateral: Value = parameter("m/N", "local flexibility, lateral",
+                                           bound=Bound.POSITIVE, symbol="f_yy")
+    flexibility_yaw: Value = parameter("1/(N*m)", "local flexibility, yaw [rad/(N m)]",
+                                       bound=Bound.POSITIVE, symbol="f_psipsi")
+    flexibility_roll: Value = parameter("1/(N*m)", "local flexibility, roll [rad/(N m)]",
+                                        bound=Bound.POSITIVE, symbol="f_phiphi")
+    flexibility_lateral_yaw: Value = parameter("1/N", "local flexibility, lateral per yaw "
+                                               "moment", bound=Bound.SIGNED, symbol="f_ypsi",
+                                               default=0.0)
+    flexibility_lateral_roll: Value = parameter("1/N", "local flexibility, lateral per roll "
+                                                "moment", bound=Bound.SIGNED, symbol="f_yphi",
+                                                default=0.0)
+    flexibility_yaw_roll: Value = parameter("1/(N*m)", "local flexibility, yaw per roll "
+                                            "moment", bound=Bound.SIGNED, symbol="f_psiphi",
+                                            default=0.0)
+    gear_mass: Value = parameter("kg", "mass of the gear parts moving with the attachment",
+                                 bound=Bound.POSITIVE, symbol="m_g")
+    gear_cg_depth: Value = parameter("m", "depth of their centre of gravity below the "
+                                          "attachment", symbol="d_g", default=0.0)
+    gear_roll_inertia: Value = parameter("kg*m**2", "their roll inertia about that centre",
+                                         bound=Bound.POSITIVE, symbol="I_gx")
+    gear_yaw_inertia: Value = parameter("kg*m**2", "their yaw inertia (non-steering parts)",
+                                        symbol="I_gz", default=0.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not all(isinstance(mode, FuselageMode) for mode in self.modes):
+            raise ParameterError("modes", "give each mode as a [[fuselage.modes]] table")
+        for name in ("loss_factor", "attachment_height", "gear_mass", "gear_cg_depth",
+                     "gear_roll_inertia", "gear_yaw_inertia", *self._flexibility_names()):
+            if np.ndim(getattr(self, name)):
+                raise ParameterError(name, "takes one value, not a sweep")
+        if np.any(np.linalg.eigvalsh(self.flexibility().real) <= 0.0):
+            raise ParameterError("flexibility_lateral_yaw",
+                                 "the flexibility matrix must be positive definite: reduce the "
+                                 "cross terms against the diagonal ones")
+
+    @staticmethod
+    def _flexibility_names() -> tuple[str, ...]:
+        return ("flexibility_lateral", "flexibility_yaw", "flexibility_roll",
+                "flexibility_lateral_yaw", "flexibility_lateral_roll", "flexibility_yaw_roll")
+
+    @property
+    def coordinate_names(self) -> tuple[str, ...]:
+        """The attachment's three coordinates, then one per mode."""
+        return (*ATTACHMENT, *(f"mode_{i + 1}" for i in range(len(self.modes))))
+
+    @property
+    def coordinate_units(self) -> tuple[str, ...]:
+        """Metres and radians; modal coordinates in metres."""
+        return (*ATTACHMENT_UNITS, *("m",) * len(self.modes))
+
+    def flexibility(self) -> FloatArray:
+        """``[f]`` of eq 24, symmetric, over ``(F_y, T_psi, T_phi)``."""
+        fyy, fpp, frr, fyp, fyr, fpr = (getattr(self, n) for n in self._flexibility_names())
+        return np.array([[fyy, fyp, fyr], [fyp, fpp, fpr], [fyr, fpr, frr]])
+
+    def shapes(self) -> FloatArray:
+        """``[delta]``, ``(modes, 3)``: the reference point's deflection per mode."""
+        return np.array([[m.shape_lateral, m.shape_yaw, m.shape_roll]
+                         for m in self.modes]).reshape(len(self.modes), 3)
+
+    def gear_inertia(self) -> FloatArray:
+        """``M_g`` over ``r_a``: the rigid gear parts' mass, CG depth, roll and yaw inertia."""
+        m, d = self.gear_mass, self.gear_cg_depth
+        inertia = m * np.array([[1.0, 0.0, d], [0.0, 0.0, 0.0], [d, 0.0, d * d]])
+        inertia[1, 1] += self.gear_yaw_inertia
+        inertia[2, 2] += self.gear_roll_inertia
+        return np.asarray(inertia)
+
+
+def couple(gear: StructureMatrices, influence: tuple[FloatArray, FloatArray, FloatArray],
+           fuselage: Fuselage) -> StructureMatrices:
+    """The gear's matrices joined to the fuselage; see the module docstring.
+
+    ``influence`` is ``(T, d_c, d_psi)`` of :meth:`Structure.attachment_influence`.
+    The gear's matrices may carry batch axes; the fuselage's values are scalars.
+    """
+    t, d_c, d_psi = (np.asarray(v) for v in influence)
+    mass, damping, stiffness = gear.mass, gear.damping, gear.stiffness
+    shape = np.broadcast_shapes(mass.shape[:-2], damping.shape[:-2], stiffness.shape[:-2],
+                                gear.contact.shape[:-1], gear.yaw.shape[:-1])
+    n, k = mass.shape[-1], len(fuselage.modes)
+    size = n + 3 + k
+    g, a, f = slice(0, n), slice(n, n + 3), slice(n + 3, size)
+    delta = fuselage.shapes()
+    local = np.linalg.inv(fuselage.flexibility())
+    masses = np.array([m.modal_mass for m in fuselage.modes]).reshape(k)
+    stiff = np.array([m.modal_stiffness for m in fuselage.modes]).reshape(k)
+    inertia = fuselage.gear_inertia()
+    # Complex where a complex-step derivative runs through either part.
+    kind = np.result_type(mass, damping, stiffness, gear.contact, gear.yaw, delta, local,
+                          masses, stiff, inertia, fuselage.loss_factor, t, d_c, d_psi, float)
+
+    total_mass = np.zeros((*shape, size, size), dtype=kind)
+    total_mass[..., g, g] = mass
+    total_mass[..., g, a] = mass @ t
+    total_mass[..., a, g] = np.swapaxes(mass @ t, -1, -2)
+    total_mass[..., a, a] = t.T @ mass @ t + inertia
+    total_mass[..., f, f] = np.diag(masses)
+    total_stiffness = np.zeros((*shape, size, size), dtype=kind)
+    total_stiffness[..., g, g] = stiffness
+    total_stiffness[..., a, a] = local
+    total_stiffness[..., a, f] = -local @ delta.T
+    total_stiffness[..., f, a] = -delta @ local
+    total_stiffness[..., f, f] = np.diag(stiff) + delta @ local @ delta.T
+    total_damping = np.zeros((*shape, size, size), dtype=kind)
+    total_damping[..., g, g] = damping
+    total_damping[..., f, f] = np.diag(fuselage.loss_factor * np.sqrt(stiff * masses))
+    contact = np.zeros((*shape, size), dtype=kind)
+    contact[..., g] = gear.contact
+    contact[..., a] = gear.contact @ t + d_c
+    yaw = np.zeros((*shape, size), dtype=kind)
+    yaw[..., g] = gear.yaw
+    yaw[..., a] = gear.yaw @ t + d_psi
+    return StructureMatrices(mass=total_mass, damping=total_damping, stiffness=total_stiffness,
+                             contact=contact, yaw=yaw)
