@@ -107,20 +107,24 @@ def test_dual_wheel_gear_with_fuselage_simulates() -> None:
 @pytest.mark.parametrize(("edit", "key"), [
     ({"fuselage": {"attachment_height": "1 m", "flexibility_lateral": "1e-7 m/N",
                    "flexibility_yaw": "1e-7 1/(N*m)", "flexibility_roll": "1e-7 1/(N*m)",
-                   "gear_mass": "100 kg", "gear_roll_inertia": "10 kg*m^2", "colour": 1}},
+                   "gear_mass": "100 kg", "gear_roll_inertia": "10 kg*m^2",
+                   "gear_yaw_inertia": "1 kg*m^2", "colour": 1}},
      "fuselage.colour"),
     ({"fuselage": {"attachment_height": "1 m", "flexibility_lateral": "1e-7 m/N",
                    "flexibility_yaw": "1e-7 1/(N*m)", "flexibility_roll": "1e-7 1/(N*m)",
                    "flexibility_lateral_yaw": "1 1/N",
-                   "gear_mass": "100 kg", "gear_roll_inertia": "10 kg*m^2"}},
+                   "gear_mass": "100 kg", "gear_roll_inertia": "10 kg*m^2",
+                   "gear_yaw_inertia": "1 kg*m^2"}},
      "fuselage.flexibility_lateral_yaw"),
     ({"fuselage": {"attachment_height": "1 m", "flexibility_lateral": "1e-7 m/N",
                    "flexibility_yaw": "1e-7 1/(N*m)", "flexibility_roll": "1e-7 1/(N*m)",
                    "gear_mass": "100 kg", "gear_roll_inertia": "10 kg*m^2",
+                   "gear_yaw_inertia": "1 kg*m^2",
                    "modes": [{"modal_mass": "10 kg"}]}}, "fuselage.modes[1].modal_stiffness"),
     ({"fuselage": {"attachment_height": "1 m", "flexibility_lateral": "1e-7 m/N",
                    "flexibility_yaw": "1e-7 1/(N*m)", "flexibility_roll": "1e-7 kg",
-                   "gear_mass": "100 kg", "gear_roll_inertia": "10 kg*m^2"}},
+                   "gear_mass": "100 kg", "gear_roll_inertia": "10 kg*m^2",
+                   "gear_yaw_inertia": "1 kg*m^2"}},
      "fuselage.flexibility_roll"),
 ])
 def test_bad_fuselage_input_names_the_key(edit: dict[str, object], key: str) -> None:
@@ -137,7 +141,7 @@ def test_modes_must_be_tables() -> None:
     with pytest.raises(ParameterError, match="fuselage"):
         Fuselage(modes=(1.0,), attachment_height=1.0,  # type: ignore[arg-type]
                  flexibility_lateral=1e-7, flexibility_yaw=1e-7, flexibility_roll=1e-7,
-                 gear_mass=10.0, gear_roll_inertia=1.0)
+                 gear_mass=10.0, gear_roll_inertia=1.0, gear_yaw_inertia=1.0)
     FuselageMode(modal_mass=1.0, modal_stiffness=1.0)
 
 

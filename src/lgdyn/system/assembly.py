@@ -144,7 +144,12 @@ def assemble(structure: Structure, tire: Tire, speed: Value,
 
     loads = np.stack(np.broadcast_arrays(sm.contact, sm.yaw), axis=-1)  # P, (n, 2)
     # Float, or complex for a complex-step derivative (see GearModel.matrix_derivative).
-    mass_inv = cast(FloatArray, np.linalg.inv(sm.mass))
+    try:
+        mass_inv = cast(FloatArray, np.linalg.inv(sm.mass))
+    except np.linalg.LinAlgError:
+        raise ParameterError("gear", "the mass matrix is singular: every coordinate needs "
+                                     "inertia (a massless coordinate cannot be integrated)"
+                             ) from None
     real = all(np.isrealobj(v) for v in (sm.mass, sm.stiffness, sm.damping, sm.contact,
                                           tp.a, tp.b, tp.c, tp.d))
     if real and not k and len(shape) <= 2 and int(np.prod(shape)) >= COMPILED_BATCH:

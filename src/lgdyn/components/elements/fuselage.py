@@ -22,7 +22,9 @@ three coordinates.  A rigid attachment motion displaces the gear's
 coordinates by ``T r_a`` and its contact centre and wheel yaw further by
 ``d_c . r_a`` and ``d_psi . r_a`` (:meth:`Structure.attachment_influence`),
 so by Lagrange's equations, with ``F = [f]^-1`` and ``M_g`` the rigid inertia
-of the gear parts that move with the attachment,
+of the gear parts that move with the attachment (positive definite: the
+attachment's three coordinates need their own inertia, or the mass matrix
+is singular),
 
     mass      [[M, M T, 0], [T^T M, T^T M T + M_g, 0], [0, 0, diag m_i]]
     stiffness [[K, 0, 0], [0, F, -F delta^T], [0, -delta F, diag k_i + delta F delta^T]]
@@ -102,7 +104,7 @@ class Fuselage(Component):
     gear_roll_inertia: Value = parameter("kg*m**2", "their roll inertia about that centre",
                                          bound=Bound.POSITIVE, symbol="I_gx")
     gear_yaw_inertia: Value = parameter("kg*m**2", "their yaw inertia (non-steering parts)",
-                                        symbol="I_gz", default=0.0)
+                                        bound=Bound.POSITIVE, symbol="I_gz")
 
     def __post_init__(self) -> None:
         super().__post_init__()
