@@ -34,8 +34,8 @@ from lgdyn.analysis.decay import critical_damping_decay
 from lgdyn.analysis.delay import delay_study
 from lgdyn.analysis.frequency_response import compare_yaw_response
 from lgdyn.analysis.model_check import model_check
+from lgdyn.analysis.studies import kinematic_shimmy, string_parameters, wheel_without_caster
 from lgdyn.cli.progress import progress_bar
-from lgdyn.components.tires import PacejkaII
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.modal import decay_criterion_damping_ratio
 from lgdyn.io import Config, load_config, parse_option, parse_range, save_dataset
@@ -49,6 +49,7 @@ from lgdyn.plotting import (
     save_figure,
     stability_map_plot,
     theory_comparison_plot,
+    theory_maps_plot,
     time_history_plot,
     yaw_response_plot,
 )
@@ -325,15 +326,10 @@ def _cmd_delay_study(args: argparse.Namespace) -> None:
 
 def _cmd_compare(args: argparse.Namespace) -> None:
     config = _config(args)
-    tire = config.model.tire
-    if not isinstance(tire, PacejkaII):
-        raise ParameterError("tire.type", "compare feeds every theory from the string "
-                             "parameters: use [tire] type = 'pacejka_ii' (c_B, L, h)")
+    c_b, length, h = string_parameters(config.model)
     start, stop, _ = parse_range(args.speeds, "m/s", "--speeds", with_count=False)
     names = THEORIES if args.theories == "all" else tuple(args.theories.split(","))
-    result = compare_theories(config.model.gear, float(tire.foundation_stiffness),
-                              float(tire.relaxation_length), float(tire.half_contact_length),
-                              start, stop, names)
+    result = compare_theories(config.model.gear, c_b, length, h, start, stop, names)
     if args.png:
         save_figure(theory_comparison_plot(result), args.png)
     if args.out:
@@ -341,10 +337,8 @@ def _cmd_compare(args: argparse.Namespace) -> None:
     data = result.to_dict()
     if args.yaw_response:
         speed = _speed(args, config)
-        tires = theory_tires(float(tire.foundation_stiffness), float(tire.relaxation_length),
-                             float(tire.half_contact_length), names)
-        response = compare_yaw_response(tires, speed, float(tire.relaxation_length),
-                                        np.geomspace(0.01, 10.0, 80))
+        tires = theory_tires(c_b, length, h, names)
+        response = compare_yaw_response(tires, speed, length, np.geomspace(0.01, 10.0, 80))
         save_figure(yaw_response_plot(response), args.yaw_response)
     lines = [f"{'theory':18s} {'critical speeds [m/s] (frequency Hz, +/- direction)':52s} "
              f"{'min zeta':>8s}"]
@@ -356,6 +350,38 @@ def _cmd_compare(args: argparse.Namespace) -> None:
             crossings = "none, " + ("stable" if entry["stable_at_start"] else "unstable") \
                 + " throughout"
         lines.append(f"{entry['name']:18s} {crossings:52s} {entry['min_damping_ratio']:8.4f}")
+    _emit(args, data, "\n".join(lines))
+
+
+def _cmd_study(args: argparse.Namespace) -> None:
+    config = _config(args)
+    names = THEORIES if args.theories == "all" else tuple(args.theories.split(","))
+    study = args.kind.replace("-", "_")
+    defaults = {"kinematic": ("-1:2:31", "0.01:10:31"), "zero_caster": ("0.05:3:40",
+                                                                         "0.05:5:40")}[study]
+    axes = []
+    for option, text in (("--x", args.x or defaults[0]), ("--y", args.y or defaults[1])):
+        start, stop, count = parse_range(text, "1", option, with_count=True)
+        geometric = study == "kinematic" and option == "--y" and start > 0
+        axes.append(np.geomspace(start, stop, count) if geometric
+                    else np.linspace(start, stop, count))
+    with progress_bar(f"{study} study", not args.json) as progress:
+        if study == "kinematic":
+            result = kinematic_shimmy(config.model, axes[0], axes[1], names, progress=progress)
+        else:
+            result = wheel_without_caster(config.model, axes[0], axes[1], names,
+                                          progress=progress)
+    if args.png:
+        save_figure(theory_maps_plot(result), args.png)
+    if args.out:
+        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
+    data = result.to_dict()
+    x_name, y_name = result.axes
+    lines = [f"{study} study over {x_name} x {y_name}; share of the grid each theory calls "
+             "stable:"]
+    lines += [f"  {entry['name']:18s} {100 * entry['stable_fraction']:5.1f} %"
+              for entry in data["theories"]]
+    lines.append(f"all theories agree on {100 * data['unanimous_fraction']:.1f} % of the grid")
     _emit(args, data, "\n".join(lines))
 
 
@@ -495,6 +521,19 @@ def build_parser() -> argparse.ArgumentParser:
                          help="figure of each theory's response to harmonic yaw")
     compare.add_argument("--speed", help="speed of the yaw response (default: [run] speed)")
     compare.set_defaults(run=_cmd_compare)
+
+    study = command("study", "Sperling's computational studies for every theory: kinematic "
+                    "shimmy, the wheel without caster (seed 003, chapter 4)")
+    study.add_argument("--kind", required=True, choices=("kinematic", "zero-caster"))
+    study.add_argument("--theories", default="all", help="'all' or comma-separated names")
+    study.add_argument("--x", metavar="START:STOP:N",
+                       help="caster a_R/L (kinematic) or Omega (zero-caster)")
+    study.add_argument("--y", metavar="START:STOP:N",
+                       help="stiffness c_gamma/(c_y L^2) (kinematic, log-spaced) or "
+                            "V/(omega_y L) (zero-caster)")
+    study.add_argument("--png", help="PNG figure")
+    study.add_argument("--out", help="NetCDF file")
+    study.set_defaults(run=_cmd_study)
 
     locus = command("root-locus", "eigenvalues against speed")
     locus.add_argument("--speeds", required=True, metavar="START:STOP:N")

@@ -10,6 +10,7 @@ from lgdyn.plotting.figures import (
     save_figure,
     stability_map_plot,
     theory_comparison_plot,
+    theory_maps_plot,
     time_history_plot,
     yaw_response_plot,
 )
@@ -24,6 +25,7 @@ __all__ = [
     "save_figure",
     "stability_map_plot",
     "theory_comparison_plot",
+    "theory_maps_plot",
     "time_history_plot",
     "yaw_response_plot",
 ]

@@ -27,6 +27,7 @@ from lgdyn.analysis import (
 from lgdyn.analysis.compare import TheoryComparison
 from lgdyn.analysis.delay import DelayStudy
 from lgdyn.analysis.frequency_response import YawResponse
+from lgdyn.analysis.studies import TheoryMaps
 from lgdyn.simulation import TimeHistory
 
 KNOT = 1852.0 / 3600.0  # [m/s]
@@ -278,4 +279,44 @@ def time_history_plot(
     ax.set_title("time history")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best")
+    return ax
+
+
+_STUDY_LABELS = {
+    "caster_ratio": "dimensionless caster a_R / L [-]",
+    "stiffness_ratio": "dimensionless yaw stiffness c_gamma / (c_y L^2) [-]",
+    "frequency_ratio": "frequency ratio Omega = (omega_Y / omega_y)^2 [-]",
+    "speed_ratio": "dimensionless speed V / (omega_y L) [-]",
+}
+
+
+def theory_maps_plot(result: TheoryMaps, ax: Axes | None = None) -> Axes:
+    """Each theory's stability boundary over Sperling's dimensionless groups, overlaid.
+
+    The region every theory calls stable is shaded blue, the region every
+    theory calls unstable red; each coloured line is one theory's boundary.
+    """
+    ax = _axes(ax)
+    stable = result.stable.astype(float)
+    x, y = result.x, result.y
+    agree = np.where(np.all(stable == 1.0, axis=0), 1.0, np.where(np.all(stable == 0.0, axis=0),
+                                                                    -1.0, 0.0))
+    ax.pcolormesh(x, y, agree.T, shading="auto", cmap="RdBu", vmin=-2.0, vmax=2.0)
+    colours = plt.get_cmap("tab20")(np.linspace(0.0, 1.0, len(result.names)))
+    handles = []
+    for i, name in enumerate(result.names):
+        growth = result.growth[i].T
+        if np.nanmin(growth) < 0.0 < np.nanmax(growth):
+            ax.contour(x, y, growth, levels=[0.0], colors=[colours[i]], linewidths=1.5)
+        handles.append(plt.Line2D([], [], color=colours[i], lw=1.5,
+                                  label=f"{name} ({100 * stable[i].mean():.0f} % stable)"))
+    x_name, y_name = result.axes
+    ax.set_xlabel(_STUDY_LABELS[x_name])
+    ax.set_ylabel(_STUDY_LABELS[y_name])
+    if result.study == "kinematic" and np.all(y > 0) and y.max() / y.min() > 20:
+        ax.set_yscale("log")
+    title = {"kinematic": "kinematic shimmy (seed 003, 4.1)",
+             "zero_caster": "wheel without caster (seed 003, 4.2)"}[result.study]
+    ax.set_title(f"{title}: blue all stable, red all unstable")
+    ax.legend(handles=handles, loc="best", fontsize="x-small")
     return ax
