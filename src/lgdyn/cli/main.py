@@ -36,6 +36,7 @@ from lgdyn.analysis.frequency_response import compare_yaw_response
 from lgdyn.analysis.model_check import model_check
 from lgdyn.analysis.studies import kinematic_shimmy, string_parameters, wheel_without_caster
 from lgdyn.cli.progress import progress_bar
+from lgdyn.components.tires.data import FROM_DATA, TireData, tire_parameters
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.modal import decay_criterion_damping_ratio
 from lgdyn.io import Config, load_config, parse_option, parse_range, save_dataset
@@ -385,6 +386,34 @@ def _cmd_study(args: argparse.Namespace) -> None:
     _emit(args, data, "\n".join(lines))
 
 
+def _cmd_tire_data(args: argparse.Namespace) -> None:
+    config = _config(args)
+    section = config.si.get("tire_data")
+    if section is None:
+        raise ParameterError("tire_data", "this configuration has no [tire_data] section")
+    given = TireData(**{k: v for k, v in section.items()
+                        if k != "estimated" and k not in section["estimated"]})
+    models: dict[str, Any] = {}
+    for kind in FROM_DATA:
+        try:
+            models[kind] = tire_parameters(given, kind)
+        except ParameterError as error:
+            models[kind] = {"unavailable": str(error)}
+    data = {"tire_data": section, "models": models}
+    specs = TireData.parameter_specs()
+    lines = ["seed 000 tire data (SI; * estimated):"]
+    for name, value in section.items():
+        if name != "estimated":
+            mark = "*" if name in section["estimated"] else " "
+            lines.append(f" {mark} {name:22s} {value:12.6g} {specs[name].unit}")
+    lines += [f"   * {name}: {source}" for name, source in section["estimated"].items()]
+    lines.append("parameters each model reads:")
+    for kind, values in models.items():
+        text = values.get("unavailable") or ", ".join(f"{k}={v:.6g}" for k, v in values.items())
+        lines.append(f"  {kind:11s} {text}")
+    _emit(args, data, "\n".join(lines))
+
+
 def _cmd_root_locus(args: argparse.Namespace) -> None:
     config = _config(args)
     start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
@@ -534,6 +563,10 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--png", help="PNG figure")
     study.add_argument("--out", help="NetCDF file")
     study.set_defaults(run=_cmd_study)
+
+    tire_data = command("tire-data", "seed 000's tire parameter list with its estimates, and "
+                        "the parameters each tire model reads from it")
+    tire_data.set_defaults(run=_cmd_tire_data)
 
     locus = command("root-locus", "eigenvalues against speed")
     locus.add_argument("--speeds", required=True, metavar="START:STOP:N")

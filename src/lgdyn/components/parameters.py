@@ -178,6 +178,12 @@ class OptionSpec:
         return value
 
 
+def optional_parameter(unit: str, description: str, symbol: str,
+                       bound: Bound = Bound.POSITIVE) -> Any:
+    """A parameter that may be left out (``None``), for data sets of measured values."""
+    return parameter(unit, description, bound=bound, symbol=symbol, optional=True)
+
+
 def option(choices: tuple[str, ...], description: str) -> Any:
     """Declare a choice field; its default is the first choice."""
     return dataclasses.field(default=choices[0], metadata={"option": (choices, description)})

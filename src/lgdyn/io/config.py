@@ -8,6 +8,9 @@ Layout::
     caster = "0.1 m"          # each parameter: SI number or "<number> <unit>"
     [tire]
     type = "relaxation"       # a registered tire model
+    [tire_data]               # optional: seed 000's tire list; fills [tire]'s missing keys
+    [dual_wheels]             # optional: two wheels and the corotation moment
+    [fuselage]                # optional, with [[fuselage.modes]]: the airframe
     [run]
     speed = "80 m/s"          # optional default speed
 
@@ -20,6 +23,7 @@ from __future__ import annotations
 
 import json
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -30,11 +34,12 @@ from lgdyn.components.base import Component
 from lgdyn.components.elements import DualWheels, Fuselage, FuselageMode
 from lgdyn.components.parameters import required_of
 from lgdyn.components.registry import Registry
+from lgdyn.components.tires.data import TireData, tire_parameters
 from lgdyn.core.errors import ParameterError
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system import SPEED, GearModel
 
-_SECTIONS = ("gear", "tire", "run", "dual_wheels", "fuselage")
+_SECTIONS = ("gear", "tire", "tire_data", "run", "dual_wheels", "fuselage")
 _RUN_KEYS = {"speed": SPEED}
 
 
@@ -118,7 +123,10 @@ def parse_config(data: dict[str, Any]) -> Config:
     if not isinstance(title, str):
         raise ParameterError("title", "must be a string")
     gear, gear_si = _component(data, "gear", STRUCTURES)
-    tire, tire_si = _component(data, "tire", TIRES)
+    tire_data, tire_data_si = _tire_data(data)
+    tire, tire_si = _component(
+        data, "tire", TIRES,
+        None if tire_data is None else lambda kind: tire_parameters(tire_data, kind))
     run = _table(data, "run", required=False)
     run_si: dict[str, Any] = {}
     kinematics = run.get("kinematics", "small_angle")
@@ -146,6 +154,8 @@ def parse_config(data: dict[str, Any]) -> Config:
         si["dual_wheels"] = dual_si
     if fuselage is not None:
         si["fuselage"] = fuselage_si
+    if tire_data is not None:
+        si["tire_data"] = tire_data_si
     speed = run_si.get("speed")
     checks = _checks(data.get("check", []), model)
     return Config(model=model, speed=None if speed is None else float(speed), title=title, si=si,
@@ -216,6 +226,17 @@ def _dual(data: dict[str, Any]) -> tuple[DualWheels | None, dict[str, Any]]:
     return dual, si
 
 
+def _tire_data(data: dict[str, Any]) -> tuple[TireData | None, dict[str, Any]]:
+    """``[tire_data]``: seed 000's tire parameter list, with its estimates."""
+    if "tire_data" not in data:
+        return None, {}
+    given, _ = _element(_table(data, "tire_data", required=False), "tire_data", TireData)
+    full, sources = given.estimated()
+    values = {f: getattr(full, f) for f in TireData.parameter_specs()
+              if getattr(full, f) is not None}
+    return given, {**values, "estimated": sources}
+
+
 def _fuselage(data: dict[str, Any]) -> tuple[Fuselage | None, dict[str, Any]]:
     """``[fuselage]`` and its ``[[fuselage.modes]]``: seed 000 eqs 22-24."""
     table = dict(_table(data, "fuselage", required=False))
@@ -247,8 +268,10 @@ def _table(data: dict[str, Any], name: str, *, required: bool) -> dict[str, Any]
 
 
 def _component(
-    data: dict[str, Any], section: str, registry: Registry[Any]
+    data: dict[str, Any], section: str, registry: Registry[Any],
+    defaults: Callable[[str], dict[str, float]] | None = None,
 ) -> tuple[Component, dict[str, Any]]:
+    """One registered component; ``defaults(type)`` fills the keys the table leaves out."""
     table = _table(data, section, required=True)
     if "type" not in table:
         raise ParameterError(f"{section}.type", f"missing; choose one of {', '.join(registry)}")
@@ -275,6 +298,9 @@ def _component(
                 f"valid: {valid}"
             )
         values[key] = parse_quantity(raw, specs[key].unit, f"{section}.{key}")
+    if defaults is not None:
+        for key, value in defaults(table["type"]).items():
+            values.setdefault(key, value)
     missing = [name for name in required_of(cls) if name not in values]
     if missing:
         raise ParameterError(
