@@ -97,8 +97,8 @@ def test_simulate_rejects_bad_requests() -> None:
         simulate(somieski(), 50.0, 1.0, {"gear.nope": 1.0})
     with pytest.raises(ParameterError, match="initial"):
         simulate(somieski(), 50.0, 1.0, {"gear.yaw": 0.0})
-    with pytest.raises(ParameterError, match="rolling constraint"):
-        simulate(swivel(), 50.0, 1.0, {"gear.yaw": YAW})
+    # The rigid wheel now runs (tests/test_rigid_time_domain.py), on its constraint.
+    assert simulate(swivel(), 50.0, 0.1, {"gear.yaw": YAW}).status[()] in ("ok", "diverged")
 
 
 def test_events_locate_clearance_edges_and_keep_accuracy() -> None:

@@ -96,7 +96,8 @@ def massless_roots(model: GearModel, speed: float) -> ComplexArray:
     With ``x = (q, v, z, lambda)`` the pencil is
     ``E x' = A x``, ``E = diag(I, 0, I, 0)``: ``q' = v``;
     ``0 = -K q - C v + P (C_t z + D_t u + E_t lambda)``;
-    ``z' = A_t z + B_t u``; ``0 = G_t u``, with ``u = T_q q + T_v v``.
+    ``z' = A_t z + B_t u + F_t lambda``; ``0 = G_t u + G_z z``, with
+    ``u = T_q q + T_v v``.
     """
     sm = model.structure_matrices()
     if np.ndim(sm.mass) != 2:
@@ -125,6 +126,8 @@ def massless_roots(model: GearModel, speed: float) -> ComplexArray:
     a[z, z] = tp.a
     a[lam, q] = tp.g @ t_q
     a[lam, v] = tp.g @ t_v
+    a[lam, z] = tp.state_constraint
+    a[z, lam] = tp.multiplier_input
     values = scipy.linalg.eigvals(a, e)
     return np.asarray(values[np.isfinite(values)], dtype=complex)
 

@@ -92,7 +92,10 @@ class TirePorts:
     """Linear tire model about straight running; see the module docstring.
 
     Shapes: ``a`` ``(*b, m, m)``, ``b`` ``(*b, m, 4)``, ``c`` ``(*b, 2, m)``,
-    ``d`` ``(*b, 2, 4)``, ``g`` ``(*b, k, 4)``, ``e`` ``(*b, 2, k)``.
+    ``d`` ``(*b, 2, 4)``, ``g`` ``(*b, k, 4)``, ``e`` ``(*b, 2, k)``.  A
+    constraint may also involve the tire's states, ``G u + G_z z = 0``
+    (``gz`` ``(*b, k, m)``), and its multipliers may drive them,
+    ``z' = A z + B u + F lambda`` (``f`` ``(*b, m, k)``); both default to zero.
     """
 
     a: FloatArray
@@ -101,6 +104,22 @@ class TirePorts:
     d: FloatArray
     g: FloatArray
     e: FloatArray
+    gz: FloatArray | None = None
+    f: FloatArray | None = None
+
+    @property
+    def state_constraint(self) -> FloatArray:
+        """``G_z``, zeros where not given."""
+        if self.gz is not None:
+            return self.gz
+        return np.zeros((*self.g.shape[:-1], self.a.shape[-1]), dtype=self.g.dtype)
+
+    @property
+    def multiplier_input(self) -> FloatArray:
+        """``F``, zeros where not given."""
+        if self.f is not None:
+            return self.f
+        return np.zeros((*self.a.shape[:-1], self.g.shape[-2]), dtype=self.a.dtype)
 
 
 class Structure(Component):

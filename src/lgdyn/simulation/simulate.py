@@ -80,6 +80,14 @@ def simulate(
     -------
     TimeHistory
         States, and per run the status ``"ok"``, ``"diverged"`` or ``"failed"``.
+
+    Notes
+    -----
+    A gear with a rolling constraint (the rigid wheel) integrates its
+    deflated system matrix, on which the constraint set is invariant; the
+    initial rates are first made consistent with the constraint (the
+    smallest change; the displacements are kept), and the forces include the
+    constraint reactions.
     """
     if not (np.isfinite(t_end) and t_end > 0.0):
         raise ParameterError("t_end", f"must be a duration > 0 s (got {t_end!r})")
@@ -92,11 +100,6 @@ def simulate(
     unknown = [k for k in initial if k not in names]
     if unknown:
         raise ParameterError(unknown[0], f"no such state; states: {', '.join(names)}")
-    if system.constraint_count:
-        raise ParameterError(
-            "tire.type", "time simulation of a rolling constraint (rigid wheel) is not "
-            "available yet; use an elastic tire (relaxation, moreland)"
-        )
     values = {k: np.asarray(v, dtype=float) for k, v in initial.items()}
     for key, value in values.items():
         if not np.all(np.isfinite(value)):
@@ -106,6 +109,9 @@ def simulate(
     x0 = np.zeros((*batch, n))
     for key, value in values.items():
         x0[..., names.index(key)] = value
+    if system.constraint_count:
+        coordinates = model.structure_matrices().mass.shape[-1]
+        x0 = _onto_constraints(system.constraint_rows, x0, coordinates)  # type: ignore[arg-type]
     pulse = (0.0, 0.0, 0.0) if torque_pulse is None else tuple(map(float, torque_pulse))
     if len(pulse) != 3 or not all(np.isfinite(pulse)) or pulse[1] < 0.0 or pulse[2] < 0.0:
         raise ParameterError("torque_pulse", "give (moment N*m, start >= 0 s, duration >= 0 s)")
@@ -160,6 +166,22 @@ def simulate(
                        state_names=names, status=status, speed=speeds,
                        steps=counts[:, 0].reshape(batch), events=counts[:, 1].reshape(batch),
                        forces=np.broadcast_to(forces, (*batch, times.size, 2)).copy())
+
+
+def _onto_constraints(rows: FloatArray, x0: FloatArray, n: int) -> FloatArray:
+    """``x0`` with its coordinate rates changed least (2-norm) so that ``L x = 0``.
+
+    A rolling constraint fixes the rates that go with given displacements
+    (the rigid wheel rolls where it points), so an initial yaw alone is not
+    a state the gear can have; the displacements are kept as given.
+    """
+    rates = rows[..., n : 2 * n]
+    change = np.swapaxes(rates, -1, -2) @ np.linalg.solve(
+        rates @ np.swapaxes(rates, -1, -2), rows @ x0[..., None])
+    x = np.array(np.broadcast_to(x0, np.broadcast_shapes(x0.shape, rows.shape[:-2]
+                                                         + x0.shape[-1:])))
+    x[..., n : 2 * n] -= change[..., 0]
+    return x
 
 
 def _profile(profile: tuple[FloatArray, FloatArray] | None) -> FloatArray | None:

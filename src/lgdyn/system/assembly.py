@@ -64,12 +64,20 @@ class LinearSystem:
         Number of eigenvalues moved to ``-deflation_rate`` that are not physical.
     deflation_rate
         ``beta`` [1/s], shape ``batch``; meaningless where ``constraint_count`` is 0.
+    constraint_rows
+        ``L`` ``(*batch, k, N)``: the differentiated constraints ``L x = 0``.
+        The deflated ``A`` keeps that set invariant (``L A = -beta L``), so a
+        state on it stays on it and ``x' = A x`` is the constrained motion.
+    multipliers
+        ``Lambda`` ``(*batch, k, N)``: the constraint reactions ``lambda = Lambda x``.
     """
 
     matrix: FloatArray
     state_names: tuple[str, ...]
     constraint_count: int
     deflation_rate: FloatArray
+    constraint_rows: FloatArray | None = None
+    multipliers: FloatArray | None = None
 
 
 def combine_ports(parts: list[TirePorts]) -> TirePorts:
@@ -86,6 +94,8 @@ def combine_ports(parts: list[TirePorts]) -> TirePorts:
     c = np.zeros((*shape, 2, m), dtype=kind)
     g = np.zeros((*shape, k, 4), dtype=kind)
     e = np.zeros((*shape, 2, k), dtype=kind)
+    gz = np.zeros((*shape, k, m), dtype=kind)
+    f = np.zeros((*shape, m, k), dtype=kind)
     d = sum((p.d for p in parts[1:]), start=parts[0].d) + np.zeros((*shape, 2, 4), dtype=kind)
     i = j = 0
     for p in parts:
@@ -95,9 +105,11 @@ def combine_ports(parts: list[TirePorts]) -> TirePorts:
         c[..., :, i : i + mi] = p.c
         g[..., j : j + ki, :] = p.g
         e[..., :, j : j + ki] = p.e
+        gz[..., j : j + ki, i : i + mi] = p.state_constraint
+        f[..., i : i + mi, j : j + ki] = p.multiplier_input
         i += mi
         j += ki
-    return TirePorts(a=a, b=b, c=c, d=d, g=g, e=e)
+    return TirePorts(a=a, b=b, c=c, d=d, g=g, e=e, gz=gz, f=f)
 
 
 def port_components(tire: Tire, dual: DualWheels | None) -> list[tuple[str, Tire | DualWheels]]:
@@ -158,16 +170,19 @@ def assemble(structure: Structure, tire: Tire, speed: Value,
     else:
         a = _assemble_numpy(sm, tp, mass_inv, loads, shape)
     beta = np.zeros(shape)
+    rows = multipliers = None
     if k:
         rows = matmul(tp.g, _ports(sm, a.shape[-1]))
-        a, beta = _eliminate_constraints(a, rows, matmul(matmul(mass_inv, loads), tp.e), n)
+        rows[..., 2 * n :] += tp.state_constraint
+        a, beta, multipliers = _eliminate_constraints(
+            a, rows, matmul(matmul(mass_inv, loads), tp.e), tp.multiplier_input, n)
     if not np.all(np.isfinite(a)):
         raise ParameterError(
             "parameters", "the assembled system matrix is not finite; check for extreme values"
         )
     return LinearSystem(
         matrix=a, state_names=state_names(structure, tire, dual, fuselage), constraint_count=k,
-        deflation_rate=beta,
+        deflation_rate=beta, constraint_rows=rows, multipliers=multipliers,
     )
 
 
@@ -185,7 +200,12 @@ def port_outputs(model: GearModel, speed: Value, states: FloatArray) -> FloatArr
     u = np.stack([(q * contact).sum(-1), (rates * contact).sum(-1), (q * yaw).sum(-1),
                   (rates * yaw).sum(-1)], axis=-1)
     c, d = tp.c[..., None, :, :], tp.d[..., None, :, :]
-    return (c @ z[..., None])[..., 0] + (d @ u[..., None])[..., 0]
+    out = (c @ z[..., None])[..., 0] + (d @ u[..., None])[..., 0]
+    if tp.g.shape[-2]:  # the constraint reactions: lambda = Lambda x
+        system = model.linearise(speed)
+        reactions = (system.multipliers[..., None, :, :] @ states[..., None])[..., 0]  # type: ignore[index]
+        out = out + (tp.e[..., None, :, :] @ reactions[..., None])[..., 0]
+    return out
 
 
 def state_names(structure: Structure, tire: Tire, dual: DualWheels | None = None,
@@ -241,12 +261,17 @@ def _ports(sm: StructureMatrices, size: int) -> FloatArray:
 
 
 def _eliminate_constraints(
-    a0: FloatArray, rows: FloatArray, reaction: FloatArray, n: int
-) -> tuple[FloatArray, FloatArray]:
-    """Remove constraint multipliers, then deflate their spurious zero eigenvalues."""
+    a0: FloatArray, rows: FloatArray, reaction: FloatArray, tire_input: FloatArray, n: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Remove constraint multipliers, then deflate their spurious zero eigenvalues.
+
+    Returns the deflated matrix, ``beta`` and the multiplier map ``Lambda``.
+    """
     size = a0.shape[-1]
-    b = np.zeros((*rows.shape[:-2], size, rows.shape[-2]), dtype=dtype_of(rows, reaction))
+    shape = np.broadcast_shapes(rows.shape[:-2], reaction.shape[:-2], tire_input.shape[:-2])
+    b = np.zeros((*shape, size, rows.shape[-2]), dtype=dtype_of(rows, reaction, tire_input))
     b[..., n : 2 * n, :] = reaction  # x' = A0 x + b lambda
+    b[..., 2 * n :, :] = tire_input
     lb = rows @ b
     scale = np.linalg.norm(rows, axis=(-2, -1)) * np.linalg.norm(b, axis=(-2, -1))
     smallest = np.linalg.svd(lb, compute_uv=False)[..., -1]
@@ -256,12 +281,13 @@ def _eliminate_constraints(
             "the rolling constraint cannot act: the contact point of this gear cannot move "
             "sideways (a torsion gear with zero caster?); use a caster != 0 or an elastic tire",
         )
-    a = a0 - b @ np.linalg.solve(lb, rows @ a0)
+    multipliers = -np.linalg.solve(lb, rows @ a0)
+    a = a0 + b @ multipliers
     beta = 1.0 + 2.0 * np.abs(a).sum(axis=-1).max(axis=-1)
     projector = np.swapaxes(rows, -1, -2) @ np.linalg.solve(
         rows @ np.swapaxes(rows, -1, -2), rows
     )
-    return a - beta[..., None, None] * projector, beta
+    return a - beta[..., None, None] * projector, beta, multipliers
 
 
 @dataclass(frozen=True, kw_only=True)
