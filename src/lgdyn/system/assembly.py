@@ -281,7 +281,7 @@ def _eliminate_constraints(
             "the rolling constraint cannot act: the contact point of this gear cannot move "
             "sideways (a torsion gear with zero caster?); use a caster != 0 or an elastic tire",
         )
-    multipliers: FloatArray = -np.linalg.solve(lb, rows @ a0)
+    multipliers = cast(FloatArray, -np.linalg.solve(lb, rows @ a0))
     a = a0 + b @ multipliers
     beta = 1.0 + 2.0 * np.abs(a).sum(axis=-1).max(axis=-1)
     projector = np.swapaxes(rows, -1, -2) @ np.linalg.solve(
