@@ -17,7 +17,11 @@ length ``h``), converted by the steady stiffnesses of eqs 3.5-3.6
   ``c_M01 = L`` (the contact-line angle relaxes over the string's
   relaxation length: a choice, stated here);
 * ``curvature``: the improved form's constants (``kappa_lambda1 = c_M0/c_M01``,
-  ``kappa_Mzeta = 1/(c_M01 c_Mzeta)``);
+  ``kappa_Mzeta = 1/(c_M01 c_Mzeta)``); ``curvature_rigid`` the same without
+  the lateral spring;
+* ``kalker``: ``C_Falpha``, ``C_Malpha``, the constraint point ``kappa_N = h``
+  ahead of R (where the string's leading point is: a choice) and no spin
+  moment;
 * ``schlippe``: ``K_1``, ``L``, ``h``, ``mu_1 = C_Malpha``, Pade order 6;
 * ``pacejka_i``: ``c_B``, ``L``, ``h`` and the exact delay;
 * ``string``: ``c_B``, ``L``, ``h``: the exact string, exact roots.
@@ -41,9 +45,11 @@ from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.base import Structure, Tire
 from lgdyn.components.tires import (
     Curvature,
+    CurvatureRigid,
     DeCarbon,
     ExactString,
     ImprovedMoreland,
+    Kalker,
     ModifiedMoreland,
     PacejkaI,
     PacejkaII,
@@ -85,6 +91,13 @@ _BUILDERS: dict[str, Callable[[dict[str, float], float, float, float], Tire]] = 
         lateral_stiffness=k["lateral_stiffness"], aligning_stiffness=k["aligning_stiffness"],
         curvature_per_force=1.0 / (k["cornering_stiffness"] * length),
         curvature_per_moment=1.0 / (length * k["aligning_stiffness"])),
+    "curvature_rigid": lambda k, c, length, h: CurvatureRigid(
+        aligning_stiffness=k["aligning_stiffness"],
+        curvature_per_force=1.0 / (k["cornering_stiffness"] * length),
+        curvature_per_moment=1.0 / (length * k["aligning_stiffness"])),
+    "kalker": lambda k, c, length, h: Kalker(
+        cornering_stiffness=k["cornering_stiffness"], aligning_stiffness=k["aligning_stiffness"],
+        pneumatic_caster=h),
     "schlippe": lambda k, c, length, h: Schlippe(
         lateral_stiffness=k["lateral_stiffness"], relaxation_length=length,
         half_contact_length=h, torsional_stiffness=k["aligning_stiffness"], pade_order=6.0),

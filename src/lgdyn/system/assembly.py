@@ -122,6 +122,9 @@ def port_components(tire: Tire, dual: DualWheels | None) -> list[tuple[str, Tire
     """
     if dual is None:
         return [("tire", tire)]
+    if tire.rolling_constraint and tire.state_names:
+        raise ParameterError("dual_wheels", f"the {tire.type_name!r} tire's constraint cannot "
+                             "be doubled on one axle; use an elastic tire with [dual_wheels]")
     if not tire.rolling_constraint:
         return [("tire_right", tire), ("tire_left", tire), ("dual_wheels", dual)]
     return [("tire", tire), ("dual_wheels", dual)]

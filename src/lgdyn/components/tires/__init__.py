@@ -4,8 +4,10 @@ from lgdyn.components.tires.exact_string import ExactString, string_ports, strin
 from lgdyn.components.tires.moreland import Moreland, moreland_ports
 from lgdyn.components.tires.moreland_family import (
     Curvature,
+    CurvatureRigid,
     DeCarbon,
     ImprovedMoreland,
+    Kalker,
     ModifiedMoreland,
 )
 from lgdyn.components.tires.pacejka import PacejkaI, PacejkaII
@@ -16,9 +18,11 @@ from lgdyn.components.tires.slip import Slip, slip_ports
 
 __all__ = [
     "Curvature",
+    "CurvatureRigid",
     "DeCarbon",
     "ExactString",
     "ImprovedMoreland",
+    "Kalker",
     "ModifiedMoreland",
     "Moreland",
     "PacejkaI",

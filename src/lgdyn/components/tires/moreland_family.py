@@ -198,3 +198,130 @@ class DeCarbon(Tire):
         sigma = np.divide(self.side_slip_stiffness, self.lateral_stiffness)
         return relaxation_ports(speed, self.side_slip_stiffness, self.aligning_stiffness,
                                 sigma, 0.0, 0.0)
+
+
+def curvature_rigid_ports(speed: Value, aligning_stiffness: Value, curvature_per_force: Value,
+                          curvature_per_moment: Value) -> TirePorts:
+    """Port model of the curvature theory without elasticity; state ``gamma_R``.
+
+    Constraint ``V psi - dy_c/dt + V gamma_R = 0`` (``G``, ``G_z``), whose
+    multiplier is the side force (``E``), and
+    ``gamma_R' = -V kappa_Mzeta c_Mzeta gamma_R - psi' - V kappa_lambda1 F_y`` (``F``).
+    """
+    v, cm, kf, km = speed, aligning_stiffness, curvature_per_force, curvature_per_moment
+    shape = batch_shape(v, cm, kf, km)
+    kind = dtype_of(v, cm, kf, km)
+    a = empty(shape, 1, 1, kind)
+    a[..., 0, 0] = -np.multiply(v, np.multiply(km, cm))
+    b = empty(shape, 1, 4, kind)
+    b[..., 0, 3] = -1.0
+    c = empty(shape, 2, 1, kind)
+    c[..., 1, 0] = cm
+    g = slip_source(np.broadcast_to(v, shape), shape).astype(kind)[..., None, :]
+    gz = empty(shape, 1, 1, kind)
+    gz[..., 0, 0] = v
+    e = empty(shape, 2, 1, kind)
+    e[..., 0, 0] = 1.0
+    f = empty(shape, 1, 1, kind)
+    f[..., 0, 0] = -np.multiply(v, kf)
+    return TirePorts(a=a, b=b, c=c, d=empty(shape, 2, 4, kind), g=g, e=e, gz=gz, f=f)
+
+
+@TIRES.register("curvature_rigid")
+@dataclass(frozen=True, kw_only=True)
+class CurvatureRigid(Tire):
+    """Curvature theory without the tire's elasticity (seed 003, theory 5; Figs 3.3, 3.8).
+
+    With the lateral spring law dropped, R does not deflect (``eta_R = 0``)
+    and the side force becomes the reaction of the rolling constraint of the
+    group, ``lambda_1 = inf . 0`` (Figure 3.3): R moves along the contact
+    line, ``dy_c/dt = V (psi + gamma_R)``, and the curvature formula (eq 3.8)
+    with the moment's spring law closes it,
+
+        (psi' + gamma_R') / V = -kappa_lambda1 F_y - kappa_Mzeta c_Mzeta gamma_R.
+
+    It is the limit of :class:`Curvature` as ``c_lambda1 -> inf`` (tested:
+    the gap falls like ``1/c_lambda1``), with the same steady cornering
+    stiffness ``kappa_Mzeta c_Mzeta / kappa_lambda1``.
+    """
+
+    state_names = ("contact_angle",)
+    state_units = ("rad",)
+    rolling_constraint = True
+
+    aligning_stiffness: Value = parameter(
+        "N*m/rad", "moment per contact-line angle, positive restores", bound=Bound.POSITIVE,
+        symbol="c_Mzeta",
+    )
+    curvature_per_force: Value = parameter(
+        "1/(N*m)", "path curvature per side force", bound=Bound.POSITIVE, symbol="kappa_lambda1"
+    )
+    curvature_per_moment: Value = parameter(
+        "1/(N*m**2)", "path curvature per aligning moment", bound=Bound.POSITIVE,
+        symbol="kappa_Mzeta",
+    )
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Port model; see :func:`curvature_rigid_ports`."""
+        return curvature_rigid_ports(speed, self.aligning_stiffness, self.curvature_per_force,
+                                     self.curvature_per_moment)
+
+
+def kalker_ports(speed: Value, cornering_stiffness: Value, aligning_stiffness: Value,
+                 pneumatic_caster: Value, spin_moment: Value) -> TirePorts:
+    """Port model of Kalker's theory: no states, ``D`` only; see :class:`Kalker`."""
+    v, cf, cm, kn, kw = speed, cornering_stiffness, aligning_stiffness, pneumatic_caster, \
+        spin_moment
+    shape = batch_shape(v, cf, cm, kn, kw)
+    kind = dtype_of(v, cf, cm, kn, kw)
+    slip = np.zeros((*shape, 4), dtype=kind)  # alpha_N over (y_c, y_c', psi, psi')
+    slip[..., 1] = -1.0 / np.asarray(v)
+    slip[..., 2] = 1.0
+    slip[..., 3] = -np.divide(kn, v)
+    d = empty(shape, 2, 4, kind)
+    d[..., 0, :] = np.asarray(cf)[..., None] * slip
+    d[..., 1, :] = -np.asarray(cm)[..., None] * slip
+    d[..., 1, 3] -= np.divide(kw, v)
+    return TirePorts(a=empty(shape, 0, 0, kind), b=empty(shape, 0, 4, kind),
+                     c=empty(shape, 2, 0, kind), d=d, g=empty(shape, 0, 4, kind),
+                     e=empty(shape, 2, 0, kind))
+
+
+@TIRES.register("kalker")
+@dataclass(frozen=True, kw_only=True)
+class Kalker(Tire):
+    """Kalker's theory (seed 003, theory 2), as seed 003 section 3.4d derives it.
+
+    Reconstruction: Sperling obtains Kalker's theory from B. de Carbon's
+    elementary theory without elasticity (the slip theory: side force
+    proportional to the side-slip angle, eq 3.7) applied to a wheel set of
+    finite width, with the rolling constraint formulated at a point a
+    "pneumatic caster" ``kappa_N`` ahead of R.  The slip angle there is
+    ``alpha_N = psi - (dy_c/dt + kappa_N psi')/V``.  Across the finite width
+    the yaw rate gives the two sides opposite longitudinal slips, and so a
+    moment against the yaw rate, ``-kappa_w psi'/V`` (Kalker's spin creepage
+    ``psi'/V``; Kalker 1967, linear theory); it is the finite moment that
+    Figure 3.3 writes ``M_zeta = inf . 0``:
+
+        F_y = C_Falpha alpha_N,
+        M_z = -C_Malpha alpha_N - kappa_w psi'/V.
+
+    With ``kappa_N = kappa_w = 0`` it is the slip theory (tested).
+    """
+
+    state_names = ()
+
+    cornering_stiffness: Value = parameter("N/rad", "side force per slip angle",
+                                           bound=Bound.POSITIVE, symbol="kappa_seta")
+    aligning_stiffness: Value = parameter("N*m/rad", "aligning moment per slip angle, "
+                                          "positive restores", symbol="C_Malpha", default=0.0)
+    pneumatic_caster: Value = parameter("m", "distance ahead of R of the point that carries "
+                                        "the rolling constraint", symbol="kappa_N",
+                                        bound=Bound.SIGNED, default=0.0)
+    spin_moment: Value = parameter("N*m**2/rad", "moment per spin creepage psi'/V of the "
+                                   "finite width", symbol="kappa_w", default=0.0)
+
+    def ports(self, speed: Value) -> TirePorts:
+        """Port model; see :func:`kalker_ports`."""
+        return kalker_ports(speed, self.cornering_stiffness, self.aligning_stiffness,
+                            self.pneumatic_caster, self.spin_moment)
