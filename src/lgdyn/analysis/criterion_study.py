@@ -16,9 +16,16 @@ import numpy as np
 import xarray as xr
 
 from lgdyn.analysis.critical_damping import CriticalDamping
-from lgdyn.analysis.decay import critical_damping_decay
+from lgdyn.analysis.decay import (
+    QUASI_STABLE_PERIODS,
+    _window,
+    bisect_critical,
+    critical_damping_decay,
+    output_samples,
+)
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
+from lgdyn.simulation import TimeHistory, simulate
 from lgdyn.system import GearModel
 
 
@@ -100,3 +107,150 @@ def criterion_study(
     return CriterionStudy(parameter=parameter, unit=curves[0].unit, criterion=criterion,
                           amplitudes=starts, clearances=gaps, speeds=speeds,
                           values=values, curves=tuple(curves))
+
+
+@dataclass(frozen=True)
+class ForceAmplitudeStudy:
+    """Side-force amplitudes of the quasi-stable oscillation, ``(clearance, amplitude, speed)``.
+
+    ``coefficient`` is the damper value that gives each quasi-stable torsion
+    amplitude, ``torsion_amplitude`` the one it gives (a check on the
+    bisection), ``side_force_amplitude`` seed 001's stable amplitude of the
+    side force [N], and ``side_force_peak`` the largest ``|F_y|`` of the run.
+    NaN where no coefficient gives the amplitude: where the gear without the
+    damper already settles below it, or none up to the search limit reaches it.
+    """
+
+    parameter: str
+    unit: str
+    initial_amplitude: float
+    stable_amplitudes: FloatArray = field(repr=False)
+    clearances: FloatArray = field(repr=False)
+    speeds: FloatArray = field(repr=False)
+    coefficient: FloatArray = field(repr=False)
+    torsion_amplitude: FloatArray = field(repr=False)
+    side_force_amplitude: FloatArray = field(repr=False)
+    side_force_peak: FloatArray = field(repr=False)
+
+    def to_xarray(self) -> xr.Dataset:
+        """Dataset over ``clearance_angle``, ``stable_amplitude`` and ``speed``."""
+        dims = ("clearance_angle", "stable_amplitude", "speed")
+        return xr.Dataset(
+            {"coefficient": (dims, self.coefficient, {"units": self.unit,
+                                                      "long_name": self.parameter}),
+             "torsion_amplitude": (dims, self.torsion_amplitude, {"units": "rad"}),
+             "side_force_amplitude": (dims, self.side_force_amplitude, {"units": "N"}),
+             "side_force_peak": (dims, self.side_force_peak, {"units": "N"})},
+            coords={"clearance_angle": ("clearance_angle", self.clearances, {"units": "rad"}),
+                    "stable_amplitude": ("stable_amplitude", self.stable_amplitudes,
+                                         {"units": "rad"}),
+                    "speed": ("speed", self.speeds, {"units": "m/s"})},
+            attrs={"parameter": self.parameter, "initial_amplitude": self.initial_amplitude},
+        )
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON projection in SI; ``null`` where NaN."""
+        def clean(a: FloatArray) -> list[object]:
+            out: list[object] = np.asarray(a, dtype=object).tolist()
+
+            def scrub(x: object) -> object:
+                if isinstance(x, list):
+                    return [scrub(v) for v in x]
+                return None if isinstance(x, float) and np.isnan(x) else x
+
+            return [scrub(v) for v in out]
+
+        return {"param": self.parameter, "initial_amplitude": self.initial_amplitude,
+                "speeds": self.speeds.tolist(), "clearances": self.clearances.tolist(),
+                "stable_amplitudes": self.stable_amplitudes.tolist(),
+                "coefficient": clean(self.coefficient),
+                "torsion_amplitude": clean(self.torsion_amplitude),
+                "side_force_amplitude": clean(self.side_force_amplitude),
+                "side_force_peak": clean(self.side_force_peak)}
+
+
+def stable_amplitude(history: TimeHistory, signal: str) -> FloatArray:
+    """Seed 001's stable amplitude of ``signal``: the mean of its 8th-10th amplitudes.
+
+    The amplitudes are one period apart after the first extremum; NaN where a
+    run shows fewer or did not end ``"ok"``.
+    """
+    out = []
+    for status, peaks in zip(history.status.reshape(-1), history.peak_amplitudes(signal),
+                             strict=True):
+        last = 2 * max(QUASI_STABLE_PERIODS)
+        ok = status == "ok" and peaks.size > last
+        out.append(np.mean(peaks[[2 * k for k in QUASI_STABLE_PERIODS]]) if ok else np.nan)
+    return np.array(out).reshape(history.status.shape)
+
+
+def force_amplitude_study(
+    model: GearModel,
+    parameter: str,
+    speeds: FloatArray,
+    stable_amplitudes: Sequence[float],
+    *,
+    clearances: Sequence[float] = (0.0,),
+    initial_amplitude: float = float(np.deg2rad(3.0)),
+    state: str = "gear.yaw",
+    progress: Callable[[int, int], None] | None = None,
+) -> ForceAmplitudeStudy:
+    """Seed 001 Figs 17-18: side-force amplitude at given quasi-stable torsion amplitudes.
+
+    For each clearance and target stable amplitude ``A`` of ``state``, the
+    bisection of the decay criterion (:func:`lgdyn.analysis.decay.bisect_critical`,
+    batched over the speeds) finds the damper value whose stable amplitude,
+    after a release from ``initial_amplitude``, is ``A``; one batched run at
+    those values then gives the side force's stable amplitude.
+    """
+    targets = np.asarray(stable_amplitudes, dtype=float)
+    gaps = np.asarray(clearances, dtype=float)
+    if targets.ndim != 1 or targets.size == 0 or not np.all(
+            (targets > 0) & (targets < initial_amplitude)):
+        raise ParameterError("stable_amplitudes", "give amplitudes > 0 and below the initial "
+                                                  "amplitude")
+    if gaps.ndim != 1 or gaps.size == 0 or not np.all(gaps >= 0):
+        raise ParameterError("clearances", "give one or more clearance angles >= 0")
+    if np.any(gaps > 0) and "clearance_angle" not in model.gear.parameter_specs():
+        raise ParameterError("clearances", f"gear type {model.gear.type_name!r} has no clearance")
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    shape = (gaps.size, targets.size, speeds.size)
+    coefficient, torsion, force, peak = (np.full(shape, np.nan) for _ in range(4))
+    total, done = gaps.size * targets.size, 0
+    for j, clearance in enumerate(gaps):
+        local = model
+        if "clearance_angle" in model.gear.parameter_specs():
+            local = model.with_values({"gear.clearance_angle": float(clearance) or None})
+        duration = _window(local, speeds, max(QUASI_STABLE_PERIODS))
+        samples = output_samples(local, speeds, duration)
+
+        def run(values: FloatArray, local: GearModel = local, duration: float = duration,
+                samples: int = samples) -> TimeHistory:
+            return simulate(local.with_values({parameter: values}), speeds, duration,
+                            {state: initial_amplitude}, samples=samples)
+
+        for i, target in enumerate(targets):
+            def ratio(values: FloatArray, target: float = float(target)) -> FloatArray:
+                history = run(values)
+                amplitude = stable_amplitude(history, state)
+                return np.where(history.status == "diverged", np.inf, amplitude / target)
+
+            lo, hi, passing, unreachable, failed = bisect_critical(ratio, speeds.size, 1.0)
+            found = ~passing & ~unreachable & ~failed
+            values = np.where(found, 0.5 * (lo + hi), np.nan)
+            coefficient[j, i] = values
+            if found.any():
+                history = run(np.where(found, values, 0.0))
+                torsion[j, i] = np.where(found, stable_amplitude(history, state), np.nan)
+                force[j, i] = np.where(found, stable_amplitude(history, "tire.side_force"),
+                                       np.nan)
+                peak[j, i] = np.where(found, np.nanmax(np.abs(history.signal(
+                    "tire.side_force")), axis=-1), np.nan)
+            done += 1
+            if progress is not None:
+                progress(done, total)
+    return ForceAmplitudeStudy(parameter=parameter, unit=model.spec(parameter).unit,
+                               initial_amplitude=float(initial_amplitude),
+                               stable_amplitudes=targets, clearances=gaps, speeds=speeds,
+                               coefficient=coefficient, torsion_amplitude=torsion,
+                               side_force_amplitude=force, side_force_peak=peak)

@@ -30,6 +30,7 @@ from lgdyn.analysis import (
     stability_map,
 )
 from lgdyn.analysis.compare import THEORIES, compare_theories, theory_tires
+from lgdyn.analysis.criterion_study import force_amplitude_study
 from lgdyn.analysis.decay import critical_damping_decay
 from lgdyn.analysis.delay import delay_study
 from lgdyn.analysis.frequency_response import compare_yaw_response
@@ -46,6 +47,7 @@ from lgdyn.plotting import (
     critical_damping_plot,
     critical_speeds_plot,
     delay_study_plot,
+    force_amplitude_plot,
     root_locus_plot,
     save_figure,
     stability_map_plot,
@@ -258,6 +260,31 @@ def _cmd_criterion_study(args: argparse.Namespace) -> None:
                                  for row in plane] for plane in values]}
     _emit(args, data, f"criterion study: {values.size} critical values; wrote "
           + (", ".join(str(p) for p in (args.out, args.png) if p) or "nothing"))
+
+
+def _cmd_force_amplitude(args: argparse.Namespace) -> None:
+    config = _config(args)
+    start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
+    amplitudes = _angles(args.stable_amplitudes, "--stable-amplitudes")
+    clearances = _angles(args.clearances, "--clearances") if args.clearances else [0.0]
+    initial = _angles(args.initial, "--initial")[0]
+    with progress_bar("force amplitudes", not args.json) as progress:
+        result = force_amplitude_study(config.model, args.param, np.linspace(start, stop, count),
+                                       amplitudes, clearances=clearances,
+                                       initial_amplitude=initial, progress=progress)
+    if args.out:
+        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
+    if args.png:
+        save_figure(force_amplitude_plot(result), args.png)
+    lines = [f"stable side-force amplitude [N] (rows: clearance, stable torsion amplitude; "
+             f"columns: {', '.join(f'{v:g}' for v in result.speeds)} m/s)"]
+    for j, clearance in enumerate(result.clearances):
+        for i, amplitude in enumerate(result.stable_amplitudes):
+            cells = " ".join("      -" if np.isnan(v) else f"{v:7.1f}"
+                             for v in result.side_force_amplitude[j, i])
+            lines.append(f"  {np.degrees(clearance):5.2f} deg {np.degrees(amplitude):5.2f} deg "
+                         f"{cells}")
+    _emit(args, result.to_dict(), "\n".join(lines))
 
 
 def _cmd_sensitivity(args: argparse.Namespace) -> None:
@@ -517,6 +544,18 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--out", help="NetCDF file")
     study.add_argument("--png", help="PNG figure")
     study.set_defaults(run=_cmd_criterion_study)
+
+    force = command("force-amplitude", "side-force amplitude of the quasi-stable oscillation "
+                    "at given torsion amplitudes (seed 001 Figs 17-18)")
+    force.add_argument("--param", required=True, help="damper path, e.g. gear.squared_damping")
+    force.add_argument("--speeds", required=True, metavar="START:STOP:N")
+    force.add_argument("--stable-amplitudes", required=True,
+                       help="quasi-stable torsion amplitudes, e.g. '0.43 deg,0.8 deg'")
+    force.add_argument("--clearances", help="e.g. '0,0.4 deg' (default none)")
+    force.add_argument("--initial", default="3 deg", help="initial yaw (default 3 deg)")
+    force.add_argument("--out", help="NetCDF file")
+    force.add_argument("--png", help="PNG figure")
+    force.set_defaults(run=_cmd_force_amplitude)
 
     sens = command("sensitivity", "exact derivatives of critical speeds or critical damping; "
                    "seed 001's Tables 4-5")

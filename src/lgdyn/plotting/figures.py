@@ -25,6 +25,7 @@ from lgdyn.analysis import (
     StabilityMap,
 )
 from lgdyn.analysis.compare import TheoryComparison
+from lgdyn.analysis.criterion_study import ForceAmplitudeStudy
 from lgdyn.analysis.delay import DelayStudy
 from lgdyn.analysis.frequency_response import YawResponse
 from lgdyn.analysis.studies import TheoryMaps
@@ -319,4 +320,23 @@ def theory_maps_plot(result: TheoryMaps, ax: Axes | None = None) -> Axes:
              "zero_caster": "wheel without caster (seed 003, 4.2)"}[result.study]
     ax.set_title(f"{title}: blue all stable, red all unstable")
     ax.legend(handles=handles, loc="best", fontsize="x-small")
+    return ax
+
+
+def force_amplitude_plot(result: ForceAmplitudeStudy, ax: Axes | None = None) -> Axes:
+    """Seed 001 Figs 17-18: stable side-force amplitude against speed, per torsion amplitude."""
+    ax = _axes(ax)
+    for j, clearance in enumerate(result.clearances):
+        for i, amplitude in enumerate(result.stable_amplitudes):
+            label = f"stable torsion {np.degrees(amplitude):.3g} deg"
+            if result.clearances.size > 1 or clearance > 0:
+                label += f", clearance {np.degrees(clearance):.3g} deg"
+            ax.plot(result.speeds, result.side_force_amplitude[j, i], marker="o", ms=3,
+                    ls="-" if j == 0 else "--", label=label)
+    ax.set_xlabel("speed [m/s]")
+    ax.set_ylabel("stable amplitude of the side force [N]")
+    ax.set_title("side force of the quasi-stable oscillation (seed 001 Figs 17-18)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    _knots(ax, "x")
     return ax
