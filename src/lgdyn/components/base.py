@@ -160,6 +160,10 @@ class Tire(Component):
         """Linear port model at forward speed ``speed`` [m/s]."""
         raise NotImplementedError
 
+    def inertia(self) -> FloatArray | None:
+        """``(m_t, I_dt)`` of the wheel and tire, added to the gear's mass; ``None``: none."""
+        return None
+
     def exact_transfer(self, speed: float, s: ComplexArray) -> ComplexArray | None:
         """Closed-form transfer ``(*s, 2, 2)`` from ``(y_c, psi)`` to ``(F_y, M_z)``.
 

@@ -119,7 +119,7 @@ def simulate(
         raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg, "
                                         "or a torque pulse")
     times = np.linspace(0.0, float(t_end), int(samples))
-    if (model.dual is None and model.fuselage is None
+    if (model.dual is None and model.fuselage is None and model.tire.inertia() is None
             and supports_time_domain(model.gear, model.tire)):
         rhs = right_hand_side(model.gear, model.tire)
         switches, switch_count = switching_functions(model.gear, model.tire)

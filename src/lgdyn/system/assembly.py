@@ -130,23 +130,35 @@ def port_components(tire: Tire, dual: DualWheels | None) -> list[tuple[str, Tire
     return [("tire", tire), ("dual_wheels", dual)]
 
 
-def structure_matrices(structure: Structure, fuselage: Fuselage | None = None
+def structure_matrices(structure: Structure, fuselage: Fuselage | None = None,
+                       tire: Tire | None = None, dual: DualWheels | None = None
                        ) -> StructureMatrices:
-    """The structure's matrices, joined to the fuselage modes where there are any."""
-    if fuselage is None:
-        return structure.matrices()
-    try:
-        influence = structure.attachment_influence(fuselage.attachment_height)
-    except NotImplementedError:
-        raise ParameterError("fuselage", f"the {structure.type_name!r} structure does not "
-                                         "say how it hangs from the airframe") from None
-    return couple(structure.matrices(), influence, fuselage)
+    """The structure's matrices, joined to the fuselage modes where there are any,
+    with the wheel and tire inertia of each tire (:meth:`Tire.inertia`) added."""
+    sm = structure.matrices()
+    if fuselage is not None:
+        try:
+            influence = structure.attachment_influence(fuselage.attachment_height)
+        except NotImplementedError:
+            raise ParameterError("fuselage", f"the {structure.type_name!r} structure does "
+                                             "not say how it hangs from the airframe") from None
+        sm = couple(sm, influence, fuselage)
+    if tire is None:
+        return sm
+    inertias = [c.inertia() for _, c in port_components(tire, dual) if isinstance(c, Tire)]
+    added = [i for i in inertias if i is not None]
+    if not added:
+        return sm
+    loads = np.stack(np.broadcast_arrays(sm.contact, sm.yaw), axis=-1)  # (*b, n, 2)
+    extra = sum(added[1:], start=added[0])
+    tire_mass = (loads * extra[..., None, :]) @ np.swapaxes(loads, -1, -2)
+    return dataclasses.replace(sm, mass=sm.mass + tire_mass)
 
 
 def assemble(structure: Structure, tire: Tire, speed: Value,
              dual: DualWheels | None = None, fuselage: Fuselage | None = None) -> LinearSystem:
     """Linearise ``structure`` on ``tire`` at ``speed`` [m/s]; see the module docstring."""
-    sm = structure_matrices(structure, fuselage)
+    sm = structure_matrices(structure, fuselage, tire, dual)
     components = port_components(tire, dual)
     tp = combine_ports([component.ports(speed) for _, component in components])
     n = sm.mass.shape[-1]
@@ -325,7 +337,7 @@ class GearModel:
 
     def structure_matrices(self) -> StructureMatrices:
         """The gear's structural matrices, with the fuselage coupled in where given."""
-        return structure_matrices(self.gear, self.fuselage)
+        return structure_matrices(self.gear, self.fuselage, self.tire, self.dual)
 
     @property
     def state_units(self) -> dict[str, str]:

@@ -42,6 +42,11 @@ maps and speed scans, to a stated order (``memory``):
 
 ``lgdyn eig`` refines the realisation's roots by Newton on the exact
 characteristic function (:mod:`lgdyn.analysis.exact`).
+
+Tire damping (seed 003's future-research list): a viscous foundation
+``d_B`` acting with ``c_B`` on the deflection rate, along the contact line
+and on the transition curves (whose shape is kept that of the undamped free
+string), multiplies the soil reactions by ``1 + s d_B/c_B``.
 """
 
 from __future__ import annotations
@@ -54,6 +59,7 @@ import numpy as np
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty
 from lgdyn.components.tires.schlippe import pade_coefficients, scaled_companion
 from lgdyn.core.batch import batch_shape, dtype_of
@@ -94,12 +100,14 @@ def phi_functions(z: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
 
 
 def string_transfer(speed: float, s: ComplexArray, foundation_stiffness: float,
-                    relaxation_length: float, half_contact_length: float) -> ComplexArray:
+                    relaxation_length: float, half_contact_length: float,
+                    foundation_damping: float = 0.0) -> ComplexArray:
     """Exact side force and moment per ``(y_c, psi)`` of the string, ``(*s, 2, 2)``.
 
     ``H[..., i, j]``: output ``i`` (``F_y`` [N], ``M_z`` [N m]) per input ``j``
     (``y_c`` [m], ``psi`` [rad]) at the Laplace variable ``s`` [1/s]; see the
-    module docstring.
+    module docstring.  A foundation damping ``d_B`` [N s/m^2] multiplies both
+    by ``1 + s d_B/c_B``.
     """
     v, c, length, h = speed, foundation_stiffness, relaxation_length, half_contact_length
     s = np.asarray(s, dtype=complex)
@@ -116,6 +124,8 @@ def string_transfer(speed: float, s: ComplexArray, foundation_stiffness: float,
     out[..., 0, 1] = c * (first * trace_psi + length * (lead_psi + trail_psi))
     out[..., 1, 0] = c * (second * trace_y + arm * (lead_y - trail_y))
     out[..., 1, 1] = c * (second * trace_psi - 2.0 * h**3 / 3.0 + arm * (lead_psi - trail_psi))
+    if foundation_damping:
+        out *= (1.0 + s * foundation_damping / c)[..., None, None]
     return out
 
 
@@ -163,11 +173,16 @@ def grid_memory(points: int) -> tuple[FloatArray, FloatArray, FloatArray]:
 
 def string_ports(speed: Value, foundation_stiffness: Value, relaxation_length: Value,
                  half_contact_length: Value, memory: tuple[FloatArray, FloatArray, FloatArray],
-                 ) -> TirePorts:
-    """Port model of the string with a realised memory; states ``(v_1, memory...)``."""
+                 foundation_damping: Value = 0.0) -> TirePorts:
+    """Port model of the string with a realised memory; states ``(v_1, memory...)``.
+
+    With a foundation damping ``d_B`` the soil reactions gain ``d_B/c_B`` times
+    their own rate, formed from the state equations: they depend on ``y_c``,
+    ``psi`` and the states only, so no acceleration is needed.
+    """
     v, c, length, h = speed, foundation_stiffness, relaxation_length, half_contact_length
-    shape = batch_shape(v, c, length, h)
-    kind = dtype_of(v, c, length, h)
+    shape = batch_shape(v, c, length, h, foundation_damping)
+    kind = dtype_of(v, c, length, h, foundation_damping)
     af, bf, rows = memory
     n = af.shape[0]
     m = 1 + n
@@ -195,6 +210,17 @@ def string_ports(speed: Value, foundation_stiffness: Value, relaxation_length: V
     force = col(c) * (first + col(length) * (lead + trail))
     moment = col(c) * (moment_line + col(np.multiply(length, np.add(h, length))) * (lead - trail))
     states = np.concatenate([dlead[..., None, :], dmemory], axis=-2)
+
+    def rate(row: np.ndarray) -> np.ndarray:
+        """d/dt of a row over (z, u) that has no rate inputs: z' rows, y_c -> y_c', psi -> psi'."""
+        out = (row[..., None, :m] @ states)[..., 0, :]
+        out[..., m + 1] += row[..., m + 0]
+        out[..., m + 3] += row[..., m + 2]
+        return out
+
+    if np.any(np.asarray(foundation_damping) != 0):
+        tau = col(np.divide(foundation_damping, c))
+        force, moment = force + tau * rate(force), moment + tau * rate(moment)
     outputs = np.stack([force, moment], axis=-2)
     return TirePorts(a=states[..., :m], b=states[..., m:], c=outputs[..., :m],
                      d=outputs[..., m:], g=empty(shape, 0, 4, kind), e=empty(shape, 2, 0, kind))
@@ -202,7 +228,7 @@ def string_ports(speed: Value, foundation_stiffness: Value, relaxation_length: V
 
 @TIRES.register("string")
 @dataclass(frozen=True, kw_only=True)
-class ExactString(Tire):
+class ExactString(TireInertia, Tire):
     """The exact string of seed 003, section 3.4e: no sliding on the contact line, eq 3.11."""
 
     foundation_stiffness: Value = parameter(
@@ -218,6 +244,10 @@ class ExactString(Tire):
                                   bound=Bound.POSITIVE, symbol="n", default=8.0)
     grid_points: Value = parameter("1", "points of the upwind contact line (memory='grid')",
                                    bound=Bound.POSITIVE, symbol="N", default=200.0)
+    foundation_damping: Value = parameter(
+        "N*s/m**2", "viscous damping of the foundation, with the stiffness (tire damping)",
+        symbol="d_B", default=0.0,
+    )
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -249,9 +279,10 @@ class ExactString(Tire):
         else:
             realised = grid_memory(int(self.grid_points))
         return string_ports(speed, self.foundation_stiffness, self.relaxation_length,
-                            self.half_contact_length, realised)
+                            self.half_contact_length, realised, self.foundation_damping)
 
     def exact_transfer(self, speed: float, s: ComplexArray) -> ComplexArray | None:
         """The closed form :func:`string_transfer`; the ports only approximate it."""
         return string_transfer(speed, s, float(self.foundation_stiffness),
-                               float(self.relaxation_length), float(self.half_contact_length))
+                               float(self.relaxation_length), float(self.half_contact_length),
+                               float(self.foundation_damping))

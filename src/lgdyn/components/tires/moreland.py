@@ -31,6 +31,7 @@ import numpy as np
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty, slip_source
 from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.types import Value
@@ -95,7 +96,7 @@ def moreland_ports(
 
 @TIRES.register("moreland")
 @dataclass(frozen=True, kw_only=True)
-class Moreland(Tire):
+class Moreland(TireInertia, Tire):
     """Moreland's time-lag tire (seed 000 eqs 1 and 25-27)."""
 
     state_names = ("deflection", "slip_angle")

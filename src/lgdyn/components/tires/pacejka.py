@@ -25,6 +25,7 @@ import numpy as np
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty
 from lgdyn.components.tires.conversion import string_stiffnesses
 from lgdyn.components.tires.relaxation import relaxation_ports
@@ -36,7 +37,7 @@ from lgdyn.core.types import ComplexArray, FloatArray, Value
 
 @TIRES.register("pacejka_ii")
 @dataclass(frozen=True, kw_only=True)
-class PacejkaII(Tire):
+class PacejkaII(TireInertia, Tire):
     """String model with a straight tangent contact line (seed 003, theory 10)."""
 
     state_names = ("deflection",)
@@ -111,7 +112,7 @@ def pacejka_i_ports(speed: Value, foundation_stiffness: Value, relaxation_length
 
 @TIRES.register("pacejka_i")
 @dataclass(frozen=True, kw_only=True)
-class PacejkaI(Tire):
+class PacejkaI(TireInertia, Tire):
     """Von Schlippe-Dietrich/Smiley/Pacejka approximation I (seed 003, theory 9).
 
     Seed 003, Figures 3.4-3.5: the contact line is straight through the

@@ -51,6 +51,7 @@ from lgdyn.components.catalogue import TIRES
 from lgdyn.components.nonlinear.tire_forces import aligning_half_sine
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._force_law import SideForceLaw, side_force
+from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty, slip_source
 from lgdyn.core.batch import batch_shape, dtype_of, vector
 from lgdyn.core.errors import ParameterError
@@ -145,7 +146,7 @@ def relaxation_switches(x: FloatArray, offset: int, p: FloatArray, g: FloatArray
 
 @TIRES.register("relaxation")
 @dataclass(frozen=True, kw_only=True)
-class Relaxation(SideForceLaw, Tire):
+class Relaxation(TireInertia, SideForceLaw, Tire):
     """First-order stretched-string tire with leading-point kinematics."""
 
     state_names = ("deflection",)

@@ -33,6 +33,7 @@ import numpy as np
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty
 from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.errors import ParameterError
@@ -141,7 +142,7 @@ def schlippe_ports(
 
 @TIRES.register("schlippe")
 @dataclass(frozen=True, kw_only=True)
-class Schlippe(Tire):
+class Schlippe(TireInertia, Tire):
     """Von Schlippe-Dietrich tire of seed 000 (eq 15), the footprint delay as a Pade approximant."""
 
     lateral_stiffness: Value = parameter("N/m", "lateral spring rate of the tire", symbol="K_1")

@@ -33,6 +33,7 @@ from lgdyn.components.catalogue import TIRES
 from lgdyn.components.nonlinear.tire_forces import seed001_slip_angle
 from lgdyn.components.parameters import option, parameter
 from lgdyn.components.tires._force_law import SideForceLaw, side_force
+from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty
 from lgdyn.core.batch import batch_shape, dtype_of, vector
 from lgdyn.core.types import FloatArray, Value
@@ -90,7 +91,7 @@ def slip_switches(x: FloatArray, offset: int, p: FloatArray, g: FloatArray,
 
 @TIRES.register("slip")
 @dataclass(frozen=True, kw_only=True)
-class Slip(SideForceLaw, Tire):
+class Slip(TireInertia, SideForceLaw, Tire):
     """Slip theory (seed 003, theory 1): side force proportional to the slip angle, no lag."""
 
     state_names = ()
