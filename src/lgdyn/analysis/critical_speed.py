@@ -250,16 +250,24 @@ def _locate(
     # The root itself is where the real part vanishes; the neutral band (which
     # grows with the largest |s|, hence with a realisation's order) only
     # counts roots, unless the real part alone does not change sign.
-    root = bracketed_root(real if real(a) * real(b) < 0.0 else banded, a, b, rtol)
-    counted = root if banded(a) * banded(b) >= 0.0 else bracketed_root(banded, a, b, rtol)
+    raw = real(a) * real(b) < 0.0
+    root = bracketed_root(real if raw else banded, a, b, rtol)
     values = solve(np.array([root]))[0]
+    # Where the count changes (the banded root), within band / slope of the root: the
+    # intervals either side are searched again from beyond that margin.
+    margin = 0.0
+    if raw:
+        h = max(1e-6 * root, 1e-12 * b)
+        slope = abs(real(root + h) - real(root - h)) / (2.0 * h)
+        band = float(modal.neutral_band(values))
+        margin = 4.0 * band / slope if slope > 0.0 else 0.0
     nearest = values[np.argmin(np.abs(values.real))]
     direction = DESTABILISING if cb > ca else STABILISING
     crossing = Crossing(
         speed=root, frequency_hz=float(modal.frequency_hz(nearest)), direction=direction
     )
-    step = max(4.0 * rtol * root, 1e-12 * b)
-    left, right = min(root, counted) - step, max(root, counted) + step
+    step = max(4.0 * rtol * root, 1e-12 * b) + margin
+    left, right = root - step, root + step
     out: list[Crossing] = []
     if left > a:
         c_left = int(modal.unstable_count(solve(np.array([left])))[0])
