@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lgdyn.analysis.spectrum import spectrum
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
@@ -142,8 +143,6 @@ def exact_spectrum(model: GearModel, speeds: FloatArray) -> ComplexArray:
     damped root, which leaves the count of unstable roots and the largest real
     parts unchanged.
     """
-    from lgdyn.analysis.spectrum import spectrum  # the state-space seeds
-
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     seeds = spectrum(model.linearise(speeds))
     out = np.empty(seeds.shape, dtype=complex)
