@@ -3,8 +3,9 @@
 Every run of a batch (speeds, parameter values, initial states, broadcast
 together) is integrated by the compiled Dormand-Prince 5(4) scheme of
 :mod:`lgdyn.core.integrate` with error control.  Where both components have
-compiled nonlinear kernels (the torsion gear on the relaxation tire) the
-right-hand side is their nonlinear one (:mod:`lgdyn.system.dynamics`);
+compiled nonlinear kernels (the torsion gear on the relaxation tire, on one
+wheel or on dual wheels with the corotation moment) the right-hand side is
+their nonlinear one (:mod:`lgdyn.system.dynamics`);
 other pairs, linear by construction, integrate ``x' = A x`` with the
 assembled ``A``.
 """
@@ -22,6 +23,9 @@ from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
 from lgdyn.system.assembly import port_outputs
 from lgdyn.system.dynamics import (
+    dual_right_hand_side,
+    dual_switching_functions,
+    dual_tire_outputs,
     parameter_vectors,
     right_hand_side,
     supports_time_domain,
@@ -119,15 +123,20 @@ def simulate(
         raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg, "
                                         "or a torque pulse")
     times = np.linspace(0.0, float(t_end), int(samples))
-    if (model.dual is None and model.fuselage is None and model.tire.inertia() is None
-            and supports_time_domain(model.gear, model.tire)):
-        rhs = right_hand_side(model.gear, model.tire)
-        switches, switch_count = switching_functions(model.gear, model.tire)
+    compiled = (model.fuselage is None and model.tire.inertia() is None
+                and supports_time_domain(model.gear, model.tire))
+    if compiled:
+        if model.dual is None:
+            rhs = right_hand_side(model.gear, model.tire)
+            switches, switch_count = switching_functions(model.gear, model.tire)
+        else:
+            rhs = dual_right_hand_side(model.gear, model.tire)
+            switches, switch_count = dual_switching_functions(model.gear, model.tire)
         if not events:
             switches, switch_count = None, 0
         params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
                                    model.kinematics == "large_angle", pulse,
-                                   _profile(runway_profile))
+                                   _profile(runway_profile), model.dual)
         batch = np.broadcast_shapes(batch, params.shape[:-1])
         x0 = np.broadcast_to(x0, (*batch, n))
         params = np.broadcast_to(params, (*batch, params.shape[-1])).reshape(-1, params.shape[-1])
@@ -135,8 +144,9 @@ def simulate(
         settings = model.gear.nonlinear_in_use() + model.tire.nonlinear_in_use()
         if settings:
             raise ParameterError(
-                settings[0], "this nonlinear setting needs the single-wheel torsion gear on "
-                "the relaxation tire in the time domain; this model simulates linearly only"
+                settings[0], "this nonlinear setting needs the torsion gear on the relaxation "
+                "or slip tire (one wheel or dual wheels), without fuselage modes or tire mass; "
+                "this model simulates linearly only"
             )
         if (model.kinematics != "small_angle" or torque_pulse is not None
                 or runway_profile is not None):
@@ -158,8 +168,11 @@ def simulate(
     if rhs is linear_rhs:
         forces = port_outputs(model, np.asarray(speed, dtype=float),
                               states.reshape(*batch, times.size, n))
-    else:
+    elif model.dual is None:
         forces = tire_outputs(model.gear, model.tire, states, params).reshape(
+            *batch, times.size, 2)
+    else:
+        forces = dual_tire_outputs(model.gear, model.tire, states, params).reshape(
             *batch, times.size, 2)
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), batch).copy()
     return TimeHistory(times=times, states=states.reshape(*batch, times.size, n),

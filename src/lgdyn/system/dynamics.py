@@ -29,6 +29,7 @@ import numba
 import numpy as np
 
 from lgdyn.components.base import Structure, Tire
+from lgdyn.core.batch import vector
 from lgdyn.core.integrate import rhs_cfunc
 from lgdyn.core.types import FloatArray
 
@@ -160,14 +161,21 @@ def right_hand_side(structure: Structure, tire: Tire) -> Any:
 
 def parameter_vectors(structure: Structure, tire: Tire, speed: Any, large_angle: bool,
                       torque_pulse: tuple[float, float, float],
-                      profile: FloatArray | None = None) -> FloatArray:
+                      profile: FloatArray | None = None, dual: Any = None) -> FloatArray:
     """Parameter vectors ``p`` (see the module docstring), shape ``(*batch, P)``.
 
     ``profile`` is ``(ds, y_r...)``: the sample spacing [m] and the lateral
-    offsets [m] of the runway profile.
+    offsets [m] of the runway profile.  With ``dual`` (a
+    :class:`~lgdyn.components.elements.DualWheels`) the corotation element's
+    :func:`dual_parameters` follow the tire's.
     """
     ps = structure.kernel_parameters()  # type: ignore[attr-defined]
     pt = tire.kernel_parameters()  # type: ignore[attr-defined]
+    if dual is not None:
+        pd = dual_parameters(dual)
+        shape = np.broadcast_shapes(pt.shape[:-1], pd.shape[:-1])
+        pt = np.concatenate([np.broadcast_to(pt, (*shape, pt.shape[-1])),
+                             np.broadcast_to(pd, (*shape, pd.shape[-1]))], axis=-1)
     shape = np.broadcast_shapes(np.shape(speed), ps.shape[:-1], pt.shape[:-1])
     header = np.empty((*shape, HEADER))
     header[..., 0] = speed
@@ -178,3 +186,151 @@ def parameter_vectors(structure: Structure, tire: Tire, speed: Any, large_angle:
     return np.concatenate([header, np.broadcast_to(ps, (*shape, ps.shape[-1])),
                            np.broadcast_to(pt, (*shape, pt.shape[-1])),
                            np.broadcast_to(tail, (*shape, tail.size))], axis=-1)
+
+
+#: Parameters of the corotation element in a dual-wheel run: I_p, l_s, K_w, C_w, R_r, R_g.
+DUAL_SIZE = 6
+
+
+@numba.njit(cache=True)
+def corotation(x: FloatArray, offset: int, pd: FloatArray, speed: float, rate: float,
+               dx: FloatArray) -> float:  # pragma: no cover
+    """Seed 000 eq 28 in states ``(Omega, Theta)`` at ``offset``: writes them, returns ``M_w``.
+
+    The equations of :mod:`lgdyn.components.elements.dual_wheels`.
+    """
+    ip, ls, kw, cw, rr, rg = pd[0], pd[1], pd[2], pd[3], pd[4], pd[5]
+    spin, twist = x[offset], x[offset + 1]
+    difference = cw / speed * (ls * rate - rr * spin)
+    dx[offset] = (rg * difference - 2.0 * kw * twist) / ip
+    dx[offset + 1] = spin
+    return -0.5 * ls * difference
+
+
+@functools.cache
+def _compose_dual(kinematics: Any, dynamics: Any, tire_kernel: Any, n: int,
+                  structure_size: int, tire_size: int, tire_states: int) -> Callable[..., None]:
+    right, left, dual = 2 * n, 2 * n + tire_states, 2 * n + 2 * tire_states
+    tire_start = HEADER + structure_size
+    dual_start = tire_start + tire_size
+    profile_start = dual_start + DUAL_SIZE
+
+    @numba.njit
+    def gear_rhs(t: float, x: FloatArray, p: FloatArray,
+                 dx: FloatArray) -> None:  # pragma: no cover
+        speed = p[0]
+        large = p[1] > 0.5
+        external = p[2] if p[3] <= t < p[3] + p[4] else 0.0
+        ps = p[HEADER:tire_start]
+        pt = p[tire_start:dual_start]
+        pd = p[dual_start:profile_start]
+        y_c, dy_c, dx_c, psi, rate = kinematics(x, ps, speed, large)
+        dy_c -= speed * ground_slope(p[profile_start:], speed * t)
+        # The wheels sit l_s/2 either side of the contact centre: with large angles the
+        # yaw rate adds -+ l_s psi'/2 along each wheel's heading (right wheel faster).
+        half = 0.5 * pd[1] * rate if large else 0.0
+        cos, sin = math.cos(psi), math.sin(psi)
+        force_r, moment_r = tire_kernel(x, right, pt, y_c, dy_c + half * sin, dx_c + half * cos,
+                                        psi, rate, speed, large, dx)
+        force_l, moment_l = tire_kernel(x, left, pt, y_c, dy_c - half * sin, dx_c - half * cos,
+                                        psi, rate, speed, large, dx)
+        moment_w = corotation(x, dual, pd, speed, rate, dx)
+        dynamics(t, x, ps, force_r + force_l, moment_r + moment_l + moment_w, external, large,
+                 dx)
+
+    return gear_rhs
+
+
+@functools.cache
+def _outputs_dual(kinematics: Any, tire_kernel: Any, n: int, structure_size: int,
+                  tire_size: int, tire_states: int) -> Any:
+    right, left, dual = 2 * n, 2 * n + tire_states, 2 * n + 2 * tire_states
+    tire_start = HEADER + structure_size
+    dual_start = tire_start + tire_size
+
+    @numba.njit
+    def gear_outputs(states: FloatArray, params: FloatArray,
+                     out: FloatArray) -> None:  # pragma: no cover
+        scratch = np.empty(states.shape[2])
+        for b in range(states.shape[0]):
+            p = params[b]
+            ps, pt = p[HEADER:tire_start], p[tire_start:dual_start]
+            pd = p[dual_start:dual_start + DUAL_SIZE]
+            large = p[1] > 0.5
+            for j in range(states.shape[1]):
+                x = states[b, j]
+                if not np.isfinite(x[0]):
+                    out[b, j, 0] = np.nan
+                    out[b, j, 1] = np.nan
+                    continue
+                y_c, dy_c, dx_c, psi, rate = kinematics(x, ps, p[0], large)
+                half = 0.5 * pd[1] * rate if large else 0.0
+                cos, sin = math.cos(psi), math.sin(psi)
+                f_r, m_r = tire_kernel(x, right, pt, y_c, dy_c + half * sin, dx_c + half * cos,
+                                       psi, rate, p[0], large, scratch)
+                f_l, m_l = tire_kernel(x, left, pt, y_c, dy_c - half * sin, dx_c - half * cos,
+                                       psi, rate, p[0], large, scratch)
+                out[b, j, 0] = f_r + f_l
+                out[b, j, 1] = m_r + m_l + corotation(x, dual, pd, p[0], rate, scratch)
+
+    return gear_outputs
+
+
+@functools.cache
+def _switches_dual(structure_switch: Any, structure_count: int, tire_switch: Any,
+                   tire_count: int, n: int, structure_size: int, tire_size: int,
+                   tire_states: int) -> Any:
+    right, left = 2 * n, 2 * n + tire_states
+    tire_start = HEADER + structure_size
+
+    @numba.njit
+    def gear_switches(t: float, x: FloatArray, p: FloatArray,
+                      g: FloatArray) -> None:  # pragma: no cover
+        pt = p[tire_start:tire_start + tire_size]
+        structure_switch(x, p[HEADER:tire_start], g, 0)
+        tire_switch(x, right, pt, g, structure_count)
+        tire_switch(x, left, pt, g, structure_count + tire_count)
+
+    return rhs_cfunc(gear_switches)
+
+
+def dual_parameters(dual: Any) -> FloatArray:
+    """The corotation element's kernel parameters, ``(*batch, 6)``."""
+    return vector([dual.wheel_polar_inertia, dual.wheel_separation, dual.axle_stiffness,
+                   dual.slip_stiffness, dual.rolling_radius, dual.loaded_radius])
+
+
+def dual_right_hand_side(structure: Structure, tire: Tire) -> Any:
+    """The dual-wheel right-hand side cfunc of a structure on two copies of a tire."""
+    kinematics, dynamics = type(structure).kernels  # type: ignore[attr-defined]
+    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    tire_size = np.shape(tire.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    return _pointer(_compose_dual(kinematics, dynamics, type(tire).kernel,  # type: ignore[attr-defined]
+                                  len(structure.coordinate_names), size, tire_size,
+                                  len(tire.state_names)))
+
+
+def dual_switching_functions(structure: Structure, tire: Tire) -> tuple[Any, int]:
+    """The switching-function cfunc of a dual-wheel gear and how many values it writes."""
+    structure_switch, structure_count = type(structure).switch_kernel  # type: ignore[attr-defined]
+    tire_switch, tire_count = type(tire).switch_kernel  # type: ignore[attr-defined]
+    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    tire_size = np.shape(tire.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    return (_switches_dual(structure_switch, structure_count, tire_switch, tire_count,
+                           len(structure.coordinate_names), size, tire_size,
+                           len(tire.state_names)),
+            structure_count + 2 * tire_count)
+
+
+def dual_tire_outputs(structure: Structure, tire: Tire, states: FloatArray,
+                      params: FloatArray) -> FloatArray:
+    """Summed side force [N] and moment [N m] (both tires and ``M_w``), ``(B, T, 2)``."""
+    kinematics, _ = type(structure).kernels  # type: ignore[attr-defined]
+    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    tire_size = np.shape(tire.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    function = _outputs_dual(kinematics, type(tire).kernel,  # type: ignore[attr-defined]
+                             len(structure.coordinate_names), size, tire_size,
+                             len(tire.state_names))
+    out = np.empty((*states.shape[:2], 2))
+    function(np.ascontiguousarray(states), np.ascontiguousarray(params), out)
+    return out
