@@ -57,7 +57,7 @@ from lgdyn.plotting import (
     time_history_plot,
     yaw_response_plot,
 )
-from lgdyn.simulation import simulate
+from lgdyn.simulation import Barrier, simulate
 from lgdyn.system import SPEED
 
 USAGE_ERROR = 2
@@ -222,8 +222,15 @@ def _cmd_simulate(args: argparse.Namespace) -> None:
     config = _config(args)
     speed = _speed(args, config)
     t_end = parse_option(args.t_end, "s", "--t-end")
-    initial = _initial(args, config) or {"gear.yaw": float(np.deg2rad(3.0))}
-    result = simulate(config.model, speed, t_end, initial, samples=args.samples)
+    barrier = None
+    if args.barrier is not None:
+        barrier = Barrier(height_coefficient=parse_option(args.barrier, "1", "--barrier"),
+                          start=parse_option(args.barrier_start, "m", "--barrier-start"))
+    initial = _initial(args, config)
+    if not initial and barrier is None:
+        initial = {"gear.yaw": float(np.deg2rad(3.0))}
+    result = simulate(config.model, speed, t_end, initial, samples=args.samples,
+                      barrier=barrier)
     if args.out:
         save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
     if args.png:
@@ -233,6 +240,10 @@ def _cmd_simulate(args: argparse.Namespace) -> None:
     text = (f"{data['status']}: {len(peaks)} extrema of gear.yaw, "
             f"frequency {data['frequency_hz'] or 0.0:.4g} Hz, final-tenth amplitude "
             f"{data['steady_amplitude'].get('gear.yaw')} rad")
+    if "vertical_force" in data:
+        left = data["vertical_force"]["tire_left.vertical_force"]
+        text += (f"; left tire vertical force {left['min']:.6g} to {left['max']:.6g} N"
+                 + (", LIFT-OFF" if data["lift_off"] else ""))
     _emit(args, data, text)
 
 
@@ -533,6 +544,10 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--samples", type=int, default=4001, help="output points (default 4001)")
     sim.add_argument("--out", help="NetCDF file of the time history")
     sim.add_argument("--png", help="PNG figure of gear.yaw")
+    sim.add_argument("--barrier", metavar="K", help="seed 001's cosine barrier (eq 11) under "
+                     "the left tire of a dual-wheel gear, height coefficient k (crest 50 k mm)")
+    sim.add_argument("--barrier-start", default="1 m",
+                     help="distance run when the left wheel reaches it (default 1 m)")
     sim.set_defaults(run=_cmd_simulate)
 
     study = command("criterion-study", "critical coefficient against speed for several "

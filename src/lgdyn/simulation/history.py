@@ -63,10 +63,15 @@ class TimeHistory:
         Integration steps tried and switching events located, per run (or ``None``).
     forces
         Tire side force [N] and aligning moment [N m] on the gear, ``(*batch, T, 2)``.
+    vertical_forces
+        With a barrier: the right and left tires' vertical forces [N],
+        ``(*batch, T, 2)``; 0 while a tire is lifted off.
     """
 
     #: Names of the two force outputs, by their index in ``forces``.
     FORCE_NAMES = ("tire.side_force", "tire.aligning_moment")
+    #: Names of the vertical forces, by their index in ``vertical_forces``.
+    VERTICAL_NAMES = ("tire_right.vertical_force", "tire_left.vertical_force")
 
     times: FloatArray = field(repr=False)
     states: FloatArray = field(repr=False)
@@ -76,11 +81,14 @@ class TimeHistory:
     steps: np.ndarray | None = field(default=None, repr=False)
     events: np.ndarray | None = field(default=None, repr=False)
     forces: FloatArray | None = field(default=None, repr=False)
+    vertical_forces: FloatArray | None = field(default=None, repr=False)
 
     def signal(self, state: str) -> FloatArray:
         """History of one state or force output, ``(*batch, T)``."""
         if self.forces is not None and state in self.FORCE_NAMES:
             return self.forces[..., self.FORCE_NAMES.index(state)]
+        if self.vertical_forces is not None and state in self.VERTICAL_NAMES:
+            return self.vertical_forces[..., self.VERTICAL_NAMES.index(state)]
         if state not in self.state_names:
             raise ParameterError(state, f"no such state; states: {', '.join(self.state_names)}")
         return self.states[..., self.state_names.index(state)]
@@ -116,7 +124,7 @@ class TimeHistory:
             amplitudes = self.peak_amplitudes(name)[0]
             stable[name] = (float(np.mean(amplitudes[[16, 18, 20]])) if amplitudes.size > 20
                             else None)
-        return {
+        out = {
             "status": str(self.status.reshape(-1)[0]),
             "speed": float(self.speed.reshape(-1)[0]),
             "frequency_hz": frequency,
@@ -124,6 +132,14 @@ class TimeHistory:
             "steady_amplitude": steady,
             "quasi_stable_amplitude": stable,
         }
+        if self.vertical_forces is not None:
+            vertical = self.vertical_forces.reshape(self.times.size, 2)
+            out["vertical_force"] = {
+                name: {"max": float(np.nanmax(vertical[:, i])),
+                       "min": float(np.nanmin(vertical[:, i]))}
+                for i, name in enumerate(self.VERTICAL_NAMES)}
+            out["lift_off"] = bool(np.nanmin(vertical) <= 0.0)
+        return out
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``run``, ``time`` and ``state``."""
@@ -138,6 +154,10 @@ class TimeHistory:
             forces = self.forces.reshape(runs, self.times.size, 2)
             variables["side_force"] = (("run", "time"), forces[..., 0], {"units": "N"})
             variables["aligning_moment"] = (("run", "time"), forces[..., 1], {"units": "N*m"})
+        if self.vertical_forces is not None:
+            vertical = self.vertical_forces.reshape(runs, self.times.size, 2)
+            for i, name in enumerate(("vertical_force_right", "vertical_force_left")):
+                variables[name] = (("run", "time"), vertical[..., i], {"units": "N"})
         return xr.Dataset(
             variables,
             coords={"time": ("time", self.times, {"units": "s"}),

@@ -19,6 +19,7 @@ import numpy as np
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.integrate import STATUS_NAMES, integrate, linear_rhs
 from lgdyn.core.types import FloatArray, Value
+from lgdyn.simulation.barrier import Barrier, barrier_parameters
 from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
 from lgdyn.system.assembly import port_outputs
@@ -47,6 +48,7 @@ def simulate(
     torque_pulse: tuple[float, float, float] | None = None,
     events: bool = True,
     runway_profile: tuple[FloatArray, FloatArray] | None = None,
+    barrier: Barrier | None = None,
 ) -> TimeHistory:
     """Simulate the gear from an initial state.
 
@@ -75,6 +77,11 @@ def simulate(
         ``(distance [m], lateral offset [m])`` of the runway's lateral
         unevenness, distances increasing from 0; it is resampled evenly at its
         smallest spacing and run over at the forward speed.
+    barrier
+        Seed 001's cosine barrier under the left tire of a dual-wheel gear
+        (:mod:`lgdyn.simulation.barrier`); needs the tires' vertical stiffness
+        and static load in ``[dual_wheels]``.  The history then carries both
+        tires' vertical forces, and lift-off is a located event.
     events
         Locate the switches of non-smooth elements (clearance and freeplay
         edges, saturation knees, aligning cutoff) so that no step straddles
@@ -119,12 +126,17 @@ def simulate(
     pulse = (0.0, 0.0, 0.0) if torque_pulse is None else tuple(map(float, torque_pulse))
     if len(pulse) != 3 or not all(np.isfinite(pulse)) or pulse[1] < 0.0 or pulse[2] < 0.0:
         raise ParameterError("torque_pulse", "give (moment N*m, start >= 0 s, duration >= 0 s)")
-    if not np.any(x0) and pulse[0] * pulse[2] == 0.0 and runway_profile is None:
+    if not np.any(x0) and pulse[0] * pulse[2] == 0.0 and runway_profile is None \
+            and barrier is None:
         raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg, "
                                         "or a torque pulse")
     times = np.linspace(0.0, float(t_end), int(samples))
     compiled = (model.fuselage is None and model.tire.inertia() is None
                 and supports_time_domain(model.gear, model.tire))
+    if barrier is not None and not (compiled and model.dual is not None):
+        raise ParameterError("barrier", "the barrier is crossed by one tire of a dual-wheel "
+                             "gear: give [dual_wheels] on the torsion gear with the relaxation "
+                             "or slip tire, without fuselage modes or tire mass")
     if compiled:
         if model.dual is None:
             rhs = right_hand_side(model.gear, model.tire)
@@ -134,9 +146,14 @@ def simulate(
             switches, switch_count = dual_switching_functions(model.gear, model.tire)
         if not events:
             switches, switch_count = None, 0
+        block = None
+        if barrier is not None and model.dual is not None:
+            block = barrier_parameters(barrier, model.dual.vertical_stiffness,  # type: ignore[arg-type]
+                                       float(model.dual.vertical_damping),
+                                       model.dual.static_load)  # type: ignore[arg-type]
         params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
                                    model.kinematics == "large_angle", pulse,
-                                   _profile(runway_profile), model.dual)
+                                   _profile(runway_profile), model.dual, block)
         batch = np.broadcast_shapes(batch, params.shape[:-1])
         x0 = np.broadcast_to(x0, (*batch, n))
         params = np.broadcast_to(params, (*batch, params.shape[-1])).reshape(-1, params.shape[-1])
@@ -161,6 +178,7 @@ def simulate(
     flat = x0.reshape(-1, n)
     norms = np.linalg.norm(flat, axis=-1)
     limits = growth_limit * np.where(norms > 0.0, norms, 1e-3)
+    vertical = None
     states, codes, counts = integrate(rhs, flat, params, times, rtol=rtol, atol=atol,
                                       divergence_norm=limits, switches=switches,
                                       switch_count=switch_count)
@@ -172,13 +190,17 @@ def simulate(
         forces = tire_outputs(model.gear, model.tire, states, params).reshape(
             *batch, times.size, 2)
     else:
-        forces = dual_tire_outputs(model.gear, model.tire, states, params).reshape(
-            *batch, times.size, 2)
+        outputs = dual_tire_outputs(model.gear, model.tire, states, params, times).reshape(
+            *batch, times.size, 4)
+        forces = outputs[..., :2]
+        if barrier is not None:
+            vertical = outputs[..., 2:].copy()
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), batch).copy()
     return TimeHistory(times=times, states=states.reshape(*batch, times.size, n),
                        state_names=names, status=status, speed=speeds,
                        steps=counts[:, 0].reshape(batch), events=counts[:, 1].reshape(batch),
-                       forces=np.broadcast_to(forces, (*batch, times.size, 2)).copy())
+                       forces=np.broadcast_to(forces, (*batch, times.size, 2)).copy(),
+                       vertical_forces=vertical)
 
 
 def _onto_constraints(rows: FloatArray, x0: FloatArray, n: int) -> FloatArray:

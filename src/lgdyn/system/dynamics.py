@@ -161,7 +161,8 @@ def right_hand_side(structure: Structure, tire: Tire) -> Any:
 
 def parameter_vectors(structure: Structure, tire: Tire, speed: Any, large_angle: bool,
                       torque_pulse: tuple[float, float, float],
-                      profile: FloatArray | None = None, dual: Any = None) -> FloatArray:
+                      profile: FloatArray | None = None, dual: Any = None,
+                      barrier: FloatArray | None = None) -> FloatArray:
     """Parameter vectors ``p`` (see the module docstring), shape ``(*batch, P)``.
 
     ``profile`` is ``(ds, y_r...)``: the sample spacing [m] and the lateral
@@ -172,7 +173,7 @@ def parameter_vectors(structure: Structure, tire: Tire, speed: Any, large_angle:
     ps = structure.kernel_parameters()  # type: ignore[attr-defined]
     pt = tire.kernel_parameters()  # type: ignore[attr-defined]
     if dual is not None:
-        pd = dual_parameters(dual)
+        pd = dual_parameters(dual, barrier)
         shape = np.broadcast_shapes(pt.shape[:-1], pd.shape[:-1])
         pt = np.concatenate([np.broadcast_to(pt, (*shape, pt.shape[-1])),
                              np.broadcast_to(pd, (*shape, pd.shape[-1]))], axis=-1)
@@ -189,7 +190,31 @@ def parameter_vectors(structure: Structure, tire: Tire, speed: Any, large_angle:
 
 
 #: Parameters of the corotation element in a dual-wheel run: I_p, l_s, K_w, C_w, R_r, R_g.
-DUAL_SIZE = 6
+COROTATION_SIZE = 6
+#: Parameters of a barrier (seed 001 eq 11; :mod:`lgdyn.simulation.barrier`): active,
+#: amplitude a [m], lambda [m], start s_b [m], k_z [N/m], c_z [N s/m], F_z0 [N].
+BARRIER_SIZE = 7
+#: Corotation, then barrier, after the tire's parameters.
+DUAL_SIZE = COROTATION_SIZE + BARRIER_SIZE
+SQRT_HALF = math.sqrt(0.5)
+
+
+@numba.njit(cache=True)
+def barrier_contact(pb: FloatArray, distance: float,
+                    speed: float) -> tuple[float, float]:  # pragma: no cover
+    """``(F_z, dh/ds)`` of the left tire on the barrier: unclipped load [N], path slope.
+
+    See :mod:`lgdyn.simulation.barrier`; ``(0, 0)`` without a barrier.
+    """
+    if pb[0] < 0.5:
+        return 0.0, 0.0
+    amplitude, width, start, k_z, c_z, load0 = pb[1], pb[2], pb[3], pb[4], pb[5], pb[6]
+    x = (distance - start) * SQRT_HALF
+    height, slope = 0.0, 0.0
+    if 0.0 <= x <= 2.0 * math.pi * width:
+        height = amplitude * (1.0 - math.cos(x / width))
+        slope = amplitude * math.sin(x / width) / width * SQRT_HALF
+    return load0 + k_z * height + c_z * speed * slope, slope
 
 
 @numba.njit(cache=True)
@@ -235,8 +260,17 @@ def _compose_dual(kinematics: Any, dynamics: Any, tire_kernel: Any, n: int,
         force_l, moment_l = tire_kernel(x, left, pt, y_c, dy_c - half * sin, dx_c - half * cos,
                                         psi, rate, speed, large, dx)
         moment_w = corotation(x, dual, pd, speed, rate, dx)
-        dynamics(t, x, ps, force_r + force_l, moment_r + moment_l + moment_w, external, large,
-                 dx)
+        push, yaw = 0.0, 0.0
+        if pd[COROTATION_SIZE] > 0.5:  # the barrier under the left tire
+            load, slope = barrier_contact(pd[COROTATION_SIZE:], speed * t, speed)
+            load = max(load, 0.0)
+            share = load / pd[COROTATION_SIZE + 6]
+            force_l *= share
+            moment_l *= share
+            push = load * slope  # -F_z dh/dy, with dh/dy = -dh/ds
+            yaw = 0.5 * pd[1] * load * slope  # the drag -F_z dh/ds at y = l_s/2
+        dynamics(t, x, ps, force_r + force_l + push,
+                 moment_r + moment_l + moment_w + yaw, external, large, dx)
 
     return gear_rhs
 
@@ -249,7 +283,7 @@ def _outputs_dual(kinematics: Any, tire_kernel: Any, n: int, structure_size: int
     dual_start = tire_start + tire_size
 
     @numba.njit
-    def gear_outputs(states: FloatArray, params: FloatArray,
+    def gear_outputs(states: FloatArray, params: FloatArray, times: FloatArray,
                      out: FloatArray) -> None:  # pragma: no cover
         scratch = np.empty(states.shape[2])
         for b in range(states.shape[0]):
@@ -260,8 +294,7 @@ def _outputs_dual(kinematics: Any, tire_kernel: Any, n: int, structure_size: int
             for j in range(states.shape[1]):
                 x = states[b, j]
                 if not np.isfinite(x[0]):
-                    out[b, j, 0] = np.nan
-                    out[b, j, 1] = np.nan
+                    out[b, j, :] = np.nan
                     continue
                 y_c, dy_c, dx_c, psi, rate = kinematics(x, ps, p[0], large)
                 half = 0.5 * pd[1] * rate if large else 0.0
@@ -270,8 +303,21 @@ def _outputs_dual(kinematics: Any, tire_kernel: Any, n: int, structure_size: int
                                        psi, rate, p[0], large, scratch)
                 f_l, m_l = tire_kernel(x, left, pt, y_c, dy_c - half * sin, dx_c - half * cos,
                                        psi, rate, p[0], large, scratch)
-                out[b, j, 0] = f_r + f_l
-                out[b, j, 1] = m_r + m_l + corotation(x, dual, pd, p[0], rate, scratch)
+                push, yaw, load = 0.0, 0.0, np.nan
+                right_load = np.nan
+                if pd[COROTATION_SIZE] > 0.5:
+                    raw, slope = barrier_contact(pd[COROTATION_SIZE:], p[0] * times[j], p[0])
+                    load = max(raw, 0.0)
+                    right_load = pd[COROTATION_SIZE + 6]
+                    share = load / right_load
+                    f_l *= share
+                    m_l *= share
+                    push = load * slope
+                    yaw = 0.5 * pd[1] * load * slope
+                out[b, j, 0] = f_r + f_l + push
+                out[b, j, 1] = m_r + m_l + corotation(x, dual, pd, p[0], rate, scratch) + yaw
+                out[b, j, 2] = right_load
+                out[b, j, 3] = load
 
     return gear_outputs
 
@@ -290,14 +336,21 @@ def _switches_dual(structure_switch: Any, structure_count: int, tire_switch: Any
         structure_switch(x, p[HEADER:tire_start], g, 0)
         tire_switch(x, right, pt, g, structure_count)
         tire_switch(x, left, pt, g, structure_count + tire_count)
+        barrier = p[tire_start + tire_size + COROTATION_SIZE:]
+        load, _ = barrier_contact(barrier, p[0] * t, p[0])
+        g[structure_count + 2 * tire_count] = load if barrier[0] > 0.5 else 1.0  # lift-off
 
     return rhs_cfunc(gear_switches)
 
 
-def dual_parameters(dual: Any) -> FloatArray:
-    """The corotation element's kernel parameters, ``(*batch, 6)``."""
-    return vector([dual.wheel_polar_inertia, dual.wheel_separation, dual.axle_stiffness,
-                   dual.slip_stiffness, dual.rolling_radius, dual.loaded_radius])
+def dual_parameters(dual: Any, barrier: FloatArray | None = None) -> FloatArray:
+    """The corotation element's kernel parameters and the barrier block, ``(*batch, 13)``."""
+    corotation_block = vector([dual.wheel_polar_inertia, dual.wheel_separation,
+                               dual.axle_stiffness, dual.slip_stiffness, dual.rolling_radius,
+                               dual.loaded_radius])
+    block = np.zeros(BARRIER_SIZE) if barrier is None else np.asarray(barrier, dtype=float)
+    return np.concatenate([corotation_block, np.broadcast_to(
+        block, (*corotation_block.shape[:-1], BARRIER_SIZE))], axis=-1)
 
 
 def dual_right_hand_side(structure: Structure, tire: Tire) -> Any:
@@ -319,18 +372,20 @@ def dual_switching_functions(structure: Structure, tire: Tire) -> tuple[Any, int
     return (_switches_dual(structure_switch, structure_count, tire_switch, tire_count,
                            len(structure.coordinate_names), size, tire_size,
                            len(tire.state_names)),
-            structure_count + 2 * tire_count)
+            structure_count + 2 * tire_count + 1)
 
 
 def dual_tire_outputs(structure: Structure, tire: Tire, states: FloatArray,
-                      params: FloatArray) -> FloatArray:
-    """Summed side force [N] and moment [N m] (both tires and ``M_w``), ``(B, T, 2)``."""
+                      params: FloatArray, times: FloatArray) -> FloatArray:
+    """Summed side force [N] and moment [N m] (both tires, ``M_w``, the barrier's push),
+    and the right and left vertical loads [N] (NaN without a barrier), ``(B, T, 4)``."""
     kinematics, _ = type(structure).kernels  # type: ignore[attr-defined]
     size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
     tire_size = np.shape(tire.kernel_parameters())[-1]  # type: ignore[attr-defined]
     function = _outputs_dual(kinematics, type(tire).kernel,  # type: ignore[attr-defined]
                              len(structure.coordinate_names), size, tire_size,
                              len(tire.state_names))
-    out = np.empty((*states.shape[:2], 2))
-    function(np.ascontiguousarray(states), np.ascontiguousarray(params), out)
+    out = np.empty((*states.shape[:2], 4))
+    function(np.ascontiguousarray(states), np.ascontiguousarray(params),
+             np.ascontiguousarray(times, dtype=float), out)
     return out

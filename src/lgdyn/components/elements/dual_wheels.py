@@ -103,6 +103,16 @@ class DualWheels(Component):
                                       symbol="R_r")
     loaded_radius: Value = parameter("m", "tire loaded radius", bound=Bound.POSITIVE,
                                      symbol="R_g")
+    vertical_stiffness: Value | None = parameter(
+        "N/m", "vertical spring rate of one tire (for a runway barrier)", bound=Bound.POSITIVE,
+        symbol="k_z", optional=True,
+    )
+    vertical_damping: Value = parameter("N*s/m", "vertical damping of one tire", symbol="c_z",
+                                        default=0.0)
+    static_load: Value | None = parameter(
+        "N", "static vertical load on one tire (for a runway barrier)", bound=Bound.POSITIVE,
+        symbol="F_z0", optional=True,
+    )
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`dual_wheel_ports`."""

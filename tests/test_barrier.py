@@ -1,0 +1,77 @@
+"""Seed 001's cosine barrier (eq 11) under the left tire of a dual-wheel gear."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lgdyn.cli.main import main
+from lgdyn.core.errors import ParameterError
+from lgdyn.io import load_config
+from lgdyn.simulation import Barrier, simulate
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "dual_wheel_barrier.toml"
+K_Z, C_Z, F_Z0 = 1.2e6, 2000.0, 3.0e4
+
+
+def model():  # type: ignore[no-untyped-def]
+    return load_config(EXAMPLE).model
+
+
+def test_left_vertical_force_follows_the_barrier_in_closed_form() -> None:
+    speed, k = 20.0, 0.4
+    run = simulate(model(), speed, 0.5, {}, barrier=Barrier(height_coefficient=k, start=1.0),
+                   samples=2001)
+    assert run.status[()] == "ok" and run.vertical_forces is not None
+    x = (speed * run.times - 1.0) * np.sqrt(0.5)
+    inside = (x >= 0) & (x <= 2 * np.pi * 0.15)
+    a = 0.025 * k
+    h = np.where(inside, a * (1 - np.cos(x / 0.15)), 0.0)
+    rate = np.where(inside, a * np.sin(x / 0.15) / 0.15 * np.sqrt(0.5), 0.0) * speed
+    np.testing.assert_allclose(run.vertical_forces[:, 1], F_Z0 + K_Z * h + C_Z * rate,
+                               rtol=1e-12)
+    assert np.all(run.vertical_forces[:, 0] == F_Z0)  # the right tire never meets it
+    summary = run.to_dict()
+    assert summary["lift_off"] is False
+    assert summary["vertical_force"]["tire_left.vertical_force"]["max"] == pytest.approx(
+        float(np.max(F_Z0 + K_Z * h + C_Z * rate)), rel=1e-9)
+
+
+def test_barrier_excites_the_yaw_in_proportion_at_small_heights() -> None:
+    # First order in k: the push F_z dh/dy and the drag moment; their second-order part,
+    # k_z h / F_z0, is 2 % of them at k = 0.01 (the tolerance).
+    peaks = []
+    for k in (0.005, 0.01):
+        run = simulate(model(), 20.0, 0.4, {}, barrier=Barrier(height_coefficient=k),
+                       samples=2001)
+        peaks.append(np.abs(run.signal("gear.yaw")).max())
+    assert peaks[0] > 1e-6 and peaks[1] / peaks[0] == pytest.approx(2.0, rel=0.01)
+
+
+def test_lift_off_is_located_and_reported() -> None:
+    wet = model().with_values({"dual_wheels.vertical_damping": 8000.0})
+    run = simulate(wet, 60.0, 0.3, {}, barrier=Barrier(height_coefficient=2.0), samples=4001)
+    assert run.status[()] == "ok" and run.events[()] >= 2  # off and back on
+    summary = run.to_dict()
+    assert summary["lift_off"] is True
+    assert summary["vertical_force"]["tire_left.vertical_force"]["min"] == 0.0
+
+
+def test_barrier_needs_a_dual_wheel_gear_with_vertical_data(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    single = dataclasses.replace(model(), dual=None)
+    with pytest.raises(ParameterError, match="barrier"):
+        simulate(single, 20.0, 0.2, {}, barrier=Barrier(height_coefficient=0.4))
+    bare = model().with_values({"dual_wheels.vertical_stiffness": None})
+    with pytest.raises(ParameterError, match=r"vertical_stiffness"):
+        simulate(bare, 20.0, 0.2, {}, barrier=Barrier(height_coefficient=0.4))
+    with pytest.raises(ParameterError, match=r"barrier\.height_coefficient"):
+        Barrier(height_coefficient=-1.0)
+    assert main(["simulate", str(EXAMPLE), "--t-end", "0.3", "--speed", "20",
+                 "--barrier", "0.4", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["vertical_force"]["tire_left.vertical_force"]["max"] > F_Z0
