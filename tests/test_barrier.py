@@ -19,7 +19,8 @@ K_Z, C_Z, F_Z0 = 1.2e6, 2000.0, 3.0e4
 
 
 def model():  # type: ignore[no-untyped-def]
-    return load_config(EXAMPLE).model
+    """The example with a rigid strut (no axle heave)."""
+    return load_config(EXAMPLE).model.with_values({"dual_wheels.unsprung_mass": None})
 
 
 def test_left_vertical_force_follows_the_barrier_in_closed_form() -> None:
@@ -75,3 +76,37 @@ def test_barrier_needs_a_dual_wheel_gear_with_vertical_data(
                  "--barrier", "0.4", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["vertical_force"]["tire_left.vertical_force"]["max"] > F_Z0
+
+
+def test_axle_heave_rides_the_barrier_like_its_own_ode() -> None:
+    # m_u z'' = -k_s z - c_s z' + (F_zL - F_z0) + (F_zR - F_z0), integrated by solve_ivp.
+    from scipy.integrate import solve_ivp
+
+    heaving = load_config(EXAMPLE).model
+    dual = heaving.dual
+    m_u, k_s, c_s = (float(dual.unsprung_mass), float(dual.strut_stiffness),
+                     float(dual.strut_damping))
+    speed, k = 20.0, 0.4
+    run = simulate(heaving, speed, 0.4, {}, barrier=Barrier(height_coefficient=k, start=1.0),
+                   samples=2001, rtol=1e-10, atol=1e-13)
+    a, lam = 0.025 * k, 0.15
+
+    def road(t: float) -> tuple[float, float]:
+        x = (speed * t - 1.0) * np.sqrt(0.5)
+        if 0.0 <= x <= 2 * np.pi * lam:
+            return a * (1 - np.cos(x / lam)), a * np.sin(x / lam) / lam * np.sqrt(0.5) * speed
+        return 0.0, 0.0
+
+    def axle(t: float, y: np.ndarray) -> list[float]:
+        h, h_rate = road(t)
+        left = K_Z * (h - y[0]) + C_Z * (h_rate - y[1])
+        right = -K_Z * y[0] - C_Z * y[1]
+        return [y[1], (-k_s * y[0] - c_s * y[1] + left + right) / m_u]
+
+    ref = solve_ivp(axle, (0.0, 0.4), [0.0, 0.0], t_eval=run.times, rtol=1e-11, atol=1e-14,
+                    max_step=1e-3)
+    z = run.signal("dual_wheels.heave")
+    assert np.abs(z - ref.y[0]).max() < 1e-6 * np.abs(ref.y[0]).max()
+    assert np.abs(z).max() > 1e-4  # the axle moves: a real heave, not a rigid strut
+    right = run.vertical_forces[:, 0]
+    np.testing.assert_allclose(right, F_Z0 - K_Z * ref.y[0] - C_Z * ref.y[1], rtol=1e-5)

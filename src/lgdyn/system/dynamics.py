@@ -194,27 +194,48 @@ COROTATION_SIZE = 6
 #: Parameters of a barrier (seed 001 eq 11; :mod:`lgdyn.simulation.barrier`): active,
 #: amplitude a [m], lambda [m], start s_b [m], k_z [N/m], c_z [N s/m], F_z0 [N].
 BARRIER_SIZE = 7
-#: Corotation, then barrier, after the tire's parameters.
-DUAL_SIZE = COROTATION_SIZE + BARRIER_SIZE
+#: The axle's heave (:class:`~lgdyn.components.elements.DualWheels`): active, m_u, k_s, c_s.
+HEAVE_SIZE = 4
+#: Corotation, barrier, heave, after the tire's parameters.
+DUAL_SIZE = COROTATION_SIZE + BARRIER_SIZE + HEAVE_SIZE
 SQRT_HALF = math.sqrt(0.5)
 
 
 @numba.njit(cache=True)
-def barrier_contact(pb: FloatArray, distance: float,
-                    speed: float) -> tuple[float, float]:  # pragma: no cover
-    """``(F_z, dh/ds)`` of the left tire on the barrier: unclipped load [N], path slope.
+def barrier_profile(pb: FloatArray, distance: float) -> tuple[float, float]:  # pragma: no cover
+    """``(h, dh/ds)`` under the left tire [m, -]; ``(0, 0)`` without a barrier.
 
-    See :mod:`lgdyn.simulation.barrier`; ``(0, 0)`` without a barrier.
+    See :mod:`lgdyn.simulation.barrier`.
     """
     if pb[0] < 0.5:
         return 0.0, 0.0
-    amplitude, width, start, k_z, c_z, load0 = pb[1], pb[2], pb[3], pb[4], pb[5], pb[6]
+    amplitude, width, start = pb[1], pb[2], pb[3]
     x = (distance - start) * SQRT_HALF
-    height, slope = 0.0, 0.0
     if 0.0 <= x <= 2.0 * math.pi * width:
-        height = amplitude * (1.0 - math.cos(x / width))
-        slope = amplitude * math.sin(x / width) / width * SQRT_HALF
-    return load0 + k_z * height + c_z * speed * slope, slope
+        return (amplitude * (1.0 - math.cos(x / width)),
+                amplitude * math.sin(x / width) / width * SQRT_HALF)
+    return 0.0, 0.0
+
+
+@numba.njit(cache=True)
+def vertical_loads(x: FloatArray, offset: int, pd: FloatArray, distance: float,
+                   speed: float) -> tuple[float, float, float, float]:  # pragma: no cover
+    """Unclipped ``(F_z right, F_z left)`` [N], the path slope under the left tire and
+    whether vertical loads are modelled at all (1.0) in this run.
+
+    ``F_z = F_z0 + k_z (h - z) + c_z (dh/dt - z')`` with the axle's heave ``z`` (0
+    without ``unsprung_mass``) and the barrier's ``h`` under the left tire only.
+    """
+    barrier = pd[COROTATION_SIZE:COROTATION_SIZE + BARRIER_SIZE]
+    heave = pd[COROTATION_SIZE + BARRIER_SIZE:]
+    if barrier[0] < 0.5 and heave[0] < 0.5:
+        return 0.0, 0.0, 0.0, 0.0
+    k_z, c_z, load0 = barrier[4], barrier[5], barrier[6]
+    z, rate = (x[offset], x[offset + 1]) if heave[0] > 0.5 else (0.0, 0.0)
+    height, slope = barrier_profile(barrier, distance)
+    right = load0 - k_z * z - c_z * rate
+    left = load0 + k_z * (height - z) + c_z * (speed * slope - rate)
+    return right, left, slope, 1.0
 
 
 @numba.njit(cache=True)
@@ -261,14 +282,22 @@ def _compose_dual(kinematics: Any, dynamics: Any, tire_kernel: Any, n: int,
                                         psi, rate, speed, large, dx)
         moment_w = corotation(x, dual, pd, speed, rate, dx)
         push, yaw = 0.0, 0.0
-        if pd[COROTATION_SIZE] > 0.5:  # the barrier under the left tire
-            load, slope = barrier_contact(pd[COROTATION_SIZE:], speed * t, speed)
-            load = max(load, 0.0)
-            share = load / pd[COROTATION_SIZE + 6]
-            force_l *= share
-            moment_l *= share
-            push = load * slope  # -F_z dh/dy, with dh/dy = -dh/ds
-            yaw = 0.5 * pd[1] * load * slope  # the drag -F_z dh/ds at y = l_s/2
+        load_r, load_l, slope, vertical = vertical_loads(x, dual + 2, pd, speed * t, speed)
+        if vertical > 0.5:  # tire loads: the barrier, the axle's heave
+            load_r, load_l = max(load_r, 0.0), max(load_l, 0.0)
+            load0 = pd[COROTATION_SIZE + 6]
+            force_r *= load_r / load0
+            moment_r *= load_r / load0
+            force_l *= load_l / load0
+            moment_l *= load_l / load0
+            push = load_l * slope  # -F_z dh/dy, with dh/dy = -dh/ds
+            yaw = 0.5 * pd[1] * load_l * slope  # the drag -F_z dh/ds at y = l_s/2
+            heave = pd[COROTATION_SIZE + BARRIER_SIZE:]
+            if heave[0] > 0.5:
+                z, z_rate = x[dual + 2], x[dual + 3]
+                dx[dual + 2] = z_rate
+                dx[dual + 3] = (-heave[2] * z - heave[3] * z_rate + load_r + load_l
+                                - 2.0 * load0) / heave[1]
         dynamics(t, x, ps, force_r + force_l + push,
                  moment_r + moment_l + moment_w + yaw, external, large, dx)
 
@@ -303,15 +332,16 @@ def _outputs_dual(kinematics: Any, tire_kernel: Any, n: int, structure_size: int
                                        psi, rate, p[0], large, scratch)
                 f_l, m_l = tire_kernel(x, left, pt, y_c, dy_c - half * sin, dx_c - half * cos,
                                        psi, rate, p[0], large, scratch)
-                push, yaw, load = 0.0, 0.0, np.nan
-                right_load = np.nan
-                if pd[COROTATION_SIZE] > 0.5:
-                    raw, slope = barrier_contact(pd[COROTATION_SIZE:], p[0] * times[j], p[0])
-                    load = max(raw, 0.0)
-                    right_load = pd[COROTATION_SIZE + 6]
-                    share = load / right_load
-                    f_l *= share
-                    m_l *= share
+                push, yaw, load, right_load = 0.0, 0.0, np.nan, np.nan
+                raw_r, raw_l, slope, vertical = vertical_loads(x, dual + 2, pd, p[0] * times[j],
+                                                               p[0])
+                if vertical > 0.5:
+                    load, right_load = max(raw_l, 0.0), max(raw_r, 0.0)
+                    load0 = pd[COROTATION_SIZE + 6]
+                    f_r *= right_load / load0
+                    m_r *= right_load / load0
+                    f_l *= load / load0
+                    m_l *= load / load0
                     push = load * slope
                     yaw = 0.5 * pd[1] * load * slope
                 out[b, j, 0] = f_r + f_l + push
@@ -336,21 +366,32 @@ def _switches_dual(structure_switch: Any, structure_count: int, tire_switch: Any
         structure_switch(x, p[HEADER:tire_start], g, 0)
         tire_switch(x, right, pt, g, structure_count)
         tire_switch(x, left, pt, g, structure_count + tire_count)
-        barrier = p[tire_start + tire_size + COROTATION_SIZE:]
-        load, _ = barrier_contact(barrier, p[0] * t, p[0])
-        g[structure_count + 2 * tire_count] = load if barrier[0] > 0.5 else 1.0  # lift-off
+        pd = p[tire_start + tire_size:]
+        right_load, left_load, _, vertical = vertical_loads(x, 2 * n + 2 * tire_states + 2, pd,
+                                                            p[0] * t, p[0])
+        g[structure_count + 2 * tire_count] = right_load if vertical > 0.5 else 1.0  # lift-off
+        g[structure_count + 2 * tire_count + 1] = left_load if vertical > 0.5 else 1.0
 
     return rhs_cfunc(gear_switches)
 
 
 def dual_parameters(dual: Any, barrier: FloatArray | None = None) -> FloatArray:
-    """The corotation element's kernel parameters and the barrier block, ``(*batch, 13)``."""
+    """The corotation element's kernel parameters, the barrier and the heave blocks,
+    ``(*batch, DUAL_SIZE)``."""
     corotation_block = vector([dual.wheel_polar_inertia, dual.wheel_separation,
                                dual.axle_stiffness, dual.slip_stiffness, dual.rolling_radius,
                                dual.loaded_radius])
-    block = np.zeros(BARRIER_SIZE) if barrier is None else np.asarray(barrier, dtype=float)
+    block = np.zeros(BARRIER_SIZE) if barrier is None else np.array(barrier, dtype=float)
+    if dual.vertical_stiffness is not None and dual.static_load is not None:
+        block[4:7] = [float(dual.vertical_stiffness), float(dual.vertical_damping),
+                      float(dual.static_load)]
+    heave = np.zeros(HEAVE_SIZE)
+    if dual.unsprung_mass is not None:
+        heave[:] = [1.0, float(dual.unsprung_mass), float(dual.strut_stiffness),
+                    float(dual.strut_damping)]
+    tail = np.concatenate([block, heave])
     return np.concatenate([corotation_block, np.broadcast_to(
-        block, (*corotation_block.shape[:-1], BARRIER_SIZE))], axis=-1)
+        tail, (*corotation_block.shape[:-1], tail.size))], axis=-1)
 
 
 def dual_right_hand_side(structure: Structure, tire: Tire) -> Any:
@@ -372,7 +413,7 @@ def dual_switching_functions(structure: Structure, tire: Tire) -> tuple[Any, int
     return (_switches_dual(structure_switch, structure_count, tire_switch, tire_count,
                            len(structure.coordinate_names), size, tire_size,
                            len(tire.state_names)),
-            structure_count + 2 * tire_count + 1)
+            structure_count + 2 * tire_count + 2)
 
 
 def dual_tire_outputs(structure: Structure, tire: Tire, states: FloatArray,

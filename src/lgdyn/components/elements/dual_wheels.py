@@ -35,6 +35,7 @@ from lgdyn.components.base import Component, TirePorts
 from lgdyn.components.parameters import Bound, parameter
 from lgdyn.components.tires._ports import empty
 from lgdyn.core.batch import batch_shape, dtype_of
+from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import Value
 
 
@@ -82,8 +83,6 @@ class DualWheels(Component):
     """Two wheels on one axle, with the corotation moment of seed 000 eq 28."""
 
     type_name = "dual_wheels"
-    state_names = ("spin_difference", "twist")
-    state_units = ("rad/s", "rad")
 
     wheel_polar_inertia: Value = parameter(
         "kg*m**2", "polar moment of inertia of one wheel and tire", bound=Bound.POSITIVE,
@@ -113,9 +112,60 @@ class DualWheels(Component):
         "N", "static vertical load on one tire (for a runway barrier)", bound=Bound.POSITIVE,
         symbol="F_z0", optional=True,
     )
+    unsprung_mass: Value | None = parameter(
+        "kg", "mass of axle, wheels and sliding tube: gives the axle a heave coordinate",
+        bound=Bound.POSITIVE, symbol="m_u", optional=True,
+    )
+    strut_stiffness: Value = parameter("N/m", "strut spring about the static stroke",
+                                       symbol="k_s", default=0.0)
+    strut_damping: Value = parameter("N*s/m", "strut damping about the static stroke",
+                                     symbol="c_s", default=0.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.unsprung_mass is not None:
+            for name in ("vertical_stiffness", "static_load"):
+                if getattr(self, name) is None:
+                    raise ParameterError(name, "the axle's heave needs the tires' "
+                                               "vertical_stiffness and static_load")
+
+    @property
+    def heave(self) -> bool:
+        """Whether the axle has a heave coordinate (``unsprung_mass`` given)."""
+        return self.unsprung_mass is not None
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """Spin difference and axle twist; with ``unsprung_mass``, the axle's heave."""
+        return ("spin_difference", "twist", *(("heave", "heave_rate") if self.heave else ()))
+
+    @property
+    def state_units(self) -> tuple[str, ...]:
+        """SI units of :attr:`state_names`."""
+        return ("rad/s", "rad", *(("m", "m/s") if self.heave else ()))
 
     def ports(self, speed: Value) -> TirePorts:
-        """Port model; see :func:`dual_wheel_ports`."""
-        return dual_wheel_ports(speed, self.wheel_polar_inertia, self.wheel_separation,
-                                self.axle_stiffness, self.slip_stiffness, self.rolling_radius,
-                                self.loaded_radius)
+        """Port model; see :func:`dual_wheel_ports`.
+
+        The axle's heave, ``m_u z'' = -(k_s + 2 k_z) z - (c_s + 2 c_z) z'`` about
+        the static stroke, does not couple to the lateral motion to first order
+        (the side forces' load dependence multiplies a zero slip angle).
+        """
+        ports = dual_wheel_ports(speed, self.wheel_polar_inertia, self.wheel_separation,
+                                 self.axle_stiffness, self.slip_stiffness, self.rolling_radius,
+                                 self.loaded_radius)
+        if not self.heave:
+            return ports
+        shape = ports.a.shape[:-2]
+        kind = ports.a.dtype
+        a = np.zeros((*shape, 4, 4), dtype=kind)
+        a[..., :2, :2] = ports.a
+        a[..., 2, 3] = 1.0
+        mass = np.asarray(self.unsprung_mass)
+        a[..., 3, 2] = -(np.asarray(self.strut_stiffness)
+                         + 2.0 * np.asarray(self.vertical_stiffness)) / mass
+        a[..., 3, 3] = -(np.asarray(self.strut_damping)
+                         + 2.0 * np.asarray(self.vertical_damping)) / mass
+        b = np.concatenate([ports.b, np.zeros((*shape, 2, 4), dtype=kind)], axis=-2)
+        c = np.concatenate([ports.c, np.zeros((*shape, 2, 2), dtype=kind)], axis=-1)
+        return TirePorts(a=a, b=b, c=c, d=ports.d, g=ports.g, e=ports.e)
