@@ -57,3 +57,21 @@ def test_cli_force_amplitude(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     data = json.loads(capsys.readouterr().out)
     assert all(v > 0 for v in data["side_force_amplitude"][0][0])
     assert png.stat().st_size > 10_000
+
+
+def test_barrier_excitation_gives_vertical_force_extremes() -> None:
+    # Seed 001, 4.2.2.2: over the barrier the largest vertical force grows and the
+    # smallest falls with speed, and they hardly depend on the stable torsion
+    # amplitude (here not at all: the heave is decoupled from the lateral motion).
+    from lgdyn.simulation import Barrier
+
+    dual = load_config(EXAMPLE.parent / "dual_wheel_barrier.toml").model.with_values(
+        {"gear.torsional_damping": 0.0})
+    result = force_amplitude_study(dual, "gear.squared_damping", np.array([25.0, 30.0]),
+                                   np.deg2rad([0.15, 0.2]), barrier=Barrier(height_coefficient=2.0))
+    top, bottom = result.vertical_force_max, result.vertical_force_min
+    assert top is not None and bottom is not None
+    assert np.all(np.isfinite(top)) and np.all(top[..., 1] > top[..., 0])
+    assert np.all(bottom[..., 1] < bottom[..., 0])
+    np.testing.assert_allclose(top[:, 0], top[:, 1], rtol=1e-9)
+    assert "vertical_force_max" in result.to_xarray()

@@ -25,7 +25,7 @@ from lgdyn.analysis.decay import (
 )
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
-from lgdyn.simulation import TimeHistory, simulate
+from lgdyn.simulation import Barrier, TimeHistory, simulate
 from lgdyn.system import GearModel
 
 
@@ -116,7 +116,8 @@ class ForceAmplitudeStudy:
     ``coefficient`` is the damper value that gives each quasi-stable torsion
     amplitude, ``torsion_amplitude`` the one it gives (a check on the
     bisection), ``side_force_amplitude`` seed 001's stable amplitude of the
-    side force [N], and ``side_force_peak`` the largest ``|F_y|`` of the run.
+    side force [N], and ``side_force_peak`` the largest ``|F_y|`` of the run;
+    with a barrier, ``vertical_force_max`` and ``_min`` of the left tire [N].
     NaN where no coefficient gives the amplitude: where the gear without the
     damper already settles below it, or none up to the search limit reaches it.
     """
@@ -131,6 +132,8 @@ class ForceAmplitudeStudy:
     torsion_amplitude: FloatArray = field(repr=False)
     side_force_amplitude: FloatArray = field(repr=False)
     side_force_peak: FloatArray = field(repr=False)
+    vertical_force_max: FloatArray | None = field(default=None, repr=False)
+    vertical_force_min: FloatArray | None = field(default=None, repr=False)
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``clearance_angle``, ``stable_amplitude`` and ``speed``."""
@@ -140,7 +143,10 @@ class ForceAmplitudeStudy:
                                                       "long_name": self.parameter}),
              "torsion_amplitude": (dims, self.torsion_amplitude, {"units": "rad"}),
              "side_force_amplitude": (dims, self.side_force_amplitude, {"units": "N"}),
-             "side_force_peak": (dims, self.side_force_peak, {"units": "N"})},
+             "side_force_peak": (dims, self.side_force_peak, {"units": "N"}),
+             **({} if self.vertical_force_max is None or self.vertical_force_min is None else {
+                 "vertical_force_max": (dims, self.vertical_force_max, {"units": "N"}),
+                 "vertical_force_min": (dims, self.vertical_force_min, {"units": "N"})})},
             coords={"clearance_angle": ("clearance_angle", self.clearances, {"units": "rad"}),
                     "stable_amplitude": ("stable_amplitude", self.stable_amplitudes,
                                          {"units": "rad"}),
@@ -166,7 +172,10 @@ class ForceAmplitudeStudy:
                 "coefficient": clean(self.coefficient),
                 "torsion_amplitude": clean(self.torsion_amplitude),
                 "side_force_amplitude": clean(self.side_force_amplitude),
-                "side_force_peak": clean(self.side_force_peak)}
+                "side_force_peak": clean(self.side_force_peak),
+                **({} if self.vertical_force_max is None or self.vertical_force_min is None
+                   else {"vertical_force_max": clean(self.vertical_force_max),
+                         "vertical_force_min": clean(self.vertical_force_min)})}
 
 
 def stable_amplitude(history: TimeHistory, signal: str) -> FloatArray:
@@ -193,6 +202,7 @@ def force_amplitude_study(
     clearances: Sequence[float] = (0.0,),
     initial_amplitude: float = float(np.deg2rad(3.0)),
     state: str = "gear.yaw",
+    barrier: Barrier | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> ForceAmplitudeStudy:
     """Seed 001 Figs 17-18: side-force amplitude at given quasi-stable torsion amplitudes.
@@ -201,12 +211,15 @@ def force_amplitude_study(
     bisection of the decay criterion (:func:`lgdyn.analysis.decay.bisect_critical`,
     batched over the speeds) finds the damper value whose stable amplitude,
     after a release from ``initial_amplitude``, is ``A``; one batched run at
-    those values then gives the side force's stable amplitude.
+    those values then gives the side force's stable amplitude.  With a
+    ``barrier`` (a dual-wheel gear) the excitation is seed 001's: the left
+    tire crosses it from rest, and the study also gives the largest and
+    smallest vertical force on that tire (Figs 19-21).
     """
     targets = np.asarray(stable_amplitudes, dtype=float)
     gaps = np.asarray(clearances, dtype=float)
     if targets.ndim != 1 or targets.size == 0 or not np.all(
-            (targets > 0) & (targets < initial_amplitude)):
+            (targets > 0) & ((targets < initial_amplitude) | (barrier is not None))):
         raise ParameterError("stable_amplitudes", "give amplitudes > 0 and below the initial "
                                                   "amplitude")
     if gaps.ndim != 1 or gaps.size == 0 or not np.all(gaps >= 0):
@@ -215,7 +228,8 @@ def force_amplitude_study(
         raise ParameterError("clearances", f"gear type {model.gear.type_name!r} has no clearance")
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     shape = (gaps.size, targets.size, speeds.size)
-    coefficient, torsion, force, peak = (np.full(shape, np.nan) for _ in range(4))
+    coefficient, torsion, force, peak, vertical_max, vertical_min = (
+        np.full(shape, np.nan) for _ in range(6))
     total, done = gaps.size * targets.size, 0
     for j, clearance in enumerate(gaps):
         local = model
@@ -226,8 +240,9 @@ def force_amplitude_study(
 
         def run(values: FloatArray, local: GearModel = local, duration: float = duration,
                 samples: int = samples) -> TimeHistory:
+            start = {} if barrier is not None else {state: initial_amplitude}
             return simulate(local.with_values({parameter: values}), speeds, duration,
-                            {state: initial_amplitude}, samples=samples)
+                            start, samples=samples, barrier=barrier)
 
         for i, target in enumerate(targets):
             def ratio(values: FloatArray, target: float = float(target)) -> FloatArray:
@@ -241,11 +256,18 @@ def force_amplitude_study(
             coefficient[j, i] = values
             if found.any():
                 history = run(np.where(found, values, 0.0))
-                torsion[j, i] = np.where(found, stable_amplitude(history, state), np.nan)
+                achieved = stable_amplitude(history, state)
+                found &= np.isfinite(achieved)  # the final run must show the amplitude too
+                coefficient[j, i] = np.where(found, values, np.nan)
+                torsion[j, i] = np.where(found, achieved, np.nan)
                 force[j, i] = np.where(found, stable_amplitude(history, "tire.side_force"),
                                        np.nan)
                 peak[j, i] = np.where(found, np.nanmax(np.abs(history.signal(
                     "tire.side_force")), axis=-1), np.nan)
+                if history.vertical_forces is not None:
+                    left = history.signal("tire_left.vertical_force")
+                    vertical_max[j, i] = np.where(found, np.nanmax(left, axis=-1), np.nan)
+                    vertical_min[j, i] = np.where(found, np.nanmin(left, axis=-1), np.nan)
             done += 1
             if progress is not None:
                 progress(done, total)
@@ -253,4 +275,6 @@ def force_amplitude_study(
                                initial_amplitude=float(initial_amplitude),
                                stable_amplitudes=targets, clearances=gaps, speeds=speeds,
                                coefficient=coefficient, torsion_amplitude=torsion,
-                               side_force_amplitude=force, side_force_peak=peak)
+                               side_force_amplitude=force, side_force_peak=peak,
+                               vertical_force_max=vertical_max if barrier else None,
+                               vertical_force_min=vertical_min if barrier else None)

@@ -49,6 +49,7 @@ from lgdyn.plotting import (
     critical_speeds_plot,
     delay_study_plot,
     force_amplitude_plot,
+    vertical_force_plot,
     root_locus_plot,
     save_figure,
     stability_map_plot,
@@ -281,13 +282,20 @@ def _cmd_force_amplitude(args: argparse.Namespace) -> None:
     clearances = _angles(args.clearances, "--clearances") if args.clearances else [0.0]
     initial = _angles(args.initial, "--initial")[0]
     with progress_bar("force amplitudes", not args.json) as progress:
+        barrier = None if args.barrier is None else Barrier(
+            height_coefficient=parse_option(args.barrier, "1", "--barrier"))
         result = force_amplitude_study(config.model, args.param, np.linspace(start, stop, count),
                                        amplitudes, clearances=clearances,
-                                       initial_amplitude=initial, progress=progress)
+                                       initial_amplitude=initial, barrier=barrier,
+                                       progress=progress)
     if args.out:
         save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
     if args.png:
         save_figure(force_amplitude_plot(result), args.png)
+    if args.vertical_png:
+        if result.vertical_force_max is None:
+            raise ParameterError("--vertical-png", "vertical forces need --barrier")
+        save_figure(vertical_force_plot(result), args.vertical_png)
     lines = [f"stable side-force amplitude [N] (rows: clearance, stable torsion amplitude; "
              f"columns: {', '.join(f'{v:g}' for v in result.speeds)} m/s)"]
     for j, clearance in enumerate(result.clearances):
@@ -569,6 +577,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help="quasi-stable torsion amplitudes, e.g. '0.43 deg,0.8 deg'")
     force.add_argument("--clearances", help="e.g. '0,0.4 deg' (default none)")
     force.add_argument("--initial", default="3 deg", help="initial yaw (default 3 deg)")
+    force.add_argument("--barrier", metavar="K", help="excite by seed 001's barrier instead "
+                       "(dual-wheel gears; height coefficient k)")
+    force.add_argument("--vertical-png", help="PNG figure of the vertical-force extremes")
     force.add_argument("--out", help="NetCDF file")
     force.add_argument("--png", help="PNG figure")
     force.set_defaults(run=_cmd_force_amplitude)

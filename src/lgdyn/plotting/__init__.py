@@ -13,6 +13,7 @@ from lgdyn.plotting.figures import (
     theory_comparison_plot,
     theory_maps_plot,
     time_history_plot,
+    vertical_force_plot,
     yaw_response_plot,
 )
 
@@ -29,5 +30,6 @@ __all__ = [
     "theory_comparison_plot",
     "theory_maps_plot",
     "time_history_plot",
+    "vertical_force_plot",
     "yaw_response_plot",
 ]

@@ -340,3 +340,26 @@ def force_amplitude_plot(result: ForceAmplitudeStudy, ax: Axes | None = None) ->
     ax.legend(loc="best", fontsize="small")
     _knots(ax, "x")
     return ax
+
+
+def vertical_force_plot(result: ForceAmplitudeStudy, ax: Axes | None = None) -> Axes:
+    """Seed 001 Figs 19-21: largest and smallest vertical force on the barrier's tire."""
+    ax = _axes(ax)
+    if result.vertical_force_max is None or result.vertical_force_min is None:
+        raise ValueError("this study ran without a barrier: no vertical forces")
+    for j, clearance in enumerate(result.clearances):
+        for i, amplitude in enumerate(result.stable_amplitudes):
+            label = f"stable torsion {np.degrees(amplitude):.3g} deg"
+            if result.clearances.size > 1 or clearance > 0:
+                label += f", clearance {np.degrees(clearance):.3g} deg"
+            line = ax.plot(result.speeds, result.vertical_force_max[j, i] / 1e3, marker="^",
+                           ms=3, label=f"max, {label}")[0]
+            ax.plot(result.speeds, result.vertical_force_min[j, i] / 1e3, marker="v", ms=3,
+                    color=line.get_color(), ls="--", label=f"min, {label}")
+    ax.set_xlabel("speed [m/s]")
+    ax.set_ylabel("vertical force on the left tire [kN]")
+    ax.set_title("vertical tire force over the barrier (seed 001 Figs 19-21)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="x-small")
+    _knots(ax, "x")
+    return ax
