@@ -49,13 +49,13 @@ from lgdyn.plotting import (
     critical_speeds_plot,
     delay_study_plot,
     force_amplitude_plot,
-    vertical_force_plot,
     root_locus_plot,
     save_figure,
     stability_map_plot,
     theory_comparison_plot,
     theory_maps_plot,
     time_history_plot,
+    vertical_force_plot,
     yaw_response_plot,
 )
 from lgdyn.simulation import Barrier, simulate
