@@ -3,7 +3,8 @@
 Run with ``python benchmarks/bench_string.py``.  The model is
 ``examples/string_exact.toml`` at 60 m/s.  lgdyn's path is what ``lgdyn eig``
 does: the eigenvalues of the [8/8] Pade realisation, every one refined by
-Newton on the exact characteristic equation to a relative 1e-12.  The
+Newton on the exact characteristic equation to a relative 1e-12, and the
+growing roots counted by the argument principle.  The
 baseline discretises the contact line at 1000 points (first-order upwind
 transport, trapezoidal soil reactions; the tire's ``memory = "grid"``) and
 takes the eigenvalues of the 1003-state system with ``numpy.linalg.eigvals``.

@@ -195,3 +195,19 @@ def test_cli_eig_on_the_string_reports_exact_roots(capsys: pytest.CaptureFixture
 def test_bad_string_parameters_name_the_key(key: str, value: float) -> None:
     with pytest.raises(ParameterError, match=key):
         string(**{key: value})
+
+
+def test_argument_principle_counts_the_growing_roots() -> None:
+    # Against the eigenvalues of a plain state-space gear (Somieski undamped at 50 m/s:
+    # one growing pair), then on the exact string inside and outside its unstable band.
+    from lgdyn.analysis.exact import growing_root_count
+
+    plain = load_config(EXAMPLES / "somieski_nlg.toml").model.with_values(
+        {"gear.torsional_damping": 0.0})
+    roots = spectrum(plain.linearise(50.0))
+    assert growing_root_count(plain, 50.0, 1e5) == int(np.sum(roots.real > 0)) == 2
+    for speed, growing in ((60.0, 0), (100.0, 2)):
+        result = eigen_analysis(model(), speed)
+        assert result.missed_growing_roots == 0
+        assert int(np.sum(result.eigenvalues.real > 0)) == growing
+        assert result.stable == (growing == 0)

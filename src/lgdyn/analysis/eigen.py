@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -9,7 +10,7 @@ import numpy as np
 import numpy.typing as npt
 import xarray as xr
 
-from lgdyn.analysis.exact import refine_roots
+from lgdyn.analysis.exact import growing_root_count, refine_roots
 from lgdyn.analysis.spectrum import eigensystem
 from lgdyn.core import modal
 from lgdyn.core.types import ComplexArray, FloatArray
@@ -73,6 +74,7 @@ class Eigen:
     shapes: ComplexArray
     state_names: tuple[str, ...]
     root_errors: FloatArray | None = None
+    missed_growing_roots: int = 0
 
     @property
     def exact(self) -> bool:
@@ -94,8 +96,13 @@ class Eigen:
 
     @property
     def stable(self) -> bool:
-        """No eigenvalue grows beyond the neutral band of :mod:`lgdyn.core.modal`."""
-        return bool(modal.unstable_count(self.eigenvalues) == 0)
+        """No eigenvalue grows beyond the neutral band of :mod:`lgdyn.core.modal`.
+
+        For exact roots, also none that the argument principle counts but the
+        realisation did not seed (``missed_growing_roots``).
+        """
+        return bool(modal.unstable_count(self.eigenvalues) == 0
+                    and self.missed_growing_roots == 0)
 
     @property
     def max_growth_rate(self) -> float:
@@ -119,7 +126,8 @@ class Eigen:
             "stable": self.stable,
             "exact": self.exact,
             **({} if self.root_errors is None
-               else {"root_errors": [float(e) for e in self.root_errors]}),
+               else {"root_errors": [float(e) for e in self.root_errors],
+                     "missed_growing_roots": self.missed_growing_roots}),
         }
 
     def to_xarray(self) -> xr.Dataset:
@@ -177,8 +185,19 @@ def eigen_analysis(model: GearModel, speed: float) -> Eigen:
     system = model.linearise(float(speed))
     values, vectors = eigensystem(system)
     errors = None
+    missed = 0
     if has_exact_transfer(model, float(speed)):
         refined = refine_roots(model, float(speed), values)
+        # Certify the growing roots: the argument principle on a half-disc ten times
+        # the realisation's spectral radius counts them all, seeded or not.
+        band = float(modal.neutral_band(values))
+        counted = growing_root_count(model, float(speed), 10.0 * float(np.abs(values).max()),
+                                     band)
+        missed = max(0, counted - int(np.sum(refined.roots.real > band)))
+        if missed:
+            warnings.warn(f"{missed} growing root(s) of the exact model at {speed:g} m/s were "
+                          "not seeded by the realisation: raise the tire's pade_order",
+                          stacklevel=2)
         values, vectors, errors = refined.roots, vectors[:, refined.sources], refined.errors
     index = order(values)
     return Eigen(
@@ -187,4 +206,5 @@ def eigen_analysis(model: GearModel, speed: float) -> Eigen:
         shapes=_normalise(vectors[:, index]),
         state_names=system.state_names,
         root_errors=None if errors is None else errors[index],
+        missed_growing_roots=missed,
     )

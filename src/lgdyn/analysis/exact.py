@@ -151,3 +151,53 @@ def exact_spectrum(model: GearModel, speeds: FloatArray) -> ComplexArray:
         out[i, : roots.size] = roots
         out[i, roots.size :] = roots[np.argmin(roots.real)]
     return out
+
+
+#: Largest phase step [rad] between neighbouring contour points after refinement.
+PHASE_STEP = 1.0
+#: Contour points at most.
+CONTOUR_POINTS = 400_000
+
+
+def growing_root_count(model: GearModel, speed: float, radius: float,
+                       shift: float = 0.0) -> int:
+    """Number of roots of ``det K(s)`` with ``Re s > shift`` and ``|s - shift| < radius``.
+
+    The argument principle on the half-disc right of ``Re s = shift``: the
+    winding number of ``det K`` along its boundary, sampled until no two
+    neighbouring points differ in phase by more than 1 rad.  ``K`` has no
+    poles there for a tire whose own realisation is stable (its poles, and
+    the ``s + V/L`` of the leading point, lie left of the axis), so the
+    winding number counts zeros.
+
+    Raises
+    ------
+    ParameterError
+        When the contour passes through a root (the count is undefined) or
+        does not resolve within :data:`CONTOUR_POINTS` points.
+    """
+    theta = np.linspace(-0.5 * np.pi, 0.5 * np.pi, 801)
+    arc = shift + radius * np.exp(1j * theta)
+    line = shift + 1j * radius * np.linspace(1.0, -1.0, 4001)[1:]
+    points = np.concatenate([arc, line])
+
+    def phase(s: ComplexArray) -> FloatArray:
+        sign, _ = np.linalg.slogdet(characteristic_matrix(model, speed, s))
+        if np.any(sign == 0):
+            raise ParameterError("speed", "a root lies on the counting contour; move it")
+        return np.asarray(np.angle(sign))
+
+    values = phase(points)
+    for _ in range(40):
+        steps = np.angle(np.exp(1j * np.diff(values)))
+        coarse = np.abs(steps) > PHASE_STEP
+        if not coarse.any():
+            return round(float(np.sum(steps)) / (2.0 * np.pi))
+        if points.size + int(coarse.sum()) > CONTOUR_POINTS:
+            break
+        where = np.nonzero(coarse)[0]
+        middle = 0.5 * (points[where] + points[where + 1])
+        points = np.insert(points, where + 1, middle)
+        values = np.insert(values, where + 1, phase(middle))
+    raise ParameterError("speed", "the root count did not resolve: a root lies too near "
+                                  "the imaginary axis at this speed")
