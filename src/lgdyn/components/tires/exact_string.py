@@ -60,7 +60,7 @@ from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._inertia import TireInertia
-from lgdyn.components.tires._ports import empty
+from lgdyn.components.tires._ports import empty, leading_point_rows
 from lgdyn.components.tires.schlippe import pade_coefficients, scaled_companion
 from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.errors import ParameterError
@@ -186,17 +186,14 @@ def string_ports(speed: Value, foundation_stiffness: Value, relaxation_length: V
     af, bf, rows = memory
     n = af.shape[0]
     m = 1 + n
-    width = m + 4  # rows over (z, u): z = (v_1, memory), u = (y_c, y_c', psi, psi')
+    # rows over (z, u): z = (v_1, memory), u = (y_c, y_c', psi, psi')
 
     def col(x: Value) -> np.ndarray:
         return np.asarray(x)[..., None]
 
-    eye = np.broadcast_to(np.eye(width, dtype=kind), (*shape, width, width))
+    eye, dlead, trace = leading_point_rows(v, length, h, m, shape, kind)  # trace: Y_1
     lead = eye[..., 0, :]
     yc, psi = eye[..., m + 0, :], eye[..., m + 2, :]
-    dlead = (-col(np.divide(v, length)) * lead + col(v) * psi - eye[..., m + 1, :]
-             - col(h) * eye[..., m + 3, :])
-    trace = yc + col(h) * psi + lead  # Y_1, the filter's input
     memory_states = eye[..., 1:m, :]
     scale = np.divide(v, np.multiply(2.0, h))[..., None, None]  # d/dt = (V/2h) d/dtheta
     dmemory = scale * (af @ memory_states + bf[:, None] * trace[..., None, :])

@@ -26,7 +26,7 @@ from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._inertia import TireInertia
-from lgdyn.components.tires._ports import empty
+from lgdyn.components.tires._ports import empty, leading_point_rows
 from lgdyn.components.tires.conversion import string_stiffnesses
 from lgdyn.components.tires.relaxation import relaxation_ports
 from lgdyn.components.tires.schlippe import pade_delay, scaled_companion
@@ -86,17 +86,13 @@ def pacejka_i_ports(speed: Value, foundation_stiffness: Value, relaxation_length
     af, bf, cf, df = delay
     n = af.shape[0]
     m = 1 + n
-    width = m + 4
 
     def col(x: Value) -> np.ndarray:
         return np.asarray(x)[..., None]
 
-    eye = np.broadcast_to(np.eye(width, dtype=kind), (*shape, width, width))
+    eye, dlead, trace = leading_point_rows(v, length, h, m, shape, kind)
     lead = eye[..., 0, :]
-    yc, psi = eye[..., m + 0, :], eye[..., m + 2, :]
-    dlead = (-col(np.divide(v, length)) * lead + col(v) * psi - eye[..., m + 1, :]
-             - col(h) * eye[..., m + 3, :])
-    trace = yc + col(h) * psi + lead
+    yc = eye[..., m + 0, :]
     delay_states = eye[..., 1:m, :]
     scale = np.divide(v, h)[..., None, None]  # d/dt = (V/h) d/d(t V/h)
     ddelay = scale * (af @ delay_states + bf[:, None] * trace[..., None, :])
