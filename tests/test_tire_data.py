@@ -93,3 +93,14 @@ def test_cli_tire_data(capsys: pytest.CaptureFixture[str]) -> None:
     out = json.loads(capsys.readouterr().out)
     assert out["models"]["moreland"]["yaw_coefficient"] > 0
     assert "unavailable" in out["models"]["string"]  # a_1 = 0.9 is not a string
+
+
+def test_a_complete_tire_table_does_not_need_the_data() -> None:
+    base = {"gear": {"type": "torsion", "yaw_inertia": "1 kg*m^2",
+                     "torsional_stiffness": "1e5 N*m/rad", "caster": "0.1 m"},
+            "tire": {"type": "moreland", "lateral_stiffness": "6e5 N/m",
+                     "yaw_coefficient": "5e-6 rad/N", "yaw_time_constant": "3e-4 s",
+                     "torsional_stiffness": "1.8e4 N*m/rad"},
+            "tire_data": {"mass": "40 kg"}}
+    tire = parse_config(base).model.tire
+    assert isinstance(tire, Moreland) and tire.lateral_stiffness == 6e5

@@ -299,7 +299,15 @@ def _component(
             )
         values[key] = parse_quantity(raw, specs[key].unit, f"{section}.{key}")
     if defaults is not None:
-        for key, value in defaults(table["type"]).items():
+        try:
+            filled = defaults(table["type"])
+        except ParameterError:
+            # The data cannot give this model its parameters: that matters only
+            # where the table itself leaves a required one out.
+            if any(name not in values for name in required_of(cls)):
+                raise
+            filled = {}
+        for key, value in filled.items():
             values.setdefault(key, value)
     missing = [name for name in required_of(cls) if name not in values]
     if missing:
