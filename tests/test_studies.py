@@ -92,3 +92,13 @@ def test_studies_need_the_swivel_and_string_parameters() -> None:
     nose = load_config(EXAMPLE.parent / "string_nlg.toml").model
     with pytest.raises(ParameterError, match=r"gear\.type"):
         kinematic_shimmy(nose, np.ones(2), np.ones(2))
+
+
+def test_an_undetermined_massless_gear_is_reported_not_called_stable() -> None:
+    # A massless swivel without springs on the rigid wheel: its equations read
+    # 0 = lambda and 0 = -a_R lambda, and the rolling constraint alone cannot fix
+    # both coordinates, so det(A - s E) vanishes for every s.
+    config = load_config(EXAMPLE)
+    gear = dataclasses.replace(config.model.gear, yaw_stiffness=0.0, lateral_stiffness=0.0)
+    with pytest.raises(ParameterError, match="undetermined"):
+        massless_roots(GearModel(gear=gear, tire=Rigid()), 5.0)

@@ -66,14 +66,17 @@ class TheoryMaps:
 
     @property
     def stable(self) -> np.ndarray:
-        """Where each theory is stable, ``(theory, x, y)``."""
+        """Where each theory is stable, ``(theory, x, y)``; False where undetermined (NaN)."""
         return np.asarray(self.growth <= 1e-9)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON projection: the stable share of the grid and the agreement between theories."""
+        """JSON projection: the stable and undetermined shares of the grid, and the
+        agreement between theories."""
         stable = self.stable
+        undetermined = np.isnan(self.growth)
         return {"study": self.study, "axes": list(self.axes),
-                "theories": [{"name": name, "stable_fraction": float(stable[i].mean())}
+                "theories": [{"name": name, "stable_fraction": float(stable[i].mean()),
+                              "undetermined_fraction": float(undetermined[i].mean())}
                              for i, name in enumerate(self.names)],
                 "unanimous_fraction": float(np.mean(np.all(stable == stable[:1], axis=0))),
                 **self.attrs}
@@ -129,6 +132,9 @@ def massless_roots(model: GearModel, speed: float) -> ComplexArray:
     a[lam, z] = tp.state_constraint
     a[z, lam] = tp.multiplier_input
     values = scipy.linalg.eigvals(a, e)
+    if np.any(np.isnan(values)):  # 0/0: det(A - s E) vanishes for every s
+        raise ParameterError("gear", "the massless gear is undetermined (a singular pencil): "
+                                     "its equations do not fix its motion without mass")
     return np.asarray(values[np.isfinite(values)], dtype=complex)
 
 
@@ -171,7 +177,11 @@ def kinematic_shimmy(
             for j, stiffness in enumerate(np.asarray(stiffness_ratio, float)):
                 point = dataclasses.replace(gear, caster=caster * length,
                                             yaw_stiffness=stiffness * c_y * length**2)
-                roots = massless_roots(GearModel(gear=point, tire=tire), speed)
+                try:
+                    roots = massless_roots(GearModel(gear=point, tire=tire), speed)
+                except ParameterError:  # undetermined here: neither stable nor unstable
+                    growth[t, i, j] = np.nan
+                    continue
                 growth[t, i, j] = roots.real.max() * length / speed if roots.size else -np.inf
         if progress is not None:
             progress(t + 1, len(tires))
