@@ -53,6 +53,14 @@ def _label(path: str, unit: str) -> str:
     return f"{path} [{unit}]"
 
 
+def _case_label(prefix: str, amplitude: float, clearance: float, clearances: np.ndarray) -> str:
+    """``"<prefix> X deg"``, with the clearance where the study has several or one > 0."""
+    label = f"{prefix} {np.degrees(amplitude):.3g} deg"
+    if clearances.size > 1 or clearance > 0:
+        label += f", clearance {np.degrees(clearance):.3g} deg"
+    return label
+
+
 def stability_map_plot(
     result: StabilityMap,
     ax: Axes | None = None,
@@ -148,9 +156,7 @@ def criterion_study_plot(result: CriterionStudy, ax: Axes | None = None) -> Axes
     ax = _axes(ax)
     for j, clearance in enumerate(result.clearances):
         for i, amplitude in enumerate(result.amplitudes):
-            label = f"initial {np.degrees(amplitude):.3g} deg"
-            if result.clearances.size > 1 or clearance > 0:
-                label += f", clearance {np.degrees(clearance):.3g} deg"
+            label = _case_label("initial", amplitude, clearance, result.clearances)
             ax.plot(result.speeds, result.values[i, j], "o-", ms=3, label=label)
     ax.set_xlabel("speed [m/s]")
     ax.set_ylabel(_label(f"critical {result.parameter}", result.unit))
@@ -328,9 +334,7 @@ def force_amplitude_plot(result: ForceAmplitudeStudy, ax: Axes | None = None) ->
     ax = _axes(ax)
     for j, clearance in enumerate(result.clearances):
         for i, amplitude in enumerate(result.stable_amplitudes):
-            label = f"stable torsion {np.degrees(amplitude):.3g} deg"
-            if result.clearances.size > 1 or clearance > 0:
-                label += f", clearance {np.degrees(clearance):.3g} deg"
+            label = _case_label("stable torsion", amplitude, clearance, result.clearances)
             ax.plot(result.speeds, result.side_force_amplitude[j, i], marker="o", ms=3,
                     ls="-" if j == 0 else "--", label=label)
     ax.set_xlabel("speed [m/s]")
@@ -349,9 +353,7 @@ def vertical_force_plot(result: ForceAmplitudeStudy, ax: Axes | None = None) -> 
         raise ValueError("this study ran without a barrier: no vertical forces")
     for j, clearance in enumerate(result.clearances):
         for i, amplitude in enumerate(result.stable_amplitudes):
-            label = f"stable torsion {np.degrees(amplitude):.3g} deg"
-            if result.clearances.size > 1 or clearance > 0:
-                label += f", clearance {np.degrees(clearance):.3g} deg"
+            label = _case_label("stable torsion", amplitude, clearance, result.clearances)
             line = ax.plot(result.speeds, result.vertical_force_max[j, i] / 1e3, marker="^",
                            ms=3, label=f"max, {label}")[0]
             ax.plot(result.speeds, result.vertical_force_min[j, i] / 1e3, marker="v", ms=3,
