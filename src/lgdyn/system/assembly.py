@@ -37,6 +37,7 @@ from lgdyn.core.assembly_kernel import assemble_free
 from lgdyn.core.batch import dtype_of, matmul
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray, Value
+from lgdyn.system.linear import LinearSystem, eliminate_constraints
 
 #: The forward speed as a sweepable parameter.
 SPEED = ParameterSpec(
@@ -48,36 +49,6 @@ COMPILED_BATCH = 4096
 KINEMATICS = ("small_angle", "large_angle")
 #: Accepted spellings of the speed in parameter paths.
 SPEED_PATHS = ("speed", "run.speed")
-
-
-@dataclass(frozen=True, kw_only=True)
-class LinearSystem:
-    """``x' = A x`` about straight running, with named states.
-
-    Attributes
-    ----------
-    matrix
-        ``A`` [SI], shape ``(*batch, N, N)``.
-    state_names
-        ``component.state`` names of the N states.
-    constraint_count
-        Number of eigenvalues moved to ``-deflation_rate`` that are not physical.
-    deflation_rate
-        ``beta`` [1/s], shape ``batch``; meaningless where ``constraint_count`` is 0.
-    constraint_rows
-        ``L`` ``(*batch, k, N)``: the differentiated constraints ``L x = 0``.
-        The deflated ``A`` keeps that set invariant (``L A = -beta L``), so a
-        state on it stays on it and ``x' = A x`` is the constrained motion.
-    multipliers
-        ``Lambda`` ``(*batch, k, N)``: the constraint reactions ``lambda = Lambda x``.
-    """
-
-    matrix: FloatArray
-    state_names: tuple[str, ...]
-    constraint_count: int
-    deflation_rate: FloatArray
-    constraint_rows: FloatArray | None = None
-    multipliers: FloatArray | None = None
 
 
 def combine_ports(parts: list[TirePorts]) -> TirePorts:
@@ -278,31 +249,13 @@ def _ports(sm: StructureMatrices, size: int) -> FloatArray:
 def _eliminate_constraints(
     a0: FloatArray, rows: FloatArray, reaction: FloatArray, tire_input: FloatArray, n: int
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Remove constraint multipliers, then deflate their spurious zero eigenvalues.
-
-    Returns the deflated matrix, ``beta`` and the multiplier map ``Lambda``.
-    """
+    """Remove constraint multipliers, then deflate (:func:`eliminate_constraints`)."""
     size = a0.shape[-1]
     shape = np.broadcast_shapes(rows.shape[:-2], reaction.shape[:-2], tire_input.shape[:-2])
     b = np.zeros((*shape, size, rows.shape[-2]), dtype=dtype_of(rows, reaction, tire_input))
     b[..., n : 2 * n, :] = reaction  # x' = A0 x + b lambda
     b[..., 2 * n :, :] = tire_input
-    lb = rows @ b
-    scale = np.linalg.norm(rows, axis=(-2, -1)) * np.linalg.norm(b, axis=(-2, -1))
-    smallest = np.linalg.svd(lb, compute_uv=False)[..., -1]
-    if np.any(~(smallest > 1e-10 * scale)):
-        raise ParameterError(
-            "tire.type",
-            "the rolling constraint cannot act: the contact point of this gear cannot move "
-            "sideways (a torsion gear with zero caster?); use a caster != 0 or an elastic tire",
-        )
-    multipliers = cast(FloatArray, -np.linalg.solve(lb, rows @ a0))
-    a = a0 + b @ multipliers
-    beta = 1.0 + 2.0 * np.abs(a).sum(axis=-1).max(axis=-1)
-    projector = np.swapaxes(rows, -1, -2) @ np.linalg.solve(
-        rows @ np.swapaxes(rows, -1, -2), rows
-    )
-    return a - beta[..., None, None] * projector, beta, multipliers
+    return eliminate_constraints(a0, rows, b)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -14,12 +14,17 @@ friction; the clearance damper's is derived in its docstring.
 from __future__ import annotations
 
 import math
+from typing import Any
 
-import numba
+import numpy as np
+
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import absolute, heaviside, nonzero, real, select, sign
+from lgdyn.core.ops_numba import compiled
 
 
-@numba.njit(cache=True)
-def squared_damper_moment(rate: float, coefficient: float) -> float:  # pragma: no cover
+@kernel
+def squared_damper_moment(rate: Any, coefficient: Any) -> Any:
     """Squared-law damper, seed 001 eq 9 written ``-C theta' |theta'|`` [N m].
 
     Parameters
@@ -29,7 +34,7 @@ def squared_damper_moment(rate: float, coefficient: float) -> float:  # pragma: 
     coefficient
         ``C`` [N m s^2/rad^2], >= 0.
     """
-    return -coefficient * rate * abs(rate)
+    return -coefficient * rate * absolute(rate)
 
 
 def squared_damper_describing(amplitude: float, frequency: float, coefficient: float) -> float:
@@ -41,10 +46,10 @@ def squared_damper_describing(amplitude: float, frequency: float, coefficient: f
     return 8.0 * coefficient * amplitude * frequency / (3.0 * math.pi)
 
 
-@numba.njit(cache=True)
-def clearance_factor(angle: float, clearance: float) -> float:  # pragma: no cover
+@kernel
+def clearance_factor(angle: Any, clearance: Any) -> Any:
     """Seed 001 eq 10's unit step ``1(|theta| - eps)``: the damper acts beyond ``eps``."""
-    return 1.0 if abs(angle) > clearance else 0.0
+    return heaviside(absolute(angle) - clearance)
 
 
 def clearance_damper_describing(amplitude: float, coefficient: float, clearance: float) -> float:
@@ -62,16 +67,15 @@ def clearance_damper_describing(amplitude: float, coefficient: float, clearance:
     return coefficient * (1.0 - (2.0 * phi0 + math.sin(2.0 * phi0)) / math.pi)
 
 
-@numba.njit(cache=True)
-def coulomb_moment(rate: float, torque: float, smoothing_rate: float) -> float:  # pragma: no cover
+@kernel
+def coulomb_moment(rate: Any, torque: Any, smoothing_rate: Any) -> Any:
     """Coulomb friction ``-T tanh(theta'/w_s)`` [N m], smoothed over ``w_s`` [rad/s].
 
     The smoothing makes the right-hand side Lipschitz for the adaptive
     integrator; as ``w_s -> 0`` it tends to ``-T sign(theta')`` (tested).
     """
-    if smoothing_rate <= 0.0:
-        return -torque * (1.0 if rate > 0.0 else (-1.0 if rate < 0.0 else 0.0))
-    return -torque * math.tanh(rate / smoothing_rate)
+    return select(real(smoothing_rate) > 0.0, -torque * np.tanh(rate / nonzero(smoothing_rate)),
+                  -torque * sign(rate))
 
 
 def coulomb_describing(amplitude: float, frequency: float, torque: float) -> float:
@@ -79,14 +83,16 @@ def coulomb_describing(amplitude: float, frequency: float, torque: float) -> flo
     return 4.0 * torque / (math.pi * amplitude * frequency)
 
 
-@numba.njit(cache=True)
-def freeplay_moment(angle: float, stiffness: float, freeplay: float) -> float:  # pragma: no cover
-    """Spring behind a freeplay (dead zone) of half-width ``delta`` [N m]: 0 within it."""
-    if angle > freeplay:
-        return -stiffness * (angle - freeplay)
-    if angle < -freeplay:
-        return -stiffness * (angle + freeplay)
-    return 0.0
+@kernel
+def freeplay_moment(angle: Any, stiffness: Any, freeplay: Any) -> Any:
+    """Spring behind a freeplay (dead zone) of half-width ``delta`` [N m]: 0 within it.
+
+    ``delta <= 0`` (no freeplay) is the plain spring ``-k theta``, also in its
+    derivative at ``theta = 0``.
+    """
+    outside = select(real(angle) > real(freeplay), -stiffness * (angle - freeplay), 0.0)
+    dead_zone = select(real(angle) < -real(freeplay), -stiffness * (angle + freeplay), outside)
+    return select(real(freeplay) > 0.0, dead_zone, -stiffness * angle)
 
 
 def freeplay_describing(amplitude: float, stiffness: float, freeplay: float) -> float:
@@ -98,3 +104,10 @@ def freeplay_describing(amplitude: float, stiffness: float, freeplay: float) -> 
         return 0.0
     ratio = freeplay / amplitude
     return stiffness * (1.0 - 2.0 / math.pi * (math.asin(ratio) + ratio * math.sqrt(1 - ratio**2)))
+
+
+#: Compiled scalar versions, for the hand-written kernels of the old assembly.
+squared_damper_moment_compiled = compiled(squared_damper_moment)
+clearance_factor_compiled = compiled(clearance_factor)
+coulomb_moment_compiled = compiled(coulomb_moment)
+freeplay_moment_compiled = compiled(freeplay_moment)

@@ -31,15 +31,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numba
 import numpy as np
 
-from lgdyn.components.base import Structure, StructureMatrices
+from lgdyn.components.base import Structure as LegacyStructure
+from lgdyn.components.base import StructureMatrices
 from lgdyn.components.catalogue import STRUCTURES
-from lgdyn.components.nonlinear.steering import freeplay_moment
-from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.contact import DISTANCE, SPEED
+from lgdyn.components.mechanics import MechanicalEquations, PortMotion, Structure
+from lgdyn.components.nonlinear.steering import freeplay_moment, freeplay_moment_compiled
+from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE, STEERING_MOMENT
 from lgdyn.core.batch import matrix, vector
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import select
+from lgdyn.core.signals import Signal
 from lgdyn.core.types import FloatArray, Value
 
 
@@ -88,8 +96,60 @@ def swivel_matrices(
     )
 
 
+@kernel
+def swivel_mass_matrix(x: Any, p: Any) -> tuple[tuple[Any, Any], tuple[Any, Any]]:
+    """``M(psi)`` over ``(y, psi)``: the bar's mass ``m`` at ``a_M`` behind G [kg, kg m]."""
+    cos = select(p.kinematics == LARGE_ANGLE, np.cos(x.yaw), 1.0)
+    coupling = -p.mass * p.cg_offset * cos
+    return ((p.mass, coupling), (coupling, p.mass * (p.cg_offset**2 + p.radius_of_gyration**2)))
+
+
+@kernel
+def bar_forces(x: Any, u: Any, p: Any, yaw_spring: Any) -> tuple[Any, Any]:
+    """Springs and dampers at G with the yaw spring's moment ``yaw_spring`` [N m], the
+    centripetal term ``-m a_M sin(psi) psi'^2`` of Lagrange's equations (large angles) and
+    an applied yaw moment."""
+    sin = select(p.kinematics == LARGE_ANGLE, np.sin(x.yaw), 0.0)
+    lateral = (-p.mass * p.cg_offset * sin * x.yaw_rate**2 - p.lateral_stiffness * x.lateral
+               - p.lateral_damping * x.lateral_rate)
+    yaw = yaw_spring - p.yaw_damping * x.yaw_rate + u.steering_moment
+    return lateral, yaw
+
+
+@kernel
+def swivel_forces(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """The bar on its linear springs and dampers (:func:`bar_forces`)."""
+    return bar_forces(x, u, p, -p.yaw_stiffness * x.yaw)
+
+
+@kernel
+def main_gear_forces(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """The bar with the torque link behind its freeplay and the side brace's coupling
+    ``-k_ypsi (psi, y)``."""
+    lateral, yaw = bar_forces(x, u, p, freeplay_moment(x.yaw, p.yaw_stiffness,
+                                                       p.torque_link_freeplay))
+    return lateral - p.twist_coupling * x.yaw, yaw - p.twist_coupling * x.lateral
+
+
+@kernel
+def swivel_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion]:
+    """The hub at ``a_R`` behind G: ``(-a_R cos psi, y - a_R sin psi)`` (small angles:
+    ``(-a_R, y - a_R psi)``), G running at ``(distance, y)``."""
+    large = p.kinematics == LARGE_ANGLE
+    cos = select(large, np.cos(x.yaw), 1.0)
+    sin = select(large, np.sin(x.yaw), 0.0)
+    a = p.caster
+    return (PortMotion(
+        position=(u.distance - a * cos, x.lateral - select(large, a * sin, a * x.yaw), 0.0),
+        yaw=x.yaw, camber=0.0, heading=(cos, sin),
+        translation=((0.0, a * sin), (1.0, -a * cos), (0.0, 0.0)),
+        rotation=((0.0, 0.0), (0.0, 0.0), (0.0, 1.0)),
+        drift=(u.speed, 0.0, 0.0),
+    ),)
+
+
 @numba.njit(cache=True)
-def swivel_kinematics(x: FloatArray, p: FloatArray, speed: float,
+def swivel_kinematics_legacy(x: FloatArray, p: FloatArray, speed: float,
                       large: bool) -> tuple[float, float, float, float, float]:  # pragma: no cover
     """Port inputs ``(y_c, dy_c/dt, dx_c/dt, psi, psi')`` of the swivelling wheel."""
     y, psi, dy, rate = x[0], x[1], x[2], x[3]
@@ -115,7 +175,7 @@ def swivel_dynamics(t: float, x: FloatArray, p: FloatArray, side_force: float,
         p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9])
     cos, sin = (math.cos(psi), math.sin(psi)) if large else (1.0, 0.0)
     force_y = side_force * cos - m * a_m * sin * rate * rate - c_y * y - d_y * dy - coupling * psi
-    moment = (-a_r * side_force + aligning_moment + freeplay_moment(psi, c_psi, freeplay)
+    moment = (-a_r * side_force + aligning_moment + freeplay_moment_compiled(psi, c_psi, freeplay)
               - d_psi * rate - coupling * y + external)
     m11, m12, m22 = m, -m * a_m * cos, m * (a_m * a_m + i * i)
     det = m11 * m22 - m12 * m12
@@ -135,11 +195,18 @@ def swivel_switches(x: FloatArray, p: FloatArray, g: FloatArray,
 
 @STRUCTURES.register("swivel")
 @dataclass(frozen=True, kw_only=True)
-class Swivel(Structure):
+class Swivel(Structure, LegacyStructure):
     """Swivelling wheel on lateral and yaw springs (seed 003, section 2)."""
 
     coordinate_names = ("lateral", "yaw")
     coordinate_units = ("m", "rad")
+    coordinate_declarations = (
+        Signal("lateral", "m", "lateral displacement of link G, positive left"),
+        Signal("yaw", "rad", "yaw of the bar about G, positive nose-left"))
+    extra_inputs = (SPEED, DISTANCE, STEERING_MOMENT)
+    mechanics = MechanicalEquations(mass_matrix=swivel_mass_matrix, forces=swivel_forces,
+                                    kinematics=swivel_kinematics)
+    source = "Sperling, seed 003 eqs 2.1-2.2, 3.1-3.2; seed 002's dampers"
 
     mass: Value = parameter("kg", "mass of bar and wheel", bound=Bound.POSITIVE, symbol="m")
     radius_of_gyration: Value = parameter(
@@ -160,6 +227,7 @@ class Swivel(Structure):
     yaw_damping: Value = parameter(
         "N*m*s/rad", "yaw viscous damper about G (shimmy damper)", symbol="d_gamma", default=0.0
     )
+    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
 
     def attachment_influence(self, height: Value) -> tuple[FloatArray, FloatArray, FloatArray]:
         """G's springs hang from the attachment: G moves by ``y_a + H phi_a`` (taken at
@@ -180,7 +248,7 @@ class Swivel(Structure):
                        self.lateral_stiffness, self.yaw_stiffness, self.lateral_damping,
                        self.yaw_damping, 0.0, 0.0])
 
-    kernels = (swivel_kinematics, swivel_dynamics)
+    kernels = (swivel_kinematics_legacy, swivel_dynamics)
     switch_kernel = (swivel_switches, 2)
 
 
@@ -210,6 +278,9 @@ class MainGear(Swivel):
     )
 
     nonlinear_settings = ("torque_link_freeplay",)
+    mechanics = MechanicalEquations(mass_matrix=swivel_mass_matrix, forces=main_gear_forces,
+                                    kinematics=swivel_kinematics)
+    source = "seed 000 (main landing gear shimmy) on Sperling's swivel, seed 003 sec. 2"
 
     def matrices(self) -> StructureMatrices:
         """Linear matrices with the coupling; a torque link in freeplay has no stiffness at rest."""

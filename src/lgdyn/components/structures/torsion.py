@@ -25,20 +25,31 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numba
 import numpy as np
 
-from lgdyn.components.base import Structure, StructureMatrices
+from lgdyn.components.base import Structure as LegacyStructure
+from lgdyn.components.base import StructureMatrices
 from lgdyn.components.catalogue import STRUCTURES
+from lgdyn.components.contact import DISTANCE, SPEED
+from lgdyn.components.mechanics import MechanicalEquations, PortMotion, Structure
 from lgdyn.components.nonlinear.steering import (
     clearance_factor,
+    clearance_factor_compiled,
     coulomb_moment,
+    coulomb_moment_compiled,
     freeplay_moment,
+    freeplay_moment_compiled,
     squared_damper_moment,
+    squared_damper_moment_compiled,
 )
-from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.core.batch import matrix, vector
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import real, select
+from lgdyn.core.signals import Signal
 from lgdyn.core.types import FloatArray, Value
 
 
@@ -72,8 +83,57 @@ def torsion_matrices(
     )
 
 
+#: Kinematics: linearised about straight running, or with sin and cos of the angles.
+KINEMATICS = ("small_angle", "large_angle")
+LARGE_ANGLE = float(KINEMATICS.index("large_angle"))
+#: An applied yaw moment about the strut (a torque pulse, a steering actuator).
+STEERING_MOMENT = Signal("steering_moment", "N*m", "applied yaw moment about the strut axis",
+                         flow=True)
+
+
+@kernel
+def torsion_mass_matrix(x: Any, p: Any) -> tuple[tuple[Any]]:
+    """``M = (I_z)`` [kg m^2]."""
+    return ((p.yaw_inertia,),)
+
+
+@kernel
+def torsion_forces(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """Yaw moment of the spring (behind the freeplay), the dampers (beyond the clearance),
+    the Coulomb friction and any applied moment [N m]."""
+    psi, rate = x.yaw, x.yaw_rate
+    spring = freeplay_moment(psi, p.torsional_stiffness, p.freeplay)
+    active = select(real(p.clearance_angle) <= 0.0, 1.0,
+                    clearance_factor(psi, p.clearance_angle))
+    damper = active * (-p.torsional_damping * rate
+                       + squared_damper_moment(rate, p.squared_damping))
+    rub = select(real(p.friction_torque) > 0.0,
+                 coulomb_moment(rate, p.friction_torque, p.friction_smoothing_rate), 0.0)
+    return (spring + damper + rub + u.steering_moment,)
+
+
+@kernel
+def torsion_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion]:
+    """The hub a caster ``e`` behind the pivot, which runs at ``(distance, 0)``.
+
+    Large angles: the hub at ``-e (cos psi, sin psi)`` from the pivot; small
+    angles: at ``(-e, -e psi)``, with the loads applied in ground axes.
+    """
+    psi, e = x.yaw, p.caster
+    large = p.kinematics == LARGE_ANGLE
+    cos = select(large, np.cos(psi), 1.0)
+    sin = select(large, np.sin(psi), 0.0)
+    return (PortMotion(
+        position=(u.distance - e * cos, select(large, -e * sin, -e * psi), 0.0),
+        yaw=psi, camber=0.0, heading=(cos, sin),
+        translation=((e * sin,), (-e * cos,), (0.0,)),
+        rotation=((0.0,), (0.0,), (1.0,)),
+        drift=(u.speed, 0.0, 0.0),
+    ),)
+
+
 @numba.njit(cache=True)
-def torsion_kinematics(x: FloatArray, p: FloatArray, speed: float,
+def torsion_kinematics_legacy(x: FloatArray, p: FloatArray, speed: float,
                        large: bool) -> tuple[float, float, float, float, float]:  # pragma: no cover
     """Port inputs ``(y_c, dy_c/dt, dx_c/dt, psi, psi')`` of the torsion gear."""
     psi, rate = x[0], x[1]
@@ -95,10 +155,10 @@ def torsion_dynamics(t: float, x: FloatArray, p: FloatArray, side_force: float,
     psi, rate = x[0], x[1]
     inertia, k, c, e, c2, clearance, friction, smoothing, freeplay = (
         p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8])
-    spring = freeplay_moment(psi, k, freeplay)
-    active = 1.0 if clearance <= 0.0 else clearance_factor(psi, clearance)
-    damper = active * (-c * rate + squared_damper_moment(rate, c2))
-    rub = coulomb_moment(rate, friction, smoothing) if friction > 0.0 else 0.0
+    spring = freeplay_moment_compiled(psi, k, freeplay)
+    active = 1.0 if clearance <= 0.0 else clearance_factor_compiled(psi, clearance)
+    damper = active * (-c * rate + squared_damper_moment_compiled(rate, c2))
+    rub = coulomb_moment_compiled(rate, friction, smoothing) if friction > 0.0 else 0.0
     dx[0] = rate
     dx[1] = (spring + damper + rub - e * side_force + aligning_moment + external) / inertia
 
@@ -114,11 +174,17 @@ def torsion_switches(x: FloatArray, p: FloatArray, g: FloatArray,
 
 @STRUCTURES.register("torsion")
 @dataclass(frozen=True, kw_only=True)
-class Torsion(Structure):
+class Torsion(Structure, LegacyStructure):
     """Rigid pivot with yaw inertia, torsional spring and damper, and caster (Somieski 1997)."""
 
     coordinate_names = ("yaw",)
     coordinate_units = ("rad",)
+    coordinate_declarations = (Signal("yaw", "rad", "yaw of the fork about the strut axis, "
+                                                    "positive nose-left"),)
+    extra_inputs = (SPEED, DISTANCE, STEERING_MOMENT)
+    mechanics = MechanicalEquations(mass_matrix=torsion_mass_matrix, forces=torsion_forces,
+                                    kinematics=torsion_kinematics)
+    source = "Somieski (1997); steering laws seed 001 eqs 8-10"
     nonlinear_settings = ("squared_damping", "clearance_angle", "friction_torque", "freeplay")
 
     yaw_inertia: Value = parameter(
@@ -151,6 +217,7 @@ class Torsion(Structure):
         "rad", "half-width of the freeplay in the torsional spring path", symbol="delta_f",
         optional=True,
     )
+    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
 
     def attachment_influence(self, height: Value) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The fork yaws with the strut (``T = (0, 1, 0)``); the rigid strut carries the
@@ -181,5 +248,5 @@ class Torsion(Structure):
                        self.caster, self.squared_damping, clearance, self.friction_torque,
                        self.friction_smoothing_rate, freeplay])
 
-    kernels = (torsion_kinematics, torsion_dynamics)
+    kernels = (torsion_kinematics_legacy, torsion_dynamics)
     switch_kernel = (torsion_switches, 2)

@@ -9,16 +9,22 @@ optional angle where the tire offers one), seed 001's ``"cubic"`` (eqs 4, 6,
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numba
 
 from lgdyn.components.nonlinear.tire_forces import (
     magic_formula_side_force,
+    magic_formula_side_force_compiled,
     saturated_side_force,
+    saturated_side_force_compiled,
     seed001_cubic_side_force,
+    seed001_cubic_side_force_compiled,
 )
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import select
 from lgdyn.core.types import Value
 
 LAWS = ("linear", "cubic", "magic_formula")
@@ -64,14 +70,29 @@ class SideForceLaw:
                 self.shape_factor, self.curvature_factor]
 
 
+#: Codes of the laws in a kernel's ``side_force_law`` parameter.
+LINEAR, CUBIC, MAGIC_FORMULA = (float(LAWS.index(law)) for law in LAWS)
+
+
+@kernel
+def side_force_law(alpha: Any, cornering_stiffness: Any, saturation: Any, law: Any,
+                   normal: Any, friction: Any, shape: Any, curvature: Any) -> Any:
+    """Side force [N] at slip ``alpha`` [rad] by the law of code ``law`` (:data:`LAWS`)."""
+    cubic = seed001_cubic_side_force(alpha, cornering_stiffness, normal, friction)
+    formula = magic_formula_side_force(alpha, cornering_stiffness, friction * normal, shape,
+                                       curvature)
+    linear = saturated_side_force(alpha, cornering_stiffness, saturation)
+    return select(law == CUBIC, cubic, select(law == MAGIC_FORMULA, formula, linear))
+
+
 @numba.njit(cache=True)
 def side_force(alpha: float, cornering_stiffness: float, saturation: float, law: float,
                normal: float, friction: float, shape: float,
                curvature: float) -> float:  # pragma: no cover
-    """Side force [N] at slip ``alpha`` [rad] by the law of code ``law``."""
+    """Side force [N] at slip ``alpha`` [rad] by the law of code ``law`` (old kernels)."""
     if law == 1.0:
-        return seed001_cubic_side_force(alpha, cornering_stiffness, normal, friction)
+        return seed001_cubic_side_force_compiled(alpha, cornering_stiffness, normal, friction)
     if law == 2.0:
-        return magic_formula_side_force(alpha, cornering_stiffness, friction * normal, shape,
-                                        curvature)
-    return saturated_side_force(alpha, cornering_stiffness, saturation)
+        return magic_formula_side_force_compiled(alpha, cornering_stiffness, friction * normal,
+                                                 shape, curvature)
+    return saturated_side_force_compiled(alpha, cornering_stiffness, saturation)

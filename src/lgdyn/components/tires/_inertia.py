@@ -12,16 +12,26 @@ moment reported stay those from the ground.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 
 from lgdyn.components.parameters import parameter
+from lgdyn.core.kernel import kernel
 from lgdyn.core.types import FloatArray, Value
+
+
+@kernel
+def tire_inertia(p: Any) -> tuple[Any, Any, Any, Any]:
+    """``(m_t, 0, 0, I_dt)``: the wheel and tire's mass and yaw inertia at the contact port."""
+    return p.tire_mass, 0.0, 0.0, p.tire_yaw_inertia
 
 
 @dataclass(frozen=True, kw_only=True)
 class TireInertia:
     """Mixin: the tire's lateral mass and yaw inertia, 0 by default."""
+
+    carried_inertia: ClassVar[dict[str, Any]] = {"contact": tire_inertia}
 
     tire_mass: Value = parameter("kg", "mass of wheel and tire moving with the contact centre",
                                  symbol="m_t", default=0.0)

@@ -42,20 +42,33 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numba
 import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.block import Block, Equations
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.nonlinear.tire_forces import aligning_half_sine
+from lgdyn.components.contact import SPEED, contact_inputs, contact_loads
+from lgdyn.components.nonlinear.tire_forces import aligning_half_sine, aligning_half_sine_compiled
 from lgdyn.components.parameters import Bound, option, parameter
-from lgdyn.components.tires._force_law import SideForceLaw, side_force
+from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE
+from lgdyn.components.tires._force_law import SideForceLaw, side_force, side_force_law
 from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty, slip_source
 from lgdyn.core.batch import batch_shape, dtype_of, vector
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import absolute, select
+from lgdyn.core.signals import Signal
 from lgdyn.core.types import FloatArray, Value
+
+#: The contact kinematics a lateral tire reads, and the loads it drives.
+LATERAL_INPUTS = contact_inputs("contact", ("vx", "vy", "yaw", "yaw_rate"))
+LATERAL_LOADS = contact_loads("contact", ("fy", "mz"))
+#: The slip-angle codes of the ``slip_kinematics`` option.
+SLIP_ATAN = 1.0
 
 
 def relaxation_ports(
@@ -109,6 +122,33 @@ def relaxation_ports(
     return TirePorts(a=a, b=b, c=c, d=d, g=empty(shape, 0, 4), e=empty(shape, 2, 0))
 
 
+@kernel
+def relaxation_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """``w' = -v_lat - (|v_long|/sigma) w``, the leading point's lateral velocity ``v_lat``
+    in the wheel frame (small angles: ``dy_c/dt - V psi + a psi'``, ``v_long = V``)."""
+    large = p.kinematics == LARGE_ANGLE
+    cos, sin = np.cos(u.contact_yaw), np.sin(u.contact_yaw)
+    rate = u.contact_yaw_rate
+    lateral = select(large,
+                     u.contact_vy * cos - u.contact_vx * sin + p.half_contact_length * rate,
+                     u.contact_vy - u.speed * u.contact_yaw + p.half_contact_length * rate)
+    forward = select(large, u.contact_vx * cos + u.contact_vy * sin, u.speed)
+    return (-lateral - absolute(forward) / p.relaxation_length * x.deflection,)
+
+
+@kernel
+def relaxation_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z)`` from the slip angle ``w/sigma`` (or ``atan``), by the force laws."""
+    ratio = x.deflection / p.relaxation_length
+    alpha = select(p.slip_kinematics == SLIP_ATAN, np.arctan(ratio), ratio)
+    force = side_force_law(alpha, p.cornering_stiffness, p.saturation_angle,
+                           p.side_force_law, p.normal_force, p.friction_coefficient,
+                           p.shape_factor, p.curvature_factor)
+    moment = (aligning_half_sine(alpha, p.aligning_stiffness, p.aligning_cutoff_angle)
+              - p.tread_width_moment / u.speed * u.contact_yaw_rate)
+    return force, moment
+
+
 @numba.njit(cache=True)
 def relaxation_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_c: float,
                       dx_c: float, psi: float, rate: float, speed: float, large: bool,
@@ -130,7 +170,7 @@ def relaxation_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_
     dx[offset] = -lateral - abs(forward) / sigma * w
     alpha = math.atan(w / sigma) if atan_slip > 0.5 else w / sigma
     force = side_force(alpha, c_f, delta, law, normal, friction, shape, curvature)
-    moment = aligning_half_sine(alpha, c_m, alpha_g) - kappa / speed * rate
+    moment = aligning_half_sine_compiled(alpha, c_m, alpha_g) - kappa / speed * rate
     return force, moment
 
 
@@ -146,11 +186,17 @@ def relaxation_switches(x: FloatArray, offset: int, p: FloatArray, g: FloatArray
 
 @TIRES.register("relaxation")
 @dataclass(frozen=True, kw_only=True)
-class Relaxation(TireInertia, SideForceLaw, Tire):
+class Relaxation(TireInertia, SideForceLaw, Block, Tire):
     """First-order stretched-string tire with leading-point kinematics."""
 
     state_names = ("deflection",)
     state_units = ("m",)
+    state_declarations = (Signal("deflection", "m", "lateral deflection w of the leading "
+                                                     "contact point, positive left"),)
+    input_declarations = (*LATERAL_INPUTS, SPEED)
+    output_declarations = LATERAL_LOADS
+    equations = Equations(derivatives=relaxation_derivatives, outputs=relaxation_outputs)
+    source = "Pacejka, Tyre and Vehicle Dynamics, sec. 5.3; Somieski (1997); seed 001 eqs 4-7"
     nonlinear_settings = ("saturation_angle", "aligning_cutoff_angle", "slip_kinematics",
                           "side_force_law")
 
@@ -181,6 +227,7 @@ class Relaxation(TireInertia, SideForceLaw, Tire):
     )
     slip_kinematics: str = option(("linear", "atan"),
                                   "slip angle w/sigma, or atan(w/sigma) (time domain)")
+    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
     def __post_init__(self) -> None:
         super().__post_init__()
         self.check_law()

@@ -13,13 +13,39 @@ constraint's Lagrange multiplier; the aligning moment is zero.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.block import Block, Equations
 from lgdyn.components.catalogue import TIRES
+from lgdyn.components.contact import SPEED, contact_inputs, contact_loads
+from lgdyn.components.parameters import option
+from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE
 from lgdyn.components.tires._ports import empty, slip_source
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import select
 from lgdyn.core.types import Value
+
+
+@kernel
+def rigid_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """The aligning moment, zero; the side force is the constraint's multiplier."""
+    return (0.0 * u.speed,)
+
+
+@kernel
+def rigid_constraints(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """The contact centre's velocity across the wheel plane, zero [m/s].
+
+    Small angles: ``dy_c/dt - V psi``; large angles: ``v_y cos psi - v_x sin psi``.
+    """
+    yaw = u.contact_yaw
+    across = select(p.kinematics == LARGE_ANGLE,
+                    u.contact_vy * np.cos(yaw) - u.contact_vx * np.sin(yaw),
+                    u.contact_vy - u.speed * yaw)
+    return (across,)
 
 
 def rigid_ports(speed: Value) -> TirePorts:
@@ -48,11 +74,18 @@ def rigid_ports(speed: Value) -> TirePorts:
 
 @TIRES.register("rigid")
 @dataclass(frozen=True, kw_only=True)
-class Rigid(Tire):
+class Rigid(Block, Tire):
     """Rigid wheel on a rigid runway: the rolling constraint of seed 003 eq 2.3."""
 
     state_names = ()
     rolling_constraint = True
+    input_declarations = (*contact_inputs("contact", ("vx", "vy", "yaw")), SPEED)
+    output_declarations = contact_loads("contact", ("fy", "mz"))
+    multiplier_outputs = ("contact.fy",)
+    equations = Equations(outputs=rigid_outputs, constraints=rigid_constraints)
+    source = "Sperling, seed 003 eq 2.3"
+
+    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`rigid_ports`."""

@@ -30,7 +30,7 @@ import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.nonlinear.tire_forces import seed001_slip_angle
+from lgdyn.components.nonlinear.tire_forces import seed001_slip_angle_compiled
 from lgdyn.components.parameters import option, parameter
 from lgdyn.components.tires._force_law import SideForceLaw, side_force
 from lgdyn.components.tires._inertia import TireInertia
@@ -72,7 +72,7 @@ def slip_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_c: flo
         lateral = dy_c - speed * psi
         forward = speed
     if kinematics == 2.0:
-        alpha = seed001_slip_angle(-lateral, abs(forward), V_EPS)
+        alpha = seed001_slip_angle_compiled(-lateral, abs(forward), V_EPS)
     elif kinematics == 1.0:
         alpha = math.atan2(-lateral, abs(forward))
     else:

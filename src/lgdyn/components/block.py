@@ -1,0 +1,146 @@
+"""Blocks: every component written once, as its nonlinear equations with named signals.
+
+A block is a frozen keyword-only dataclass (a :class:`~lgdyn.components.base.Component`:
+declared parameters with units and bounds) that also declares
+
+* its **states** ``x``, **inputs** ``u`` and **outputs** ``y`` as
+  :class:`~lgdyn.core.signals.Signal` lists, and
+* its **equations**, plain functions of ``(t, x, u, p)``:
+
+      x' = derivatives(t, x, u, p)        (a tuple, in state order)
+      y  = outputs(t, x, u, p)            (a tuple, in output order)
+      0  = constraints(t, x, u, p)        (optional: rolling constraints)
+      g  = switches(t, x, u, p)           (optional: where the equations switch)
+
+  where ``x``, ``u`` and ``p`` are records whose fields are the signal and
+  parameter names (``x.deflection``, ``u.contact_vy``, ``p.relaxation_length``).
+
+The functions use only :mod:`lgdyn.core.ops` and NumPy's elementwise
+functions, without branches, so that one source serves every analysis: it
+runs vectorised in NumPy over a batch of operating points (linearisation by
+the complex step, maps, sweeps, equilibria) and compiled by numba inside
+the time integrator.  A block whose outputs do not read its inputs says so
+(``feedthrough = False``); its ``outputs`` is then called with ``u = None``.
+
+A block with a rolling constraint (the rigid wheel) names the outputs that
+are the constraint's Lagrange multipliers (``multiplier_outputs``); the
+assembly sets them, and its ``outputs`` returns the others.
+
+Gear structures, whose equations are Lagrange's, are the subclass
+:class:`~lgdyn.components.mechanics.Structure`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from lgdyn.components.base import Component
+from lgdyn.components.parameters import options_of, specs_of
+from lgdyn.core.signals import Signal
+
+#: The value a kernel sees for an optional parameter that is not given.
+ABSENT = 0.0
+
+
+@dataclass(frozen=True)
+class Equations:
+    """The functions of a signal block; see the module docstring."""
+
+    derivatives: Callable[..., tuple[Any, ...]] | None = None
+    outputs: Callable[..., tuple[Any, ...]] | None = None
+    constraints: Callable[..., tuple[Any, ...]] | None = None
+    #: Values whose sign changes mark the equations' switches (a saturation knee, a
+    #: clearance edge), for event location; ``switch_count`` of them.
+    switches: Callable[..., tuple[Any, ...]] | None = None
+    switch_count: int = 0
+
+
+@dataclass(frozen=True)
+class Table:
+    """A constant array parameter (the matrices of a realisation): the same at every point
+    of a batch, never swept, passed to the equations as an array."""
+
+    values: np.ndarray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "values", np.ascontiguousarray(self.values, dtype=float))
+
+
+class Block(Component):
+    """A component as ``x' = f(t, x, u; p)``, ``y = g(t, x, u; p)``; see the module docstring."""
+
+    #: States, inputs and outputs; :meth:`state_signals` and the others may depend on
+    #: the instance (a delay line's order).
+    state_declarations: ClassVar[tuple[Signal, ...]] = ()
+    input_declarations: ClassVar[tuple[Signal, ...]] = ()
+    output_declarations: ClassVar[tuple[Signal, ...]] = ()
+    #: Whether any output reads an input (for algebraic-loop detection).
+    feedthrough: ClassVar[bool] = True
+    #: Outputs that are constraint multipliers, set by the assembly.
+    multiplier_outputs: ClassVar[tuple[str, ...]] = ()
+    equations: ClassVar[Equations] = Equations()
+    #: Where the equations come from, for ``lgdyn blocks`` (paper, equation numbers).
+    source: ClassVar[str] = ""
+    #: Inertia the block carries at its ports, by local port name: a function of the
+    #: parameter record giving ``(mass [kg], roll, pitch, yaw [kg m^2])`` about the
+    #: heading axes.  A tire's mass moves with the hub it is mounted on; the assembly adds
+    #: ``m J_v^T J_v + J_w^T diag(I) J_w`` to the mass matrix of the structure whose port
+    #: carries it (:mod:`lgdyn.components.mechanics`).
+    carried_inertia: ClassVar[dict[str, Callable[[Any], tuple[Any, Any, Any, Any]]]] = {}
+
+    def state_signals(self) -> tuple[Signal, ...]:
+        """The block's states, in the order of ``derivatives``."""
+        return type(self).state_declarations
+
+    def input_signals(self) -> tuple[Signal, ...]:
+        """The block's inputs."""
+        return type(self).input_declarations
+
+    def output_signals(self) -> tuple[Signal, ...]:
+        """The block's outputs, in the order of ``outputs`` (multipliers included)."""
+        return type(self).output_declarations
+
+    def constraint_count(self) -> int:
+        """Number of constraint equations (one per multiplier output)."""
+        return len(type(self).multiplier_outputs)
+
+    def parameter_values(self) -> dict[str, Any]:
+        """The record ``p`` its equations read, by name [SI].
+
+        By default every declared parameter (an optional one that is not given
+        reads :data:`ABSENT`) and every option as the index of its choice (a
+        float; compare with the module's named constants).  Blocks add derived
+        values, such as the matrices of a realisation (as :class:`Table`).
+        """
+        values: dict[str, Any] = {}
+        for name in specs_of(type(self)):
+            value = getattr(self, name)
+            values[name] = ABSENT if value is None else value
+        for name, choice in options_of(type(self)).items():
+            values[name] = float(choice.choices.index(getattr(self, name)))
+        return values
+
+    def describe_states(self) -> dict[str, str]:
+        """SI unit of each state, by local name."""
+        return {s.name: s.unit for s in self.state_signals()}
+
+
+def choice_code(cls: type, option: str, choice: str) -> float:
+    """The float code of ``choice`` of ``option`` in a block's kernel parameters."""
+    return float(options_of(cls)[option].choices.index(choice))
+
+
+def replaced(block: Block, changes: dict[str, Any], validate: bool = True) -> Block:
+    """A copy of ``block`` with fields changed; ``validate=False`` keeps complex values
+    (a complex step), bypassing the parameter checks."""
+    if validate:
+        return dataclasses.replace(block, **changes)  # type: ignore[type-var]
+    shifted = dataclasses.replace(block)  # type: ignore[type-var]
+    for name, value in changes.items():
+        object.__setattr__(shifted, name, value)
+    return shifted
