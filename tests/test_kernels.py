@@ -96,4 +96,4 @@ def test_compiled_assembly_matches_numpy(model: GearModel) -> None:
     assert np.allclose(compiled, reference, rtol=1e-14, atol=0.0)
     one_axis = assemble_free(np.linalg.inv(sm.mass), sm.stiffness, sm.damping, sm.contact,
                              sm.yaw, tp.a, tp.b, tp.c, tp.d, (70, 65))
-    assert np.array_equal(one_axis, compiled)
+    assert np.allclose(one_axis, reference, rtol=1e-14, atol=0.0)

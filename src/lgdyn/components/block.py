@@ -40,7 +40,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from lgdyn.components.base import Component
-from lgdyn.components.parameters import options_of, specs_of
+from lgdyn.components.parameters import options_of, settings_of, specs_of
 from lgdyn.core.signals import Signal
 
 #: The value a kernel sees for an optional parameter that is not given.
@@ -113,15 +113,15 @@ class Block(Component):
         """The record ``p`` its equations read, by name [SI].
 
         By default every declared parameter (an optional one that is not given
-        reads :data:`ABSENT`) and every option as the index of its choice (a
-        float; compare with the module's named constants).  Blocks add derived
+        reads :data:`ABSENT`) and every option and setting as the index of its
+        choice (a float; compare with the module's named constants).  Blocks add derived
         values, such as the matrices of a realisation (as :class:`Table`).
         """
         values: dict[str, Any] = {}
         for name in specs_of(type(self)):
             value = getattr(self, name)
             values[name] = ABSENT if value is None else value
-        for name, choice in options_of(type(self)).items():
+        for name, choice in (*options_of(type(self)).items(), *settings_of(type(self)).items()):
             values[name] = float(choice.choices.index(getattr(self, name)))
         return values
 

@@ -215,3 +215,20 @@ def validate(component: Any) -> None:
         object.__setattr__(component, name, spec.check(getattr(component, name)))
     for name, choice in options_of(type(component)).items():
         choice.check(getattr(component, name))
+    for name, choice in settings_of(type(component)).items():
+        choice.check(getattr(component, name))
+
+
+def setting(choices: tuple[str, ...], description: str) -> Any:
+    """Declare a modelling setting that the assembly sets, not a configuration table
+    (the run's kinematics on every block); its default is the first choice."""
+    return dataclasses.field(default=choices[0], metadata={"setting": (choices, description)})
+
+
+def settings_of(cls: type) -> dict[str, OptionSpec]:
+    """Setting specs of a component class, by field name."""
+    return {
+        f.name: OptionSpec(name=f.name, choices=f.metadata["setting"][0],
+                           description=f.metadata["setting"][1])
+        for f in dataclasses.fields(cls) if "setting" in f.metadata
+    }

@@ -34,11 +34,13 @@ __all__ = [
     "arctan2",
     "clip",
     "copysign",
+    "dot",
     "heaviside",
     "matvec",
     "maximum",
     "minimum",
     "nonzero",
+    "outer",
     "real",
     "select",
     "sign",
@@ -121,6 +123,16 @@ def matvec(matrix: Any, vector: Any) -> Any:
     the result is ``(m, *batch)``.
     """
     return np.tensordot(np.asarray(matrix), vector, axes=(1, 0))
+
+
+def dot(vector: Any, state: Any) -> Any:
+    """``vector . state`` for a constant ``(n,)`` vector and a state vector ``(n, *batch)``."""
+    return np.tensordot(np.asarray(vector), state, axes=(0, 0))
+
+
+def outer(vector: Any, value: Any) -> Any:
+    """``vector * value`` for a constant ``(n,)`` vector and a scalar signal: ``(n, *batch)``."""
+    return np.multiply.outer(np.asarray(vector), value)
 
 
 def solve(matrix: Any, rhs: Any) -> Any:

@@ -116,6 +116,23 @@ def _matvec(matrix, vector):
     return impl
 
 
+@overload(ops.dot)
+def _dot(vector, state):
+    def impl(vector, state):
+        total = 0.0 * state[0]
+        for i in range(state.size):
+            total += vector[i] * state[i]
+        return total
+    return impl
+
+
+@overload(ops.outer)
+def _outer(vector, value):
+    def impl(vector, value):
+        return vector * value
+    return impl
+
+
 @numba.njit(cache=True)
 def solve_small(matrix, rhs):  # pragma: no cover - compiled
     """Solve ``matrix @ x = rhs`` in place by Gaussian elimination, partial pivoting on

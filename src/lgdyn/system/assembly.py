@@ -37,7 +37,10 @@ from lgdyn.core.assembly_kernel import assemble_free
 from lgdyn.core.batch import dtype_of, matmul
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray, Value
+from lgdyn.system.diagram import Diagram
+from lgdyn.system.evaluation import Evaluator
 from lgdyn.system.linear import LinearSystem, eliminate_constraints
+from lgdyn.system.templates import expandable, gear_diagram
 
 #: The forward speed as a sweepable parameter.
 SPEED = ParameterSpec(
@@ -304,9 +307,20 @@ class GearModel:
         return dict(zip(self.state_names, units + rates + ports, strict=True))
 
     def linearise(self, speed: Value) -> LinearSystem:
-        """Linear system about straight running at ``speed`` [m/s] (scalar or array)."""
+        """Linear system about straight running at ``speed`` [m/s] (scalar or array).
+
+        A gear whose parts are all blocks is linearised exactly from its block
+        equations (:meth:`diagram`, :mod:`lgdyn.system.evaluation`).
+        """
         checked = SPEED.require(speed)
+        if expandable(self.gear, self.tire, self.dual, self.fuselage):
+            return Evaluator(self.diagram(checked)).linearise()
         return assemble(self.gear, self.tire, checked, self.dual, self.fuselage)
+
+    def diagram(self, speed: Value) -> Diagram:
+        """The block diagram of this gear at ``speed`` [m/s] (:mod:`lgdyn.system.templates`)."""
+        return gear_diagram(self.gear, self.tire, speed, self.kinematics,  # type: ignore[arg-type]
+                            self.dual, self.fuselage)
 
     def matrix_derivative(self, path: str, speed: float) -> FloatArray:
         """Exact ``dA/d theta`` of the system matrix at ``speed`` [SI], by the complex step.

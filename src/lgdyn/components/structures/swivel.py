@@ -42,7 +42,7 @@ from lgdyn.components.catalogue import STRUCTURES
 from lgdyn.components.contact import DISTANCE, SPEED
 from lgdyn.components.mechanics import MechanicalEquations, PortMotion, Structure
 from lgdyn.components.nonlinear.steering import freeplay_moment, freeplay_moment_compiled
-from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.parameters import Bound, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE, STEERING_MOMENT
 from lgdyn.core.batch import matrix, vector
 from lgdyn.core.kernel import kernel
@@ -227,7 +227,7 @@ class Swivel(Structure, LegacyStructure):
     yaw_damping: Value = parameter(
         "N*m*s/rad", "yaw viscous damper about G (shimmy damper)", symbol="d_gamma", default=0.0
     )
-    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
+    kinematics: str = setting(KINEMATICS, "kinematics: linearised, or large angles (the run's)")
 
     def attachment_influence(self, height: Value) -> tuple[FloatArray, FloatArray, FloatArray]:
         """G's springs hang from the attachment: G moves by ``y_a + H phi_a`` (taken at

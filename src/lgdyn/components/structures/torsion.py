@@ -45,7 +45,7 @@ from lgdyn.components.nonlinear.steering import (
     squared_damper_moment,
     squared_damper_moment_compiled,
 )
-from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.parameters import Bound, parameter, setting
 from lgdyn.core.batch import matrix, vector
 from lgdyn.core.kernel import kernel
 from lgdyn.core.ops import real, select
@@ -217,7 +217,7 @@ class Torsion(Structure, LegacyStructure):
         "rad", "half-width of the freeplay in the torsional spring path", symbol="delta_f",
         optional=True,
     )
-    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
+    kinematics: str = setting(KINEMATICS, "kinematics: linearised, or large angles (the run's)")
 
     def attachment_influence(self, height: Value) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The fork yaws with the strut (``T = (0, 1, 0)``); the rigid strut carries the

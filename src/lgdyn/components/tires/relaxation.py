@@ -52,7 +52,7 @@ from lgdyn.components.block import Block, Equations
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.contact import SPEED, contact_inputs, contact_loads
 from lgdyn.components.nonlinear.tire_forces import aligning_half_sine, aligning_half_sine_compiled
-from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.parameters import Bound, option, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE
 from lgdyn.components.tires._force_law import SideForceLaw, side_force, side_force_law
 from lgdyn.components.tires._inertia import TireInertia
@@ -227,7 +227,7 @@ class Relaxation(TireInertia, SideForceLaw, Block, Tire):
     )
     slip_kinematics: str = option(("linear", "atan"),
                                   "slip angle w/sigma, or atan(w/sigma) (time domain)")
-    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
+    kinematics: str = setting(KINEMATICS, "kinematics: linearised, or large angles (the run's)")
     def __post_init__(self) -> None:
         super().__post_init__()
         self.check_law()

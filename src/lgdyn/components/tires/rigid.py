@@ -21,7 +21,7 @@ from lgdyn.components.base import Tire, TirePorts
 from lgdyn.components.block import Block, Equations
 from lgdyn.components.catalogue import TIRES
 from lgdyn.components.contact import SPEED, contact_inputs, contact_loads
-from lgdyn.components.parameters import option
+from lgdyn.components.parameters import setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE
 from lgdyn.components.tires._ports import empty, slip_source
 from lgdyn.core.kernel import kernel
@@ -85,7 +85,7 @@ class Rigid(Block, Tire):
     equations = Equations(outputs=rigid_outputs, constraints=rigid_constraints)
     source = "Sperling, seed 003 eq 2.3"
 
-    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
+    kinematics: str = setting(KINEMATICS, "kinematics: linearised, or large angles (the run's)")
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`rigid_ports`."""
