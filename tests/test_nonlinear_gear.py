@@ -35,7 +35,9 @@ def test_nonlinear_example_keeps_the_linear_parameters() -> None:
     assert model.kinematics == "large_angle"
     assert model.tire.saturation_angle == pytest.approx(math.radians(5))
     assert model.tire.aligning_cutoff_angle == pytest.approx(math.radians(10))
-    assert np.array_equal(model.linearise(80.0).matrix, linear.linearise(80.0).matrix)
+    # Equal to rounding: the complex step is exact, and the large-angle terms carry cos 0 = 1.
+    assert np.allclose(model.linearise(80.0).matrix, linear.linearise(80.0).matrix,
+                       rtol=1e-15, atol=0.0)
 
 
 @pytest.mark.parametrize("speed", [10.0, 80.0])

@@ -105,6 +105,10 @@ class Block(Component):
         """The block's outputs, in the order of ``outputs`` (multipliers included)."""
         return type(self).output_declarations
 
+    def equation_set(self) -> Equations:
+        """The block's equations (a block whose states depend on its parameters may choose)."""
+        return type(self).equations
+
     def constraint_count(self) -> int:
         """Number of constraint equations (one per multiplier output)."""
         return len(type(self).multiplier_outputs)

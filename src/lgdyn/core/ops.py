@@ -36,6 +36,7 @@ __all__ = [
     "copysign",
     "dot",
     "heaviside",
+    "lookup",
     "matvec",
     "maximum",
     "minimum",
@@ -123,6 +124,12 @@ def matvec(matrix: Any, vector: Any) -> Any:
     the result is ``(m, *batch)``.
     """
     return np.tensordot(np.asarray(matrix), vector, axes=(1, 0))
+
+
+def lookup(table: Any, index: Any) -> Any:
+    """``table[i]`` at the whole number ``i = floor(Re index)``, held within the table."""
+    position = np.clip(np.floor(np.real(index)), 0, np.shape(table)[0] - 1).astype(np.int64)
+    return np.asarray(table)[position]
 
 
 def dot(vector: Any, state: Any) -> Any:

@@ -116,6 +116,15 @@ def _matvec(matrix, vector):
     return impl
 
 
+@overload(ops.lookup)
+def _lookup(table, index):
+    def impl(table, index):
+        position = int(math.floor(index.real))  # noqa: RUF046 (numba: floor of a float is a float)
+        position = min(max(position, 0), table.shape[0] - 1)
+        return table[position]
+    return impl
+
+
 @overload(ops.dot)
 def _dot(vector, state):
     def impl(vector, state):

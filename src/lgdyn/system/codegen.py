@@ -161,7 +161,7 @@ class _Writer:
             if isinstance(block, Structure):
                 self._structure_outputs(name, block)
                 continue
-            equations = type(block).equations
+            equations = block.equation_set()
             if equations.outputs is None:
                 continue
             names = [_name("s", name, s.name) for s in block.output_signals()]
@@ -209,7 +209,7 @@ class _Writer:
             states = block.state_signals()
             if not states:
                 continue
-            function = self.source.function(type(block).equations.derivatives)
+            function = self.source.function(block.equation_set().derivatives)
             results = [_name("d", name, s.name) for s in states]
             targets = ", ".join(results) + ("," if len(results) == 1 else "")
             add(f"{targets} = {function}(t, {_name('x', name)}, {self._inputs(name, block)}, "
@@ -282,8 +282,8 @@ class _Writer:
             if isinstance(block, Structure):
                 function, size = block.mechanics.switches, block.mechanics.switch_count
             else:
-                function = type(block).equations.switches
-                size = type(block).equations.switch_count
+                function = block.equation_set().switches
+                size = block.equation_set().switch_count
             if function is None or not size:
                 continue
             values = [_name("g", name, str(i)) for i in range(size)]

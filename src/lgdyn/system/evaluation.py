@@ -130,7 +130,7 @@ class Evaluator:
                     motions[name] = block.mechanics.kinematics(t, states, u, p[name])
                     _port_outputs(name, block, states, motions[name], signals)
                     continue
-                equations = type(block).equations
+                equations = block.equation_set()
                 if equations.outputs is None:
                     continue
                 u = self._inputs(name, block, signals) if block.feedthrough else None
@@ -151,7 +151,7 @@ class Evaluator:
                     parts.extend(_structure_derivatives(block, t, states, u, p[name],
                                                         motions[name], self._inertia(name, p)))
                     continue
-                equations = type(block).equations
+                equations = block.equation_set()
                 if block.state_signals():
                     values = equations.derivatives(t, states, u, p[name])  # type: ignore[misc]
                     parts.extend(_rows(values, block))
