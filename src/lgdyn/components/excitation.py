@@ -107,19 +107,27 @@ def ground_track_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
             u.contact_camber, u.contact_camber_rate)
 
 
+@kernel
+def ground_track_switches(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """``sin(pi s/ds)``: it changes sign at every sample, where the slope jumps."""
+    return (np.sin(np.pi * real(u.distance) / p.spacing),)
+
+
 @dataclass(frozen=True, kw_only=True)
 class LateralProfile(Block):
     """A lateral runway profile: the ground track's offset ``y_r`` sampled every ``ds``.
 
     Put between a structure's port and the tire (or axle) it drives: the tire
     then sees the hub's motion relative to the local ground track,
-    ``dy_c/dt - V dy_r/dx`` at the distance run.
+    ``dy_c/dt - V dy_r/dx`` at the distance run.  The slope jumps at every
+    sample; each jump is a located event, so no step straddles one.
     """
 
     type_name = "lateral_profile"
     input_declarations = (*port_signals("contact", KINEMATICS), SPEED, DISTANCE)
     output_declarations = port_signals("track", KINEMATICS)
-    equations = Equations(outputs=ground_track_outputs)
+    equations = Equations(outputs=ground_track_outputs, switches=ground_track_switches,
+                          switch_count=1)
     source = "runway lateral unevenness, linear between samples"
 
     spacing: Value = parameter("m", "distance between samples", bound=Bound.POSITIVE,

@@ -2,12 +2,11 @@
 
 Every run of a batch (speeds, parameter values, initial states, broadcast
 together) is integrated by the compiled Dormand-Prince 5(4) scheme of
-:mod:`lgdyn.core.integrate` with error control.  Where both components have
-compiled nonlinear kernels (the torsion gear on the relaxation tire, on one
-wheel or on dual wheels with the corotation moment) the right-hand side is
-their nonlinear one (:mod:`lgdyn.system.dynamics`);
-other pairs, linear by construction, integrate ``x' = A x`` with the
-assembled ``A``.
+:mod:`lgdyn.core.integrate` with error control.  A gear whose parts are
+written as blocks integrates its nonlinear block equations, compiled
+(:mod:`lgdyn.system.time_domain`), with its excitations as blocks; a gear
+with a rolling constraint or fuselage modes integrates ``x' = A x`` with its
+linearisation.
 """
 
 from __future__ import annotations
@@ -16,23 +15,17 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from lgdyn.components.excitation import CosineBarrier, LateralProfile, TorquePulse
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.integrate import STATUS_NAMES, integrate, linear_rhs
 from lgdyn.core.types import FloatArray, Value
-from lgdyn.simulation.barrier import Barrier, barrier_parameters
+from lgdyn.simulation.barrier import Barrier
 from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
 from lgdyn.system.assembly import port_outputs
-from lgdyn.system.dynamics import (
-    dual_right_hand_side,
-    dual_switching_functions,
-    dual_tire_outputs,
-    parameter_vectors,
-    right_hand_side,
-    supports_time_domain,
-    switching_functions,
-    tire_outputs,
-)
+from lgdyn.system.dynamics import legacy_kernels, legacy_right_hand_side, legacy_tire_outputs
+from lgdyn.system.templates import Excitation, expandable
+from lgdyn.system.time_domain import time_domain
 
 
 def simulate(
@@ -131,29 +124,33 @@ def simulate(
         raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg, "
                                         "or a torque pulse")
     times = np.linspace(0.0, float(t_end), int(samples))
-    compiled = (model.fuselage is None and model.tire.inertia() is None
-                and supports_time_domain(model.gear, model.tire))
-    if barrier is not None and not (compiled and model.dual is not None):
+    blockwise = (expandable(model.gear, model.tire, model.dual, model.fuselage)
+                 and not system.constraint_count)
+    if barrier is not None and not (blockwise and model.dual is not None):
         raise ParameterError("barrier", "the barrier is crossed by one tire of a dual-wheel "
-                             "gear: give [dual_wheels] on the torsion gear with the relaxation "
-                             "or slip tire, without fuselage modes or tire mass")
-    if compiled:
-        if model.dual is None:
-            rhs = right_hand_side(model.gear, model.tire)
-            switches, switch_count = switching_functions(model.gear, model.tire)
-        else:
-            rhs = dual_right_hand_side(model.gear, model.tire)
-            switches, switch_count = dual_switching_functions(model.gear, model.tire)
-        if not events:
+                             "gear: give [dual_wheels] on a structure and tire written as "
+                             "blocks, without fuselage modes")
+    domain = None
+    if blockwise:
+        excitation = Excitation(
+            pulse=None if torque_pulse is None else TorquePulse(
+                moment=pulse[0], start=pulse[1], duration=pulse[2]),
+            profile=_profile(runway_profile),
+            barrier=None if barrier is None else _barrier(barrier, model))
+        domain = time_domain(model, np.asarray(speed, dtype=float), excitation)
+        if domain.state_names != names:
+            raise AssertionError("the block diagram's states differ from the linear model's")
+        rhs = domain.compiled.rhs
+        switches, switch_count = domain.compiled.switches, domain.compiled.switch_count
+        if not events or not switch_count:
             switches, switch_count = None, 0
-        block = None
-        if barrier is not None and model.dual is not None:
-            block = barrier_parameters(barrier, model.dual.vertical_stiffness,  # type: ignore[arg-type]
-                                       float(model.dual.vertical_damping),
-                                       model.dual.static_load)  # type: ignore[arg-type]
-        params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
-                                   model.kinematics == "large_angle", pulse,
-                                   _profile(runway_profile), model.dual, block)
+        params = domain.parameters
+        batch = np.broadcast_shapes(batch, params.shape[:-1])
+        x0 = np.broadcast_to(x0, (*batch, n))
+        params = np.broadcast_to(params, (*batch, params.shape[-1])).reshape(-1, params.shape[-1])
+    elif legacy_kernels(model):  # the tires not yet written as blocks (slip)
+        rhs, switches, switch_count, params = legacy_right_hand_side(
+            model, speed, pulse, _profile(runway_profile), events)
         batch = np.broadcast_shapes(batch, params.shape[:-1])
         x0 = np.broadcast_to(x0, (*batch, n))
         params = np.broadcast_to(params, (*batch, params.shape[-1])).reshape(-1, params.shape[-1])
@@ -161,17 +158,17 @@ def simulate(
         settings = model.gear.nonlinear_in_use() + model.tire.nonlinear_in_use()
         if settings:
             raise ParameterError(
-                settings[0], "this nonlinear setting needs the torsion gear on the relaxation "
-                "or slip tire (one wheel or dual wheels), without fuselage modes or tire mass; "
-                "this model simulates linearly only"
+                settings[0], "this nonlinear setting needs a gear and tire written as blocks, "
+                "without fuselage modes or a rolling constraint; this model simulates "
+                "linearly only"
             )
         if (model.kinematics != "small_angle" or torque_pulse is not None
                 or runway_profile is not None):
             raise ParameterError(
                 "run.kinematics", f"large-angle kinematics, torque pulses and runway profiles "
-                f"need a gear and "
-                f"tire with nonlinear kernels; {model.gear.type_name!r} on "
-                f"{model.tire.type_name!r} simulates its linear model only"
+                f"need a gear and tire written as blocks, without fuselage modes or a rolling "
+                f"constraint; {model.gear.type_name!r} on {model.tire.type_name!r} "
+                f"simulates its linear model only"
             )
         rhs, switches, switch_count = linear_rhs, None, 0
         params = np.broadcast_to(system.matrix, (*batch, n, n)).reshape(-1, n * n)
@@ -183,18 +180,19 @@ def simulate(
                                       divergence_norm=limits, switches=switches,
                                       switch_count=switch_count)
     status = np.array([STATUS_NAMES[c] for c in codes]).reshape(batch)
-    if rhs is linear_rhs:
+    if domain is None and rhs is not linear_rhs:
+        forces = legacy_tire_outputs(model, states, params).reshape(*batch, times.size, 2)
+    elif domain is None:
         forces = port_outputs(model, np.asarray(speed, dtype=float),
                               states.reshape(*batch, times.size, n))
-    elif model.dual is None:
-        forces = tire_outputs(model.gear, model.tire, states, params).reshape(
-            *batch, times.size, 2)
     else:
-        outputs = dual_tire_outputs(model.gear, model.tire, states, params, times).reshape(
-            *batch, times.size, 4)
-        forces = outputs[..., :2]
+        history = states.reshape(*batch, times.size, n)
+        forces = domain.structure_loads(times, history)
         if barrier is not None:
-            vertical = outputs[..., 2:].copy()
+            loads = domain.signals(times, history, (("dual_wheels", "load_right"),
+                                                    ("dual_wheels", "load_left")))
+            vertical = np.stack([loads[("dual_wheels", "load_right")],
+                                 loads[("dual_wheels", "load_left")]], axis=-1)
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), batch).copy()
     return TimeHistory(times=times, states=states.reshape(*batch, times.size, n),
                        state_names=names, status=status, speed=speeds,
@@ -219,8 +217,8 @@ def _onto_constraints(rows: FloatArray, x0: FloatArray, n: int) -> FloatArray:
     return x
 
 
-def _profile(profile: tuple[FloatArray, FloatArray] | None) -> FloatArray | None:
-    """``(ds, y_r...)`` on an even grid, from ``(distance, offset)`` samples."""
+def _profile(profile: tuple[FloatArray, FloatArray] | None) -> LateralProfile | None:
+    """The profile block, on an even grid at the samples' smallest spacing."""
     if profile is None:
         return None
     distance, offset = (np.asarray(v, dtype=float) for v in profile)
@@ -234,4 +232,15 @@ def _profile(profile: tuple[FloatArray, FloatArray] | None) -> FloatArray | None
     if count > 1_000_000:
         raise ParameterError("runway_profile", "over a million samples at its finest spacing")
     grid = np.arange(count) * spacing
-    return np.concatenate([[spacing], np.interp(grid, distance, offset)])
+    return LateralProfile(spacing=spacing, offsets=np.interp(grid, distance, offset))
+
+
+def _barrier(barrier: Barrier, model: GearModel) -> CosineBarrier:
+    """The barrier block; the tires' vertical springs must be given."""
+    dual = model.dual
+    if dual is None or dual.vertical_stiffness is None or dual.static_load is None:
+        raise ParameterError("dual_wheels.vertical_stiffness",
+                             "a barrier needs the tires' vertical_stiffness and static_load "
+                             "in [dual_wheels]")
+    return CosineBarrier(amplitude=0.025 * barrier.height_coefficient, width=barrier.width,
+                         start=barrier.start)

@@ -40,7 +40,7 @@ from lgdyn.core.types import FloatArray, Value
 from lgdyn.system.diagram import Diagram
 from lgdyn.system.evaluation import Evaluator
 from lgdyn.system.linear import LinearSystem, eliminate_constraints
-from lgdyn.system.templates import expandable, gear_diagram
+from lgdyn.system.templates import Excitation, expandable, gear_diagram
 
 #: The forward speed as a sweepable parameter.
 SPEED = ParameterSpec(
@@ -292,7 +292,14 @@ class GearModel:
         return state_names(self.gear, self.tire, self.dual, self.fuselage)
 
     def structure_matrices(self) -> StructureMatrices:
-        """The gear's structural matrices, with the fuselage coupled in where given."""
+        """The gear's structural matrices, with the fuselage coupled in where given.
+
+        For a block gear: exact derivatives of its Lagrange equations at rest
+        (:meth:`lgdyn.system.evaluation.Evaluator.structure_matrices`), at a nominal
+        speed of 1 m/s, which the structures' forces do not read.
+        """
+        if expandable(self.gear, self.tire, self.dual, self.fuselage):
+            return Evaluator(self.diagram(1.0)).structure_matrices("gear")
         return structure_matrices(self.gear, self.fuselage, self.tire, self.dual)
 
     @property
@@ -317,10 +324,11 @@ class GearModel:
             return Evaluator(self.diagram(checked)).linearise()
         return assemble(self.gear, self.tire, checked, self.dual, self.fuselage)
 
-    def diagram(self, speed: Value) -> Diagram:
-        """The block diagram of this gear at ``speed`` [m/s] (:mod:`lgdyn.system.templates`)."""
+    def diagram(self, speed: Value, excitation: Excitation | None = None) -> Diagram:
+        """The block diagram of this gear at ``speed`` [m/s] (:mod:`lgdyn.system.templates`),
+        with the time-domain excitations given."""
         return gear_diagram(self.gear, self.tire, speed, self.kinematics,  # type: ignore[arg-type]
-                            self.dual, self.fuselage)
+                            self.dual, self.fuselage, excitation)
 
     def matrix_derivative(self, path: str, speed: float) -> FloatArray:
         """Exact ``dA/d theta`` of the system matrix at ``speed`` [SI], by the complex step.

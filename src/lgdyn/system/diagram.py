@@ -160,7 +160,11 @@ def interconnect(blocks: Mapping[str, Block],
             raise ParameterError(name, "a block name must be an identifier")
     wires: list[Wire] = []
     for source, target in connections:
-        wires.extend(_expand(source, target, blocks))
+        for wire in _expand(source, target, blocks):
+            if any(w.source == wire.source and w.target == wire.target for w in wires):
+                raise ParameterError(str(wire), "is connected twice (a port connection "
+                                                "already joins both directions)")
+            wires.append(wire)
     driven: dict[tuple[str, str], list[Wire]] = {}
     for wire in wires:
         driven.setdefault(wire.target, []).append(wire)

@@ -430,3 +430,27 @@ def dual_tire_outputs(structure: Structure, tire: Tire, states: FloatArray,
     function(np.ascontiguousarray(states), np.ascontiguousarray(params),
              np.ascontiguousarray(times, dtype=float), out)
     return out
+
+
+def legacy_kernels(model: Any) -> bool:
+    """Whether a single-wheel gear has hand-written kernels but is not yet a block gear."""
+    return (model.fuselage is None and model.dual is None and model.tire.inertia() is None
+            and supports_time_domain(model.gear, model.tire))
+
+
+def legacy_right_hand_side(model: Any, speed: Any, pulse: tuple[float, float, float],
+                           profile: Any, events: bool) -> tuple[Any, Any, int, FloatArray]:
+    """The hand-written right-hand side, switches and parameter vectors of such a gear."""
+    rhs = right_hand_side(model.gear, model.tire)
+    switches, count = switching_functions(model.gear, model.tire)
+    table = None if profile is None else np.concatenate([[profile.spacing], profile.offsets])
+    params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
+                               model.kinematics == "large_angle", pulse, table)
+    if not events:
+        switches, count = None, 0
+    return rhs, switches, count, params
+
+
+def legacy_tire_outputs(model: Any, states: FloatArray, params: FloatArray) -> FloatArray:
+    """The hand-written kernels' side force and moment along histories."""
+    return tire_outputs(model.gear, model.tire, states, params)

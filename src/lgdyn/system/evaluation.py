@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from lgdyn.components.base import StructureMatrices
 from lgdyn.components.block import Block, Table
 from lgdyn.components.mechanics import PortMotion, Structure
 from lgdyn.core.errors import ParameterError
@@ -58,6 +59,11 @@ class Evaluator:
         self.multipliers: list[tuple[str, str]] = [
             (name, output) for name, block in diagram.blocks.items()
             for output in type(block).multiplier_outputs]
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """``block.state`` of every row of ``x`` (a vector state's components numbered)."""
+        return _expanded_names(self.diagram)
 
     @property
     def constraint_count(self) -> int:
@@ -224,6 +230,59 @@ class Evaluator:
         return LinearSystem(matrix=a, state_names=names, constraint_count=k,
                             deflation_rate=beta, constraint_rows=rows, multipliers=multipliers)
 
+    def structure_matrices(self, name: str = "gear", t: float = 0.0,
+                           parameters: dict[str, Any] | None = None) -> StructureMatrices:
+        """A structure's linear matrices at rest, exactly, from its Lagrange equations.
+
+        ``M`` (with the inertia carried at its ports), ``K = -dQ/dq`` and
+        ``C = -dQ/dq'`` of its own forces (the loads held at their values at rest),
+        and the rows of the hub's lateral displacement ``J_c`` and yaw ``J_psi`` at
+        its first port, batched ``(*batch, n, n)``.  For analyses that close the
+        loop with an exact tire transfer function (:mod:`lgdyn.analysis.exact`).
+        """
+        block = self.diagram.blocks[name]
+        if not isinstance(block, Structure):
+            raise ParameterError(name, "is not a structure")
+        p = self.parameters() if parameters is None else parameters
+        n = len(block.coordinates())
+        rest = self.evaluate(t, np.zeros(self.size), p)
+        u = self._inputs(name, block, rest.signals)
+        batch = np.broadcast_shapes(*_record_shapes(p))
+        x = np.zeros((self.size, 2 * n, *batch), dtype=complex)
+        start = self.offsets[name]
+        x[start + np.arange(2 * n), np.arange(2 * n)] += 1j * STEP
+        states = self._states(name, block, x)
+        forces = block.mechanics.forces(t, states, u, p[name])
+        derivative = -np.moveaxis(np.array(np.broadcast_arrays(*forces)).imag / STEP, (0, 1),
+                                  (-2, -1))
+        derivative = np.broadcast_to(derivative, (*batch, n, 2 * n))
+        still = self._states(name, block, np.zeros(self.size))
+        kinematic = tuple(s.name for s in block.kinematic_inputs())
+        motion = block.mechanics.kinematics(t, still, self._inputs(name, block, rest.signals,
+                                                                   only=kinematic), p[name])[0]
+        mass = [list(row) for row in block.mechanics.mass_matrix(still, p[name])]
+        for carried in self._inertia(name, p).get(block.ports()[0], []):
+            for i in range(n):
+                for j in range(n):
+                    mass[i][j] = mass[i][j] + sum(
+                        carried[0] * motion.translation[r][i] * motion.translation[r][j]
+                        + carried[r + 1] * motion.rotation[r][i] * motion.rotation[r][j]
+                        for r in range(3))
+
+        def stack(rows: Any, width: int) -> FloatArray:
+            return np.moveaxis(np.array([np.broadcast_to(np.real(v), batch) for v in rows],
+                                        dtype=float).reshape(len(rows) // width, width, *batch),
+                               (0, 1), (-2, -1)) if width else np.zeros(0)
+
+        matrix = stack([v for row in mass for v in row], n)
+        contact = np.moveaxis(np.array([np.broadcast_to(np.real(v), batch)
+                                        for v in motion.translation[1]], dtype=float), 0, -1)
+        yaw = np.moveaxis(np.array([np.broadcast_to(np.real(v), batch)
+                                    for v in motion.rotation[2]], dtype=float), 0, -1)
+        return StructureMatrices(mass=matrix, damping=np.ascontiguousarray(derivative[..., n:]),
+                                 stiffness=np.ascontiguousarray(derivative[..., :n]),
+                                 contact=contact, yaw=yaw)
+
     def _consistent_multipliers(self, t: float, x0: Any, p: dict[str, Any],
                                 batch: tuple[int, ...]) -> Any:
         """``lambda0`` with ``L (f(x0, 0) + B lambda0) = 0`` (zero at rest)."""
@@ -252,20 +311,20 @@ def _directions(x0: Any, directions: int, batch: tuple[int, ...]) -> Any:
 
 def _array(value: Any) -> Any:
     if isinstance(value, Table):
-        return _Constant(value.values)
+        return Constant(value.values)
     return value if isinstance(value, np.ndarray | float | complex) else np.asarray(value)
 
 
-class _Constant(np.ndarray):
+class Constant(np.ndarray):
     """A :class:`~lgdyn.components.block.Table`'s array: excluded from the batch shape."""
 
-    def __new__(cls, values: np.ndarray) -> _Constant:
+    def __new__(cls, values: np.ndarray) -> Constant:
         return np.asarray(values).view(cls)
 
 
 def _record_shapes(p: dict[str, Any]) -> list[tuple[int, ...]]:
     return [np.shape(value) for rec in p.values() for value in rec
-            if not isinstance(value, _Constant)]
+            if not isinstance(value, Constant)]
 
 
 def _expanded_names(diagram: Diagram) -> tuple[str, ...]:

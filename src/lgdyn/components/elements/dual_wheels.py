@@ -316,8 +316,9 @@ class DualWheels(Block):
 
     def state_signals(self) -> tuple[Signal, ...]:
         """Spin difference and twist; with ``unsprung_mass``, the heave and its rate."""
-        states = (Signal("spin_difference", "rad/s", "difference of the wheels' spin rates"),
-                  Signal("twist", "rad", "twist of the axle between the wheels"))
+        states: tuple[Signal, ...] = (
+            Signal("spin_difference", "rad/s", "difference of the wheels' spin rates"),
+            Signal("twist", "rad", "twist of the axle between the wheels"))
         if self.heave:
             states += (Signal("heave", "m", "heave of the axle, up, from the static stroke"),
                        Signal("heave_rate", "m/s", "rate of the heave"))

@@ -46,7 +46,7 @@ from lgdyn.components.parameters import Bound, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE, STEERING_MOMENT
 from lgdyn.core.batch import matrix, vector
 from lgdyn.core.kernel import kernel
-from lgdyn.core.ops import select
+from lgdyn.core.ops import absolute, real, select
 from lgdyn.core.signals import Signal
 from lgdyn.core.types import FloatArray, Value
 
@@ -146,6 +146,13 @@ def swivel_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion]:
         rotation=((0.0, 0.0), (0.0, 0.0), (0.0, 1.0)),
         drift=(u.speed, 0.0, 0.0),
     ),)
+
+
+@kernel
+def main_gear_switches(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """The torque link's freeplay edges, ``|psi| - delta_f`` (1.0 without freeplay)."""
+    return (select(real(p.torque_link_freeplay) > 0.0,
+                   absolute(x.yaw) - p.torque_link_freeplay, 1.0),)
 
 
 @numba.njit(cache=True)
@@ -279,7 +286,8 @@ class MainGear(Swivel):
 
     nonlinear_settings = ("torque_link_freeplay",)
     mechanics = MechanicalEquations(mass_matrix=swivel_mass_matrix, forces=main_gear_forces,
-                                    kinematics=swivel_kinematics)
+                                    kinematics=swivel_kinematics, switches=main_gear_switches,
+                                    switch_count=1)
     source = "seed 000 (main landing gear shimmy) on Sperling's swivel, seed 003 sec. 2"
 
     def matrices(self) -> StructureMatrices:

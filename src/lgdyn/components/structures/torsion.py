@@ -48,7 +48,7 @@ from lgdyn.components.nonlinear.steering import (
 from lgdyn.components.parameters import Bound, parameter, setting
 from lgdyn.core.batch import matrix, vector
 from lgdyn.core.kernel import kernel
-from lgdyn.core.ops import real, select
+from lgdyn.core.ops import absolute, real, select
 from lgdyn.core.signals import Signal
 from lgdyn.core.types import FloatArray, Value
 
@@ -132,6 +132,14 @@ def torsion_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion]:
     ),)
 
 
+@kernel
+def torsion_switches_block(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """The clearance edges and the freeplay edges, ``|psi| - angle`` (1.0 where absent)."""
+    size = absolute(x.yaw)
+    return (select(real(p.clearance_angle) > 0.0, size - p.clearance_angle, 1.0),
+            select(real(p.freeplay) > 0.0, size - p.freeplay, 1.0))
+
+
 @numba.njit(cache=True)
 def torsion_kinematics_legacy(x: FloatArray, p: FloatArray, speed: float,
                        large: bool) -> tuple[float, float, float, float, float]:  # pragma: no cover
@@ -183,7 +191,8 @@ class Torsion(Structure, LegacyStructure):
                                                     "positive nose-left"),)
     extra_inputs = (SPEED, DISTANCE, STEERING_MOMENT)
     mechanics = MechanicalEquations(mass_matrix=torsion_mass_matrix, forces=torsion_forces,
-                                    kinematics=torsion_kinematics)
+                                    kinematics=torsion_kinematics,
+                                    switches=torsion_switches_block, switch_count=2)
     source = "Somieski (1997); steering laws seed 001 eqs 8-10"
     nonlinear_settings = ("squared_damping", "clearance_angle", "friction_torque", "freeplay")
 

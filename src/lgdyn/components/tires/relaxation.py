@@ -54,13 +54,13 @@ from lgdyn.components.contact import SPEED, contact_inputs, contact_loads
 from lgdyn.components.nonlinear.tire_forces import aligning_half_sine, aligning_half_sine_compiled
 from lgdyn.components.parameters import Bound, option, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE
-from lgdyn.components.tires._force_law import SideForceLaw, side_force, side_force_law
+from lgdyn.components.tires._force_law import LINEAR, SideForceLaw, side_force, side_force_law
 from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty, slip_source
 from lgdyn.core.batch import batch_shape, dtype_of, vector
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.kernel import kernel
-from lgdyn.core.ops import absolute, select
+from lgdyn.core.ops import absolute, real, select
 from lgdyn.core.signals import Signal
 from lgdyn.core.types import FloatArray, Value
 
@@ -149,6 +149,17 @@ def relaxation_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     return force, moment
 
 
+@kernel
+def relaxation_switches_block(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """The saturation knee of the linear law and the aligning cutoff, ``|alpha| - angle``
+    (1.0 where absent)."""
+    ratio = x.deflection / p.relaxation_length
+    size = absolute(select(p.slip_kinematics == SLIP_ATAN, np.arctan(ratio), ratio))
+    knee = (real(p.saturation_angle) > 0.0) & (p.side_force_law == LINEAR)
+    return (select(knee, size - p.saturation_angle, 1.0),
+            select(real(p.aligning_cutoff_angle) > 0.0, size - p.aligning_cutoff_angle, 1.0))
+
+
 @numba.njit(cache=True)
 def relaxation_kernel(x: FloatArray, offset: int, p: FloatArray, y_c: float, dy_c: float,
                       dx_c: float, psi: float, rate: float, speed: float, large: bool,
@@ -195,7 +206,8 @@ class Relaxation(TireInertia, SideForceLaw, Block, Tire):
                                                      "contact point, positive left"),)
     input_declarations = (*LATERAL_INPUTS, SPEED)
     output_declarations = LATERAL_LOADS
-    equations = Equations(derivatives=relaxation_derivatives, outputs=relaxation_outputs)
+    equations = Equations(derivatives=relaxation_derivatives, outputs=relaxation_outputs,
+                          switches=relaxation_switches_block, switch_count=2)
     source = "Pacejka, Tyre and Vehicle Dynamics, sec. 5.3; Somieski (1997); seed 001 eqs 4-7"
     nonlinear_settings = ("saturation_angle", "aligning_cutoff_angle", "slip_kinematics",
                           "side_force_law")
