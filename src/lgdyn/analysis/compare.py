@@ -41,6 +41,7 @@ import xarray as xr
 
 from lgdyn.analysis.critical_speed import CriticalSpeeds, critical_speeds
 from lgdyn.analysis.exact import exact_spectrum
+from lgdyn.analysis.provenance import describe
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.base import Structure, Tire
 from lgdyn.components.tires import (
@@ -146,11 +147,11 @@ class TheoryComparison:
 
     def to_xarray(self) -> xr.Dataset:
         """The smallest damping ratio by theory and speed."""
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"min_damping_ratio": (("theory", "speed"), self.min_damping_ratio, {"units": "1"})},
             coords={"theory": list(self.names),
                     "speed": ("speed", self.speeds, {"units": "m/s"})},
-        )
+        ), "theory comparison")
 
 
 def compare_theories(

@@ -23,6 +23,7 @@ from lgdyn.analysis.decay import (
     critical_damping_decay,
     output_samples,
 )
+from lgdyn.analysis.provenance import describe
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.simulation import Barrier, TimeHistory, simulate
@@ -44,7 +45,7 @@ class CriterionStudy:
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``initial_amplitude``, ``clearance_angle`` and ``speed``."""
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"critical_value": (("initial_amplitude", "clearance_angle", "speed"), self.values,
                                 {"units": self.unit,
                                  "long_name": f"critical {self.parameter}"})},
@@ -53,7 +54,7 @@ class CriterionStudy:
                     "clearance_angle": ("clearance_angle", self.clearances, {"units": "rad"}),
                     "speed": ("speed", self.speeds, {"units": "m/s"})},
             attrs={"parameter": self.parameter, "criterion": self.criterion},
-        )
+        ), "criterion study")
 
 
 def criterion_study(
@@ -138,7 +139,7 @@ class ForceAmplitudeStudy:
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``clearance_angle``, ``stable_amplitude`` and ``speed``."""
         dims = ("clearance_angle", "stable_amplitude", "speed")
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"coefficient": (dims, self.coefficient, {"units": self.unit,
                                                       "long_name": self.parameter}),
              "torsion_amplitude": (dims, self.torsion_amplitude, {"units": "rad"}),
@@ -152,7 +153,7 @@ class ForceAmplitudeStudy:
                                          {"units": "rad"}),
                     "speed": ("speed", self.speeds, {"units": "m/s"})},
             attrs={"parameter": self.parameter, "initial_amplitude": self.initial_amplitude},
-        )
+        ), "side-force amplitude study")
 
     def to_dict(self) -> dict[str, object]:
         """JSON projection in SI; ``null`` where NaN."""

@@ -20,7 +20,9 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from lgdyn.analysis.provenance import describe
 from lgdyn.analysis.spectrum import spectrum
+from lgdyn.analysis.validation import require_model, require_numbers
 from lgdyn.components.parameters import Bound
 from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
@@ -90,7 +92,7 @@ class CriticalDamping:
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``speed``; NaN marks an unreachable target (see ``status``)."""
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {
                 "critical_value": ("speed", self.values, {
                     "units": self.unit, "long_name": f"critical {self.parameter}"}),
@@ -103,7 +105,7 @@ class CriticalDamping:
                 "method": self.method,
                 "upper_limit": self.upper_limit,
             },
-        )
+        ), "critical damping")
 
 
 def critical_damping(
@@ -149,14 +151,14 @@ def critical_damping(
     )
     if not (np.isfinite(target) and -1.0 < target < 1.0):
         raise ParameterError("target_damping_ratio", f"must lie in (-1, 1) (got {target:g})")
-    spec = model.spec(parameter)
+    spec = require_model(model).spec(parameter)
     if spec.bound is not Bound.NONNEGATIVE:
         raise ParameterError(
             parameter, "critical damping searches a non-negative coefficient, such as a damper"
         )
     if not (np.isfinite(upper_limit) and 0.0 < upper_limit <= 1.0e12):
         raise ParameterError("upper_limit", f"must lie in (0, 1e12] (got {upper_limit:g})")
-    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    speeds = require_numbers(speeds, "speeds", "m/s")
     if speeds.ndim != 1 or speeds.size == 0 or not np.all(np.isfinite(speeds) & (speeds > 0)):
         raise ParameterError("speeds", "need one or more finite speeds > 0 [m/s]")
     grid = np.concatenate([[0.0], np.geomspace(upper_limit * 1e-15, upper_limit, grid_points)])

@@ -23,7 +23,9 @@ import numpy as np
 import xarray as xr
 
 from lgdyn.analysis.exact import exact_spectrum
+from lgdyn.analysis.provenance import describe
 from lgdyn.analysis.spectrum import spectrum
+from lgdyn.analysis.validation import require_memory, require_model, require_number
 from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.roots import bracketed_root
@@ -100,7 +102,7 @@ class CriticalSpeeds:
 
     def to_xarray(self) -> xr.Dataset:
         """Crossings over ``crossing`` and the scan over ``scan_speed``."""
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {
                 "critical_speed": (
                     "crossing", [c.speed for c in self.crossings], {"units": "m/s"}
@@ -113,7 +115,7 @@ class CriticalSpeeds:
             },
             coords={"scan_speed": ("scan_speed", self.scan_speeds, {"units": "m/s"})},
             attrs={"eigen_solves": self.eigen_solves},
-        )
+        ), "critical speeds")
 
 
 class _Counter:
@@ -196,6 +198,8 @@ def critical_speeds(
     CriticalSpeeds
         The crossings with frequency and direction, and the cost in eigen-solves.
     """
+    start, stop = require_number(start, "start", "m/s"), require_number(stop, "stop", "m/s")
+    require_memory(samples, len(require_model(model).state_names), "samples")
     if not (np.isfinite(start) and np.isfinite(stop) and 0.0 < start < stop):
         raise ParameterError(
             "speeds", f"need 0 < START < STOP [m/s] (got {start:g} to {stop:g})"

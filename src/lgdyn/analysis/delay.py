@@ -31,6 +31,7 @@ import numpy as np
 import xarray as xr
 
 from lgdyn.analysis.exact import refine_roots
+from lgdyn.analysis.provenance import describe
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.tires.pacejka import PacejkaI
 from lgdyn.components.tires.schlippe import (
@@ -121,7 +122,7 @@ class DelayStudy:
     def to_xarray(self) -> xr.Dataset:
         """Counts of spurious and unstable spurious series roots, and Pade errors, by order."""
         spurious = [self.spurious_taylor(i) for i in range(len(self.orders))]
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"spurious_series_roots": ("order", [s.size for s in spurious]),
              "unstable_spurious_series_roots": ("order", [int(np.sum(s.real > 0))
                                                           for s in spurious]),
@@ -130,7 +131,7 @@ class DelayStudy:
              "pade_critical_root_error": ("order", [self.pade_error(i, critical_only=True)
                                                     for i in range(len(self.orders))])},
             coords={"order": list(self.orders)}, attrs={"speed": self.speed},
-        )
+        ), "delay study")
 
 
 def _schlippe_series(model: GearModel, speed: float, order: int) -> ComplexArray:

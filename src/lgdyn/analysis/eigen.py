@@ -11,7 +11,9 @@ import numpy.typing as npt
 import xarray as xr
 
 from lgdyn.analysis.exact import growing_root_count, refine_roots
+from lgdyn.analysis.provenance import describe
 from lgdyn.analysis.spectrum import eigensystem
+from lgdyn.analysis.validation import require_model, require_number
 from lgdyn.core import modal
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
@@ -135,7 +137,7 @@ class Eigen:
         s = self.eigenvalues
         errors = ({} if self.root_errors is None
                   else {"root_error": ("mode", self.root_errors, {"units": "1"})})
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {
                 **errors,
                 "eigenvalue_real": ("mode", s.real, {"units": "1/s"}),
@@ -147,7 +149,7 @@ class Eigen:
             },
             coords={"mode": np.arange(s.size), "state": list(self.state_names)},
             attrs={"speed": self.speed, "speed_units": "m/s", "exact": int(self.exact)},
-        )
+        ), "eigen-analysis")
 
 
 def _normalise(vectors: ComplexArray) -> ComplexArray:
@@ -182,7 +184,8 @@ def eigen_analysis(model: GearModel, speed: float) -> Eigen:
         the realisation that refine to no exact root are left out, and the
         shapes are the realisation's eigenvectors from which each root started.
     """
-    system = model.linearise(float(speed))
+    speed = require_number(speed, "speed", "m/s")
+    system = require_model(model).linearise(speed)
     values, vectors = eigensystem(system)
     errors = None
     missed = 0

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
+from lgdyn.analysis.provenance import describe
 from lgdyn.components.base import Tire
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import ComplexArray, FloatArray
@@ -64,7 +65,7 @@ class YawResponse:
         def pair(z: ComplexArray, unit: str) -> tuple[tuple[str, str], np.ndarray, dict[str, str]]:
             return (("theory", "reduced_frequency"), np.abs(z), {"units": unit})
 
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"side_force_magnitude": pair(self.side_force, "N/rad"),
              "side_force_phase": (("theory", "reduced_frequency"), np.angle(self.side_force),
                                   {"units": "rad"}),
@@ -73,7 +74,7 @@ class YawResponse:
                                        np.angle(self.aligning_moment), {"units": "rad"})},
             coords={"theory": list(self.names), "reduced_frequency": self.reduced_frequency},
             attrs={"speed": self.speed, "reference_length": self.length},
-        )
+        ), "yaw response")
 
 
 def compare_yaw_response(tires: dict[str, Tire], speed: float, length: float,

@@ -27,6 +27,7 @@ import scipy.linalg
 import xarray as xr
 
 from lgdyn.analysis.critical_damping import critical_damping
+from lgdyn.analysis.provenance import describe
 from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
@@ -192,13 +193,13 @@ class SensitivityTable:
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset of ratios and the nominal critical values."""
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"ratio": (("parameter", "factor", "speed"), self.ratios, {"units": "1"}),
              "nominal": ("speed", self.nominal)},
             coords={"parameter": list(self.parameters), "factor": self.factors,
                     "speed": ("speed", self.speeds, {"units": "m/s"})},
             attrs={"damper": self.damper},
-        )
+        ), "sensitivity table")
 
     def to_text(self) -> str:
         """The table as seed 001 prints it: one block per parameter."""

@@ -13,8 +13,10 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from lgdyn.analysis.provenance import describe
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.analysis.sweep import Sweep
+from lgdyn.analysis.validation import require_model, require_number
 from lgdyn.core import modal, small_eig
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import ComplexArray, FloatArray
@@ -70,7 +72,7 @@ class StabilityMap:
         if self.speed is not None:
             base.update(speed=self.speed, speed_units="m/s")
         base.update(attrs or {})
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {
                 "max_growth_rate": (dims, self.max_growth_rate, {
                     "units": "1/s", "long_name": "largest real part of the eigenvalues"}),
@@ -84,7 +86,7 @@ class StabilityMap:
                 yname: (yname, self.y.values, {"units": self.y_unit}),
             },
             attrs=base,
-        )
+        ), "stability map")
 
 
 def stability_map(
@@ -115,6 +117,9 @@ def stability_map(
     -------
     StabilityMap
     """
+    require_model(model)
+    if speed is not None:
+        speed = require_number(speed, "speed", "m/s")
     if x.path == y.path:
         raise ParameterError(y.path, "the two axes of a map must be different parameters")
     if not (x.is_speed or y.is_speed):

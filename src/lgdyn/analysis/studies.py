@@ -33,6 +33,7 @@ import scipy.linalg
 import xarray as xr
 
 from lgdyn.analysis.compare import THEORIES, theory_tires
+from lgdyn.analysis.provenance import describe
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.structures.swivel import Swivel
 from lgdyn.core import modal
@@ -85,12 +86,12 @@ class TheoryMaps:
         """The growth rates and stability over ``(theory, x, y)``."""
         x_name, y_name = self.axes
         dims = ("theory", x_name, y_name)
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"growth_rate": (dims, self.growth, {"units": "1"}),
              "stable": (dims, self.stable.astype(np.int8))},
             coords={"theory": list(self.names), x_name: self.x, y_name: self.y},
             attrs={"study": self.study, **self.attrs},
-        )
+        ), "theory study")
 
 
 def massless_roots(model: GearModel, speed: float) -> ComplexArray:

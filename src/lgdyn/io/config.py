@@ -36,6 +36,7 @@ from lgdyn.components.parameters import required_of
 from lgdyn.components.registry import Registry
 from lgdyn.components.tires.data import TireData, tire_parameters
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.quantities import NOT_DECIMAL as _NOT_DECIMAL
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system import SPEED, GearModel
 
@@ -74,9 +75,14 @@ def load_config(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -
     """Read a TOML file, apply ``PATH=VALUE`` overrides and build the model."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise ParameterError(str(path), f"cannot read the configuration: {error}") from None
+        # utf-8-sig: a byte-order mark, which some Windows editors write, is skipped.
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise ParameterError(str(path), f"cannot read the configuration: not UTF-8 text "
+                                        f"(byte {error.start}: {error.reason})") from None
+    except OSError as error:
+        raise ParameterError(str(path), "cannot read the configuration: "
+                                        f"{error.strerror or error}") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
@@ -102,6 +108,10 @@ def apply_override(data: dict[str, Any], item: str) -> None:
             path, f"unknown section {section!r}; use one of {', '.join(_SECTIONS)}"
         )
     raw = raw.strip()
+    if _NOT_DECIMAL.match(raw):
+        # TOML would read 0x10 or 1_000 as an integer; a quantity is written in decimal.
+        raise ParameterError(path, f"cannot read {raw!r}: write a decimal number, such as "
+                                   "1000, 0.25 or 1e3")
     try:
         value: Any = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:

@@ -5,6 +5,11 @@ A quantity is either a plain number, taken as SI, or a string
 ``"1e5 N*m/rad"``.  Only that form is read: the number by a regular
 expression and the unit by pint's unit parser, so nothing in a
 configuration is evaluated as an expression.
+
+Numbers written as text (on the command line, in ``--set`` and in quantity
+strings) are decimal, as TOML writes a float: ``12``, ``-0.5``, ``1.2e5``.
+Hexadecimal, octal and binary forms, digit separators (``1_000``), ``inf``
+and ``nan`` are refused with a message, never read as something else.
 """
 
 from __future__ import annotations
@@ -12,19 +17,48 @@ from __future__ import annotations
 import functools
 import math
 import re
-from typing import Any
-
-import pint
+from typing import TYPE_CHECKING, Any
 
 from lgdyn.core.errors import ParameterError
 
-_NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*$")
+if TYPE_CHECKING:
+    import pint
+
+#: A decimal number, the only number form read from text.
+DECIMAL = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+_NUMBER = re.compile(rf"^\s*({DECIMAL})\s*(.*?)\s*$")
+_DECIMAL_ONLY = re.compile(rf"^\s*{DECIMAL}\s*$")
+# Forms Python or TOML would read as a number that lgdyn refuses for a quantity.
+NOT_DECIMAL = re.compile(r"^\s*[+-]?(?:0[xXoObB]|\d[\d.]*_\d|(?:inf(?:inity)?|nan)\b)",
+                         re.IGNORECASE)
+_WHOLE = re.compile(r"^\s*\+?\d+\s*$")
+
+#: Largest N of a ``START:STOP:N`` range.
+MAX_COUNT = 4000
 
 
 @functools.cache
 def registry() -> pint.UnitRegistry:
-    """The one unit registry (pint's defaults: ``kn``, ``lbf``, ``in``, ``deg``...)."""
-    return pint.UnitRegistry()
+    """The one unit registry (pint's defaults: ``kn``, ``lbf``, ``in``, ``deg``...).
+
+    pint builds it from its definition files, about ten times slower than
+    from its cache, so the parsed registry is cached in the user's cache
+    folder (pint's ``cache_folder=":auto:"``).  Where that folder cannot be
+    written, the registry is built without the cache.
+    """
+    import pint
+
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except OSError:
+        return pint.UnitRegistry()
+
+
+def _refuse_non_decimal(text: str, key: str) -> None:
+    if NOT_DECIMAL.match(text):
+        raise ParameterError(key, f"cannot read {text.strip()!r}: write a decimal number, "
+                                  "such as 1000, 0.25 or 1e3 (hexadecimal, octal and binary "
+                                  "forms, digit separators, inf and nan are not read)")
 
 
 def parse_quantity(value: Any, unit: str, key: str) -> float:
@@ -53,6 +87,7 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
         if not math.isfinite(number):
             raise ParameterError(key, f"must be finite (got {value!r})")
         return number
+    _refuse_non_decimal(value, key)
     match = _NUMBER.match(value)
     if match is None:
         raise ParameterError(key, f"cannot read {value!r}: write a number and a unit, "
@@ -62,6 +97,8 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
         raise ParameterError(key, f"{value!r} has no unit: write it like {example}, "
                                   "or give a plain number in SI")
     ureg = registry()
+    import pint
+
     try:
         parsed = ureg.parse_units(unit_text)
     except Exception:  # pint's parser raises many types (even AssertionError) on bad text
@@ -78,17 +115,50 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
     return result
 
 
-def parse_range(text: str, unit: str, key: str, *, with_count: bool) -> tuple[float, float, int]:
+def parse_count(text: str, key: str, *, minimum: int = 1, maximum: int) -> int:
+    """A whole number written in digits, within ``[minimum, maximum]``."""
+    if not _WHOLE.match(text):
+        raise ParameterError(key, f"must be a whole number written in digits (got {text!r})")
+    count = int(text)
+    if count < minimum:
+        raise ParameterError(key, f"must be at least {minimum} (got {count})")
+    if count > maximum:
+        raise ParameterError(key, f"must be at most {maximum} (got {count})")
+    return count
+
+
+def parse_range(text: str, unit: str, key: str, *, with_count: bool,
+                default_count: int | None = None, max_count: int = MAX_COUNT,
+                no_count_reason: str = "") -> tuple[float, float, int]:
     """Read ``START:STOP`` or ``START:STOP:N`` with optional units on the bounds.
+
+    Every range on the command line is read here.  Bounds may be negative
+    (``-1:2:31``) and carry units (``"2 cm:20 cm:200"``).
+
+    Parameters
+    ----------
+    with_count
+        Whether the range is a grid of ``N`` points.  ``N`` is then required,
+        unless ``default_count`` is given; without a grid, ``N`` is refused
+        (with ``no_count_reason`` in the message).
+    max_count
+        The largest ``N`` accepted.
 
     Returns
     -------
     start, stop, count
-        Bounds in ``unit`` with ``start < stop``, and ``N`` (0 without count).
+        Bounds in ``unit`` with ``start < stop``, and ``N`` (0 without a grid).
     """
     parts = text.split(":")
     shape = "START:STOP:N" if with_count else "START:STOP"
-    if len(parts) != (3 if with_count else 2):
+    if default_count is not None:
+        shape = "START:STOP or START:STOP:N"
+    allowed = (2, 3) if with_count and default_count is not None else \
+        ((3,) if with_count else (2,))
+    if len(parts) == 3 and not with_count:
+        raise ParameterError(key, f"takes START:STOP, without N (got {text!r})"
+                                  + (f": {no_count_reason}" if no_count_reason else ""))
+    if len(parts) not in allowed:
         raise ParameterError(key, f"expected {shape}, such as "
                                   f"{'5:80:40' if with_count else '5:80'} (got {text!r})")
     start, stop = (parse_option(p, unit, key) for p in parts[:2])
@@ -96,22 +166,21 @@ def parse_range(text: str, unit: str, key: str, *, with_count: bool) -> tuple[fl
         raise ParameterError(key, f"empty or inverted range {text!r}: need START < STOP")
     count = 0
     if with_count:
-        try:
-            count = int(parts[2])
-        except ValueError:
-            raise ParameterError(key, f"N must be a whole number (got {parts[2]!r})") from None
-        if count < 2:
-            raise ParameterError(key, f"N must be at least 2 (got {count})")
-        if count > 4000:
-            raise ParameterError(key, f"N must be at most 4000 (got {count})")
+        count = (default_count if len(parts) == 2 and default_count is not None
+                 else parse_count(parts[2], f"{key} N", minimum=2, maximum=max_count))
     return start, stop, count
 
 
+def parse_number(text: str, key: str) -> float:
+    """A plain decimal number without a unit, such as ``3``, ``0.25`` or ``1e-3``."""
+    _refuse_non_decimal(text, key)
+    if not _DECIMAL_ONLY.match(text):
+        raise ParameterError(key, f"expected a plain number, such as 0.25 (got {text!r})")
+    return parse_quantity(float(text), "1", key)
+
+
 def parse_option(text: str, unit: str, key: str) -> float:
-    """Read a command-line quantity: a bare number is SI, else ``"<number> <unit>"``."""
-    text = text.strip()
-    try:
-        number = float(text)
-    except ValueError:
-        return parse_quantity(text, unit, key)
-    return parse_quantity(number, unit, key)
+    """Read a command-line quantity: a bare decimal number is SI, else ``"<number> <unit>"``."""
+    if _DECIMAL_ONLY.match(text):
+        return parse_quantity(float(text), unit, key)
+    return parse_quantity(text, unit, key)

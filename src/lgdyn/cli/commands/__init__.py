@@ -51,7 +51,8 @@ class Command:
     add_arguments
         Adds the command's own options to its parser.
     run
-        Does the work from the parsed arguments; raises
+        Does the work from the parsed arguments and returns the exit status
+        (``None``: 0); raises
         :class:`~lgdyn.core.errors.ParameterError` on bad input.
     with_config
         Whether the command reads a configuration file (and so takes the
@@ -61,7 +62,7 @@ class Command:
     name: str
     help: str
     add_arguments: Callable[[argparse.ArgumentParser], None]
-    run: Callable[[argparse.Namespace], None]
+    run: Callable[[argparse.Namespace], int | None]
     with_config: bool = True
 
 

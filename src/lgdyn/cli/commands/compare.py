@@ -6,16 +6,19 @@ import argparse
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.io.quantities import parse_range
+from lgdyn.cli.papers import SPERLING
+
+NO_COUNT = "each theory's crossings are searched, not sampled"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--theories", default="all", help="'all' or comma-separated names")
-    parser.add_argument("--speeds", required=True, metavar="START:STOP")
-    parser.add_argument("--png", help="PNG figure")
-    parser.add_argument("--out", help="NetCDF file")
-    parser.add_argument("--yaw-response", metavar="PNG",
-                        help="figure of each theory's response to harmonic yaw")
+    parser.add_argument("--theories", default="all",
+                        help="'all' or comma-separated names, each once")
+    arguments.add_speeds(parser, grid=False)
+    arguments.add_output(parser, "--png", arguments.FIGURE, "figure (PNG, PDF, SVG...)")
+    arguments.add_output(parser, "--out", arguments.NETCDF, "NetCDF file")
+    arguments.add_output(parser, "--yaw-response", arguments.FIGURE,
+                         "figure of each theory's response to harmonic yaw")
     arguments.add_speed(parser, "speed of the yaw response (default: [run] speed)")
 
 
@@ -25,40 +28,44 @@ def run(args: argparse.Namespace) -> None:
     from lgdyn.analysis.compare import compare_theories, theory_tires
     from lgdyn.analysis.studies import string_parameters
 
-    config = arguments.load(args)
-    c_b, length, h = string_parameters(config.model)
-    start, stop, _ = parse_range(args.speeds, "m/s", "--speeds", with_count=False)
     names = arguments.theory_names(args.theories)
-    result = compare_theories(config.model.gear, c_b, length, h, start, stop, names)
-    if args.png:
-        from lgdyn.plotting import save_figure, theory_comparison_plot
+    with arguments.outputs(args) as outputs:
+        config = arguments.load(args)
+        start, stop = arguments.speed_range(args, NO_COUNT)
+        yaw_speed = arguments.speed(args, config) if "--yaw-response" in outputs else None
+        c_b, length, h = string_parameters(config.model)
+        result = compare_theories(config.model.gear, c_b, length, h, start, stop, names)
+        if "--png" in outputs:
+            from lgdyn.plotting import theory_comparison_plot
 
-        save_figure(theory_comparison_plot(result), args.png)
-    if args.out:
-        from lgdyn.io.files import save_dataset
+            outputs.write("--png", arguments.figure_writer(theory_comparison_plot(result)))
+        outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
+        if yaw_speed is not None:
+            from lgdyn.analysis.frequency_response import compare_yaw_response
+            from lgdyn.plotting import yaw_response_plot
 
-        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
+            tires = theory_tires(c_b, length, h, names)
+            response = compare_yaw_response(tires, yaw_speed, length,
+                                            np.geomspace(0.01, 10.0, 80))
+            outputs.write("--yaw-response", arguments.figure_writer(yaw_response_plot(response)))
+        files = outputs.commit()
     data = result.to_dict()
-    if args.yaw_response:
-        from lgdyn.analysis.frequency_response import compare_yaw_response
-        from lgdyn.plotting import save_figure, yaw_response_plot
-
-        speed = arguments.speed(args, config)
-        tires = theory_tires(c_b, length, h, names)
-        response = compare_yaw_response(tires, speed, length, np.geomspace(0.01, 10.0, 80))
-        save_figure(yaw_response_plot(response), args.yaw_response)
-    lines = [f"{'theory':18s} {'critical speeds [m/s] (frequency Hz, +/- direction)':52s} "
-             f"{'min zeta':>8s}"]
+    lines = [f"each tire theory on this gear ({SPERLING}), over {start:.6g}..{stop:.6g} m/s:",
+             "  crossings: critical speed [m/s] (frequency [Hz], + destabilising or - "
+             "stabilising as speed rises); min zeta: smallest damping ratio over the range",
+             f"{'theory':18s} {'crossings':52s} {'min zeta':>10s}"]
     for entry in data["theories"]:
         crossings = ", ".join(
-            f"{c['speed']:.4g} ({c['frequency_hz']:.3g}, "
+            f"{c['speed']:.6g} ({c['frequency_hz']:.6g}, "
             f"{'+' if c['direction'] == 'destabilising' else '-'})" for c in entry["crossings"])
         if not crossings:
             crossings = "none, " + ("stable" if entry["stable_at_start"] else "unstable") \
                 + " throughout"
-        lines.append(f"{entry['name']:18s} {crossings:52s} {entry['min_damping_ratio']:8.4f}")
+        lines.append(f"{entry['name']:18s} {crossings:52s} {entry['min_damping_ratio']:10.6g}")
+    if files:
+        lines.append(arguments.written(files))
     arguments.emit(args, data, "\n".join(lines))
 
 
 COMMAND = Command("compare", "every tire theory on the same gear, from the string "
-                  "parameters (Sperling's synoptic table)", add_arguments, run)
+                  f"parameters ({SPERLING}: the synoptic table)", add_arguments, run)

@@ -6,34 +6,47 @@ import argparse
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.progress import progress_bar
-from lgdyn.io.quantities import parse_range
+
+#: Largest --samples: a scan of this many speeds fits any gear in memory.
+MAX_SAMPLES = 100_000
+NO_COUNT = "the search places its own speeds (see --samples)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--speeds", required=True, metavar="START:STOP")
-    parser.add_argument("--samples", type=int, default=41, help="scan points (default 41)")
-    parser.add_argument("--png", help="figure of growth rate against speed")
+    arguments.add_speeds(parser, grid=False)
+    parser.add_argument("--samples", type=arguments.count(MAX_SAMPLES, minimum=3), default=41,
+                        help=f"scan points, 3 to {MAX_SAMPLES} (default 41)")
+    arguments.add_output(parser, "--png", arguments.FIGURE,
+                         "figure of growth rate against speed")
+    arguments.add_progress(parser)
 
 
 def run(args: argparse.Namespace) -> None:
     from lgdyn.analysis.critical_speed import critical_speeds
 
-    config = arguments.load(args)
-    start, stop, _ = parse_range(args.speeds, "m/s", "--speeds", with_count=False)
-    with progress_bar("critical speeds", not args.json) as progress:
-        result = critical_speeds(config.model, start, stop, samples=args.samples,
-                                 progress=progress)
-    if args.png:
-        from lgdyn.plotting import critical_speeds_plot, save_figure
+    with arguments.outputs(args) as outputs:
+        config = arguments.load(args)
+        start, stop = arguments.speed_range(args, NO_COUNT)
+        with arguments.progress(args, "critical speeds") as progress:
+            result = critical_speeds(config.model, start, stop, samples=args.samples,
+                                     progress=progress)
+        if "--png" in outputs:
+            from lgdyn.plotting import critical_speeds_plot
 
-        save_figure(critical_speeds_plot(result), args.png)
-    lines = [f"critical speeds in {start:g}..{stop:g} m/s "
+            outputs.write("--png", arguments.figure_writer(critical_speeds_plot(result)))
+        files = outputs.commit()
+    lines = [f"critical speeds in {start:.6g}..{stop:.6g} m/s "
              f"({result.eigen_solves} eigen-solves):"]
-    lines += [f"  {c.speed:.9g} m/s  {c.frequency_hz:.6g} Hz  {c.direction}"
-              for c in result.crossings] or ["  none: the gear is "
-                                             + ("stable" if result.stable_at_start
-                                                else "unstable") + " throughout"]
+    if result.crossings:
+        lines.append(f"  {'speed [m/s]':>12} {'frequency [Hz]':>15}  direction as speed "
+                     "rises (destabilising: a root enters the right half-plane)")
+        lines += [f"  {c.speed:12.6g} {c.frequency_hz:15.6g}  {c.direction}"
+                  for c in result.crossings]
+    else:
+        lines.append("  none: the gear is " + ("stable" if result.stable_at_start
+                                              else "unstable") + " throughout")
+    if files:
+        lines.append(arguments.written(files))
     arguments.emit(args, result.to_dict(), "\n".join(lines))
 
 

@@ -6,26 +6,47 @@ import argparse
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.io.quantities import parse_range
+from lgdyn.cli.papers import SPERLING
+from lgdyn.core.errors import ParameterError
+from lgdyn.io.quantities import parse_number, parse_range
+
+#: Highest series order the study takes (``lgdyn.analysis.delay``).
+MAX_ORDER = 16
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--orders", default="1:8", metavar="FIRST:LAST")
+    parser.add_argument("--orders", default="1:8", metavar="FIRST:LAST",
+                        help=f"series and Pade orders, 1 to {MAX_ORDER} (default 1:8)")
     arguments.add_speed(parser, "speed (default: [run] speed)")
-    parser.add_argument("--png", help="PNG figure")
+    arguments.add_output(parser, "--png", arguments.FIGURE, "figure (PNG, PDF, SVG...)")
+
+
+def _orders(text: str) -> range:
+    """``FIRST:LAST`` (or one order) as the orders from FIRST to LAST."""
+    if ":" in text:
+        first, last, _ = parse_range(text, "1", "--orders", with_count=False,
+                                     no_count_reason="every order from FIRST to LAST is taken")
+    else:
+        first = last = parse_number(text, "--orders")
+    if first != int(first) or last != int(last) or not 1 <= first <= last <= MAX_ORDER:
+        raise ParameterError("--orders", f"orders are whole numbers from 1 to {MAX_ORDER} "
+                                         f"(got {text!r})")
+    return range(int(first), int(last) + 1)
 
 
 def run(args: argparse.Namespace) -> None:
     from lgdyn.analysis.delay import delay_study
 
-    config = arguments.load(args)
-    speed = arguments.speed(args, config)
-    start, stop, _ = parse_range(args.orders, "1", "--orders", with_count=False)
-    result = delay_study(config.model, speed, range(int(start), int(stop) + 1))
-    if args.png:
-        from lgdyn.plotting import delay_study_plot, save_figure
+    orders = _orders(args.orders)
+    with arguments.outputs(args) as outputs:
+        config = arguments.load(args)
+        speed = arguments.speed(args, config)
+        result = delay_study(config.model, speed, orders)
+        if "--png" in outputs:
+            from lgdyn.plotting import delay_study_plot
 
-        save_figure(delay_study_plot(result), args.png)
+            outputs.write("--png", arguments.figure_writer(delay_study_plot(result)))
+        files = outputs.commit()
     ds = result.to_xarray()
     data = {"speed": speed, "orders": list(result.orders),
             "spurious_series_roots": ds["spurious_series_roots"].values.tolist(),
@@ -33,11 +54,17 @@ def run(args: argparse.Namespace) -> None:
                 ds["unstable_spurious_series_roots"].values.tolist(),
             "pade_critical_root_error": ds["pade_critical_root_error"].values.tolist(),
             "exact_roots": [[s.real, s.imag] for s in result.exact]}
-    lines = [f"{'order':>5} {'spurious':>9} {'unstable':>9} {'Pade error':>11}"]
+    lines = [f"the delay at {speed:.6g} m/s as a truncated series and as a Pade approximation "
+             f"of each order ({SPERLING}, the jumping phenomenon):",
+             "  spurious: roots of the series that the exact delay model lacks; unstable: those "
+             "that grow; Pade error: relative error of the Pade model's critical root",
+             f"{'order':>5} {'spurious':>9} {'unstable':>9} {'Pade error':>11}"]
     for i, n in enumerate(result.orders):
         lines.append(f"{n:5d} {data['spurious_series_roots'][i]:9d} "
                      f"{data['unstable_spurious_series_roots'][i]:9d} "
-                     f"{data['pade_critical_root_error'][i]:11.2e}")
+                     f"{data['pade_critical_root_error'][i]:11.6g}")
+    if files:
+        lines.append(arguments.written(files))
     arguments.emit(args, data, "\n".join(lines))
 
 

@@ -5,18 +5,24 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
+from lgdyn.cli.papers import SOMIESKI_1997
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default="lgdyn-demo", help="output folder (default lgdyn-demo)")
+    parser.add_argument("--out", default="lgdyn-demo", metavar="FOLDER",
+                        help="output folder, made if missing (its parent must exist; "
+                             "default lgdyn-demo)")
+    arguments.add_progress(parser)
 
 
 def run(args: argparse.Namespace) -> None:
-    from lgdyn.cli.demo import run_demo
+    from lgdyn.cli.demo import check_folder, run_demo
 
-    run_demo(Path(args.out))
+    folder = check_folder(Path(args.out), "--out")
+    run_demo(folder, progress=arguments.progress(args, "lgdyn demo"))
 
 
-COMMAND = Command("demo", "run the bundled nose-gear study", add_arguments, run,
-                  with_config=False)
+COMMAND = Command("demo", f"run the bundled nose-gear study ({SOMIESKI_1997})", add_arguments,
+                  run, with_config=False)

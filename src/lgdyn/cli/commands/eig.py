@@ -9,6 +9,9 @@ from lgdyn.cli.commands import Command
 
 KNOT = 1852.0 / 3600.0  # m/s
 
+LEGEND = ("  growth rate: real part of the eigenvalue s; frequency: |Im s| / (2 pi); "
+          "damping ratio: -Re s / |s|")
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     arguments.add_speed(parser)
@@ -21,15 +24,16 @@ def run(args: argparse.Namespace) -> None:
     speed = arguments.speed(args, config)
     result = eigen_analysis(config.model, speed)
     kind = " (exact roots)" if result.exact else ""
-    lines = [f"eigenvalues at {speed:g} m/s ({speed / KNOT:.4g} kn){kind}:",
-             f"{'growth [1/s]':>14} {'freq [Hz]':>11} {'damping':>9}"]
+    lines = [f"eigenvalues at {speed:.6g} m/s ({speed / KNOT:.6g} kn){kind}, one of each "
+             "conjugate pair, least stable first:", LEGEND,
+             f"{'growth rate [1/s]':>18} {'frequency [Hz]':>15} {'damping ratio [-]':>18}"]
     for mode in result.modes:
-        lines.append(f"{mode.growth_rate:14.6g} {mode.frequency_hz:11.6g} "
-                     f"{mode.damping_ratio:9.4f}")
+        lines.append(f"{mode.growth_rate:18.6g} {mode.frequency_hz:15.6g} "
+                     f"{mode.damping_ratio:18.6g}")
     if result.root_errors is not None:
         lines.append(f"Newton on the exact characteristic equation; largest relative root "
                      f"error {result.root_errors.max():.1e}")
-    lines.append("stable" if result.stable else "UNSTABLE")
+    lines.append("stable: no root grows" if result.stable else "UNSTABLE: a root grows")
     arguments.emit(args, result.to_dict(), "\n".join(lines))
 
 

@@ -3,26 +3,31 @@
 from __future__ import annotations
 
 import argparse
+import math
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.progress import progress_bar
+from lgdyn.cli.papers import FENG_2014
 from lgdyn.core.errors import ParameterError
-from lgdyn.io.quantities import parse_option, parse_range
+from lgdyn.io.quantities import parse_option
+
+DEFAULT_SPEEDS = 5
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--param", required=True, help="damper path, e.g. gear.squared_damping")
-    parser.add_argument("--speeds", required=True, metavar="START:STOP:N")
+    arguments.add_speeds(parser, grid=True, default_count=DEFAULT_SPEEDS)
     parser.add_argument("--stable-amplitudes", required=True,
                         help="quasi-stable torsion amplitudes, e.g. '0.43 deg,0.8 deg'")
     parser.add_argument("--clearances", help="e.g. '0,0.4 deg' (default none)")
     parser.add_argument("--initial", default="3 deg", help="initial yaw (default 3 deg)")
-    parser.add_argument("--barrier", metavar="K", help="excite by seed 001's barrier instead "
-                        "(dual-wheel gears; height coefficient k)")
-    parser.add_argument("--vertical-png", help="PNG figure of the vertical-force extremes")
-    parser.add_argument("--out", help="NetCDF file")
-    parser.add_argument("--png", help="PNG figure")
+    parser.add_argument("--barrier", metavar="K", help=f"excite by {FENG_2014}'s barrier "
+                        "instead (dual-wheel gears; height coefficient k)")
+    arguments.add_output(parser, "--vertical-png", arguments.FIGURE,
+                         "figure of the vertical-force extremes (needs --barrier)")
+    arguments.add_output(parser, "--out", arguments.NETCDF, "NetCDF file")
+    arguments.add_output(parser, "--png", arguments.FIGURE, "figure (PNG, PDF, SVG...)")
+    arguments.add_progress(parser)
 
 
 def run(args: argparse.Namespace) -> None:
@@ -31,43 +36,47 @@ def run(args: argparse.Namespace) -> None:
     from lgdyn.analysis.criterion_study import force_amplitude_study
     from lgdyn.simulation import Barrier
 
-    config = arguments.load(args)
-    start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
-    amplitudes = arguments.angles(args.stable_amplitudes, "--stable-amplitudes")
-    clearances = (arguments.angles(args.clearances, "--clearances") if args.clearances
-                  else [0.0])
-    initial = arguments.angles(args.initial, "--initial")[0]
-    with progress_bar("force amplitudes", not args.json) as progress:
+    if args.vertical_png and args.barrier is None:
+        raise ParameterError("--vertical-png", "vertical forces need --barrier")
+    with arguments.outputs(args) as outputs:
+        config = arguments.load(args)
+        speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
+        amplitudes = arguments.angles(args.stable_amplitudes, "--stable-amplitudes")
+        clearances = (arguments.angles(args.clearances, "--clearances") if args.clearances
+                      else [0.0])
+        initial = parse_option(args.initial, "rad", "--initial")
         barrier = None if args.barrier is None else Barrier(
             height_coefficient=parse_option(args.barrier, "1", "--barrier"))
-        result = force_amplitude_study(config.model, args.param, np.linspace(start, stop, count),
-                                       amplitudes, clearances=clearances,
-                                       initial_amplitude=initial, barrier=barrier,
-                                       progress=progress)
-    if args.out:
-        from lgdyn.io.files import save_dataset
+        with arguments.progress(args, "force amplitudes") as progress:
+            result = force_amplitude_study(config.model, args.param, speeds, amplitudes,
+                                           clearances=clearances, initial_amplitude=initial,
+                                           barrier=barrier, progress=progress)
+        outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
+        if "--png" in outputs:
+            from lgdyn.plotting import force_amplitude_plot
 
-        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
-    if args.png:
-        from lgdyn.plotting import force_amplitude_plot, save_figure
+            outputs.write("--png", arguments.figure_writer(force_amplitude_plot(result)))
+        if "--vertical-png" in outputs:
+            from lgdyn.plotting import vertical_force_plot
 
-        save_figure(force_amplitude_plot(result), args.png)
-    if args.vertical_png:
-        from lgdyn.plotting import save_figure, vertical_force_plot
-
-        if result.vertical_force_max is None:
-            raise ParameterError("--vertical-png", "vertical forces need --barrier")
-        save_figure(vertical_force_plot(result), args.vertical_png)
-    lines = [f"stable side-force amplitude [N] (rows: clearance, stable torsion amplitude; "
-             f"columns: {', '.join(f'{v:g}' for v in result.speeds)} m/s)"]
+            if result.vertical_force_max is None:
+                raise ParameterError("--vertical-png", "this gear gave no vertical forces")
+            outputs.write("--vertical-png", arguments.figure_writer(vertical_force_plot(result)))
+        files = outputs.commit()
+    lines = ["side-force amplitude [N] of the quasi-stable oscillation (rows: clearance [deg], "
+             "quasi-stable torsion amplitude [deg]; columns: speed [m/s]; -: not reached)",
+             f"  {'clearance':>9} {'amplitude':>9} "
+             + " ".join(f"{v:>11.6g}" for v in result.speeds)]
     for j, clearance in enumerate(result.clearances):
         for i, amplitude in enumerate(result.stable_amplitudes):
-            cells = " ".join("      -" if np.isnan(v) else f"{v:7.1f}"
+            cells = " ".join(f"{'-':>11}" if np.isnan(v) else f"{v:11.6g}"
                              for v in result.side_force_amplitude[j, i])
-            lines.append(f"  {np.degrees(clearance):5.2f} deg {np.degrees(amplitude):5.2f} deg "
+            lines.append(f"  {math.degrees(clearance):9.6g} {math.degrees(amplitude):9.6g} "
                          f"{cells}")
+    if files:
+        lines.append(arguments.written(files))
     arguments.emit(args, result.to_dict(), "\n".join(lines))
 
 
 COMMAND = Command("force-amplitude", "side-force amplitude of the quasi-stable oscillation "
-                  "at given torsion amplitudes (seed 001 Figs 17-18)", add_arguments, run)
+                  f"at given torsion amplitudes ({FENG_2014}, Figs 17-18)", add_arguments, run)

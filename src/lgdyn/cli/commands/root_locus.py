@@ -6,35 +6,33 @@ import argparse
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.io.quantities import parse_range
+
+DEFAULT_SPEEDS = 200
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--speeds", required=True, metavar="START:STOP:N")
-    parser.add_argument("--out", help="NetCDF file")
-    parser.add_argument("--png", help="PNG figure")
+    arguments.add_speeds(parser, grid=True, default_count=DEFAULT_SPEEDS)
+    arguments.add_output(parser, "--out", arguments.NETCDF, "NetCDF file")
+    arguments.add_output(parser, "--png", arguments.FIGURE, "figure (PNG, PDF, SVG...)")
 
 
 def run(args: argparse.Namespace) -> None:
-    import numpy as np
-
     from lgdyn.analysis.root_locus import root_locus
 
-    config = arguments.load(args)
-    start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
-    result = root_locus(config.model, np.linspace(start, stop, count))
-    if args.out:
-        from lgdyn.io.files import save_dataset
+    with arguments.outputs(args) as outputs:
+        config = arguments.load(args)
+        speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
+        result = root_locus(config.model, speeds)
+        outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
+        if "--png" in outputs:
+            from lgdyn.plotting import root_locus_plot
 
-        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
-    if args.png:
-        from lgdyn.plotting import root_locus_plot, save_figure
-
-        save_figure(root_locus_plot(result), args.png)
+            outputs.write("--png", arguments.figure_writer(root_locus_plot(result)))
+        files = outputs.commit()
     data = {"speeds": result.speeds.tolist(),
             "eigenvalues": [[[s.real, s.imag] for s in row] for row in result.eigenvalues]}
-    arguments.emit(args, data, f"root locus at {count} speeds; wrote "
-                   + (", ".join(str(p) for p in (args.out, args.png) if p) or "nothing"))
+    arguments.emit(args, data, f"root locus at {speeds.size} speeds from "
+                   f"{speeds[0]:.6g} to {speeds[-1]:.6g} m/s; {arguments.written(files)}")
 
 
 COMMAND = Command("root-locus", "eigenvalues against speed", add_arguments, run)

@@ -7,22 +7,40 @@ from typing import Any
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.io.quantities import parse_range
+from lgdyn.cli.papers import FENG_2014
+from lgdyn.core.errors import ParameterError
+
+DEFAULT_SPEEDS = 4
+ELASTICITY = "elasticity: % change of it per % change of the parameter"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--param", help="damper path: derivatives of its critical value; "
                         "omit for the critical speeds")
     parser.add_argument("--speeds", required=True, metavar="START:STOP[:N]",
-                        help="START:STOP:N with --param, else START:STOP")
+                        help=f"with --param: N speeds (default {DEFAULT_SPEEDS}); without: "
+                             "the range searched for critical speeds, START:STOP")
     parser.add_argument("--table", help="comma-separated paths for the ratio table, "
-                        "e.g. tire.aligning_stiffness,tire.relaxation_length")
-    parser.add_argument("--factors", default="0.8,0.9,1.1,1.2", help="table factors")
+                        "e.g. tire.aligning_stiffness,tire.relaxation_length (needs --param)")
+    parser.add_argument("--factors", default="0.8,0.9,1.1,1.2",
+                        help="table factors on each parameter (default 0.8,0.9,1.1,1.2)")
+    arguments.add_progress(parser)
+
+
+def _factors(text: str) -> list[float]:
+    from lgdyn.io.quantities import parse_number
+
+    factors = [parse_number(item, "--factors") for item in arguments.items(text, "--factors")]
+    if not all(f > 0.0 for f in factors):
+        raise ParameterError("--factors", f"each factor must be > 0 (got {text!r})")
+    return factors
+
+
+def _block(title: str, elasticities: dict[str, float]) -> list[str]:
+    return [title, *(f"  {path:32s} {value:+.6g}" for path, value in elasticities.items())]
 
 
 def run(args: argparse.Namespace) -> None:
-    import numpy as np
-
     from lgdyn.analysis.critical_damping import critical_damping
     from lgdyn.analysis.critical_speed import critical_speeds
     from lgdyn.analysis.sensitivity import (
@@ -31,39 +49,57 @@ def run(args: argparse.Namespace) -> None:
         sensitivity_table,
     )
 
+    if args.table and args.param is None:
+        raise ParameterError("--table", "the ratio table is of a critical coefficient: "
+                                        "give --param")
+    factors = _factors(args.factors)
     config = arguments.load(args)
     model = config.model
     lines: list[str] = []
     data: dict[str, Any] = {}
     if args.param is None:
-        start, stop, _ = parse_range(args.speeds, "m/s", "--speeds", with_count=False)
-        crossings = critical_speeds(model, start, stop).crossings
+        start, stop = arguments.speed_range(args, "give --param for derivatives at N speeds")
+        with arguments.progress(args, "critical speeds") as progress:
+            crossings = critical_speeds(model, start, stop, progress=progress).crossings
         results = [critical_speed_derivatives(model, c.speed) for c in crossings]
         data["critical_speeds"] = [r.to_dict() for r in results]
         if not results:
-            lines.append(f"no critical speed in {start:g}..{stop:g} m/s")
+            lines.append(f"no critical speed in {start:.6g}..{stop:.6g} m/s")
+        for result in results:
+            lines += _block(f"critical speed {result.value:.6g} m/s; {ELASTICITY}:",
+                            result.elasticities)
     else:
-        start, stop, count = parse_range(args.speeds, "m/s", "--speeds", with_count=True)
-        speeds = np.linspace(start, stop, count)
-        points = critical_damping(model, args.param, speeds).points
+        unit = model.spec(args.param).unit
+        speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
+        with arguments.progress(args, "critical damping") as progress:
+            points = critical_damping(model, args.param, speeds, progress=progress).points
+        found = [p for p in points if p.status == "found" and p.critical_value]
         results = [critical_damping_derivatives(model, args.param, p.speed, p.critical_value)
-                   for p in points if p.status == "found" and p.critical_value]
-        data["critical_damping"] = [dict(r.to_dict(), speed=p.speed) for r, p in
-                                    zip(results, [p for p in points if p.status == "found"
-                                                  and p.critical_value], strict=True)]
+                   for p in found if p.critical_value is not None]
+        data["critical_damping"] = [dict(r.to_dict(), speed=p.speed)
+                                    for r, p in zip(results, found, strict=True)]
+        for result, point in zip(results, found, strict=True):
+            lines += _block(f"at {point.speed:.6g} m/s: {result.quantity} = {result.value:.6g} "
+                            f"{unit}; {ELASTICITY}:", result.elasticities)
+        for point in points:
+            if point not in found:
+                lines.append(f"at {point.speed:.6g} m/s: no derivatives, the critical value is "
+                             f"{point.status.replace('_', ' ')}")
         if args.table:
-            factors = [float(f) for f in args.factors.split(",")]
-            table = sensitivity_table(model, args.param, speeds, args.table.split(","),
-                                      factors)
+            paths = arguments.items(args.table, "--table")
+            table = sensitivity_table(model, args.param, speeds, paths, factors)
             data["table"] = {"factors": factors, "speeds": speeds.tolist(),
                              "ratios": {p: table.ratios[i].tolist()
                                         for i, p in enumerate(table.parameters)}}
-            lines.append(table.to_text())
-    for result in results:
-        lines.append(f"{result.quantity} = {result.value:.6g}: elasticities (% per %)")
-        lines += [f"  {path:32s} {value:+.4f}" for path, value in result.elasticities.items()]
+            for i, path in enumerate(table.parameters):
+                lines += [f"{path} times each factor: critical {args.param} over its nominal "
+                          "value", f"  {'speed [m/s]':>12} "
+                          + " ".join(f"{'x' + format(f, '.6g'):>10}" for f in factors)]
+                lines += [f"  {speed:12.6g} " + " ".join(f"{r:10.6g}" for r in
+                                                          table.ratios[i, :, j])
+                          for j, speed in enumerate(table.speeds)]
     arguments.emit(args, data, "\n".join(lines))
 
 
 COMMAND = Command("sensitivity", "exact derivatives of critical speeds or critical damping; "
-                  "seed 001's Tables 4-5", add_arguments, run)
+                  f"{FENG_2014}'s Tables 4-5", add_arguments, run)

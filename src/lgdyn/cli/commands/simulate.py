@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import math
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
+from lgdyn.cli.papers import FENG_2014
 from lgdyn.io.quantities import parse_option
+
+#: Largest --samples (output points): 1e6 points of a 20-state gear are 160 MB.
+MAX_SAMPLES = 1_000_000
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -14,15 +19,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     arguments.add_initial(parser, "initial state, e.g. 'gear.yaw=3 deg' "
                                   "(default gear.yaw=3deg)")
     arguments.add_speed(parser, "speed (default: [run] speed)")
-    parser.add_argument("--samples", type=int, default=4001,
-                        help="output points (default 4001)")
-    parser.add_argument("--out", help="NetCDF file of the time history")
-    parser.add_argument("--png", help="PNG figure of gear.yaw")
-    parser.add_argument("--barrier", metavar="K", help="seed 001's cosine barrier (eq 11) "
+    parser.add_argument("--samples", type=arguments.count(MAX_SAMPLES, minimum=2), default=4001,
+                        help=f"output points, 2 to {MAX_SAMPLES} (default 4001)")
+    arguments.add_output(parser, "--out", arguments.NETCDF, "NetCDF file of the time history")
+    arguments.add_output(parser, "--png", arguments.FIGURE, "figure of gear.yaw")
+    parser.add_argument("--barrier", metavar="K", help=f"{FENG_2014}'s cosine barrier (eq 11) "
                         "under the left tire of a dual-wheel gear, height coefficient k "
                         "(crest 50 k mm)")
     parser.add_argument("--barrier-start", default="1 m",
                         help="distance run when the left wheel reaches it (default 1 m)")
+
+
+def _shown(value: float | None, unit: str) -> str:
+    """A value of a state in its unit, angles in degrees, 6 significant digits."""
+    if value is None or not math.isfinite(value):
+        return "none"
+    if unit == "rad":
+        return f"{math.degrees(value):.6g} deg"
+    return f"{value:.6g} {unit}"
 
 
 def run(args: argparse.Namespace) -> None:
@@ -30,35 +44,40 @@ def run(args: argparse.Namespace) -> None:
 
     from lgdyn.simulation import Barrier, simulate
 
-    config = arguments.load(args)
-    speed = arguments.speed(args, config)
-    t_end = parse_option(args.t_end, "s", "--t-end")
-    barrier = None
-    if args.barrier is not None:
-        barrier = Barrier(height_coefficient=parse_option(args.barrier, "1", "--barrier"),
-                          start=parse_option(args.barrier_start, "m", "--barrier-start"))
-    initial = arguments.initial_state(args, config)
-    if not initial and barrier is None:
-        initial = {"gear.yaw": float(np.deg2rad(3.0))}
-    result = simulate(config.model, speed, t_end, initial, samples=args.samples,
-                      barrier=barrier)
-    if args.out:
-        from lgdyn.io.files import save_dataset
+    with arguments.outputs(args) as outputs:
+        config = arguments.load(args)
+        speed = arguments.speed(args, config)
+        t_end = parse_option(args.t_end, "s", "--t-end")
+        barrier = None
+        if args.barrier is not None:
+            barrier = Barrier(height_coefficient=parse_option(args.barrier, "1", "--barrier"),
+                              start=parse_option(args.barrier_start, "m", "--barrier-start"))
+        initial = arguments.initial_state(args, config)
+        if not initial and barrier is None:
+            initial = {"gear.yaw": float(np.deg2rad(3.0))}
+        result = simulate(config.model, speed, t_end, initial, samples=args.samples,
+                          barrier=barrier)
+        units = config.model.state_units
+        outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args,
+                                                       state_units=units))
+        if "--png" in outputs:
+            from lgdyn.plotting import time_history_plot
 
-        save_dataset(result.to_xarray(), args.out, {"config": config.as_json()})
-    if args.png:
-        from lgdyn.plotting import save_figure, time_history_plot
-
-        save_figure(time_history_plot(result), args.png)
+            outputs.write("--png", arguments.figure_writer(time_history_plot(result)))
+        files = outputs.commit()
     data = result.to_dict()
     peaks = data["peak_amplitudes"].get("gear.yaw", [])
-    text = (f"{data['status']}: {len(peaks)} extrema of gear.yaw, "
-            f"frequency {data['frequency_hz'] or 0.0:.4g} Hz, final-tenth amplitude "
-            f"{data['steady_amplitude'].get('gear.yaw')} rad")
+    frequency = data["frequency_hz"]
+    text = (f"{data['status']}: {len(peaks)} extrema of gear.yaw, frequency "
+            + ("none" if frequency is None else f"{frequency:.6g} Hz")
+            + ", largest |gear.yaw| over the final tenth "
+            + _shown(data["steady_amplitude"].get("gear.yaw"), units.get("gear.yaw", "rad")))
     if "vertical_force" in data:
         left = data["vertical_force"]["tire_left.vertical_force"]
         text += (f"; left tire vertical force {left['min']:.6g} to {left['max']:.6g} N"
                  + (", LIFT-OFF" if data["lift_off"] else ""))
+    if files:
+        text += "; " + arguments.written(files)
     arguments.emit(args, data, text)
 
 

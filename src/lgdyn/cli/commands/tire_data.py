@@ -7,6 +7,7 @@ from typing import Any
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
+from lgdyn.cli.papers import TIRE_DYNAMICS
 from lgdyn.core.errors import ParameterError
 
 
@@ -31,18 +32,20 @@ def run(args: argparse.Namespace) -> None:
             models[kind] = {"unavailable": str(error)}
     data = {"tire_data": section, "models": models}
     specs = TireData.parameter_specs()
-    lines = ["seed 000 tire data (SI; * estimated):"]
+    lines = [f"tire data after the parameter list of {TIRE_DYNAMICS} "
+             "(SI; * estimated, with the estimate's source below):"]
     for name, value in section.items():
         if name != "estimated":
             mark = "*" if name in section["estimated"] else " "
             lines.append(f" {mark} {name:22s} {value:12.6g} {specs[name].unit}")
     lines += [f"   * {name}: {source}" for name, source in section["estimated"].items()]
-    lines.append("parameters each model reads:")
+    lines.append("parameters each tire model reads from these data (SI):")
     for kind, values in models.items():
         text = values.get("unavailable") or ", ".join(f"{k}={v:.6g}" for k, v in values.items())
         lines.append(f"  {kind:11s} {text}")
     arguments.emit(args, data, "\n".join(lines))
 
 
-COMMAND = Command("tire-data", "seed 000's tire parameter list with its estimates, and "
-                  "the parameters each tire model reads from it", add_arguments, run)
+COMMAND = Command("tire-data", f"the tire parameter list of {TIRE_DYNAMICS} with its "
+                  "estimates, and the parameters each tire model reads from it",
+                  add_arguments, run)
