@@ -83,29 +83,35 @@ def test_swivel_example_and_root_locus(tmp_path: Path, capsys) -> None:
     (["eig", NLG, "--speed", "80 kg"], "--speed"),
     (["eig", NLG, "--set", "gear.yaw_inertia=-1"], "gear.yaw_inertia"),
     (["eig", NLG, "--set", "gear.mass=3"], "gear.mass"),
-    (["eig", NLG, "--set", "tire.relaxation_length=3"], None),
     (["critical-speed", NLG, "--speeds", "80:5"], "--speeds"),
     (["critical-speed", NLG, "--speeds", "5:5"], "--speeds"),
     (["map", NLG, "--x", "speed=5:80:3", "--y", "gear.bogus=0:1:3"], "gear.bogus"),
     (["map", NLG, "--x", "speed=5:80:3", "--y", "gear.caster=1:0:3"], "gear.caster"),
     (["critical-damping", NLG, "--param", "gear.caster", "--speeds", "5:80:3"], "gear.caster"),
     (["eig", "/nonexistent.toml"], "/nonexistent.toml"),
-    (["eig"], None),
-    (["frobnicate", NLG], None),
+    (["eig"], "config"),
+    (["frobnicate", NLG], "frobnicate"),
 ])
-def test_bad_input_exits_2_with_one_line(argv: list[str], key: str | None, capsys) -> None:
-    code = main(argv) if argv[0] != "frobnicate" and argv != ["eig"] else None
-    if code is None:
-        with pytest.raises(SystemExit) as info:
-            main(argv)
-        code = info.value.code
-    assert code == 2 or (key is None and code == 0)
-    err = capsys.readouterr().err.strip()
-    if code == 2:
-        assert len(err.splitlines()) == 1
-        assert "Traceback" not in err
-        if key:
-            assert key in err
+def test_bad_input_exits_2_with_one_line(argv: list[str], key: str, capsys) -> None:
+    try:
+        code = main(argv)
+    except SystemExit as info:  # argparse's own usage errors
+        code = info.code
+    assert code == 2
+    captured = capsys.readouterr()
+    err = captured.err.strip()
+    assert len(err.splitlines()) == 1
+    assert "Traceback" not in err
+    assert key in err
+    assert captured.out == ""
+
+
+def test_a_long_relaxation_length_is_valid_input(capsys) -> None:
+    # 3 m is long for a tire but physical: an answer, not an error, and the value is used.
+    data = run_json(capsys, "eig", NLG, "--set", "tire.relaxation_length=3")
+    assert capsys.readouterr().err == ""
+    base = run_json(capsys, "eig", NLG)
+    assert data["eigenvalues"] != base["eigenvalues"]
 
 
 def test_console_script_shows_no_traceback() -> None:
@@ -141,12 +147,28 @@ def test_critical_damping_decay_method(capsys) -> None:
 
 
 def test_every_example_loads_and_solves() -> None:
+    import numpy as np
+
     from lgdyn import eigen_analysis
     from lgdyn.io import load_config
 
     for path in sorted(EXAMPLES.glob("*.toml")):
         config = load_config(path)
-        assert eigen_analysis(config.model, config.speed or 10.0).eigenvalues.size > 0, path
+        speed = config.speed or 10.0
+        result = eigen_analysis(config.model, speed)
+        assert result.eigenvalues.size > 0, path
+        assert np.all(np.isfinite(result.eigenvalues)), path
+        if result.root_errors is not None:  # exact roots: certified by Newton
+            assert result.root_errors.max() < 1e-8, path
+            continue
+        system = config.model.linearise(speed)
+        if system.constraint_count:
+            continue  # the shapes live on the constraint's reduced coordinates
+        # Each eigenpair solves A v = s v: a check independent of how it was found.
+        matrix = system.matrix
+        for value, vector in zip(result.eigenvalues, result.shapes.T, strict=True):
+            residual = np.linalg.norm(matrix @ vector - value * vector)
+            assert residual <= 1e-9 * np.linalg.norm(matrix) * np.linalg.norm(vector), path
 
 
 def test_compare_json_contract(tmp_path: Path, capsys) -> None:

@@ -118,15 +118,34 @@ def test_config_file_errors(tmp_path: Path) -> None:
         load_config(bad)
 
 
-@pytest.mark.parametrize("text, count", [("5:80", False), ("10 kn:150 kn", False),
-                                         ("5:80:40", True)])
-def test_ranges(text: str, count: bool) -> None:
-    start, stop, n = parse_range(text, "m/s", "--speeds", with_count=count)
-    assert start < stop and (n >= 2 if count else n == 0)
+@pytest.mark.parametrize("text, count, expected", [
+    ("5:80", False, (5.0, 80.0, 0)),
+    ("10 kn:150 kn", False, (10 * KNOT, 150 * KNOT, 0)),
+    ("5:80:40", True, (5.0, 80.0, 40)),
+    ("-1:2:31", True, (-1.0, 2.0, 31)),
+    (" 2 cm : 20 cm : 200 ", True, (0.02, 0.2, 200)),
+])
+def test_ranges(text: str, count: bool, expected: tuple[float, float, int]) -> None:
+    unit = "m" if "cm" in text else "m/s"
+    assert parse_range(text, unit, "--speeds", with_count=count) == pytest.approx(expected,
+                                                                                 rel=1e-12)
+
+
+def test_a_grid_range_may_take_a_default_count() -> None:
+    assert parse_range("5:80", "m/s", "--speeds", with_count=True,
+                       default_count=20) == (5.0, 80.0, 20)
+    assert parse_range("5:80:7", "m/s", "--speeds", with_count=True,
+                       default_count=20) == (5.0, 80.0, 7)
+    with pytest.raises(ParameterError, match=r"without N .*: the search"):
+        parse_range("5:80:7", "m/s", "--speeds", with_count=False,
+                    no_count_reason="the search places its own speeds")
+    with pytest.raises(ParameterError, match="at most 10"):
+        parse_range("5:80:11", "m/s", "--speeds", with_count=True, max_count=10)
 
 
 @pytest.mark.parametrize("text", ["80:5", "5:5", "5", "a:b", "5:80:1", "5:80:x", "5:80:3:4",
-                                  ":", "5 kg:80 kg"])
+                                  ":", "5 kg:80 kg", "5:80:1_0", "5:80:1e2", "5:80:4001",
+                                  "0x5:80", "5:inf"])
 def test_bad_ranges(text: str) -> None:
     with pytest.raises(ParameterError):
         parse_range(text, "m/s", "--speeds", with_count=text.count(":") >= 2)
@@ -136,3 +155,26 @@ def test_bad_ranges(text: str) -> None:
 def test_malformed_units_are_named_not_raised(text: str) -> None:
     with pytest.raises(ParameterError, match=r"gear\.caster"):
         parse_quantity(text, "m", "gear.caster")
+
+
+@pytest.mark.parametrize("value", ["0x10 m", "1_000 m", "inf m", "nan m", "1e3_0 m"])
+def test_non_decimal_numbers_are_refused_in_quantities(value: str) -> None:
+    with pytest.raises(ParameterError, match=r"gear\.caster: .*decimal number"):
+        parse_quantity(value, "m", "gear.caster")
+
+
+def test_option_numbers_are_decimal_and_in_si() -> None:
+    from lgdyn.io import parse_option
+
+    assert parse_option(" 12 ", "m/s", "--speed") == 12.0
+    assert parse_option("-.5e1", "m", "--x") == -5.0
+    assert parse_option("36 km/h", "m/s", "--speed") == pytest.approx(10.0, rel=1e-12)
+    for text in ("1_000", "0x10", "Infinity", "NaN", "+"):
+        with pytest.raises(ParameterError, match="--speed"):
+            parse_option(text, "m/s", "--speed")
+
+
+def test_a_byte_order_mark_is_skipped(tmp_path: Path) -> None:
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + (EXAMPLES / "somieski_nlg.toml").read_bytes())
+    assert load_config(path).model.value("gear.caster") == 0.1

@@ -149,3 +149,47 @@ def test_maps_and_critical_damping_are_finite(model: GearModel, speed: float) ->
         assert value is None or (math.isfinite(value) and value >= 0.0)
     except ParameterError as error:
         assert error.key
+
+
+non_numbers = st.one_of(st.text(max_size=12), st.none(), st.booleans(),
+                        st.lists(st.floats(), max_size=2), st.dictionaries(st.text(max_size=2),
+                                                                           st.integers(),
+                                                                           max_size=1))
+
+
+@settings(max_examples=100, deadline=None)
+@given(value=non_numbers)
+def test_analyses_refuse_what_is_not_a_number_by_name(value: object) -> None:
+    from tests.conftest import somieski
+
+    try:
+        eigen_analysis(somieski(), value)  # type: ignore[arg-type]
+    except TypeError as error:
+        assert str(error).startswith("speed: expected a number in m/s")
+    else:
+        raise AssertionError(f"eigen_analysis accepted {value!r} as a speed")
+
+
+@settings(max_examples=150, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(text=st.text(max_size=16), option=st.sampled_from(["--speed", "--set"]))
+def test_hostile_option_text_gives_an_answer_or_one_line(text: str, option: str,
+                                                         capsys) -> None:
+    from pathlib import Path
+
+    from lgdyn.cli.main import main
+
+    config = str(Path(__file__).resolve().parents[1] / "examples" / "somieski_nlg.toml")
+    value = text if option == "--speed" else f"gear.caster={text}"
+    try:
+        code = main(["eig", config, option, value])
+    except SystemExit as exit_:
+        code = exit_.code
+    captured = capsys.readouterr()
+    assert code in (0, 2)
+    if code == 2:
+        assert len(captured.err.strip().splitlines()) == 1, captured.err
+        assert captured.err.startswith("lgdyn")
+        assert "Traceback" not in captured.err
+    else:
+        assert "eigenvalues at" in captured.out and captured.err == ""

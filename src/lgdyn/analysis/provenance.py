@@ -88,6 +88,10 @@ METADATA: dict[str, tuple[str, str | None]] = {
 }
 
 
+#: Variables and coordinates that hold text (labels), never numbers.
+TEXT = frozenset({"state", "theory", "parameter", "status", "direction"})
+
+
 def command_line() -> str:
     """This process's command line, quoted as a shell would need it."""
     program = sys.argv[0].rsplit("/", 1)[-1] if sys.argv and sys.argv[0] else "python"
@@ -127,6 +131,8 @@ def describe(dataset: xr.Dataset, analysis: str,
     out = dataset.copy()
     out.attrs = {**provenance(analysis), **out.attrs}
     for name in [*out.coords, *out.data_vars]:
+        if name in TEXT and out[name].size == 0 and out[name].dtype.kind not in "OUS":
+            out[name] = out[name].astype(str)  # an empty list of labels is still text
         variable = out[name]
         long_name, unit = METADATA.get(str(name), (str(name), None))
         attrs: dict[str, Any] = dict(variable.attrs)

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 from lgdyn.cli.progress import progress_bar, wanted
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.papers import cite
 from lgdyn.io.quantities import parse_count, parse_number, parse_option, parse_range
 
 if TYPE_CHECKING:
@@ -78,8 +79,8 @@ def speed(args: argparse.Namespace, config: Config) -> float:
 
 
 def emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
-    """Print ``data`` as one JSON object with ``--json``, else ``text``."""
-    print(json.dumps(data) if args.json else text)
+    """Print ``data`` as one JSON object with ``--json``, else ``text`` (papers cited by name)."""
+    print(json.dumps(data) if args.json else cite(text))
 
 
 # --- ranges, counts, lists ------------------------------------------------------------------
@@ -262,11 +263,14 @@ class Outputs:
             if text is None:
                 continue
             path = Path(text)
-            for other in [*inputs, *self.paths.values()]:
+            for other in inputs:
                 if _same_file(path, other):
-                    what = "the input" if other in inputs else "another output"
-                    raise ParameterError(output.option, f"{text!r} is {what}; "
+                    raise ParameterError(output.option, f"{text!r} is the input; "
                                                         "lgdyn never writes over it")
+            for option, other in self.paths.items():
+                if _same_file(path, other):
+                    raise ParameterError(output.option, f"{text!r} is also the file of "
+                                                        f"{option}; give each its own")
             if path.suffix.lower() not in SUFFIXES[output.kind]:
                 raise ParameterError(output.option, f"cannot write a {output.kind} as "
                                      f"{path.suffix or 'a file without a suffix'!r}; use "
@@ -328,7 +332,9 @@ def netcdf_writer(dataset: Any, config: Config, args: argparse.Namespace,
     from lgdyn.io.files import write_netcdf
 
     attrs = provenance_attributes(args, config)
-    return lambda path: write_netcdf(dataset, path, attrs, state_units=state_units)
+    analysis = str(getattr(args, "command", None) or "result")
+    return lambda path: write_netcdf(dataset, path, attrs, state_units=state_units,
+                                     analysis=analysis)
 
 
 def figure_writer(axes: Any) -> Callable[[Path], object]:

@@ -24,8 +24,8 @@ from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
 from typing import Any
 
-from lgdyn.cli.papers import FENG_2014
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.papers import FENG_2014
 
 DAMPER = "gear.torsional_damping"
 KNOT = 1852.0 / 3600.0

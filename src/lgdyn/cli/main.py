@@ -22,6 +22,7 @@ from lgdyn.cli.arguments import add_config_arguments
 from lgdyn.cli.commands import registry
 from lgdyn.cli.progress import write_line
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.papers import cite
 
 USAGE_ERROR = 2
 INTERRUPTED = 130
@@ -66,7 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _warning_line(message: Warning | str, category: type[Warning], filename: str,
                   lineno: int, line: str | None = None) -> str:
-    return f"lgdyn: warning: {message}\n"
+    return cite(f"lgdyn: warning: {message}\n")
 
 
 def _show_warning(message: Warning | str, category: type[Warning], filename: str,
@@ -95,7 +96,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         status = args.run(args)
     except ParameterError as error:
-        write_line(f"lgdyn: error: {error}")
+        write_line(cite(f"lgdyn: error: {error}"))
         return USAGE_ERROR
     except KeyboardInterrupt:
         write_line("lgdyn: interrupted")

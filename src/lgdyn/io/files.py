@@ -80,6 +80,7 @@ def atomic_path(path: str | Path, key: str | None = None) -> Iterator[Path]:
 def save_dataset(
     dataset: xr.Dataset, path: str | Path, attrs: Mapping[str, Any] | None = None,
     *, key: str | None = None, state_units: Mapping[str, str] | None = None,
+    analysis: str | None = None,
 ) -> Path:
     """Write ``dataset`` to NetCDF, following the CF conventions, atomically.
 
@@ -89,13 +90,13 @@ def save_dataset(
     path = Path(path)
     check_writable(path, key)
     with atomic_path(path, key) as temporary:
-        write_netcdf(dataset, temporary, attrs, state_units=state_units)
+        write_netcdf(dataset, temporary, attrs, state_units=state_units, analysis=analysis)
     return path
 
 
 def write_netcdf(
     dataset: xr.Dataset, path: str | Path, attrs: Mapping[str, Any] | None = None,
-    *, state_units: Mapping[str, str] | None = None,
+    *, state_units: Mapping[str, str] | None = None, analysis: str | None = None,
 ) -> None:
     """Write ``dataset`` to ``path`` as CF NetCDF (not atomic: see :func:`save_dataset`).
 
@@ -113,10 +114,14 @@ def write_netcdf(
         (one unit per state, which no single CF ``units`` attribute can say)
         is then written as one variable per state, ``state_value.<state>``,
         each with its own ``units``.
+    analysis
+        What made the data, for ``title`` and ``source`` where the dataset
+        does not say (default: its title).
     """
     from lgdyn.analysis.provenance import describe
 
-    out = describe(dataset, str(dataset.attrs.get("title", "result")).removeprefix("lgdyn "))
+    made_by = analysis or str(dataset.attrs.get("title", "result")).removeprefix("lgdyn ")
+    out = describe(dataset, made_by)
     if state_units is not None and "state_value" in out and "state" in out.coords:
         out = _split_states(out, state_units)
     out.attrs = {k: _attr(v) for k, v in {**out.attrs, **(attrs or {})}.items()}
@@ -127,6 +132,7 @@ def _split_states(dataset: xr.Dataset, state_units: Mapping[str, str]) -> xr.Dat
     """``state_value`` over ``state`` as one variable per state, each with its unit."""
     values = dataset["state_value"]
     out = dataset.drop_vars(["state_value", "state"])
+    out.attrs.pop("note", None)  # it said the units by state name: each variable has its own
     for name in values["state"].values.tolist():
         out[f"state_value.{name}"] = values.sel(state=name).drop_vars("state").assign_attrs(
             long_name=f"state {name}", units=state_units.get(name, "1"))

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from lgdyn.components import STRUCTURES, TIRES
 from lgdyn.components.elements import DualWheels
+from lgdyn.io.papers import cite
 from lgdyn.system import SPEED
 
 
 def nomenclature_markdown() -> str:
-    """Markdown tables of every registered component's parameters."""
+    """Markdown tables of every registered component's parameters, papers cited by name."""
     lines = [
         "# Nomenclature",
         "",
@@ -45,4 +46,4 @@ def nomenclature_markdown() -> str:
     for spec in DualWheels.parameter_specs().values():
         lines.append(f"| `{spec.name}` | {spec.symbol} | {spec.unit} | {spec.bound.value} | "
                      f"{spec.description} |")
-    return "\n".join(lines) + "\n"
+    return cite("\n".join(lines) + "\n")

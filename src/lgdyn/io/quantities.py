@@ -26,12 +26,13 @@ if TYPE_CHECKING:
 
 #: A decimal number, the only number form read from text.
 DECIMAL = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
-_NUMBER = re.compile(rf"^\s*({DECIMAL})\s*(.*?)\s*$")
-_DECIMAL_ONLY = re.compile(rf"^\s*{DECIMAL}\s*$")
+# re.ASCII: \d is 0-9 only, not every script's digits (int() would read "١٢" as 12).
+_NUMBER = re.compile(rf"^\s*({DECIMAL})\s*(.*?)\s*$", re.ASCII)
+_DECIMAL_ONLY = re.compile(rf"^\s*{DECIMAL}\s*$", re.ASCII)
 # Forms Python or TOML would read as a number that lgdyn refuses for a quantity.
-NOT_DECIMAL = re.compile(r"^\s*[+-]?(?:0[xXoObB]|\d[\d.]*_\d|(?:inf(?:inity)?|nan)\b)",
-                         re.IGNORECASE)
-_WHOLE = re.compile(r"^\s*\+?\d+\s*$")
+NOT_DECIMAL = re.compile(r"^\s*[+-]?(?:0[xXoObB]|\d[\d.eE+-]*_\d|(?:inf(?:inity)?|nan)\b)",
+                         re.IGNORECASE | re.ASCII)
+_WHOLE = re.compile(r"^\s*\+?\d+\s*$", re.ASCII)
 
 #: Largest N of a ``START:STOP:N`` range.
 MAX_COUNT = 4000

@@ -6,8 +6,8 @@ import argparse
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import FENG_2014
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.papers import FENG_2014
 
 #: Default tolerance [%]: Feng et al. (2014) accept their model at errors under 10 %.
 DEFAULT_TOLERANCE = 10.0

@@ -7,7 +7,7 @@ import math
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import FENG_2014
+from lgdyn.io.papers import FENG_2014
 
 DEFAULT_SPEEDS = 8
 

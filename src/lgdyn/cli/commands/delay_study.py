@@ -6,8 +6,8 @@ import argparse
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import SPERLING
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.papers import SPERLING
 from lgdyn.io.quantities import parse_number, parse_range
 
 #: Highest series order the study takes (``lgdyn.analysis.delay``).

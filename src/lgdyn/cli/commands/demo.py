@@ -7,7 +7,7 @@ from pathlib import Path
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import SOMIESKI_1997
+from lgdyn.io.papers import SOMIESKI_1997
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -7,8 +7,8 @@ import math
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import FENG_2014
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.papers import FENG_2014
 from lgdyn.io.quantities import parse_option
 
 DEFAULT_SPEEDS = 5

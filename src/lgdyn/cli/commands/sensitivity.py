@@ -7,8 +7,8 @@ from typing import Any
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import FENG_2014
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.papers import FENG_2014
 
 DEFAULT_SPEEDS = 4
 ELASTICITY = "elasticity: % change of it per % change of the parameter"
@@ -37,7 +37,8 @@ def _factors(text: str) -> list[float]:
 
 
 def _block(title: str, elasticities: dict[str, float]) -> list[str]:
-    return [title, *(f"  {path:32s} {value:+.6g}" for path, value in elasticities.items())]
+    # + 0.0 shows a zero elasticity as +0, not -0.
+    return [title, *(f"  {path:32s} {value + 0.0:+.6g}" for path, value in elasticities.items())]
 
 
 def run(args: argparse.Namespace) -> None:

@@ -7,7 +7,7 @@ import math
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import FENG_2014
+from lgdyn.io.papers import FENG_2014
 from lgdyn.io.quantities import parse_option
 
 #: Largest --samples (output points): 1e6 points of a 20-state gear are 160 MB.

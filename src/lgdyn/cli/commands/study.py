@@ -6,7 +6,7 @@ import argparse
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import SPERLING
+from lgdyn.io.papers import SPERLING
 from lgdyn.io.quantities import parse_range
 
 #: Default --x and --y ranges of each study.

@@ -7,8 +7,8 @@ from typing import Any
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
-from lgdyn.cli.papers import TIRE_DYNAMICS
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.papers import TIRE_DYNAMICS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
