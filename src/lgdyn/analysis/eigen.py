@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
-import xarray as xr
 
 from lgdyn.analysis.exact import growing_root_count, refine_roots
 from lgdyn.analysis.provenance import describe
@@ -18,6 +17,9 @@ from lgdyn.core import modal
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
 from lgdyn.system.transfer import has_exact_transfer
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 @dataclass(frozen=True)
@@ -137,6 +139,8 @@ class Eigen:
         s = self.eigenvalues
         errors = ({} if self.root_errors is None
                   else {"root_error": ("mode", self.root_errors, {"units": "1"})})
+        import xarray as xr  # here, not at the top: `lgdyn eig` needs no xarray (start-up)
+
         return describe(xr.Dataset(
             {
                 **errors,

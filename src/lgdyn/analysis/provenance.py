@@ -15,11 +15,12 @@ import datetime
 import shlex
 import sys
 from collections.abc import Mapping
-from typing import Any
-
-import xarray as xr
+from typing import TYPE_CHECKING, Any
 
 from lgdyn._version import __version__
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 #: The CF conventions the files follow.
 CONVENTIONS = "CF-1.8"

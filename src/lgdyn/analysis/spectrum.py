@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from lgdyn.core import small_eig
 from lgdyn.core.types import ComplexArray
 from lgdyn.system import LinearSystem
 
@@ -17,6 +16,8 @@ def _keep(values: ComplexArray, system: LinearSystem) -> np.ndarray:
 
 def spectrum(system: LinearSystem) -> ComplexArray:
     """Physical eigenvalues [1/s], shape ``(*batch, N - k)``, one batched solve."""
+    from lgdyn.core import small_eig  # here: numba loads only for a batched solve (start-up)
+
     values = small_eig.eigvals(system.matrix)
     if not system.constraint_count:
         return values

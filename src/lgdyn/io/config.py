@@ -26,9 +26,8 @@ import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from lgdyn.analysis.model_check import CheckCase
 from lgdyn.components import STRUCTURES, TIRES
 from lgdyn.components.base import Component
 from lgdyn.components.elements import DualWheels, Fuselage, FuselageMode
@@ -39,6 +38,9 @@ from lgdyn.core.errors import ParameterError
 from lgdyn.io.quantities import NOT_DECIMAL as _NOT_DECIMAL
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system import SPEED, GearModel
+
+if TYPE_CHECKING:
+    from lgdyn.analysis.model_check import CheckCase
 
 _SECTIONS = ("gear", "tire", "tire_data", "run", "dual_wheels", "fuselage")
 _RUN_KEYS = {"speed": SPEED}
@@ -179,6 +181,10 @@ def _checks(entries: Any, model: GearModel) -> tuple[CheckCase, ...]:
     """``[[check]]`` tables: model checks against ground tests (seed 001, section 2.7)."""
     if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
         raise ParameterError("check", "write model checks as [[check]] tables")
+    if not entries:
+        return ()
+    from lgdyn.analysis.model_check import CheckCase  # and scipy.linalg: only for checks
+
     cases = []
     for number, entry in enumerate(entries, start=1):
         key = f"check[{number}]"

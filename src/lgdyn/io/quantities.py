@@ -97,6 +97,11 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
     if not unit_text:
         raise ParameterError(key, f"{value!r} has no unit: write it like {example}, "
                                   "or give a plain number in SI")
+    if _same_unit(unit_text, unit):  # already SI as declared: no conversion, no pint
+        result = float(number_text)
+        if not math.isfinite(result):
+            raise ParameterError(key, f"must be finite (got {value!r})")
+        return result
     ureg = registry()
     import pint
 
@@ -114,6 +119,14 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
     if not math.isfinite(result):
         raise ParameterError(key, f"must be finite (got {value!r})")
     return result
+
+
+def _same_unit(written: str, declared: str) -> bool:
+    """Whether ``written`` is ``declared`` itself, spelt with ``^`` or spaces (``kg*m^2``)."""
+    def canonical(text: str) -> str:
+        return text.replace(" ", "").replace("^", "**")
+
+    return canonical(written) == canonical(declared)
 
 
 def parse_count(text: str, key: str, *, minimum: int = 1, maximum: int) -> int:
