@@ -42,6 +42,7 @@ import xarray as xr
 from lgdyn.analysis.critical_speed import CriticalSpeeds, critical_speeds
 from lgdyn.analysis.exact import exact_spectrum
 from lgdyn.analysis.spectrum import spectrum
+from lgdyn.analysis.tracking import RESOLUTION
 from lgdyn.components.base import Structure, Tire
 from lgdyn.components.tires import (
     Curvature,
@@ -141,6 +142,8 @@ class TheoryComparison:
             {"name": name,
              "crossings": result.to_dict()["crossings"],
              "stable_at_start": result.stable_at_start,
+             "status_at_start": result.status_at_start,
+             "marginal_speeds": list(result.marginal_speeds),
              "min_damping_ratio": float(np.min(self.min_damping_ratio[i]))}
             for i, (name, result) in enumerate(zip(self.names, self.results, strict=True))]}
 
@@ -156,7 +159,7 @@ class TheoryComparison:
 def compare_theories(
     gear: Structure, foundation_stiffness: float, relaxation_length: float,
     half_contact_length: float, start: float, stop: float,
-    names: Sequence[str] = THEORIES, samples: int = 60,
+    names: Sequence[str] = THEORIES, samples: int = 60, resolution: float = RESOLUTION,
 ) -> TheoryComparison:
     """Put the theories on ``gear`` from one set of string parameters.
 
@@ -172,13 +175,16 @@ def compare_theories(
         Theories, from :data:`THEORIES`.
     samples
         Speeds at which the damping ratios are reported.
+    resolution
+        The critical-speed search's largest relative step
+        (:func:`lgdyn.analysis.critical_speed.critical_speeds`).
     """
     tires = theory_tires(foundation_stiffness, relaxation_length, half_contact_length, names)
     speeds = np.linspace(start, stop, samples)
     results, damping = [], []
     for tire in tires.values():
         model = GearModel(gear=gear, tire=tire)
-        results.append(critical_speeds(model, start, stop))
+        results.append(critical_speeds(model, start, stop, resolution=resolution))
         roots = (exact_spectrum(model, speeds) if has_exact_transfer(model, float(start))
                  else spectrum(model.linearise(speeds)))
         damping.append(modal.damping_ratio(roots).min(axis=-1))

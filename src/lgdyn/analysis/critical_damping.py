@@ -6,31 +6,40 @@ target is the ratio equivalent to seed 001's decay criterion (amplitude
 after three periods = a quarter of the initial one), see
 :func:`lgdyn.core.modal.decay_criterion_damping_ratio`.
 
-A logarithmic grid of coefficients, solved in one batch for all speeds,
-brackets the first coefficient that meets the target; Brent's method then
-finds it to a relative ``rtol``.
+At each speed, every root branch is followed along the coefficient, from
+``upper_limit * 1e-15`` to ``upper_limit`` on a logarithmic scale, by
+:func:`lgdyn.analysis.tracking.track` with the margin ``zeta(s) - zeta*``:
+each crossing of the target by any branch is found (with the guarantee
+stated there), and the critical value is the first crossing after which
+no root falls short of the target.  Between 0 and the bottom of the grid,
+where the target is met at the bottom but not at 0, Brent's method on the
+least damping ratio finds it.  The roots are the state space's, also for a
+tire that it only realises.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
-from lgdyn.analysis.spectrum import spectrum
+from lgdyn.analysis.spectrum import spectrum_with_tolerance
+from lgdyn.analysis.tracking import RESOLUTION, Margin, RootSet, track
 from lgdyn.components.parameters import Bound
 from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.roots import bracketed_root
-from lgdyn.core.types import FloatArray
+from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
 
 FOUND = "found"
 NOT_NEEDED = "not_needed"
 UNREACHABLE = "unreachable"
+#: Bottom of the searched coefficients, as a fraction of the upper limit.
+LOWEST = 1e-15
 
 
 @dataclass(frozen=True)
@@ -106,6 +115,20 @@ class CriticalDamping:
         )
 
 
+def damping_margin(target: float) -> Margin:
+    """The tracker's margin for a critical damper: ``zeta(s) - target``, its band
+    ``tau / |s|`` (0 for a root at the origin, whose damping ratio is 0), and 1."""
+
+    def margin(values: ComplexArray, tolerances: FloatArray
+               ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        size = np.abs(values)
+        with np.errstate(all="ignore"):
+            band = np.where(size > tolerances, tolerances / size, 0.0)
+        return modal.damping_ratio(values) - target, band, np.ones(values.shape)
+
+    return margin
+
+
 def critical_damping(
     model: GearModel,
     parameter: str,
@@ -113,7 +136,7 @@ def critical_damping(
     *,
     target_damping_ratio: float | None = None,
     upper_limit: float = 1.0e9,
-    grid_points: int = 91,
+    resolution: float = RESOLUTION,
     rtol: float = 1e-9,
     progress: Callable[[int, int], None] | None = None,
 ) -> CriticalDamping:
@@ -132,8 +155,10 @@ def critical_damping(
         default: seed 001's criterion, 0.0733.
     upper_limit
         Largest coefficient searched [SI].
-    grid_points
-        Points of the logarithmic bracketing grid, from ``upper_limit * 1e-15``.
+    resolution
+        Largest relative step between neighbouring coefficients of the search's
+        first grid, from ``upper_limit * 1e-15`` (the searches' shared option,
+        :func:`lgdyn.analysis.tracking.track`).
     rtol
         Relative tolerance of each critical value.
     progress
@@ -159,33 +184,53 @@ def critical_damping(
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if speeds.ndim != 1 or speeds.size == 0 or not np.all(np.isfinite(speeds) & (speeds > 0)):
         raise ParameterError("speeds", "need one or more finite speeds > 0 [m/s]")
-    grid = np.concatenate([[0.0], np.geomspace(upper_limit * 1e-15, upper_limit, grid_points)])
-
-    def margin(values: FloatArray, speed: FloatArray | float) -> FloatArray:
-        batch = model.with_values({parameter: values}).linearise(speed)
-        return modal.damping_ratio(spectrum(batch)).min(axis=-1) - target
-
-    table = margin(grid[None, :], speeds[:, None])
+    margin = damping_margin(target)
     points = []
     for i, speed in enumerate(speeds):
-        meets = np.flatnonzero(table[i] >= 0.0)
-        if meets.size == 0:
-            points.append(CriticalPoint(speed=float(speed), critical_value=None,
-                                        status=UNREACHABLE))
-        elif meets[0] == 0:
-            points.append(CriticalPoint(speed=float(speed), critical_value=0.0,
-                                        status=NOT_NEEDED))
-        else:
-            lo, hi = grid[meets[0] - 1], grid[meets[0]]
-            def at_speed(c: float, v: float = float(speed)) -> float:
-                return float(margin(np.array(c), v))
-
-            root = bracketed_root(at_speed, lo, hi, rtol)
-            points.append(CriticalPoint(speed=float(speed), critical_value=float(root),
-                                        status=FOUND))
+        points.append(_critical_point(model, parameter, float(speed), margin, upper_limit,
+                                      resolution, rtol))
         if progress is not None:
             progress(i + 1, speeds.size)
     return CriticalDamping(
         parameter=parameter, unit=spec.unit, target_damping_ratio=target,
         upper_limit=float(upper_limit), points=tuple(points),
     )
+
+
+def _critical_point(model: GearModel, parameter: str, speed: float, margin: Margin,
+                    upper_limit: float, resolution: float, rtol: float) -> CriticalPoint:
+    """The smallest coefficient in ``[0, upper_limit]`` at which every root meets the target."""
+
+    def solve(values: FloatArray, seeds: Sequence[ComplexArray]) -> list[RootSet]:
+        roots, tolerances = spectrum_with_tolerance(
+            model.with_values({parameter: values}).linearise(speed), every=True)
+        return [RootSet(r, t) for r, t in zip(roots, tolerances, strict=True)]
+
+    def failing(roots: RootSet) -> int:
+        g, band, _ = margin(roots.values, roots.tolerances)
+        return int(np.sum(g < -band))
+
+    if failing(solve(np.zeros(1), [np.empty(0, complex)])[0]) == 0:
+        return CriticalPoint(speed=speed, critical_value=0.0, status=NOT_NEEDED)
+    lowest = upper_limit * LOWEST
+    result = track(solve, margin, lowest, upper_limit, resolution=resolution, rtol=rtol)
+    count = result.margins.shape[1] - result.positive(0) - result.neutral(0).size
+    if count == 0:  # met from the bottom of the grid on: the step lies in (0, lowest]
+
+        def least(value: float) -> float:
+            g, _, _ = margin(*_one(solve, value))
+            return float(g.min())
+
+        root = bracketed_root(least, 0.0, lowest, rtol)
+        return CriticalPoint(speed=speed, critical_value=float(root), status=FOUND)
+    for event in result.events:
+        count -= event.direction * event.multiplicity
+        if count <= 0:
+            return CriticalPoint(speed=speed, critical_value=event.parameter, status=FOUND)
+    return CriticalPoint(speed=speed, critical_value=None, status=UNREACHABLE)
+
+
+def _one(solve: Callable[[FloatArray, Sequence[ComplexArray]], list[RootSet]], value: float
+         ) -> tuple[ComplexArray, FloatArray]:
+    roots = solve(np.array([value]), [np.empty(0, complex)])[0]
+    return roots.values, roots.tolerances

@@ -11,7 +11,15 @@ import numpy.typing as npt
 import xarray as xr
 
 from lgdyn.analysis.exact import growing_root_count, refine_roots
-from lgdyn.analysis.spectrum import eigensystem
+from lgdyn.analysis.spectrum import (
+    STABLE,
+    UNSTABLE,
+    eigensystem_with_tolerance,
+    exact_tolerance,
+)
+from lgdyn.analysis.spectrum import (
+    status as spectrum_status,
+)
 from lgdyn.core import modal
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
@@ -48,6 +56,46 @@ class Mode:
         """Real part [1/s]."""
         return float(self.eigenvalue.real)
 
+    @property
+    def dominant_states(self) -> tuple[str, ...]:
+        """States whose shape component is at least half the largest, largest first."""
+        size = {name: abs(value) for name, value in self.shape.items()}
+        return tuple(sorted((n for n, v in size.items() if v >= DOMINANT * max(size.values())),
+                            key=lambda n: -size[n]))
+
+
+#: A state names a mode where its shape component is at least this share of the largest.
+DOMINANT = 0.5
+
+
+@dataclass(frozen=True)
+class NeutralMode:
+    """Roots on the imaginary axis within their neutral tolerance, grouped.
+
+    Attributes
+    ----------
+    eigenvalue
+        ``s`` [1/s] (``Im s >= 0``); its real part is within ``tolerance`` of 0.
+    multiplicity
+        Number of roots at it (2 for a double root, such as a free yaw).
+    states
+        The states that dominate their mode shapes.
+    tolerance
+        The largest neutral tolerance of its roots [1/s].
+    """
+
+    eigenvalue: complex
+    multiplicity: int
+    states: tuple[str, ...]
+    tolerance: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready projection in SI."""
+        return {"eigenvalue": [self.eigenvalue.real, self.eigenvalue.imag],
+                "frequency_hz": float(modal.frequency_hz(np.array(self.eigenvalue))),
+                "multiplicity": self.multiplicity, "states": list(self.states),
+                "tolerance": self.tolerance}
+
 
 @dataclass(frozen=True)
 class Eigen:
@@ -75,6 +123,7 @@ class Eigen:
     state_names: tuple[str, ...]
     root_errors: FloatArray | None = None
     missed_growing_roots: int = 0
+    neutral_tolerances: FloatArray | None = None
 
     @property
     def exact(self) -> bool:
@@ -84,25 +133,60 @@ class Eigen:
     @property
     def modes(self) -> list[Mode]:
         """One :class:`Mode` per real root and per conjugate pair (``Im s >= 0``)."""
-        return [
-            Mode(
-                eigenvalue=complex(s),
-                shape=dict(zip(self.state_names, (complex(c) for c in self.shapes[:, j]),
-                               strict=True)),
-            )
-            for j, s in enumerate(self.eigenvalues)
-            if s.imag >= 0.0
-        ]
+        return list(self.modes_by_index.values())
+
+    @property
+    def tolerances(self) -> FloatArray:
+        """Neutral tolerance of each eigenvalue [1/s] (:mod:`lgdyn.analysis.spectrum`)."""
+        if self.neutral_tolerances is not None:
+            return self.neutral_tolerances
+        return np.zeros(self.eigenvalues.shape)
+
+    @property
+    def status(self) -> str:
+        """``"unstable"`` if a root grows beyond its neutral tolerance (or, for exact
+        roots, the argument principle counts a growing root the realisation did not
+        seed), else ``"marginal"`` if a root is neutral, else ``"stable"``."""
+        if self.missed_growing_roots:
+            return UNSTABLE
+        return spectrum_status(self.eigenvalues, self.tolerances)
 
     @property
     def stable(self) -> bool:
-        """No eigenvalue grows beyond the neutral band of :mod:`lgdyn.core.modal`.
+        """Whether :attr:`status` is ``"stable"``: a marginal gear is not."""
+        return self.status == STABLE
 
-        For exact roots, also none that the argument principle counts but the
-        realisation did not seed (``missed_growing_roots``).
-        """
-        return bool(modal.unstable_count(self.eigenvalues) == 0
-                    and self.missed_growing_roots == 0)
+    @property
+    def neutral_modes(self) -> list[NeutralMode]:
+        """The roots within their neutral tolerance of the axis, coincident ones grouped."""
+        s, tau = self.eigenvalues, self.tolerances
+        neutral = [j for j in range(s.size) if abs(s[j].real) <= tau[j] and s[j].imag >= 0.0]
+        groups: list[list[int]] = []
+        for j in neutral:
+            for group in groups:
+                if abs(s[j] - s[group[0]]) <= max(tau[j], tau[group[0]]):
+                    group.append(j)
+                    break
+            else:
+                groups.append([j])
+        modes = self.modes_by_index
+        out = []
+        for group in groups:
+            states: list[str] = []
+            for j in group:
+                states += [n for n in modes[j].dominant_states if n not in states]
+            out.append(NeutralMode(eigenvalue=complex(s[group[0]]), multiplicity=len(group),
+                                   states=tuple(states),
+                                   tolerance=float(max(tau[j] for j in group))))
+        return out
+
+    @property
+    def modes_by_index(self) -> dict[int, Mode]:
+        """:class:`Mode` of each eigenvalue with ``Im s >= 0``, by its index."""
+        return {j: Mode(eigenvalue=complex(s),
+                        shape=dict(zip(self.state_names, (complex(c) for c in self.shapes[:, j]),
+                                       strict=True)))
+                for j, s in enumerate(self.eigenvalues) if s.imag >= 0.0}
 
     @property
     def max_growth_rate(self) -> float:
@@ -124,6 +208,9 @@ class Eigen:
                 for mode in self.modes
             ],
             "stable": self.stable,
+            "status": self.status,
+            "neutral_modes": [mode.to_dict() for mode in self.neutral_modes],
+            "neutral_tolerances": [float(t) for t in self.tolerances],
             "exact": self.exact,
             **({} if self.root_errors is None
                else {"root_errors": [float(e) for e in self.root_errors],
@@ -183,14 +270,15 @@ def eigen_analysis(model: GearModel, speed: float) -> Eigen:
         shapes are the realisation's eigenvectors from which each root started.
     """
     system = model.linearise(float(speed))
-    values, vectors = eigensystem(system)
+    values, vectors, tolerances = eigensystem_with_tolerance(system)
     errors = None
     missed = 0
     if has_exact_transfer(model, float(speed)):
         refined = refine_roots(model, float(speed), values)
+        tolerances = exact_tolerance(refined.roots, refined.errors)
         # Certify the growing roots: the argument principle on a half-disc ten times
         # the realisation's spectral radius counts them all, seeded or not.
-        band = float(modal.neutral_band(values))
+        band = float(tolerances.max())
         counted = growing_root_count(model, float(speed), 10.0 * float(np.abs(values).max()),
                                      band)
         missed = max(0, counted - int(np.sum(refined.roots.real > band)))
@@ -207,4 +295,5 @@ def eigen_analysis(model: GearModel, speed: float) -> Eigen:
         state_names=system.state_names,
         root_errors=None if errors is None else errors[index],
         missed_growing_roots=missed,
+        neutral_tolerances=tolerances[index],
     )

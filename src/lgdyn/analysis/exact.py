@@ -67,6 +67,14 @@ def _step(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
         return np.where(np.isfinite(trace), 1.0 / trace, np.nan)
 
 
+def _single_step(model: GearModel, speed: float, s: complex) -> complex:
+    """The Newton correction at one ``s``; 0 where ``K(s)`` is exactly singular (a root)."""
+    try:
+        return complex(_step(model, speed, np.array([s]))[0])
+    except np.linalg.LinAlgError:
+        return 0j
+
+
 def residual(model: GearModel, speed: float, s: ComplexArray) -> FloatArray:
     """Smallest singular value of ``K(s)`` over the size of its terms [-]: 0 at a root."""
     s = np.asarray(s, dtype=complex)
@@ -100,8 +108,8 @@ def refine_roots(model: GearModel, speed: float, guesses: ComplexArray,
             break
         try:
             step = _step(model, speed, s[active])
-        except np.linalg.LinAlgError:  # exactly singular: s is a root
-            step = np.zeros(int(active.sum()), dtype=complex)
+        except np.linalg.LinAlgError:  # K exactly singular at one s (a root): the others
+            step = np.array([_single_step(model, speed, x) for x in s[active]])  # still move
         s[active] = s[active] - step
         size = np.abs(step) / np.maximum(np.abs(s[active]), 1e-3)
         error[active] = size

@@ -2,6 +2,12 @@
 
 All points are assembled as stacked matrices by broadcasting and solved by
 one batched eigenvalue call per chunk (``numpy.linalg.eigvals``).
+
+Each point is classified ``stable``, ``marginal`` or ``unstable`` by the
+neutral tolerances of its roots (:mod:`lgdyn.analysis.spectrum`), and the
+summaries are taken with each neutral root's real part at 0: the sign of
+``max_growth_rate`` is then the classification (0 exactly where marginal),
+and rounding noise on a neutral root is never drawn as an instability.
 """
 
 from __future__ import annotations
@@ -11,9 +17,17 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import xarray as xr
 
-from lgdyn.analysis.spectrum import spectrum
+from lgdyn.analysis.spectrum import (
+    MARGINAL,
+    STATUS_CODES,
+    UNSTABLE,
+    classify,
+    neutral_to_zero,
+    spectrum_with_tolerance,
+)
 from lgdyn.analysis.sweep import Sweep
 from lgdyn.core import modal, small_eig
 from lgdyn.core.errors import ParameterError
@@ -41,11 +55,15 @@ class StabilityMap:
     speed
         The fixed speed [m/s] when neither sweep is the speed, else ``None``.
     max_growth_rate
-        Largest real part of the eigenvalues [1/s]; > 0 is unstable.
+        Largest real part of the eigenvalues [1/s], neutral roots at 0: > 0 is
+        unstable, 0 marginal, < 0 stable.
     min_damping_ratio
-        Smallest damping ratio [-].
+        Smallest damping ratio [-], neutral roots at 0.
     least_damped_frequency_hz
         Frequency of the mode with the smallest damping ratio [Hz].
+    status
+        Code of each point's class, :data:`lgdyn.analysis.spectrum.STATUS_CODES`
+        (0 stable, 1 marginal, 2 unstable).
     """
 
     x: Sweep
@@ -56,11 +74,17 @@ class StabilityMap:
     max_growth_rate: FloatArray = field(repr=False)
     min_damping_ratio: FloatArray = field(repr=False)
     least_damped_frequency_hz: FloatArray = field(repr=False)
+    status: npt.NDArray[np.int8] = field(repr=False)
 
     @property
     def unstable_fraction(self) -> float:
-        """Fraction of map points with a growing root."""
-        return float(np.mean(self.max_growth_rate > 0.0))
+        """Fraction of map points with a root growing beyond its neutral tolerance."""
+        return float(np.mean(self.status == STATUS_CODES[UNSTABLE]))
+
+    @property
+    def marginal_fraction(self) -> float:
+        """Fraction of map points with a neutral root and none growing."""
+        return float(np.mean(self.status == STATUS_CODES[MARGINAL]))
 
     def to_xarray(self, attrs: dict[str, Any] | None = None) -> xr.Dataset:
         """Dataset with the three maps and CF-style ``units`` attributes."""
@@ -78,6 +102,10 @@ class StabilityMap:
                     "units": "1", "long_name": "smallest damping ratio"}),
                 "least_damped_frequency": (dims, self.least_damped_frequency_hz, {
                     "units": "Hz", "long_name": "frequency of the least-damped mode"}),
+                "stability": (dims, self.status, {
+                    "long_name": "stability class",
+                    "flag_values": np.array(list(STATUS_CODES.values()), dtype=np.int8),
+                    "flag_meanings": " ".join(STATUS_CODES)}),
             },
             coords={
                 xname: (xname, self.x.values, {"units": self.x_unit}),
@@ -126,6 +154,7 @@ def stability_map(
     nx, ny = x.values.size, y.values.size
     rows_per_chunk = max(1, chunk_points // ny)
     growth = np.empty((nx, ny))
+    status = np.empty((nx, ny), dtype=np.int8)
     damping = np.empty((nx, ny))
     frequency = np.empty((nx, ny))
     yv = y.values[None, :]
@@ -143,12 +172,16 @@ def stability_map(
             at = yv
         else:
             at = speed
-        roots = spectrum(local.linearise(at))
-        roots = np.broadcast_to(roots, (rows.stop - rows.start, ny, roots.shape[-1]))
-        growth[rows], damping[rows], frequency[rows] = summary(roots)
+        roots, tolerance = spectrum_with_tolerance(local.linearise(at))
+        shape = (rows.stop - rows.start, ny, roots.shape[-1])
+        roots, tolerance = np.broadcast_to(roots, shape), np.broadcast_to(tolerance, shape)
+        status[rows] = classify(roots, tolerance)
+        growth[rows], damping[rows], frequency[rows] = summary(
+            np.ascontiguousarray(neutral_to_zero(roots, tolerance)))
         if progress is not None:
             progress(rows.stop, nx)
     return StabilityMap(
         x=x, y=y, x_unit=x_unit, y_unit=y_unit, speed=speed,
         max_growth_rate=growth, min_damping_ratio=damping, least_damped_frequency_hz=frequency,
+        status=status,
     )
