@@ -1,4 +1,9 @@
-"""Root locus: the eigenvalues against speed."""
+"""Root locus: the eigenvalues against speed, each column one root branch.
+
+The roots at neighbouring speeds are paired as in the speed search
+(:func:`lgdyn.analysis.tracking.follow`), so that a column follows one root
+as the speed changes; columns are ordered least stable first at the first speed.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +13,7 @@ import numpy as np
 import xarray as xr
 
 from lgdyn.analysis.spectrum import spectrum
+from lgdyn.analysis.tracking import follow
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
@@ -15,7 +21,8 @@ from lgdyn.system import GearModel
 
 @dataclass(frozen=True)
 class RootLocus:
-    """Eigenvalues [1/s] at each speed [m/s], ``(speed, root)``, least stable first."""
+    """Eigenvalues [1/s] at each speed [m/s], ``(speed, root)``: each column one branch,
+    least stable first at the first speed."""
 
     speeds: FloatArray = field(repr=False)
     eigenvalues: ComplexArray = field(repr=False)
@@ -38,6 +45,12 @@ def root_locus(model: GearModel, speeds: FloatArray) -> RootLocus:
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or speeds.size == 0:
         raise ParameterError("speeds", "need a one-dimensional array of speeds")
-    values = spectrum(model.linearise(speeds))
-    index = np.lexsort((-values.imag, -values.real), axis=-1)
-    return RootLocus(speeds=speeds, eigenvalues=np.take_along_axis(values, index, axis=-1))
+    if not np.all(np.isfinite(speeds) & (speeds > 0.0)):
+        raise ParameterError("speeds", "need finite speeds > 0 [m/s]")
+    order = np.argsort(speeds, kind="stable")
+    values = spectrum(model.linearise(speeds[order]))
+    first = np.lexsort((-values[0].imag, -values[0].real))
+    values = follow(speeds[order], values[:, first])
+    out = np.empty_like(values)
+    out[order] = values
+    return RootLocus(speeds=speeds, eigenvalues=out)

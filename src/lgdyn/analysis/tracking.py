@@ -216,7 +216,8 @@ class _Samples:
         self.links: list[npt.NDArray[np.intp]] = []
         clear = self._clear_links()
         for k in range(len(sets) - 1):
-            self.links.append(clear[k] if clear[k] is not None else self._make_link(k))
+            known = clear[k]
+            self.links.append(known if known is not None else self._make_link(k))
 
     def _clear_links(self) -> list[npt.NDArray[np.intp] | None]:
         """Links that need no assignment: each root's nearest root at the next sample
@@ -299,6 +300,17 @@ class _Samples:
                     columns[column].append(-1)
             current = following
         return np.array(columns, dtype=np.intp).T.reshape(len(self.sets), len(columns))
+
+
+def follow(parameters: FloatArray, values: ComplexArray) -> ComplexArray:
+    """The roots ``(sample, root)`` at increasing ``parameters`` (> 0), reordered so that
+    each column is one branch (step 2 of the module docstring)."""
+    sets = [RootSet(v, np.zeros(v.shape)) for v in np.asarray(values)]
+    samples = _Samples(np.asarray(parameters, float), sets)
+    index = samples.branch_table()
+    if index.shape != np.shape(values) or index.min(initial=0) < 0:  # cannot happen: sizes
+        raise ValueError("every sample needs the same number of roots")  # are all equal
+    return np.take_along_axis(np.asarray(values), index, axis=1)
 
 
 def _table(samples: _Samples, index: npt.NDArray[np.intp], margin: Margin
