@@ -39,7 +39,6 @@ from typing import cast
 import numpy as np
 import numpy.typing as npt
 
-from lgdyn.core import small_eig
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import LinearSystem
 
@@ -63,6 +62,8 @@ def _keep(values: ComplexArray, system: LinearSystem) -> np.ndarray:
 
 def spectrum(system: LinearSystem) -> ComplexArray:
     """Physical eigenvalues [1/s], shape ``(*batch, N - k)``, one batched solve."""
+    from lgdyn.core import small_eig  # here: numba loads only for a batched solve (start-up)
+
     values = small_eig.eigvals(system.matrix)
     if not system.constraint_count:
         return values
@@ -165,6 +166,8 @@ def spectrum_with_tolerance(system: LinearSystem, *, every: bool = False
         values = values.astype(complex)
         tolerance = tolerances_from_vectors(matrix, vectors.astype(complex))
     else:
+        from lgdyn.core import small_eig  # here: numba loads only for a batched solve
+
         values = small_eig.eigvals(matrix)
         bound = _tolerance_cap(np.linalg.norm(matrix, axis=(-2, -1)), n)
         tolerance = np.broadcast_to(bound[..., None], values.shape).copy()
