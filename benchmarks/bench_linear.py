@@ -7,17 +7,29 @@ each timing is the best of ``--repeat`` tries.
 1. A ``size x size`` stability map of the Somieski nose gear (speed x caster),
    against bare ``numpy.linalg.eigvals`` on the same matrices, stacked and
    prebuilt.  Target: map time <= 3x eigvals time.
-2. The same map against a per-point Python loop that builds each 3x3 matrix
+2. The same map end to end, as ``lgdyn map --out map.nc --png map.png`` runs
+   it: the computation, the NetCDF file and the PNG figure, against the same
+   bare ``eigvals``.  Target: <= 2x.  Its peak memory (the largest resident
+   set of a fresh process that runs it once) is reported beside that of a
+   fresh process that builds the stack and runs ``eigvals`` on it.
+3. The same map against a per-point Python loop that builds each 3x3 matrix
    with ``numpy.array`` and solves it (timed on a sample, scaled to the map).
    Target: >= 50x faster.
-3. Eigen-solves per crossing of the critical-speed search.  Target: < 200.
+4. Eigen-solves per crossing of the critical-speed search.  Target: < 200.
+
+All timings are taken in this one process, on the thread count it is given
+(set ``OMP_NUM_THREADS`` etc. to compare), after one warm-up call that
+compiles the kernels.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import resource
+import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -34,6 +46,9 @@ from lgdyn import (
     critical_speeds,
     stability_map,
 )
+from lgdyn.analysis import StabilityMap
+from lgdyn.io import save_dataset
+from lgdyn.plotting import format_case_label, save_figure, stability_map_plot
 
 K, C, I_Z, KAPPA = 1.0e5, 50.0, 1.0, 270.0
 C_F, C_M, SIGMA, A = 180000.0, 18000.0, 0.3, 0.1
@@ -57,6 +72,74 @@ def plain_matrix(speed: float, caster: float) -> np.ndarray:
     ])
 
 
+def sweeps(n: int) -> tuple[Sweep, Sweep]:
+    """The map's axes: speed 1-100 m/s and caster -0.1-0.3 m, ``n`` points each."""
+    return Sweep("speed", np.linspace(1.0, 100.0, n)), Sweep("gear.caster",
+                                                           np.linspace(-0.1, 0.3, n))
+
+
+def stacked_matrices(model: GearModel, x: Sweep, y: Sweep) -> np.ndarray:
+    """Every map point's matrix, ``(n * n, 3, 3)``, built once for the bare baseline."""
+    return model.with_values({"gear.caster": y.values[None, :]}).linearise(
+        x.values[:, None]).matrix.reshape(-1, 3, 3).copy()
+
+
+class EndToEnd:
+    """``lgdyn map --out --png`` without the argument parsing: compute, NetCDF, PNG."""
+
+    def __init__(self, model: GearModel, x: Sweep, y: Sweep, folder: Path) -> None:
+        self.model, self.x, self.y, self.folder = model, x, y, folder
+        self.parts: dict[str, float] = {}
+
+    def __call__(self) -> StabilityMap:
+        start = time.perf_counter()
+        result = stability_map(self.model, self.x, self.y)
+        computed = time.perf_counter()
+        save_dataset(result.to_xarray(), self.folder / "map.nc",
+                     {"title": "Somieski (1997) nose landing gear"})
+        written = time.perf_counter()
+        save_figure(stability_map_plot(
+            result, case_label=format_case_label("Somieski (1997) nose landing gear")),
+            self.folder / "map.png")
+        done = time.perf_counter()
+        self.parts = {"compute": computed - start, "netcdf": written - computed,
+                      "png": done - written}
+        return result
+
+
+def peak_memory_child(kind: str, n: int) -> float:
+    """Largest resident set [MiB] of a fresh process that runs ``kind`` once."""
+    output = subprocess.run([sys.executable, __file__, "--peak-memory-of", kind, "--size",
+                             str(n)], check=True, capture_output=True, text=True).stdout
+    return float(json.loads(output.strip().splitlines()[-1])["peak_mib"])
+
+
+def run_for_peak_memory(kind: str, n: int) -> None:
+    """The child of :func:`peak_memory_child`: one run, then its peak resident set."""
+    model = somieski()
+    x, y = sweeps(n)
+    if kind == "eigvals":
+        np.linalg.eigvals(stacked_matrices(model, x, y))
+    else:
+        with tempfile.TemporaryDirectory() as folder:
+            EndToEnd(model, x, y, Path(folder))()
+    print(json.dumps({"peak_mib": peak_resident_mib()}))
+
+
+def peak_resident_mib() -> float:
+    """This process's largest resident set [MiB].
+
+    Linux's ``VmHWM`` belongs to the process image, unlike ``ru_maxrss``, which
+    a child started by fork and exec inherits from its parent.
+    """
+    status = Path("/proc/self/status")
+    if status.exists():
+        for line in status.read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return float(line.split()[1]) / 1024.0  # kB
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
+
+
 def best(function: Callable[[], object], repeat: int) -> float:
     times = []
     for _ in range(repeat):
@@ -73,18 +156,36 @@ def main() -> int:
     parser.add_argument("--loop-sample", type=int, default=20000,
                         help="points timed in the per-point loop")
     parser.add_argument("--json", type=Path, help="write the figures to this file")
+    parser.add_argument("--peak-memory-of", choices=("eigvals", "end_to_end"),
+                        help=argparse.SUPPRESS)
     args = parser.parse_args()
 
     n = args.size
-    speeds = np.linspace(1.0, 100.0, n)
-    casters = np.linspace(-0.1, 0.3, n)
+    if args.peak_memory_of:
+        run_for_peak_memory(args.peak_memory_of, n)
+        return 0
     model = somieski()
-    x, y = Sweep("speed", speeds), Sweep("gear.caster", casters)
+    x, y = sweeps(n)
+    speeds, casters = x.values, y.values
 
-    stacked = model.with_values({"gear.caster": casters[None, :]}).linearise(
-        speeds[:, None]).matrix.reshape(-1, 3, 3).copy()
+    stacked = stacked_matrices(model, x, y)
     t_eigvals = best(lambda: np.linalg.eigvals(stacked), args.repeat)
+    stability_map(model, Sweep("speed", speeds[:5]), Sweep("gear.caster", casters[:5]))
     t_map = best(lambda: stability_map(model, x, y), args.repeat)
+    with tempfile.TemporaryDirectory() as folder:
+        end_to_end = EndToEnd(model, x, y, Path(folder))
+        end_to_end()  # warm-up: fonts, the NetCDF writer
+        t_end, parts = float("inf"), {}
+        for _ in range(args.repeat):
+            start = time.perf_counter()
+            end_to_end()
+            if time.perf_counter() - start < t_end:
+                t_end, parts = time.perf_counter() - start, dict(end_to_end.parts)
+        png_bytes = (Path(folder) / "map.png").stat().st_size
+    t_eigvals_after = best(lambda: np.linalg.eigvals(stacked), args.repeat)
+    t_eigvals = min(t_eigvals, t_eigvals_after)  # bracket the end-to-end runs
+    peak_end = peak_memory_child("end_to_end", n)
+    peak_eigvals = peak_memory_child("eigvals", n)
 
     sample = min(args.loop_sample, n * n)
     rng = np.random.default_rng(0)
@@ -108,6 +209,12 @@ def main() -> int:
         "map_seconds": t_map,
         "eigvals_seconds": t_eigvals,
         "map_over_eigvals": t_map / t_eigvals,
+        "end_to_end_seconds": t_end,
+        "end_to_end_parts_seconds": parts,
+        "end_to_end_over_eigvals": t_end / t_eigvals,
+        "png_bytes": png_bytes,
+        "end_to_end_peak_mib": peak_end,
+        "eigvals_peak_mib": peak_eigvals,
         "loop_seconds_scaled": t_loop,
         "loop_over_map": t_loop / t_map,
         "somieski_crossings": len(nlg.crossings),
@@ -117,6 +224,11 @@ def main() -> int:
     }
     print(f"map {n}x{n}: {t_map:.3f} s; bare eigvals on prebuilt stack: {t_eigvals:.3f} s; "
           f"ratio {figures['map_over_eigvals']:.2f} (target <= 3)")
+    print(f"map {n}x{n} end to end (compute {parts['compute']:.3f} s + NetCDF "
+          f"{parts['netcdf']:.3f} s + PNG {parts['png']:.3f} s): {t_end:.3f} s; ratio to bare "
+          f"eigvals {figures['end_to_end_over_eigvals']:.2f} (target <= 2); peak memory "
+          f"{peak_end:.0f} MiB (a process that only builds the stack and runs eigvals: "
+          f"{peak_eigvals:.0f} MiB)")
     print(f"per-point Python loop, scaled from {sample} points: {t_loop:.1f} s; "
           f"map is {figures['loop_over_map']:.0f}x faster (target >= 50)")
     print(f"critical speeds: Somieski undamped {len(nlg.crossings)} crossing(s), "
@@ -126,7 +238,8 @@ def main() -> int:
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(figures, indent=2) + "\n")
-    ok = (figures["map_over_eigvals"] <= 3.0 and figures["loop_over_map"] >= 50.0
+    ok = (figures["map_over_eigvals"] <= 3.0 and figures["end_to_end_over_eigvals"] <= 2.0
+          and figures["loop_over_map"] >= 50.0
           and figures["somieski_solves_per_crossing"] < 200
           and figures["swivel_solves_per_crossing"] < 200)
     print("all targets met" if ok else "TARGET MISSED")
