@@ -9,6 +9,7 @@ fixed place.
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import os
 from pathlib import Path
@@ -22,7 +23,7 @@ from matplotlib.image import AxesImage
 from matplotlib.text import Text
 
 from lgdyn import ParameterError, Sweep, eigen_analysis, plotting, root_locus, stability_map
-from lgdyn.analysis import CriterionStudy, CriticalSpeeds, RootLocus, StabilityMap
+from lgdyn.analysis import CriterionStudy, CriticalSpeeds, RootLocus, StabilityMap, spectrum
 from lgdyn.analysis.compare import THEORIES
 from lgdyn.analysis.criterion_study import ForceAmplitudeStudy
 from lgdyn.analysis.critical_speed import Crossing
@@ -59,14 +60,23 @@ def _texts(ax) -> str:
     return "\n".join(t.get_text() for t in figure.findobj(Text))
 
 
+def _map(**values: object) -> StabilityMap:
+    """A :class:`StabilityMap` from its arrays, with status codes where it has them."""
+    codes = getattr(spectrum, "STATUS_CODES", None)
+    if "status" in {f.name for f in dataclasses.fields(StabilityMap)} and codes is not None:
+        growth = np.asarray(values["max_growth_rate"])
+        values["status"] = np.where(growth > 0.0, codes["unstable"], np.where(
+            growth == 0.0, codes["marginal"], codes["stable"])).astype(np.int8)
+    return StabilityMap(**values)  # type: ignore[arg-type]
+
+
 def _synthetic_map(zeta: np.ndarray, growth: np.ndarray | None = None) -> StabilityMap:
     nx, ny = zeta.shape
     growth = -zeta if growth is None else growth
-    return StabilityMap(
-        x=Sweep("speed", np.linspace(2.0, 100.0, nx)),
-        y=Sweep("gear.caster", np.linspace(0.02, 0.2, ny)),
-        x_unit="m/s", y_unit="m", speed=None, max_growth_rate=growth,
-        min_damping_ratio=zeta, least_damped_frequency_hz=np.full_like(zeta, 50.0))
+    return _map(x=Sweep("speed", np.linspace(2.0, 100.0, nx)),
+                y=Sweep("gear.caster", np.linspace(0.02, 0.2, ny)),
+                x_unit="m/s", y_unit="m", speed=None, max_growth_rate=growth,
+                min_damping_ratio=zeta, least_damped_frequency_hz=np.full_like(zeta, 50.0))
 
 
 def _readme_like_map() -> StabilityMap:
@@ -145,23 +155,25 @@ def test_map_is_one_image_with_a_fixed_legend() -> None:
 
 def test_uneven_axes_fall_back_to_a_mesh() -> None:
     result = _readme_like_map()
-    uneven = StabilityMap(x=Sweep("speed", np.geomspace(2.0, 100.0, result.x.values.size)),
-                          y=result.y, x_unit="m/s", y_unit="m", speed=None,
-                          max_growth_rate=result.max_growth_rate,
-                          min_damping_ratio=result.min_damping_ratio,
-                          least_damped_frequency_hz=result.least_damped_frequency_hz)
+    uneven = _map(x=Sweep("speed", np.geomspace(2.0, 100.0, result.x.values.size)),
+                  y=result.y, x_unit="m/s", y_unit="m", speed=None,
+                  max_growth_rate=result.max_growth_rate,
+                  min_damping_ratio=result.min_damping_ratio,
+                  least_damped_frequency_hz=result.least_damped_frequency_hz)
     ax = plotting.stability_map_plot(uneven)
     mesh = [c for c in ax.collections if type(c).__name__ == "QuadMesh"]
     assert len(mesh) == 1 and _red(mesh[0].cmap(mesh[0].norm(uneven.min_damping_ratio.min())))
 
 
-def test_marginal_cells_get_their_own_colour() -> None:
+def test_marginal_cells_get_their_own_colour(monkeypatch) -> None:
+    codes = {"stable": 0, "marginal": 1, "unstable": 2}  # as the search branch defines them
+    monkeypatch.setattr(spectrum, "STATUS_CODES", codes, raising=False)
     base = _readme_like_map()
-    marginal = np.zeros(base.min_damping_ratio.shape, dtype=bool)
-    marginal[3, 4] = True
+    status = np.where(base.max_growth_rate > 0.0, 2, 0).astype(np.int8)
+    status[3, 4] = 1
     result = SimpleNamespace(**{name: getattr(base, name) for name in (
         "x", "y", "x_unit", "y_unit", "speed", "max_growth_rate", "min_damping_ratio",
-        "least_damped_frequency_hz", "unstable_fraction")}, marginal=marginal)
+        "least_damped_frequency_hz", "unstable_fraction")}, status=status)
     ax = plotting.stability_map_plot(result)
     images = [a for a in ax.get_children() if isinstance(a, AxesImage)]
     assert len(images) == 2
@@ -170,6 +182,9 @@ def test_marginal_cells_get_their_own_colour() -> None:
     assert to_rgba(images[1].cmap(images[1].norm(1.0))) == to_rgba(style.MARGINAL_COLOUR)
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "marginal (neutral mode)" in labels
+    status[3, 4] = 0
+    ax = plotting.stability_map_plot(result)
+    assert len([a for a in ax.get_children() if isinstance(a, AxesImage)]) == 1
 
 
 def test_theory_maps_count_the_stable_theories() -> None:
@@ -317,6 +332,21 @@ def test_critical_speeds_shade_exactly_the_unstable_interval() -> None:
     low, width = spans[0].get_x(), spans[0].get_width()
     assert low == pytest.approx(15.26) and low + width == pytest.approx(70.0)
     assert CASE in _texts(ax)
+
+
+def test_marginal_and_unresolved_speeds_are_marked() -> None:
+    result = SimpleNamespace(**{f.name: getattr(_critical_speeds(), f.name)
+                                for f in dataclasses.fields(CriticalSpeeds)},
+                             marginal_speeds=(30.0,), unresolved_speeds=(80.0, 90.0),
+                             status_at_start="marginal")
+    result.stable_at_start = False  # marginal at the start: not stable, not unstable
+    ax = plotting.critical_speeds_plot(result)
+    spans = [p for p in ax.patches if p.get_label() == "unstable speeds"]
+    assert [(s.get_x(), s.get_x() + s.get_width()) for s in spans] == [(15.26, 70.0)]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "marginal: a root touches zero" in labels and "not resolved by the search" in labels
+    marginal = [line for line in ax.get_lines() if line.get_color() == style.MARGINAL_COLOUR]
+    assert [line.get_xdata()[0] for line in marginal] == [30.0]
 
 
 def test_a_gear_unstable_from_the_start_is_shaded_from_the_start() -> None:

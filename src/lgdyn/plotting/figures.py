@@ -27,6 +27,7 @@ from lgdyn.analysis.criterion_study import ForceAmplitudeStudy
 from lgdyn.analysis.delay import DelayStudy
 from lgdyn.core.errors import ParameterError
 from lgdyn.plotting.style import (
+    MARGINAL_COLOUR,
     UNSTABLE_COLOUR,
     axis_label,
     knots,
@@ -132,10 +133,16 @@ def delay_study_plot(result: DelayStudy, ax: Axes | None = None,
     return ax
 
 
+def _unstable_at_start(result: CriticalSpeeds) -> bool:
+    """Whether the gear grows at the start of the range; a marginal start is not unstable."""
+    status = getattr(result, "status_at_start", None)  # "stable", "marginal", "unstable"
+    return status == "unstable" if status is not None else not result.stable_at_start
+
+
 def _unstable_intervals(result: CriticalSpeeds) -> list[tuple[float, float]]:
     """Speed intervals where the gear is unstable, from its crossings and its start state."""
     edges = [result.start, *(c.speed for c in result.crossings), result.stop]
-    unstable = not result.stable_at_start
+    unstable = _unstable_at_start(result)
     intervals = []
     for k, (low, high) in enumerate(itertools.pairwise(edges)):
         if k > 0:
@@ -161,6 +168,12 @@ def critical_speeds_plot(result: CriticalSpeeds, ax: Axes | None = None,
         ax.axvline(crossing.speed, color=UNSTABLE_COLOUR if destabilising else "tab:green",
                    ls="--", label=f"{crossing.speed:.4g} m/s, {crossing.frequency_hz:.3g} Hz, "
                    f"{crossing.direction}")
+    for k, speed in enumerate(getattr(result, "marginal_speeds", ())):
+        ax.axvline(speed, color=MARGINAL_COLOUR, lw=2.0, ls=":",
+                   label="marginal: a root touches zero" if k == 0 else None)
+    for k, speed in enumerate(getattr(result, "unresolved_speeds", ())):
+        ax.axvline(speed, color="0.4", lw=1.5, ls="-.",
+                   label="not resolved by the search" if k == 0 else None)
     ax.set_xlabel("speed [m/s]")
     ax.set_ylabel("largest growth rate [1/s]")
     ax.grid(True, alpha=0.3)

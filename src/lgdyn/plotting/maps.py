@@ -11,7 +11,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from lgdyn.analysis import StabilityMap
+from lgdyn.analysis import StabilityMap, spectrum
 from lgdyn.analysis.studies import TheoryMaps
 from lgdyn.plotting.style import (
     CRITERION_DAMPING_RATIO,
@@ -48,16 +48,17 @@ def _draw_cells(ax: Axes, x: np.ndarray, y: np.ndarray, data: np.ndarray,
 
 
 def _marginal_cells(result: StabilityMap) -> np.ndarray | None:
-    """Where the map is marginal (a neutral mode and no growing one), ``(x, y)``.
+    """Where the map is marginal (a neutral root and no growing one), ``(x, y)``.
 
-    Hook for the "marginal" classification of eigen and map results (issue 8,
-    section 2): the cells are drawn in their own colour once ``StabilityMap``
-    carries a boolean ``marginal`` array; until then there are none to draw.
+    Reads the map's ``status`` codes (:data:`lgdyn.analysis.spectrum.STATUS_CODES`,
+    issue 8 section 2, from the ``search`` branch); ``None`` where the map
+    carries no classification or no marginal point.
     """
-    marginal = getattr(result, "marginal", None)
-    if marginal is None:
+    status = getattr(result, "status", None)
+    codes = getattr(spectrum, "STATUS_CODES", None)
+    if status is None or codes is None:
         return None
-    cells = np.asarray(marginal, dtype=bool)
+    cells = np.asarray(status) == codes["marginal"]
     return cells if cells.any() else None
 
 
