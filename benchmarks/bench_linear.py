@@ -11,7 +11,7 @@ each timing is the best of ``--repeat`` tries.
    it: the computation, the NetCDF file and the PNG figure, against the same
    bare ``eigvals``.  Target: <= 2x.  Its peak memory (the largest resident
    set of a fresh process that runs it once) is reported beside that of a
-   fresh process that builds the stack and runs ``eigvals`` on it.
+   fresh process that builds the same stack with NumPy and runs ``eigvals``.
 3. The same map against a per-point Python loop that builds each 3x3 matrix
    with ``numpy.array`` and solves it (timed on a sample, scaled to the map).
    Target: >= 50x faster.
@@ -84,6 +84,20 @@ def stacked_matrices(model: GearModel, x: Sweep, y: Sweep) -> np.ndarray:
         x.values[:, None]).matrix.reshape(-1, 3, 3).copy()
 
 
+def plain_stack(speeds: np.ndarray, casters: np.ndarray) -> np.ndarray:
+    """The same stack as :func:`plain_matrix` gives, built by NumPy broadcasting alone."""
+    v, e = np.meshgrid(speeds, casters, indexing="ij")
+    stack = np.zeros((*v.shape, 3, 3))
+    stack[..., 0, 1] = 1.0
+    stack[..., 1, 0] = -K / I_Z
+    stack[..., 1, 1] = -(C + KAPPA / v) / I_Z
+    stack[..., 1, 2] = -(e * C_F + C_M) / (SIGMA * I_Z)
+    stack[..., 2, 0] = v
+    stack[..., 2, 1] = e - A
+    stack[..., 2, 2] = -v / SIGMA
+    return stack.reshape(-1, 3, 3)
+
+
 class EndToEnd:
     """``lgdyn map --out --png`` without the argument parsing: compute, NetCDF, PNG."""
 
@@ -119,7 +133,7 @@ def run_for_peak_memory(kind: str, n: int) -> None:
     model = somieski()
     x, y = sweeps(n)
     if kind == "eigvals":
-        np.linalg.eigvals(stacked_matrices(model, x, y))
+        np.linalg.eigvals(plain_stack(x.values, y.values))
     else:
         with tempfile.TemporaryDirectory() as folder:
             EndToEnd(model, x, y, Path(folder))()
@@ -169,6 +183,8 @@ def main() -> int:
     speeds, casters = x.values, y.values
 
     stacked = stacked_matrices(model, x, y)
+    if not np.allclose(stacked, plain_stack(speeds, casters), rtol=1e-12, atol=0.0):
+        raise RuntimeError("the model's matrices are not the hand-written ones")
     t_eigvals = best(lambda: np.linalg.eigvals(stacked), args.repeat)
     stability_map(model, Sweep("speed", speeds[:5]), Sweep("gear.caster", casters[:5]))
     t_map = best(lambda: stability_map(model, x, y), args.repeat)
@@ -227,7 +243,7 @@ def main() -> int:
     print(f"map {n}x{n} end to end (compute {parts['compute']:.3f} s + NetCDF "
           f"{parts['netcdf']:.3f} s + PNG {parts['png']:.3f} s): {t_end:.3f} s; ratio to bare "
           f"eigvals {figures['end_to_end_over_eigvals']:.2f} (target <= 2); peak memory "
-          f"{peak_end:.0f} MiB (a process that only builds the stack and runs eigvals: "
+          f"{peak_end:.0f} MiB (a process that builds the stack with NumPy and runs eigvals: "
           f"{peak_eigvals:.0f} MiB)")
     print(f"per-point Python loop, scaled from {sample} points: {t_loop:.1f} s; "
           f"map is {figures['loop_over_map']:.0f}x faster (target >= 50)")
