@@ -8,7 +8,8 @@ length ``h``), converted by the steady stiffnesses of eqs 3.5-3.6
 ``C_Malpha = 2 c_B h (L^2 + h L + h^2/3)``.  Each theory then gets:
 
 * ``rigid``: nothing (the limit of infinite stiffness);
-* ``slip``: ``C_Falpha``, ``C_Malpha``;
+* ``slip``: ``C_Falpha`` and no aligning moment: Sperling's slip theory has
+  ``M_zeta = 0`` (seed 003, Figure 3.3, second line);
 * ``de_carbon``: ``c_lambda1 = K_1``, ``kappa_seta = C_Falpha``, ``c_Mzeta = C_Malpha``;
 * ``relaxation``: ``C_Falpha``, ``C_Malpha``, ``sigma = L``, ``a = h``;
 * ``pacejka_ii``: ``c_B``, ``L``, ``h`` themselves;
@@ -76,7 +77,7 @@ def _moreland_family(cls: type, k: dict[str, float], length: float) -> Tire:
 _BUILDERS: dict[str, Callable[[dict[str, float], float, float, float], Tire]] = {
     "rigid": lambda k, c, length, h: Rigid(),
     "slip": lambda k, c, length, h: Slip(cornering_stiffness=k["cornering_stiffness"],
-                                         aligning_stiffness=k["aligning_stiffness"]),
+                                         aligning_stiffness=0.0),
     "de_carbon": lambda k, c, length, h: DeCarbon(
         lateral_stiffness=k["lateral_stiffness"], side_slip_stiffness=k["cornering_stiffness"],
         aligning_stiffness=k["aligning_stiffness"]),
