@@ -10,6 +10,8 @@ import pytest
 
 from lgdyn import ParameterError
 from lgdyn.analysis.delay import SpuriousRootWarning, delay_study, exact_roots
+from lgdyn.analysis.exact import newton_radius
+from lgdyn.analysis.spectrum import spectrum
 from lgdyn.io import load_config
 from tests.conftest import somieski
 
@@ -50,3 +52,35 @@ def test_delay_study_needs_the_schlippe_tire() -> None:
         delay_study(somieski(), 60.0, [1, 2])
     with pytest.raises(ParameterError, match="orders"):
         delay_study(load_config(EXAMPLE).model, 60.0, [0])
+
+
+def test_series_roots_match_within_their_own_error_estimate() -> None:
+    # The order-1 series roots lie 1.0 % and 2.8 % from the exact ones, beyond the old
+    # fixed 1e-2: they were counted spurious.  Each is matched within its Kantorovich
+    # radius (2 |delta_1|; measured distance/|delta_1| = 1.00 and 1.12, so the estimate is
+    # also not loose), and the spurious
+    # roots of order 3 and up have no radius (Newton contracts by 0.5 to 1 per step).
+    model = load_config(EXAMPLE).model
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SpuriousRootWarning)
+        study = delay_study(model, 60.0, range(1, 6))
+    counts = [study.spurious_taylor(i).size for i in range(5)]
+    assert counts == [0, 0, 1, 2, 3]
+    for i in range(2):
+        roots, radius = study.taylor[i], study.taylor_radius[i]
+        distance = np.array([np.min(np.abs(study.exact - r)) for r in roots])
+        assert np.all(distance <= radius) and np.all(distance >= 0.4 * radius)
+    assert np.all(np.isnan(study.taylor_radius[4][np.isin(study.taylor[4],
+                                                          study.spurious_taylor(4))]))
+
+
+def test_newton_radius_bounds_the_distance_to_a_root() -> None:
+    # On a state-space gear (no delay) the roots are eigenvalues: a point moved off a root
+    # by d has a radius between |d| and about 2 |d|; far from every root there is none.
+    model = somieski()
+    roots = spectrum(model.linearise(30.0))
+    for root in roots:
+        for offset in (1e-3, 1e-1 * (1 + 1j), 1.0):
+            radius = newton_radius(model, 30.0, np.array([root + offset]))[0]
+            assert abs(offset) * (1 - 1e-6) <= radius <= 2.5 * abs(offset)
+    assert np.isnan(newton_radius(model, 30.0, np.array([1e6 + 1e6j]))[0])

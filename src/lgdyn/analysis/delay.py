@@ -14,10 +14,18 @@ the "jumping phenomenon" of the truncated series (Brosinger 1981; Collins
 * the roots with the delay replaced by the **[n/n] Pade** approximant, from
   the state-space model.
 
-A root of an approximation is *spurious* when no exact root lies within a
-relative 1e-2 of it.  The series adds such roots, and they can be unstable;
-the Pade approximants' roots converge to the exact ones (their extra filter
-roots stay in the left half-plane).
+A root of an approximation is *spurious* when no exact root lies within its
+own error estimate: the Kantorovich radius ``2 |delta_1|`` of Newton on the
+exact equation started from it, where the second correction shows the
+iteration to contract (:func:`lgdyn.analysis.exact.newton_radius`; a root
+where it does not contract has no estimate and is spurious).  A fixed
+relative tolerance cannot serve every order: the order-1 series roots of
+``examples/schlippe_nlg.toml`` at 60 m/s lie 1.0 % and 2.8 % from the exact
+ones, their errors estimated at 3.35 and 9.26 1/s against distances of 3.35
+and 10.4, while the spurious roots of higher orders contract by 0.5 to 1 per
+step (against at most 0.12 for the genuine ones).  The series adds such
+roots, and they can be unstable; the Pade approximants' roots converge to
+the exact ones (their extra filter roots stay in the left half-plane).
 """
 
 from __future__ import annotations
@@ -30,7 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from lgdyn.analysis.exact import refine_roots
+from lgdyn.analysis.exact import newton_radius, refine_roots
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.tires.pacejka import PacejkaI
 from lgdyn.components.tires.schlippe import (
@@ -39,11 +47,10 @@ from lgdyn.components.tires.schlippe import (
     schlippe_polynomial_transfer,
 )
 from lgdyn.core.errors import ParameterError, SpuriousRootWarning
-from lgdyn.core.types import ComplexArray
+from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
 
-MATCH = 1e-2
-__all__ = ["MATCH", "SERIES", "DelayStudy", "SpuriousRootWarning", "delay_study", "exact_roots"]
+__all__ = ["SERIES", "DelayStudy", "SpuriousRootWarning", "delay_study", "exact_roots"]
 
 
 def _structure(model: GearModel) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
@@ -86,8 +93,13 @@ def exact_roots(model: GearModel, speed: float, guesses: ComplexArray) -> Comple
 
     The tire is taken with ``delay = "exact"``; see :mod:`lgdyn.analysis.exact`.
     """
+    return refine_roots(_exact_model(model), speed, guesses).roots
+
+
+def _exact_model(model: GearModel) -> GearModel:
+    """The model with its delay tire's ``delay = "exact"``."""
     tire = dataclasses.replace(model.tire, delay="exact")  # type: ignore[type-var]
-    return refine_roots(dataclasses.replace(model, tire=tire), speed, guesses).roots
+    return dataclasses.replace(model, tire=tire)
 
 
 @dataclass(frozen=True)
@@ -99,15 +111,17 @@ class DelayStudy:
     exact: ComplexArray = field(repr=False)
     taylor: tuple[ComplexArray, ...] = field(repr=False)
     pade: tuple[ComplexArray, ...] = field(repr=False)
-
-    @staticmethod
-    def _spurious(roots: ComplexArray, exact: ComplexArray) -> ComplexArray:
-        return np.array([r for r in roots
-                         if np.min(np.abs(exact - r)) > MATCH * max(1.0, abs(r))])
+    #: Error estimate [1/s] of each series root (NaN: none), as ``taylor``.
+    taylor_radius: tuple[FloatArray, ...] = field(repr=False)
 
     def spurious_taylor(self, index: int) -> ComplexArray:
-        """Roots of the order-``orders[index]`` series that the exact model lacks."""
-        return self._spurious(self.taylor[index], self.exact)
+        """Roots of the order-``orders[index]`` series that the exact model lacks.
+
+        Those with no exact root within their own error estimate (module docstring).
+        """
+        roots, radius = self.taylor[index], self.taylor_radius[index]
+        distance = np.array([np.min(np.abs(self.exact - r)) for r in roots])
+        return np.asarray(roots[~(distance <= radius)], dtype=complex)
 
     def pade_error(self, index: int, critical_only: bool = False) -> float:
         """Largest relative distance from an exact root to the nearest Pade root.
@@ -183,12 +197,15 @@ def delay_study(model: GearModel, speed: float, orders: Sequence[int]) -> DelayS
         raise ParameterError("speed", "Newton found no root of the exact-delay model from the "
                                       "Pade roots at this speed; the study has no reference")
     taylor: list[ComplexArray] = []
+    radius: list[FloatArray] = []
     pade: list[ComplexArray] = []
+    exact_model = _exact_model(model)
     for n in chosen:
         taylor.append(series(model, speed, n))
+        radius.append(newton_radius(exact_model, speed, taylor[-1]))
         pade.append(_pade(model, speed, n))
     study = DelayStudy(speed=float(speed), orders=chosen, exact=exact, taylor=tuple(taylor),
-                       pade=tuple(pade))
+                       pade=tuple(pade), taylor_radius=tuple(radius))
     for i, n in enumerate(chosen):
         unstable = study.spurious_taylor(i)
         unstable = unstable[unstable.real > 0] if unstable.size else unstable

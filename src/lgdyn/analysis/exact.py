@@ -67,6 +67,43 @@ def _step(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
         return np.where(np.isfinite(trace), 1.0 / trace, np.nan)
 
 
+#: Kantorovich: Newton converges from a start where ``h = 2 |delta_2| / |delta_1| <= 1/2``.
+CONTRACTION = 0.25
+
+
+def newton_radius(model: GearModel, speed: float, s: ComplexArray) -> FloatArray:
+    """Error estimate of approximate roots ``s`` [1/s]: how far the exact root can lie.
+
+    Two Newton corrections ``delta_1``, ``delta_2`` on the exact characteristic
+    function ``f = det K`` from each point.  Kantorovich's theorem: with
+    ``h = M |delta_1| / |f'|`` (``M`` bounding ``|f''|`` nearby) at most 1/2, a
+    root of ``f`` lies within ``2 |delta_1|`` of the start and Newton converges
+    to it.  One step gives ``|delta_2| ~ h |delta_1| / 2``, so ``h`` is estimated
+    by ``2 |delta_2| / |delta_1|``: where it is at most 1/2
+    (``|delta_2| <= |delta_1| / 4``) the radius is ``2 |delta_1|``, elsewhere
+    NaN (no estimate: the point is not near a root by this test).  A floor of
+    ``1e-12 max(|s|, 1)``, the refined roots' own accuracy, is added.
+    """
+    s = np.asarray(s, dtype=complex)
+    first = _corrections(model, speed, s)
+    second = _corrections(model, speed, s - first)
+    size1, size2 = np.abs(first), np.abs(second)
+    contracts = np.isfinite(size1) & np.isfinite(size2) & (size2 <= CONTRACTION * size1)
+    floor = 1e-12 * np.maximum(np.abs(s), 1.0)  # the exact roots' own accuracy
+    return np.asarray(np.where(contracts, 2.0 * size1 + floor, np.nan))
+
+
+def _corrections(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
+    """Newton corrections at each of ``s``, 0 where ``K(s)`` is exactly singular."""
+    out = np.empty(s.shape, dtype=complex)
+    for index, point in np.ndenumerate(s):
+        try:
+            out[index] = _step(model, speed, np.array([point]))[0]
+        except np.linalg.LinAlgError:  # exactly singular: the point is a root
+            out[index] = 0.0
+    return out
+
+
 def residual(model: GearModel, speed: float, s: ComplexArray) -> FloatArray:
     """Smallest singular value of ``K(s)`` over the size of its terms [-]: 0 at a root."""
     s = np.asarray(s, dtype=complex)
