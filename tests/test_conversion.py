@@ -80,3 +80,16 @@ def test_pacejka_ii_soil_reactions_on_the_tangent_line() -> None:
     # the same sign as lgdyn's M_z = -C_Malpha alpha.
     assert moment < 0.0
     assert ports.c[1, 0] * eta1 == pytest.approx(moment, rel=1e-12)
+
+
+def test_seed000_eq5_beside_eq20() -> None:
+    # Seed 000 eq 5 on the tire-data example (K_1 = 6e5 N/m, L = 0.2 m, a_1 = 0.9,
+    # h = 0.1 m): 66,666.7 (1 + e^0.9) = 230,640 N/rad, against eq 20's 193,333 N/rad.
+    assert cv.vsd_cornering_coefficient(6e5, 0.2, 0.1, 0.9) == pytest.approx(230_640.0, abs=1.0)
+    assert cv.vsd_cornering_stiffness(6e5, 0.2, 0.1, 0.9) == pytest.approx(193_333.3, abs=0.1)
+    # The two agree to first order in x = C_lambda h and differ by x^2 + O(x^3).
+    for h in (1e-2, 1e-3, 1e-4):
+        x = 0.9 / 0.2 * h
+        ratio = cv.vsd_cornering_coefficient(6e5, 0.2, h, 0.9) / cv.vsd_cornering_stiffness(
+            6e5, 0.2, h, 0.9)
+        assert (ratio - 1.0) / x**2 == pytest.approx(1.0, abs=2 * x)

@@ -17,6 +17,8 @@ models have the same steady cornering stiffness.
 
 from __future__ import annotations
 
+import numpy as np
+
 from lgdyn.core.types import Value
 
 
@@ -116,6 +118,30 @@ def vsd_cornering_stiffness(lateral_stiffness: Value, relaxation_length: Value,
     With ``C_lambda = a_1/L`` (eq 4), ``1/C = K_1 (1 + h C_lambda)/C_lambda = K_1 (L/a_1 + h)``.
     """
     return lateral_stiffness * (relaxation_length / decay_constant + half_contact_length)
+
+
+def vsd_cornering_coefficient(lateral_stiffness: Value, relaxation_length: Value,
+                              half_contact_length: Value, decay_constant: Value = 1.0) -> Value:
+    """Seed 000 eq 5, the "cornering power" ``N`` of the von Schlippe-Dietrich tire [N/rad].
+
+    ``N = (K_1 / (2 C_lambda)) (1 + exp(2 C_lambda h))`` with ``C_lambda = a_1/L``
+    (eq 4), as the text gives it (it states the result, not its derivation).
+    It is the mean of ``K_1/C_lambda`` and ``K_1 exp(2 C_lambda h)/C_lambda``, which
+    reads as a footprint whose deflection, ``1/C_lambda`` per radian of slip at
+    the leading point, grows as ``exp(C_lambda s)`` along the footprint and is
+    averaged between its two ends (a reading; the text does not say).  Eq 20's ``1/C = K_1 (1/C_lambda + h)``
+    (:func:`vsd_cornering_stiffness`) is the footprint of the model itself,
+    eqs 11-15: the deflection grows linearly behind the leading point (the
+    footprint adheres to the ground).  With ``x = C_lambda h`` the two agree to
+    first order, ``N C = (1 + e^(2x)) / (2 (1 + x)) = 1 + x^2 + O(x^3)``:
+    on ``examples/tire_data_nlg.toml`` (``K_1 = 6e5 N/m``, ``L = 0.2 m``,
+    ``a_1 = 0.9``, ``h = 0.1 m``: ``x = 0.45``) eq 5 gives 230,640 N/rad and
+    eq 20 193,333 N/rad (eq 5 is 19.3 % higher).  lgdyn's tire models use
+    eq 20, which is what their own equations give in steady cornering (tested).
+    """
+    c_lambda = decay_constant / relaxation_length
+    return lateral_stiffness / (2.0 * c_lambda) * (1.0 + np.exp(2.0 * c_lambda
+                                                                 * half_contact_length))
 
 
 def string_stiffnesses(foundation_stiffness: Value, relaxation_length: Value,
