@@ -6,10 +6,13 @@ import dataclasses
 from pathlib import Path
 
 import numpy as np
+import pytest
 
-from lgdyn.analysis.compare import theory_tires
+from lgdyn.analysis.compare import string_inputs, theory_tires
 from lgdyn.analysis.studies import kinematic_shimmy, massless_roots, wheel_without_caster
+from lgdyn.components.tires import Relaxation, Rigid
 from lgdyn.components.tires.conversion import string_stiffnesses
+from lgdyn.core.errors import ParameterError
 from lgdyn.io import load_config
 from lgdyn.system import GearModel
 from lgdyn.system.transfer import port_transfer
@@ -66,3 +69,39 @@ def test_without_caster_the_slip_theory_leaves_the_yaw_undamped() -> None:
     study = wheel_without_caster(model, np.linspace(0.05, 3.0, 12), np.linspace(0.05, 5.0, 12),
                                  ["slip"])
     assert np.all(np.abs(study.growth) < 1e-12)
+
+
+def test_string_parameters_from_a_relaxation_tire_round_trip() -> None:
+    # string -> relaxation theory (compare's mapping) -> string gives (c_B, L, h) back,
+    # and relaxation -> string -> relaxation theory keeps C_Falpha, sigma and a.
+    for c_b, length, h in ((4e5, 0.25, 0.1), (1.3e6, 0.4, 0.03), (2e4, 0.05, 0.2)):
+        relaxation = theory_tires(c_b, length, h, ["relaxation"])["relaxation"]
+        back = string_inputs(relaxation)
+        np.testing.assert_allclose(
+            [back.foundation_stiffness, back.relaxation_length, back.half_contact_length],
+            [c_b, length, h], rtol=1e-14)
+        # ... and the steady stiffnesses of the string it gives are the relaxation tire's.
+        k = string_stiffnesses(back.foundation_stiffness, back.relaxation_length,
+                               back.half_contact_length)
+        assert float(k["cornering_stiffness"]) == pytest.approx(
+            float(relaxation.cornering_stiffness), rel=1e-14)  # type: ignore[attr-defined]
+        assert float(k["aligning_stiffness"]) == pytest.approx(
+            float(relaxation.aligning_stiffness), rel=1e-14)  # type: ignore[attr-defined]
+    tire = load_config(EXAMPLES / "somieski_nlg.toml").model.tire
+    inputs = string_inputs(tire)
+    again = theory_tires(inputs.foundation_stiffness, inputs.relaxation_length,
+                         inputs.half_contact_length, ["relaxation"])["relaxation"]
+    for key in ("cornering_stiffness", "relaxation_length", "half_contact_length"):
+        assert float(getattr(again, key)) == pytest.approx(float(getattr(tire, key)), rel=1e-14)
+    # Somieski: C_Falpha 1.8e5 N/rad, sigma 0.3 m, a 0.1 m: c_B = 1.8e5/(2 0.4^2) = 562,500
+    # N/m^2; the string's own C_Malpha is 13,875 N m/rad against the tire's 18,000.
+    assert inputs.foundation_stiffness == pytest.approx(562_500.0, rel=1e-14)
+    assert "13875" in inputs.derivation and "-22.9 %" in inputs.derivation
+    assert "tread_width_moment 270" in inputs.derivation
+
+
+def test_string_parameters_need_a_string_or_relaxation_tire() -> None:
+    with pytest.raises(ParameterError, match="tire.type"):
+        string_inputs(Rigid())
+    with pytest.raises(ParameterError, match="tire.half_contact_length"):
+        string_inputs(Relaxation(cornering_stiffness=1e5, relaxation_length=0.3))

@@ -27,6 +27,15 @@ length ``h``), converted by the steady stiffnesses of eqs 3.5-3.6
 * ``pacejka_i``: ``c_B``, ``L``, ``h`` and the exact delay;
 * ``string``: ``c_B``, ``L``, ``h``: the exact string, exact roots.
 
+The string parameters come from the configured tire (:func:`string_inputs`):
+a string-family tire gives its own; a ``relaxation`` tire gives them by the
+inverse of the relaxation theory's mapping below
+(:func:`lgdyn.components.tires.conversion.string_from_relaxation`:
+``L = sigma``, ``h = a``, ``c_B = C_Falpha / (2 (sigma + a)^2)``), which keeps
+its cornering stiffness, relaxation length and leading point; its aligning
+stiffness and tread-width moment have no string counterpart, and the
+derivation says by how much the string's own aligning stiffness differs.
+
 Moreland's time-lag theory needs a time constant that the string does not
 give (seed 000 eq 21 ties it to the tire's lateral damping) and is left out.
 """
@@ -59,7 +68,7 @@ from lgdyn.components.tires import (
     Schlippe,
     Slip,
 )
-from lgdyn.components.tires.conversion import string_stiffnesses
+from lgdyn.components.tires.conversion import string_from_relaxation, string_stiffnesses
 from lgdyn.core import modal
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
@@ -125,6 +134,77 @@ def theory_tires(foundation_stiffness: float, relaxation_length: float,
         foundation_stiffness, relaxation_length, half_contact_length).items()}
     return {name: _BUILDERS[name](k, foundation_stiffness, relaxation_length,
                                   half_contact_length) for name in names}
+
+
+@dataclass(frozen=True)
+class StringInputs:
+    """The string parameters that feed every theory, and how they were found.
+
+    Attributes
+    ----------
+    foundation_stiffness, relaxation_length, half_contact_length
+        ``c_B`` [N/m^2], ``L`` [m], ``h`` [m].
+    derivation
+        One line for the user: where the values come from and what is not carried over.
+    """
+
+    foundation_stiffness: float
+    relaxation_length: float
+    half_contact_length: float
+    derivation: str
+
+
+def _from_string(tire: Tire) -> StringInputs:
+    return StringInputs(float(tire.foundation_stiffness),  # type: ignore[attr-defined]
+                        float(tire.relaxation_length),  # type: ignore[attr-defined]
+                        float(tire.half_contact_length),  # type: ignore[attr-defined]
+                        f"the {tire.type_name} tire's own c_B, L, h")
+
+
+def _from_relaxation(tire: Tire) -> StringInputs:
+    assert isinstance(tire, Relaxation)
+    cornering, sigma = float(tire.cornering_stiffness), float(tire.relaxation_length)
+    a, aligning = float(tire.half_contact_length), float(tire.aligning_stiffness)
+    if not (cornering > 0 and a > 0):
+        raise ParameterError("tire.half_contact_length" if cornering > 0
+                             else "tire.cornering_stiffness",
+                             "deriving string parameters from the relaxation tire needs "
+                             "C_Falpha > 0 and a half contact length a > 0 (h = a)")
+    values = string_from_relaxation(cornering, sigma, a)
+    c, length, h = (float(values[key]) for key in ("foundation_stiffness",
+                                                    "relaxation_length",
+                                                    "half_contact_length"))
+    implied = float(string_stiffnesses(c, length, h)["aligning_stiffness"])
+    change = f"{100.0 * (implied / aligning - 1.0):+.1f} %" if aligning else "none given"
+    kappa = float(tire.tread_width_moment)
+    dropped = f", tread_width_moment {kappa:.6g} N*m^2/rad" if kappa else ""
+    return StringInputs(c, length, h, (
+        f"from the relaxation tire: c_B = C_Falpha/(2 (sigma + a)^2) = {c:.6g} N/m^2, "
+        f"L = sigma = {length:.6g} m, h = a = {h:.6g} m (C_Falpha, sigma and a kept); "
+        f"not carried over: C_Malpha {aligning:.6g} N*m/rad (the string's is "
+        f"{implied:.6g}, {change}){dropped}"))
+
+
+#: How each configurable tire gives the string parameters, by class.
+_STRING_SOURCES: dict[type, Callable[[Tire], StringInputs]] = {
+    PacejkaII: _from_string, PacejkaI: _from_string, ExactString: _from_string,
+    Relaxation: _from_relaxation,
+}
+
+
+def string_inputs(tire: Tire) -> StringInputs:
+    """The string parameters of the configured tire (module docstring), with their source.
+
+    A string-family tire (``pacejka_ii``, ``pacejka_i``, ``string``) gives its
+    own; a ``relaxation`` tire gives them by
+    :func:`lgdyn.components.tires.conversion.string_from_relaxation`.
+    """
+    source = _STRING_SOURCES.get(type(tire))
+    if source is None:
+        raise ParameterError("tire.type", "the theories are fed from string parameters: use "
+                             "a string tire ('pacejka_ii', 'pacejka_i', 'string': c_B, L, h) "
+                             "or a 'relaxation' tire (converted)")
+    return source(tire)
 
 
 @dataclass(frozen=True)

@@ -179,6 +179,41 @@ def string_stiffnesses(foundation_stiffness: Value, relaxation_length: Value,
     }
 
 
+def string_from_relaxation(cornering_stiffness: Value, relaxation_length: Value,
+                           half_contact_length: Value) -> dict[str, Value]:
+    """String parameters ``(c_B, L, h)`` of a first-order relaxation tire.
+
+    The inverse of the mapping that feeds the relaxation theory from a string
+    (:mod:`lgdyn.analysis.compare`: ``C_Falpha = 2 c_B (L + h)^2`` of
+    :func:`string_stiffnesses`, ``sigma = L``, ``a = h``):
+
+        L = sigma,   h = a,   c_B = C_Falpha / (2 (sigma + a)^2).
+
+    The cornering stiffness, the relaxation length and the leading point are
+    kept; the string then has its own aligning stiffness
+    ``2 c_B h (L^2 + h L + h^2/3)``, which in general differs from the
+    relaxation tire's ``C_Malpha`` (a string has one parameter fewer).
+
+    Parameters
+    ----------
+    cornering_stiffness
+        ``C_Falpha`` [N/rad], > 0.
+    relaxation_length
+        ``sigma`` [m], > 0.
+    half_contact_length
+        ``a`` [m], > 0 (the string needs a contact line).
+
+    Returns
+    -------
+    dict
+        ``foundation_stiffness`` [N/m^2], ``relaxation_length`` [m],
+        ``half_contact_length`` [m].
+    """
+    sigma, a = relaxation_length, half_contact_length
+    return {"foundation_stiffness": cornering_stiffness / (2.0 * (sigma + a) ** 2),
+            "relaxation_length": sigma, "half_contact_length": a}
+
+
 def rolling_radius_estimate(unloaded_radius: Value, vertical_deflection: Value) -> Value:
     """Seed 000 (brake whirl): the undeflected radius less a third of the deflection [m]."""
     return unloaded_radius - vertical_deflection / 3.0
