@@ -84,3 +84,16 @@ def test_newton_radius_bounds_the_distance_to_a_root() -> None:
             radius = newton_radius(model, 30.0, np.array([root + offset]))[0]
             assert abs(offset) * (1 - 1e-6) <= radius <= 2.5 * abs(offset)
     assert np.isnan(newton_radius(model, 30.0, np.array([1e6 + 1e6j]))[0])
+
+
+def test_the_cached_characteristic_matrix_is_the_systems() -> None:
+    # exact.py assembles the structure once per model and speed; it must be the matrix
+    # of lgdyn.system.transfer.characteristic_matrix, including tire inertia.
+    from lgdyn.analysis.exact import _Characteristic
+    from lgdyn.system.transfer import characteristic_matrix
+
+    model = load_config(EXAMPLE).model.with_values({"tire.tire_mass": 12.0,
+                                                    "tire.tire_yaw_inertia": 0.4})
+    s = np.array([0.0, 3.0 + 40.0j, -200.0 - 1.0j])
+    np.testing.assert_allclose(_Characteristic(model, 45.0)(s),
+                               characteristic_matrix(model, 45.0, s), rtol=1e-15, atol=0)

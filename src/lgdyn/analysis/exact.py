@@ -24,7 +24,7 @@ from lgdyn.analysis.spectrum import spectrum
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
-from lgdyn.system.transfer import characteristic_matrix
+from lgdyn.system.transfer import model_transfer
 
 #: Newton iterations at most.
 ITERATIONS = 60
@@ -56,12 +56,39 @@ class ExactRoots:
     dropped: int
 
 
-def _step(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
+class _Characteristic:
+    """``K(s)`` of one model at one speed, its structure assembled once.
+
+    The same matrix as :func:`lgdyn.system.transfer.characteristic_matrix`
+    (tested), which rebuilds the structure matrices at every call; a Newton
+    iteration or a contour evaluates ``K`` hundreds of times.
+    """
+
+    def __init__(self, model: GearModel, speed: float) -> None:
+        sm = model.structure_matrices()
+        if np.ndim(sm.mass) != 2:
+            raise ParameterError("parameters", "the exact characteristic matrix takes one "
+                                               "model, not a batch")
+        self.model, self.speed = model, speed
+        self.mass, self.damping, self.stiffness = (np.asarray(m, float) for m in
+                                                   (sm.mass, sm.damping, sm.stiffness))
+        self.loads = np.stack([np.asarray(sm.contact, float), np.asarray(sm.yaw, float)],
+                              axis=-1)
+
+    def __call__(self, s: ComplexArray) -> ComplexArray:
+        s = np.asarray(s, dtype=complex)[..., None, None]
+        transfer = model_transfer(self.model, self.speed, s[..., 0, 0])
+        out: ComplexArray = (self.mass * s**2 + self.damping * s + self.stiffness
+                             - self.loads @ transfer @ self.loads.T)
+        return out
+
+
+def _step(model: GearModel | _Characteristic, speed: float, s: ComplexArray) -> ComplexArray:
     """Newton corrections ``1 / tr(K^-1 K')`` at ``s``."""
+    k_of = model if isinstance(model, _Characteristic) else _Characteristic(model, speed)
     delta = 1e-6 * np.maximum(np.abs(s), 1e-3)
-    k = characteristic_matrix(model, speed, s)
-    slope = (characteristic_matrix(model, speed, s + delta)
-             - characteristic_matrix(model, speed, s - delta)) / (2.0 * delta)[..., None, None]
+    k, ahead, behind = k_of(np.stack([s, s + delta, s - delta]))
+    slope = (ahead - behind) / (2.0 * delta)[..., None, None]
     with np.errstate(all="ignore"):
         trace = np.trace(np.linalg.solve(k, slope), axis1=-2, axis2=-1)
         return np.where(np.isfinite(trace), 1.0 / trace, np.nan)
@@ -95,10 +122,11 @@ def newton_radius(model: GearModel, speed: float, s: ComplexArray) -> FloatArray
 
 def _corrections(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
     """Newton corrections at each of ``s``, 0 where ``K(s)`` is exactly singular."""
+    k_of = _Characteristic(model, speed)
     out = np.empty(s.shape, dtype=complex)
     for index, point in np.ndenumerate(s):
         try:
-            out[index] = _step(model, speed, np.array([point]))[0]
+            out[index] = _step(k_of, speed, np.array([point]))[0]
         except np.linalg.LinAlgError:  # exactly singular: the point is a root
             out[index] = 0.0
     return out
@@ -107,12 +135,13 @@ def _corrections(model: GearModel, speed: float, s: ComplexArray) -> ComplexArra
 def residual(model: GearModel, speed: float, s: ComplexArray) -> FloatArray:
     """Smallest singular value of ``K(s)`` over the size of its terms [-]: 0 at a root."""
     s = np.asarray(s, dtype=complex)
-    sm = model.structure_matrices()
-    k = characteristic_matrix(model, speed, s)
-    magnitude = (np.linalg.norm(sm.mass, 2) * np.abs(s) ** 2
-                 + np.linalg.norm(sm.damping, 2) * np.abs(s) + np.linalg.norm(sm.stiffness, 2)
-                 + np.linalg.norm(k - (sm.mass * s[..., None, None] ** 2
-                                       + sm.damping * s[..., None, None] + sm.stiffness),
+    k_of = _Characteristic(model, speed)
+    k = k_of(s)
+    mass, damping, stiffness = k_of.mass, k_of.damping, k_of.stiffness
+    magnitude = (np.linalg.norm(mass, 2) * np.abs(s) ** 2
+                 + np.linalg.norm(damping, 2) * np.abs(s) + np.linalg.norm(stiffness, 2)
+                 + np.linalg.norm(k - (mass * s[..., None, None] ** 2
+                                       + damping * s[..., None, None] + stiffness),
                                   2, axis=(-2, -1)))
     return np.asarray(np.linalg.svd(k, compute_uv=False)[..., -1] / magnitude)
 
@@ -128,6 +157,7 @@ def refine_roots(model: GearModel, speed: float, guesses: ComplexArray,
     """
     if not (np.isfinite(speed) and speed > 0):
         raise ParameterError("speed", "must be > 0 m/s")
+    k_of = _Characteristic(model, speed)
     start = np.asarray(guesses, dtype=complex).ravel()
     s = start.copy()
     error = np.full(s.shape, np.inf)
@@ -136,7 +166,7 @@ def refine_roots(model: GearModel, speed: float, guesses: ComplexArray,
         if not active.any():
             break
         try:
-            step = _step(model, speed, s[active])
+            step = _step(k_of, speed, s[active])
         except np.linalg.LinAlgError:  # exactly singular: s is a root
             step = np.zeros(int(active.sum()), dtype=complex)
         s[active] = s[active] - step
@@ -218,8 +248,10 @@ def growing_root_count(model: GearModel, speed: float, radius: float,
     line = shift + 1j * radius * np.linspace(1.0, -1.0, 4001)[1:]
     points = np.concatenate([arc, line])
 
+    k_of = _Characteristic(model, speed)
+
     def phase(s: ComplexArray) -> FloatArray:
-        sign, _ = np.linalg.slogdet(characteristic_matrix(model, speed, s))
+        sign, _ = np.linalg.slogdet(k_of(s))
         if np.any(sign == 0):
             raise ParameterError("speed", "a root lies on the counting contour; move it")
         return np.asarray(np.angle(sign))

@@ -83,10 +83,10 @@ def phi_functions(z: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
     small = np.abs(z) < SERIES_RADIUS
     safe = np.where(small, 1.0, z)
     decay = np.exp(-safe)
-    phi1 = (1.0 - decay) / safe
-    phi2 = (1.0 - (1.0 + safe) * decay) / safe**2
+    phi1 = np.array((1.0 - decay) / safe, dtype=complex)
+    phi2 = np.array((1.0 - (1.0 + safe) * decay) / safe**2, dtype=complex)
     if np.any(small):
-        zs = np.where(small, z, 0.0)
+        zs = z[small]  # the series only where it is used
         term = np.ones_like(zs)
         series1 = np.zeros_like(zs)
         series2 = np.zeros_like(zs)
@@ -94,8 +94,8 @@ def phi_functions(z: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
             series1 += term / math.factorial(k + 1)
             series2 += term * (k + 1) / math.factorial(k + 2)
             term = term * -zs
-        phi1 = np.where(small, series1, phi1)
-        phi2 = np.where(small, series2, phi2)
+        phi1[small] = series1
+        phi2[small] = series2
     return np.asarray(phi1, dtype=complex), np.asarray(phi2, dtype=complex)
 
 
