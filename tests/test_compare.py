@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lgdyn.analysis.compare import string_inputs, theory_tires
+from lgdyn.analysis.compare import compare_theories, string_inputs, theory_names, theory_tires
 from lgdyn.analysis.studies import kinematic_shimmy, massless_roots, wheel_without_caster
 from lgdyn.components.tires import Relaxation, Rigid
 from lgdyn.components.tires.conversion import string_stiffnesses
@@ -105,3 +105,26 @@ def test_string_parameters_need_a_string_or_relaxation_tire() -> None:
         string_inputs(Rigid())
     with pytest.raises(ParameterError, match="tire.half_contact_length"):
         string_inputs(Relaxation(cornering_stiffness=1e5, relaxation_length=0.3))
+
+
+def test_the_beam_theory_in_compare() -> None:
+    # The beam theory takes the string parameters and a bending stiffness, from a beam
+    # tire or given; without one it is refused with the key named.  With EI -> 0 its
+    # critical speed is the exact string's (91.5875 m/s on examples/beam_exact.toml's
+    # gear); with EI = 10 N m^2 the gear goes unstable earlier (77.42 m/s) and does
+    # not recover below 200 m/s (the string recovers at 144.60 m/s).
+    with pytest.raises(ParameterError, match="bending_stiffness"):
+        theory_tires(C_B, L, H, ["beam"])
+    assert "beam" not in theory_names() and "beam" in theory_names(1.0)
+    model = load_config(EXAMPLES / "beam_exact.toml").model
+    inputs = string_inputs(model.tire)
+    assert inputs.bending_stiffness == 10.0
+    args = (model.gear, inputs.foundation_stiffness, inputs.relaxation_length,
+            inputs.half_contact_length, 50.0, 200.0)
+    stiff = compare_theories(*args, names=["string", "beam"], samples=4,
+                             bending_stiffness=inputs.bending_stiffness)
+    string, beam = ([c.speed for c in r.crossings] for r in stiff.results)
+    assert string == pytest.approx([91.5875, 144.601], rel=1e-5)
+    assert beam == pytest.approx([77.4202], rel=1e-5)
+    limp = compare_theories(*args, names=["beam"], samples=4, bending_stiffness=1e-9)
+    assert [c.speed for c in limp.results[0].crossings] == pytest.approx(string, rel=2e-3)

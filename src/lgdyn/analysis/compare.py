@@ -25,7 +25,10 @@ length ``h``), converted by the steady stiffnesses of eqs 3.5-3.6
   moment;
 * ``schlippe``: ``K_1``, ``L``, ``h``, ``mu_1 = C_Malpha``, Pade order 6;
 * ``pacejka_i``: ``c_B``, ``L``, ``h`` and the exact delay;
-* ``string``: ``c_B``, ``L``, ``h``: the exact string, exact roots.
+* ``string``: ``c_B``, ``L``, ``h``: the exact string, exact roots;
+* ``beam`` (Sperling's theory 12): ``c_B``, ``L``, ``h`` and the tread band's
+  bending stiffness ``EI``, which the string does not give: from a ``beam``
+  tire, or given (:func:`theory_tires`'s ``bending_stiffness``); exact roots.
 
 The string parameters come from the configured tire (:func:`string_inputs`):
 a string-family tire gives its own; a ``relaxation`` tire gives them by the
@@ -54,6 +57,7 @@ from lgdyn.analysis.exact import exact_spectrum
 from lgdyn.analysis.spectrum import spectrum
 from lgdyn.components.base import Structure, Tire
 from lgdyn.components.tires import (
+    Beam,
     Curvature,
     CurvatureRigid,
     DeCarbon,
@@ -118,22 +122,50 @@ _BUILDERS: dict[str, Callable[[dict[str, float], float, float, float], Tire]] = 
         foundation_stiffness=c, relaxation_length=length, half_contact_length=h),
 }
 
-#: The theories :func:`compare_theories` can put side by side, by name.
+#: The theories :func:`compare_theories` can put side by side from the string parameters.
 THEORIES = tuple(_BUILDERS)
+
+# Theories that also need the tread band's bending stiffness EI: (c_B, L, h, EI).
+_BENDING_BUILDERS: dict[str, Callable[[float, float, float, float], Tire]] = {
+    "beam": lambda c, length, h, bending: Beam(
+        foundation_stiffness=c, relaxation_length=length, half_contact_length=h,
+        bending_stiffness=bending),
+}
+
+#: Every theory, the string-fed ones and those that also need a bending stiffness.
+ALL_THEORIES = THEORIES + tuple(_BENDING_BUILDERS)
+
+
+def theory_names(bending_stiffness: float | None = None) -> tuple[str, ...]:
+    """The theories that the inputs can feed: all of them when ``EI`` is known."""
+    return ALL_THEORIES if bending_stiffness is not None else THEORIES
 
 
 def theory_tires(foundation_stiffness: float, relaxation_length: float,
-                 half_contact_length: float,
-                 names: Sequence[str] = THEORIES) -> dict[str, Tire]:
-    """Each named theory's tire, fed from one set of string parameters (module docstring)."""
-    unknown = [n for n in names if n not in _BUILDERS]
+                 half_contact_length: float, names: Sequence[str] = THEORIES,
+                 bending_stiffness: float | None = None) -> dict[str, Tire]:
+    """Each named theory's tire, fed from one set of string parameters (module docstring).
+
+    The ``beam`` theory also needs the bending stiffness ``EI`` [N m^2].
+    """
+    unknown = [n for n in names if n not in _BUILDERS and n not in _BENDING_BUILDERS]
     if unknown:
         raise ParameterError("theories", f"unknown theory {unknown[0]!r}; choose from "
-                             + ", ".join(THEORIES))
+                             + ", ".join(ALL_THEORIES))
+    if bending_stiffness is None and any(n in _BENDING_BUILDERS for n in names):
+        raise ParameterError("bending_stiffness", "the beam theory needs the tread band's "
+                             "bending stiffness EI: configure a 'beam' tire or give it")
     k = {key: float(value) for key, value in string_stiffnesses(
         foundation_stiffness, relaxation_length, half_contact_length).items()}
-    return {name: _BUILDERS[name](k, foundation_stiffness, relaxation_length,
-                                  half_contact_length) for name in names}
+    out: dict[str, Tire] = {}
+    for name in names:
+        if name in _BUILDERS:
+            out[name] = _BUILDERS[name](k, foundation_stiffness, relaxation_length,
+                                        half_contact_length)
+        else:
+            out[name] = _BENDING_BUILDERS[name](foundation_stiffness, relaxation_length,
+                                                half_contact_length, float(bending_stiffness))  # type: ignore[arg-type]
+    return out
 
 
 @dataclass(frozen=True)
@@ -146,12 +178,15 @@ class StringInputs:
         ``c_B`` [N/m^2], ``L`` [m], ``h`` [m].
     derivation
         One line for the user: where the values come from and what is not carried over.
+    bending_stiffness
+        ``EI`` [N m^2] of a ``beam`` tire (the beam theory's own input), else ``None``.
     """
 
     foundation_stiffness: float
     relaxation_length: float
     half_contact_length: float
     derivation: str
+    bending_stiffness: float | None = None
 
 
 def _from_string(tire: Tire) -> StringInputs:
@@ -159,6 +194,14 @@ def _from_string(tire: Tire) -> StringInputs:
                         float(tire.relaxation_length),  # type: ignore[attr-defined]
                         float(tire.half_contact_length),  # type: ignore[attr-defined]
                         f"the {tire.type_name} tire's own c_B, L, h")
+
+
+def _from_beam(tire: Tire) -> StringInputs:
+    assert isinstance(tire, Beam)
+    return StringInputs(float(tire.foundation_stiffness), float(tire.relaxation_length),
+                        float(tire.half_contact_length),
+                        "the beam tire's c_B, L, h (its string); EI for the beam theory",
+                        float(tire.bending_stiffness))
 
 
 def _from_relaxation(tire: Tire) -> StringInputs:
@@ -188,7 +231,7 @@ def _from_relaxation(tire: Tire) -> StringInputs:
 #: How each configurable tire gives the string parameters, by class.
 _STRING_SOURCES: dict[type, Callable[[Tire], StringInputs]] = {
     PacejkaII: _from_string, PacejkaI: _from_string, ExactString: _from_string,
-    Relaxation: _from_relaxation,
+    Relaxation: _from_relaxation, Beam: _from_beam,
 }
 
 
@@ -196,7 +239,8 @@ def string_inputs(tire: Tire) -> StringInputs:
     """The string parameters of the configured tire (module docstring), with their source.
 
     A string-family tire (``pacejka_ii``, ``pacejka_i``, ``string``) gives its
-    own; a ``relaxation`` tire gives them by
+    own, a ``beam`` tire its string's and its bending stiffness; a
+    ``relaxation`` tire gives them by
     :func:`lgdyn.components.tires.conversion.string_from_relaxation`.
     """
     source = _STRING_SOURCES.get(type(tire))
@@ -238,6 +282,7 @@ def compare_theories(
     gear: Structure, foundation_stiffness: float, relaxation_length: float,
     half_contact_length: float, start: float, stop: float,
     names: Sequence[str] = THEORIES, samples: int = 60,
+    bending_stiffness: float | None = None,
 ) -> TheoryComparison:
     """Put the theories on ``gear`` from one set of string parameters.
 
@@ -253,8 +298,11 @@ def compare_theories(
         Theories, from :data:`THEORIES`.
     samples
         Speeds at which the damping ratios are reported.
+    bending_stiffness
+        ``EI`` [N m^2] for the ``beam`` theory.
     """
-    tires = theory_tires(foundation_stiffness, relaxation_length, half_contact_length, names)
+    tires = theory_tires(foundation_stiffness, relaxation_length, half_contact_length, names,
+                         bending_stiffness)
     speeds = np.linspace(start, stop, samples)
     results, damping = [], []
     for tire in tires.values():

@@ -87,9 +87,9 @@ def _step(model: GearModel | _Characteristic, speed: float, s: ComplexArray) -> 
     """Newton corrections ``1 / tr(K^-1 K')`` at ``s``."""
     k_of = model if isinstance(model, _Characteristic) else _Characteristic(model, speed)
     delta = 1e-6 * np.maximum(np.abs(s), 1e-3)
-    k, ahead, behind = k_of(np.stack([s, s + delta, s - delta]))
-    slope = (ahead - behind) / (2.0 * delta)[..., None, None]
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"):  # far left, e^(-z) overflows: the step is NaN, dropped
+        k, ahead, behind = k_of(np.stack([s, s + delta, s - delta]))
+        slope = (ahead - behind) / (2.0 * delta)[..., None, None]
         trace = np.trace(np.linalg.solve(k, slope), axis1=-2, axis2=-1)
         return np.where(np.isfinite(trace), 1.0 / trace, np.nan)
 

@@ -1,5 +1,6 @@
 """Tire models."""
 
+from lgdyn.components.tires.beam import Beam, beam_ports, beam_transfer
 from lgdyn.components.tires.exact_string import ExactString, string_ports, string_transfer
 from lgdyn.components.tires.moreland import Moreland, moreland_ports
 from lgdyn.components.tires.moreland_family import (
@@ -17,6 +18,7 @@ from lgdyn.components.tires.schlippe import Schlippe, pade_delay, schlippe_ports
 from lgdyn.components.tires.slip import Slip, slip_ports
 
 __all__ = [
+    "Beam",
     "Curvature",
     "CurvatureRigid",
     "DeCarbon",
@@ -31,6 +33,8 @@ __all__ = [
     "Rigid",
     "Schlippe",
     "Slip",
+    "beam_ports",
+    "beam_transfer",
     "moreland_ports",
     "pade_delay",
     "relaxation_ports",

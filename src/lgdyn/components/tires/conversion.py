@@ -179,6 +179,32 @@ def string_stiffnesses(foundation_stiffness: Value, relaxation_length: Value,
     }
 
 
+def beam_stiffnesses(foundation_stiffness: Value, relaxation_length: Value,
+                     half_contact_length: Value, bending_stiffness: Value) -> dict[str, Value]:
+    """Steady stiffnesses of Sperling's beam tire (:mod:`lgdyn.components.tires.beam`).
+
+    With the free beam's lengths ``a = sqrt(L^2 + 2 l_b^2)``, ``b = l_b^2``,
+    ``l_b = (EI/c_B)^(1/4)`` (:func:`lgdyn.components.tires.beam.beam_lengths`):
+
+    * pure lateral deflection of the standing tire (contact line straight,
+      the free beams leaving it level): ``K_1 = 2 c_B (a + h)``;
+    * steady slip (the contact line straight along the path from the
+      leading point, whose deflection is ``a alpha``):
+      ``C_Falpha = 2 c_B (a + h)^2`` and the restoring
+      ``C_Malpha = 2 c_B [h (a^2 + a h + h^2/3) + a b]``.
+
+    With ``EI = 0`` these are the string's (:func:`string_stiffnesses`).
+    """
+    c, h = foundation_stiffness, half_contact_length
+    l_b2 = np.sqrt(np.divide(bending_stiffness, c))
+    a = np.sqrt(np.square(relaxation_length) + 2.0 * l_b2)
+    return {
+        "lateral_stiffness": 2.0 * c * (a + h),
+        "cornering_stiffness": 2.0 * c * (a + h) ** 2,
+        "aligning_stiffness": 2.0 * c * (h * (a**2 + a * h + h**2 / 3.0) + a * l_b2),
+    }
+
+
 def string_from_relaxation(cornering_stiffness: Value, relaxation_length: Value,
                            half_contact_length: Value) -> dict[str, Value]:
     """String parameters ``(c_B, L, h)`` of a first-order relaxation tire.

@@ -1,0 +1,268 @@
+"""The beam tire: Sperling's theory 12 (seed 003, Figures 3.2, 3.4, 3.9, section 3.4e).
+
+Sperling transmits the generalised von Schlippe theory (the exact string,
+:mod:`lgdyn.components.tires.exact_string`) "to the beam model": the tread
+band is an elastic beam of bending stiffness ``EI`` [N m^2], prestressed by
+the tension ``S = c_B L^2`` [N], on an elastic foundation ``c_B`` [N/m^2]
+attached to the wheel plane; massless and undamped, as the string of
+Figure 3.2.  It touches the runway along ``-h <= x <= h`` (``x`` forward from
+the contact centre) and no point of the contact line slides (Figure 3.5,
+last line).  ``v(x, t)`` is the deflection from the wheel plane, positive
+left.  The derivation, in full in ``docs/models.md``:
+
+* **Free beam** (``|x| > h``), static because massless:
+  ``EI v'''' - S v'' + c_B v = 0``.  Its decaying solutions ahead are
+  ``exp(-lambda_k (x - h))``, ``lambda_1,2`` the roots with positive real part
+  of ``EI lambda^4 - S lambda^2 + c_B = 0``: real for ``S^2 >= 4 EI c_B``, a
+  complex pair otherwise.  Only their sum and product enter, and both are
+  real: ``lambda_1 lambda_2 = 1/b`` and ``(lambda_1 + lambda_2) b = a`` with
+  the two lengths of :func:`beam_lengths`,
+  ``b = l_b^2``, ``a = sqrt(L^2 + 2 l_b^2)``, ``l_b = (EI/c_B)^(1/4)``.
+  At the leading edge the free beam therefore satisfies
+  ``b v'' + a v' + v = 0`` (it has two constants, fixed by ``v`` and ``v'``),
+  and its soil reactions (eqs 3.5-3.6 extended to the beam) are
+  ``c_B (a v_1 + b v_1')`` and, about the contact centre,
+  ``c_B [h (a v_1 + b v_1') + (a^2 - b) v_1 + a b v_1']``
+  (:func:`free_beam_reactions`); behind, mirrored.
+* **Contact line**: the rolling constraint integrates as for the string
+  (eq 3.10): the line is the ground trace ``Y_1 = y_c + h psi + v_1`` laid by
+  the leading point in the last ``2h/V`` seconds,
+  ``v(x, t) = Y_1(t - (h - x)/V) - y_c - x psi``, so at the leading edge
+  ``v' = Y_1'/V - psi`` and ``v'' = Y_1''/V^2``.
+* **Leading edge**: deflection and slope are continuous (a beam does not
+  kink), and so is the bending moment ``EI v''``: the runway acts on the
+  tread by lateral forces only, not by couples.  That is the generalised
+  rolling constraint, a second-order law for the leading point (the
+  "derivatives of curvature" of Figure 3.9, last line)::
+
+      (b/V^2) Y_1'' + (a/V) Y_1' + Y_1 = y_c + (h + a) psi.
+
+  As ``EI -> 0`` (``b -> 0``, ``a -> L``) it is the string's eq 3.11,
+  ``v_1' + (V/L) v_1 = V psi - dy_c/dt - h dpsi/dt``.
+* **Trailing edge**: deflection and slope are continuous; the curvature
+  the trace carries there is the ground's (the no-sliding idealisation puts
+  a concentrated force and couple where the tread leaves the runway, which
+  vanish as ``EI -> 0``, where the string has its concentrated force).
+
+In steady slip the beam has ``C_Falpha = 2 c_B (a + h)^2`` and the
+restoring ``C_Malpha = 2 c_B [h (a^2 + a h + h^2/3) + a b]``
+(:func:`lgdyn.components.tires.conversion.beam_stiffnesses`); without
+tension (``L = 0``) its relaxation length is ``a = sqrt(2) l_b = 1/beta``,
+the decay length of a beam on an elastic foundation.
+
+:func:`beam_transfer` is the closed form, the model itself.  For maps and
+the time domain :func:`beam_ports` realises the contact-line memory as the
+string does (``memory = "pade"``: the ``[n/n]`` Pade filter; ``"grid"``:
+upwind transport on ``N`` points), with states ``v_1`` and the leading
+slope ``v_1'`` (the contact line's angle to the wheel plane at the leading
+edge [rad]); the delayed trace's slope is the rate of the filtered trace.
+``lgdyn eig`` and ``lgdyn critical-speed`` refine the realisation's roots
+on the exact characteristic equation and certify the growing ones
+(:mod:`lgdyn.analysis.exact`).  The beam's damping and large-angle
+kinematics are not modelled.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.catalogue import TIRES
+from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.tires._inertia import TireInertia
+from lgdyn.components.tires._ports import empty
+from lgdyn.components.tires.exact_string import (
+    MAX_GRID_POINTS,
+    grid_memory,
+    pade_memory,
+    phi_functions,
+)
+from lgdyn.core.batch import batch_shape, dtype_of
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import ComplexArray, FloatArray, Value
+
+
+def beam_lengths(foundation_stiffness: Value, relaxation_length: Value,
+                 bending_stiffness: Value) -> tuple[Value, Value]:
+    """The free beam's two edge lengths ``(a, b)`` [m, m^2].
+
+    For ``EI v'''' - S v'' + c_B v = 0`` with ``S = c_B L^2`` the decaying
+    exponents ``lambda_1,2`` have ``lambda_1 lambda_2 = sqrt(c_B/EI) = 1/b``
+    and ``(lambda_1 + lambda_2)^2 = S/EI + 2 sqrt(c_B/EI)``, so
+    ``b = l_b^2`` and ``a = (lambda_1 + lambda_2) b = sqrt(L^2 + 2 l_b^2)``
+    with ``l_b = (EI/c_B)^(1/4)``.  The string is ``a = L``, ``b = 0``.
+    """
+    bending_length_squared = np.sqrt(np.divide(bending_stiffness, foundation_stiffness))
+    a = np.sqrt(np.square(relaxation_length) + 2.0 * bending_length_squared)
+    return a, bending_length_squared
+
+
+def free_beam_reactions(a: Value, b: Value, half_contact_length: Value, deflection: object,
+                        slope: object) -> tuple[object, object]:
+    """Soil reactions of the free beam ahead of the leading edge, per ``c_B``.
+
+    With ``v_1``, ``v_1'`` the deflection and slope at ``x = h`` (anything
+    that supports arithmetic: numbers, arrays, rows of a port model):
+    ``integral v dx = a v_1 + b v_1'`` [m^2] and
+    ``integral x v dx = h (a v_1 + b v_1') + (a^2 - b) v_1 + a b v_1'`` [m^3]
+    over ``x > h``.  Behind the trailing edge the same holds mirrored:
+    the force with ``-v_2'`` for ``v_1'``, the moment negated.
+    """
+    a_, b_, h = (np.asarray(x) for x in (a, b, half_contact_length))
+    force = a_ * deflection + b_ * slope  # type: ignore[operator]
+    moment = h * force + (a_**2 - b_) * deflection + a_ * b_ * slope  # type: ignore[operator]
+    return force, moment
+
+
+def beam_transfer(speed: float, s: ComplexArray, foundation_stiffness: float,
+                  relaxation_length: float, half_contact_length: float,
+                  bending_stiffness: float) -> ComplexArray:
+    """Exact side force and moment per ``(y_c, psi)`` of the beam, ``(*s, 2, 2)``.
+
+    ``H[..., i, j]``: output ``i`` (``F_y`` [N], ``M_z`` [N m]) per input ``j``
+    (``y_c`` [m], ``psi`` [rad]) at the Laplace variable ``s`` [1/s]; see the
+    module docstring.  Its only poles are the two of the leading point,
+    the roots of ``b (s/V)^2 + a (s/V) + 1``, in the left half-plane.
+    """
+    v, c, h = speed, foundation_stiffness, half_contact_length
+    a, b = beam_lengths(c, relaxation_length, bending_stiffness)
+    s = np.asarray(s, dtype=complex)
+    r = s / v
+    phi1, phi2 = phi_functions(2.0 * h * r)
+    decay = np.exp(-2.0 * h * r)
+    leading = b * r**2 + a * r + 1.0
+    trace = (1.0 / leading, (h + a) / leading)  # Y_1 per y_c, per psi
+    lead = (trace[0] - 1.0, trace[1] - h)  # v_1
+    slope = (r * trace[0], r * trace[1] - 1.0)  # v_1'
+    trail = (decay * trace[0] - 1.0, decay * trace[1] + h)  # v_2
+    trail_slope = (r * decay * trace[0], r * decay * trace[1] - 1.0)  # v_2'
+    first, second = 2.0 * h * phi1, 2.0 * h**2 * phi1 - 4.0 * h**2 * phi2
+    line_force = (-2.0 * h, 0.0)  # integral of -y_c - x psi over the contact line
+    line_moment = (0.0, -2.0 * h**3 / 3.0)
+    out = np.empty((*s.shape, 2, 2), dtype=complex)
+    for j in range(2):
+        ahead = free_beam_reactions(a, b, h, lead[j], slope[j])
+        behind = free_beam_reactions(a, b, h, trail[j], -trail_slope[j])
+        out[..., 0, j] = c * (ahead[0] + first * trace[j] + line_force[j]  # type: ignore[operator]
+                              + behind[0])
+        out[..., 1, j] = c * (ahead[1] + second * trace[j] + line_moment[j]  # type: ignore[operator]
+                              - behind[1])
+    return out
+
+
+def beam_ports(speed: Value, foundation_stiffness: Value, relaxation_length: Value,
+               half_contact_length: Value, bending_stiffness: Value,
+               memory: tuple[FloatArray, FloatArray, FloatArray]) -> TirePorts:
+    """Port model of the beam with a realised memory; states ``(v_1, v_1', memory...)``.
+
+    ``v_1' = V (v_1' [slope] + psi) - dy_c/dt - h dpsi/dt`` (the trace's rate)
+    and ``slope' = -(V/b) (v_1 + a slope) - dpsi/dt`` (the leading-edge law);
+    the memory carries the trace ``Y_1 = y_c + h psi + v_1`` as the string's.
+    """
+    v, c, h = speed, foundation_stiffness, half_contact_length
+    shape = batch_shape(v, c, relaxation_length, h, bending_stiffness)
+    kind = dtype_of(v, c, relaxation_length, h, bending_stiffness)
+    a, b = beam_lengths(c, relaxation_length, bending_stiffness)
+    af, bf, rows = memory
+    n = af.shape[0]
+    m = 2 + n
+    width = m + 4  # rows over (z, u): z = (v_1, slope, memory), u = (y_c, y_c', psi, psi')
+
+    def col(x: Value) -> np.ndarray:
+        return np.asarray(x)[..., None]
+
+    eye = np.broadcast_to(np.eye(width, dtype=kind), (*shape, width, width))  # type: ignore[call-overload]
+    lead, slope = eye[..., 0, :], eye[..., 1, :]
+    yc, dyc, psi, dpsi = (eye[..., m + i, :] for i in range(4))
+    memory_states = eye[..., 2:m, :]
+    trace = yc + col(h) * psi + lead
+    dlead = col(v) * (slope + psi) - dyc - col(h) * dpsi
+    dslope = -col(np.divide(v, b)) * (lead + col(a) * slope) - dpsi
+    scale = np.divide(v, np.multiply(2.0, h))[..., None, None]  # d/dt = (V/2h) d/dtheta
+    dmemory = scale * (af @ memory_states + bf[:, None] * trace[..., None, :])
+    states = np.concatenate([dlead[..., None, :], dslope[..., None, :], dmemory], axis=-2)
+    filtered = rows[:, :n] @ memory_states + rows[:, n][:, None] * trace[..., None, :]
+    delayed, integral1, integral2 = (filtered[..., i, :] for i in range(3))
+    # d/dt of a row without rate inputs: the state rows, y_c -> y_c', psi -> psi'.
+    delayed_rate = (delayed[..., None, :m] @ states)[..., 0, :]
+    delayed_rate[..., m + 1] += delayed[..., m + 0]
+    delayed_rate[..., m + 3] += delayed[..., m + 2]
+    trail = delayed - yc + col(h) * psi
+    trail_slope = delayed_rate / col(v) - psi
+    hh = np.asarray(h)
+    ahead = free_beam_reactions(col(a), col(b), col(h), lead, slope)
+    behind = free_beam_reactions(col(a), col(b), col(h), trail, -trail_slope)
+    line_force = col(2.0 * hh) * (integral1 - yc)
+    line_moment = (col(2.0 * hh**2) * integral1 - col(4.0 * hh**2) * integral2
+                   - col(2.0 * hh**3 / 3.0) * psi)
+    force = col(c) * (ahead[0] + line_force + behind[0])  # type: ignore[operator]
+    moment = col(c) * (ahead[1] + line_moment - behind[1])  # type: ignore[operator]
+    outputs = np.stack([force, moment], axis=-2)
+    return TirePorts(a=states[..., :m], b=states[..., m:], c=outputs[..., :m],
+                     d=outputs[..., m:], g=empty(shape, 0, 4, kind), e=empty(shape, 2, 0, kind))
+
+
+@TIRES.register("beam")
+@dataclass(frozen=True, kw_only=True)
+class Beam(TireInertia, Tire):
+    """Sperling's theory 12: the tensioned beam on an elastic foundation, no sliding."""
+
+    foundation_stiffness: Value = parameter(
+        "N/m**2", "lateral stiffness of the beam's elastic foundation", bound=Bound.POSITIVE,
+        symbol="c_B",
+    )
+    relaxation_length: Value = parameter(
+        "m", "the tension's length L = sqrt(S/c_B) (the string's relaxation length)",
+        symbol="L",
+    )
+    bending_stiffness: Value = parameter("N*m**2", "lateral bending stiffness of the tread band",
+                                         bound=Bound.POSITIVE, symbol="EI")
+    half_contact_length: Value = parameter("m", "half contact length", bound=Bound.POSITIVE,
+                                           symbol="h")
+    memory: str = option(("pade", "grid"),
+                         "realisation of the contact-line memory for maps and time domain")
+    pade_order: Value = parameter("1", "order n of the [n/n] Pade memory (memory='pade')",
+                                  bound=Bound.POSITIVE, symbol="n", default=8.0)
+    grid_points: Value = parameter("1", "points of the upwind contact line (memory='grid')",
+                                   bound=Bound.POSITIVE, symbol="N", default=200.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name, low, high in (("pade_order", 1, 16), ("grid_points", 2, MAX_GRID_POINTS)):
+            value = getattr(self, name)
+            if np.ndim(value) or value != int(value) or not low <= value <= high:
+                raise ParameterError(name, f"must be a whole number from {low} to {high} "
+                                           f"(got {value})")
+
+    @property
+    def memory_size(self) -> int:
+        """Number of memory states of the realisation."""
+        return int(self.pade_order if self.memory == "pade" else self.grid_points)
+
+    @property
+    def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
+        """The leading point's deflection and slope, then the contact line's memory."""
+        return ("leading_deflection", "leading_slope",
+                *(f"memory_{i + 1}" for i in range(self.memory_size)))
+
+    @property
+    def state_units(self) -> tuple[str, ...]:  # type: ignore[override]
+        """Metres, the slope in radians, the memory in metres."""
+        return ("m", "rad") + ("m",) * self.memory_size
+
+    def ports(self, speed: Value) -> TirePorts:
+        """The realisation chosen by ``memory``; see :func:`beam_ports`."""
+        if self.memory == "pade":
+            realised = pade_memory(int(self.pade_order))
+        else:
+            realised = grid_memory(int(self.grid_points))
+        return beam_ports(speed, self.foundation_stiffness, self.relaxation_length,
+                          self.half_contact_length, self.bending_stiffness, realised)
+
+    def exact_transfer(self, speed: float, s: ComplexArray) -> ComplexArray | None:
+        """The closed form :func:`beam_transfer`; the ports only approximate it."""
+        return beam_transfer(speed, s, float(self.foundation_stiffness),
+                             float(self.relaxation_length), float(self.half_contact_length),
+                             float(self.bending_stiffness))
