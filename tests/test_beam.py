@@ -26,6 +26,33 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "beam_exact.toml"
 C_B, L, H, V = 4e5, 0.25, 0.1, 60.0
 
 
+class _Sparse:
+    """A square sparse system filled one equation at a time."""
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self.rows: list[int] = []
+        self.cols: list[int] = []
+        self.vals: list[complex] = []
+        self.rhs = np.zeros(size, dtype=complex)
+        self.count = 0
+
+    def put(self, entries: list[tuple[int, complex]], value: complex = 0.0) -> None:
+        """Append the equation ``sum val x[col] = value``."""
+        for col, val in entries:
+            self.rows.append(self.count)
+            self.cols.append(col)
+            self.vals.append(val)
+        self.rhs[self.count] = value
+        self.count += 1
+
+    def solve(self) -> np.ndarray:
+        assert self.count == self.size
+        matrix = scipy.sparse.csc_matrix((self.vals, (self.rows, self.cols)),
+                                         shape=(self.size, self.size))
+        return np.asarray(scipy.sparse.linalg.spsolve(matrix, self.rhs))
+
+
 def finite_difference_transfer(speed: float, s: complex, c: float, length: float, h: float,
                                bending: float, step: float, reach: float) -> np.ndarray:
     """``H(s)`` from a finite-difference beam, independent of the closed form.
@@ -49,20 +76,8 @@ def finite_difference_transfer(speed: float, s: complex, c: float, length: float
     size = 2 * block + 1
     out = np.empty((2, 2), dtype=complex)
     for j, (yc, psi) in enumerate(((1.0, 0.0), (0.0, 1.0))):
-        rows: list[int] = []
-        cols: list[int] = []
-        vals: list[complex] = []
-        rhs = np.zeros(size, dtype=complex)
-        count = [0]
-
-        def put(entries: list[tuple[int, complex]], value: complex = 0.0) -> None:
-            for col, val in entries:
-                rows.append(count[0])
-                cols.append(col)
-                vals.append(val)
-            rhs[count[0]] = value
-            count[0] += 1
-
+        system = _Sparse(size)
+        put = system.put
         for base in (front, rear):
             v, kappa = base, base + n + 1
             for k in range(1, n):
@@ -83,9 +98,7 @@ def finite_difference_transfer(speed: float, s: complex, c: float, length: float
         put([(rear, 1.0), (trace, -decay)], -yc + h * psi)
         put([(rear, 1.5 / step), (rear + 1, -2.0 / step), (rear + 2, 0.5 / step),
              (trace, -r * decay)], -psi)
-        assert count[0] == size
-        matrix = scipy.sparse.csc_matrix((vals, (rows, cols)), shape=(size, size))
-        solution = scipy.sparse.linalg.spsolve(matrix, rhs)
+        solution = system.solve()
         u, w, y1 = solution[front:front + n + 1], solution[rear:rear + n + 1], solution[trace]
         x_front = h + step * np.arange(n + 1)
         x_rear = -h - step * np.arange(n + 1)

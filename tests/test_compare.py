@@ -101,9 +101,9 @@ def test_string_parameters_from_a_relaxation_tire_round_trip() -> None:
 
 
 def test_string_parameters_need_a_string_or_relaxation_tire() -> None:
-    with pytest.raises(ParameterError, match="tire.type"):
+    with pytest.raises(ParameterError, match=r"tire\.type"):
         string_inputs(Rigid())
-    with pytest.raises(ParameterError, match="tire.half_contact_length"):
+    with pytest.raises(ParameterError, match=r"tire\.half_contact_length"):
         string_inputs(Relaxation(cornering_stiffness=1e5, relaxation_length=0.3))
 
 

@@ -65,6 +65,7 @@ kinematics are not modelled.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -99,8 +100,8 @@ def beam_lengths(foundation_stiffness: Value, relaxation_length: Value,
     return a, bending_length_squared
 
 
-def free_beam_reactions(a: Value, b: Value, half_contact_length: Value, deflection: object,
-                        slope: object) -> tuple[object, object]:
+def free_beam_reactions(a: Value, b: Value, half_contact_length: Value, deflection: Any,
+                        slope: Any) -> tuple[Any, Any]:
     """Soil reactions of the free beam ahead of the leading edge, per ``c_B``.
 
     With ``v_1``, ``v_1'`` the deflection and slope at ``x = h`` (anything
@@ -111,8 +112,8 @@ def free_beam_reactions(a: Value, b: Value, half_contact_length: Value, deflecti
     the force with ``-v_2'`` for ``v_1'``, the moment negated.
     """
     a_, b_, h = (np.asarray(x) for x in (a, b, half_contact_length))
-    force = a_ * deflection + b_ * slope  # type: ignore[operator]
-    moment = h * force + (a_**2 - b_) * deflection + a_ * b_ * slope  # type: ignore[operator]
+    force = a_ * deflection + b_ * slope
+    moment = h * force + (a_**2 - b_) * deflection + a_ * b_ * slope
     return force, moment
 
 
@@ -145,9 +146,9 @@ def beam_transfer(speed: float, s: ComplexArray, foundation_stiffness: float,
     for j in range(2):
         ahead = free_beam_reactions(a, b, h, lead[j], slope[j])
         behind = free_beam_reactions(a, b, h, trail[j], -trail_slope[j])
-        out[..., 0, j] = c * (ahead[0] + first * trace[j] + line_force[j]  # type: ignore[operator]
+        out[..., 0, j] = c * (ahead[0] + first * trace[j] + line_force[j]
                               + behind[0])
-        out[..., 1, j] = c * (ahead[1] + second * trace[j] + line_moment[j]  # type: ignore[operator]
+        out[..., 1, j] = c * (ahead[1] + second * trace[j] + line_moment[j]
                               - behind[1])
     return out
 
@@ -173,7 +174,7 @@ def beam_ports(speed: Value, foundation_stiffness: Value, relaxation_length: Val
     def col(x: Value) -> np.ndarray:
         return np.asarray(x)[..., None]
 
-    eye = np.broadcast_to(np.eye(width, dtype=kind), (*shape, width, width))  # type: ignore[call-overload]
+    eye = np.broadcast_to(np.eye(width, dtype=kind), (*shape, width, width))
     lead, slope = eye[..., 0, :], eye[..., 1, :]
     yc, dyc, psi, dpsi = (eye[..., m + i, :] for i in range(4))
     memory_states = eye[..., 2:m, :]
@@ -197,8 +198,8 @@ def beam_ports(speed: Value, foundation_stiffness: Value, relaxation_length: Val
     line_force = col(2.0 * hh) * (integral1 - yc)
     line_moment = (col(2.0 * hh**2) * integral1 - col(4.0 * hh**2) * integral2
                    - col(2.0 * hh**3 / 3.0) * psi)
-    force = col(c) * (ahead[0] + line_force + behind[0])  # type: ignore[operator]
-    moment = col(c) * (ahead[1] + line_moment - behind[1])  # type: ignore[operator]
+    force = col(c) * (ahead[0] + line_force + behind[0])
+    moment = col(c) * (ahead[1] + line_moment - behind[1])
     outputs = np.stack([force, moment], axis=-2)
     return TirePorts(a=states[..., :m], b=states[..., m:], c=outputs[..., :m],
                      d=outputs[..., m:], g=empty(shape, 0, 4, kind), e=empty(shape, 2, 0, kind))

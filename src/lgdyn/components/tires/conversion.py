@@ -129,8 +129,9 @@ def vsd_cornering_coefficient(lateral_stiffness: Value, relaxation_length: Value
     It is the mean of ``K_1/C_lambda`` and ``K_1 exp(2 C_lambda h)/C_lambda``, which
     reads as a footprint whose deflection, ``1/C_lambda`` per radian of slip at
     the leading point, grows as ``exp(C_lambda s)`` along the footprint and is
-    averaged between its two ends (a reading; the text does not say).  Eq 20's ``1/C = K_1 (1/C_lambda + h)``
-    (:func:`vsd_cornering_stiffness`) is the footprint of the model itself,
+    averaged between its two ends (a reading; the text does not say).  Eq 20's
+    ``1/C = K_1 (1/C_lambda + h)`` (:func:`vsd_cornering_stiffness`) is the
+    footprint of the model itself,
     eqs 11-15: the deflection grows linearly behind the leading point (the
     footprint adheres to the ground).  With ``x = C_lambda h`` the two agree to
     first order, ``N C = (1 + e^(2x)) / (2 (1 + x)) = 1 + x^2 + O(x^3)``:
