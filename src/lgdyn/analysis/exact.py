@@ -94,6 +94,14 @@ def _step(model: GearModel | _Characteristic, speed: float, s: ComplexArray) -> 
         return np.where(np.isfinite(trace), 1.0 / trace, np.nan)
 
 
+def _single_step(model: GearModel | _Characteristic, speed: float, s: complex) -> complex:
+    """The Newton correction at one ``s``; 0 where ``K(s)`` is exactly singular (a root)."""
+    try:
+        return complex(_step(model, speed, np.array([s]))[0])
+    except np.linalg.LinAlgError:
+        return 0j
+
+
 #: Kantorovich: Newton converges from a start where ``h = 2 |delta_2| / |delta_1| <= 1/2``.
 CONTRACTION = 0.25
 
@@ -125,10 +133,7 @@ def _corrections(model: GearModel, speed: float, s: ComplexArray) -> ComplexArra
     k_of = _Characteristic(model, speed)
     out = np.empty(s.shape, dtype=complex)
     for index, point in np.ndenumerate(s):
-        try:
-            out[index] = _step(k_of, speed, np.array([point]))[0]
-        except np.linalg.LinAlgError:  # exactly singular: the point is a root
-            out[index] = 0.0
+        out[index] = _single_step(k_of, speed, complex(point))
     return out
 
 
@@ -167,8 +172,8 @@ def refine_roots(model: GearModel, speed: float, guesses: ComplexArray,
             break
         try:
             step = _step(k_of, speed, s[active])
-        except np.linalg.LinAlgError:  # exactly singular: s is a root
-            step = np.zeros(int(active.sum()), dtype=complex)
+        except np.linalg.LinAlgError:  # K exactly singular at one s (a root): the others
+            step = np.array([_single_step(k_of, speed, x) for x in s[active]])  # still move
         s[active] = s[active] - step
         size = np.abs(step) / np.maximum(np.abs(s[active]), 1e-3)
         error[active] = size
