@@ -97,6 +97,10 @@ class Evaluator:
                 value = 0.0 if s.default is None else s.default
             fields.append(s.field)
             values.append(value)
+        if only is None:  # its own constraint multipliers (a state driven by its reaction)
+            for output in type(block).multiplier_outputs:
+                fields.append(output.replace(".", "_"))
+                values.append(signals[(name, output)])
         return record(tuple(fields), values)
 
     def evaluate(self, t: Any, x: Any, parameters: dict[str, Any] | None = None,
