@@ -20,21 +20,90 @@ that in steady cornering ``gamma_R = -alpha`` and ``lambda_1 = alpha/c_M0``:
 ``c_M0`` is Moreland's coefficient of yaw [rad/N] and ``c_M01`` a lag length
 [m].  With ``c_M01 = c_1 V`` the modified theory is Moreland's time-lag model
 (seed 000 eqs 1, 25-27) without tire damping (tested).
+
+Block form.  Sperling's theories are linear: linear spring laws and the
+rolling constraints linearised about straight running (seed 003, section 3).
+The blocks' equations are these linear laws, given the wheel's large-angle
+kinematics where the run has them: the slip source ``V psi - dy_c/dt``
+becomes ``-v_lat``, the contact centre's velocity across the wheel plane, and
+``V`` the wheel-frame rolling speed ``|v_long|``
+(:func:`~lgdyn.components.tires.moreland.wheel_frame_velocities`).  That is
+the rolling constraint at R taken exactly in the wheel's yaw: R moves at
+``(|v_long|, v_lat + eta_R')`` in the wheel frame, and its velocity normal to a
+contact line at ``gamma_R`` to the plane vanishes,
+``(v_lat + eta_R') cos gamma_R - |v_long| sin gamma_R = 0``, to first order in
+the tire's own angle ``gamma_R``, which the linear spring laws assume small.
+The distance lags and curvatures are per distance rolled, ``|v_long| dt``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.block import Block, Equations
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.parameters import Bound, parameter
+from lgdyn.components.contact import SPEED, contact_inputs
+from lgdyn.components.parameters import Bound, parameter, setting
+from lgdyn.components.structures.torsion import KINEMATICS
 from lgdyn.components.tires._ports import empty, slip_source
+from lgdyn.components.tires.moreland import LATERAL_LOADS, wheel_frame_velocities
 from lgdyn.components.tires.relaxation import relaxation_ports
 from lgdyn.core.batch import batch_shape, dtype_of
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import absolute
+from lgdyn.core.signals import Signal
 from lgdyn.core.types import Value
+
+#: The states of the elastic theories: R's deflection and the contact line's angle.
+DEFLECTION = Signal("deflection", "m", "lateral deflection eta_R of the contact point R from "
+                                       "the wheel plane, positive left")
+CONTACT_ANGLE = Signal("contact_angle", "rad", "angle gamma_R of the contact line to the "
+                                               "wheel plane, positive nose-left")
+#: What the theories read: the wheel's motion without and with its yaw rate.
+ROLLING_INPUTS = (*contact_inputs("contact", ("vx", "vy", "yaw")), SPEED)
+TURNING_INPUTS = (*contact_inputs("contact", ("vx", "vy", "yaw", "yaw_rate")), SPEED)
+KINEMATICS_SETTING_HELP = "kinematics: linearised, or large angles (the run's)"
+
+
+@kernel
+def contact_point_rates(x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(eta_R', |v_long|)``: R moves along the contact line, ``eta_R' = |v_long| gamma_R
+    - v_lat`` [m/s] (small angles: ``V (psi + gamma_R) - dy_c/dt``), and the rolling
+    speed [m/s]."""
+    lateral, forward = wheel_frame_velocities(u, p)
+    rolling = absolute(forward)
+    return rolling * x.contact_angle - lateral, rolling
+
+
+@kernel
+def distance_lag(x: Any, rolling: Any, p: Any) -> Any:
+    """``-(|v_long|/c_M01) (c_M0 c_lambda1 eta_R + gamma_R)`` [rad/s]: Figure 3.8's lag."""
+    return -rolling / p.lag_length * (p.yaw_coefficient * p.lateral_stiffness * x.deflection
+                                      + x.contact_angle)
+
+
+@kernel
+def modified_moreland_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(eta_R', gamma_R')`` of theory 7: ``gamma_R'`` is the distance lag."""
+    deflection_rate, rolling = contact_point_rates(x, u, p)
+    return deflection_rate, distance_lag(x, rolling, p)
+
+
+@kernel
+def improved_moreland_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(eta_R', gamma_R')`` of theory 8: the lag acts on ``psi' + gamma_R'``."""
+    deflection_rate, rolling = contact_point_rates(x, u, p)
+    return deflection_rate, distance_lag(x, rolling, p) - u.contact_yaw_rate
+
+
+@kernel
+def spring_law_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z) = (c_lambda1 eta_R, c_Mzeta gamma_R)``: the linear spring laws."""
+    return p.lateral_stiffness * x.deflection, p.aligning_stiffness * x.contact_angle
 
 
 def moreland_family_ports(
@@ -78,10 +147,17 @@ def moreland_family_ports(
 
 
 @dataclass(frozen=True, kw_only=True)
-class _MorelandFamily(Tire):
+class _MorelandFamily(Block, Tire):
     state_names = ("deflection", "contact_angle")
     state_units = ("m", "rad")
     improved = False
+    state_declarations = (DEFLECTION, CONTACT_ANGLE)
+    input_declarations = ROLLING_INPUTS
+    output_declarations = LATERAL_LOADS
+    feedthrough = False
+    equations = Equations(derivatives=modified_moreland_derivatives,
+                          outputs=spring_law_outputs)
+    source = "Sperling, seed 003 theory 7: Figures 3.3, 3.5 and 3.8"
 
     lateral_stiffness: Value = parameter("N/m", "lateral spring law of the contact point R",
                                          symbol="c_lambda1")
@@ -95,6 +171,7 @@ class _MorelandFamily(Tire):
         "N*m/rad", "moment per contact-line angle, positive restores", symbol="c_Mzeta",
         default=0.0,
     )
+    kinematics: str = setting(KINEMATICS, KINEMATICS_SETTING_HELP)
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`moreland_family_ports`."""
@@ -114,11 +191,26 @@ class ImprovedMoreland(_MorelandFamily):
     """Improved modified Moreland theory: the wheel may turn about the vertical (theory 8)."""
 
     improved = True
+    input_declarations = TURNING_INPUTS
+    equations = Equations(derivatives=improved_moreland_derivatives,
+                          outputs=spring_law_outputs)
+    source = "Sperling, seed 003 theory 8: Figures 3.3, 3.5 and 3.8"
+
+
+@kernel
+def curvature_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(eta_R', gamma_R')``: the contact line's heading ``psi + gamma_R`` turns, per distance
+    rolled, by ``-kappa_lambda1 F_y - kappa_Mzeta M_z`` (eq 3.8) with the spring laws."""
+    deflection_rate, rolling = contact_point_rates(x, u, p)
+    force = p.lateral_stiffness * x.deflection
+    moment = p.aligning_stiffness * x.contact_angle
+    turning = -rolling * (p.curvature_per_force * force + p.curvature_per_moment * moment)
+    return deflection_rate, turning - u.contact_yaw_rate
 
 
 @TIRES.register("curvature")
 @dataclass(frozen=True, kw_only=True)
-class Curvature(Tire):
+class Curvature(Block, Tire):
     """Curvature theory with tire elasticity (seed 003, theory 5; Figs 3.7-3.9).
 
     The curvature formula (seed 003 eq 3.8) makes the path curvature of the
@@ -130,11 +222,18 @@ class Curvature(Tire):
     It has the improved modified Moreland theory's form (Figure 3.10) with
     ``c_M0 / c_M01 = kappa_lambda1`` and ``1 / c_M01 = kappa_Mzeta c_Mzeta``;
     :meth:`ports` uses that mapping.  Its steady cornering stiffness is
-    ``kappa_Mzeta c_Mzeta / kappa_lambda1``.
+    ``kappa_Mzeta c_Mzeta / kappa_lambda1``.  The block's equations are the curvature
+    formula as written, in the wheel frame (the module docstring).
     """
 
     state_names = ("deflection", "contact_angle")
     state_units = ("m", "rad")
+    state_declarations = (DEFLECTION, CONTACT_ANGLE)
+    input_declarations = TURNING_INPUTS
+    output_declarations = LATERAL_LOADS
+    feedthrough = False
+    equations = Equations(derivatives=curvature_derivatives, outputs=spring_law_outputs)
+    source = "Sperling, seed 003 theory 5: eq 3.8, Figures 3.3, 3.5 and 3.9"
 
     lateral_stiffness: Value = parameter("N/m", "lateral spring law of the contact point R",
                                          symbol="c_lambda1")
@@ -149,6 +248,7 @@ class Curvature(Tire):
         "1/(N*m**2)", "path curvature per aligning moment", bound=Bound.POSITIVE,
         symbol="kappa_Mzeta",
     )
+    kinematics: str = setting(KINEMATICS, KINEMATICS_SETTING_HELP)
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model through the improved modified Moreland form."""
@@ -158,9 +258,28 @@ class Curvature(Tire):
                                      self.aligning_stiffness, improved=True)
 
 
+@kernel
+def side_slip_angle(x: Any, p: Any) -> Any:
+    """``gamma_R = -c_lambda1 eta_R / kappa_seta`` [rad]: the side-slip formula (eq 3.7)."""
+    return -p.lateral_stiffness * x.deflection / p.side_slip_stiffness
+
+
+@kernel
+def de_carbon_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """``eta_R' = |v_long| gamma_R - v_lat``: R moves along the contact line."""
+    lateral, forward = wheel_frame_velocities(u, p)
+    return (absolute(forward) * side_slip_angle(x, p) - lateral,)
+
+
+@kernel
+def de_carbon_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z) = (c_lambda1 eta_R, c_Mzeta gamma_R)``."""
+    return p.lateral_stiffness * x.deflection, p.aligning_stiffness * side_slip_angle(x, p)
+
+
 @TIRES.register("de_carbon")
 @dataclass(frozen=True, kw_only=True)
-class DeCarbon(Tire):
+class DeCarbon(Block, Tire):
     """B. de Carbon's elementary theory with the tire's elasticity (seed 003, theory 3).
 
     Reconstruction from seed 003: the linear spring law ``lambda_1 = c_lambda1
@@ -176,11 +295,18 @@ class DeCarbon(Tire):
     stiffness ``kappa_seta`` (tested).  Neglecting the elasticity
     (``c_lambda1 -> inf``) leaves the slip theory, as Figure 3.8's
     reduction of the curvature formula to the side-slip formula suggests: use
-    the ``slip`` tire for that variant.
+    the ``slip`` tire for that variant.  The block's equations are these, in the
+    wheel frame (the module docstring): the relaxation tire's at ``a = 0``.
     """
 
     state_names = ("deflection",)
     state_units = ("m",)
+    state_declarations = (DEFLECTION,)
+    input_declarations = ROLLING_INPUTS
+    output_declarations = LATERAL_LOADS
+    feedthrough = False
+    equations = Equations(derivatives=de_carbon_derivatives, outputs=de_carbon_outputs)
+    source = "Sperling, seed 003 theory 3: eq 3.7, Figures 3.3, 3.5 and 3.8"
 
     lateral_stiffness: Value = parameter("N/m", "lateral spring law of the contact point R",
                                          bound=Bound.POSITIVE, symbol="c_lambda1")
@@ -192,6 +318,7 @@ class DeCarbon(Tire):
         "N*m/rad", "moment per contact-line angle, positive restores", symbol="c_Mzeta",
         default=0.0,
     )
+    kinematics: str = setting(KINEMATICS, KINEMATICS_SETTING_HELP)
 
     def ports(self, speed: Value) -> TirePorts:
         """The first-order string at R: see the class docstring."""
@@ -227,9 +354,34 @@ def curvature_rigid_ports(speed: Value, aligning_stiffness: Value, curvature_per
     return TirePorts(a=a, b=b, c=c, d=empty(shape, 2, 4, kind), g=g, e=e, gz=gz, f=f)
 
 
+@kernel
+def curvature_rigid_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """``gamma_R' = -|v_long| (kappa_lambda1 F_y + kappa_Mzeta c_Mzeta gamma_R) - psi'``, with
+    ``F_y`` the constraint's reaction (the block's multiplier, ``u.contact_fy``)."""
+    _, forward = wheel_frame_velocities(u, p)
+    moment = p.aligning_stiffness * x.contact_angle
+    turning = -absolute(forward) * (p.curvature_per_force * u.contact_fy
+                                    + p.curvature_per_moment * moment)
+    return (turning - u.contact_yaw_rate,)
+
+
+@kernel
+def curvature_rigid_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """``M_z = c_Mzeta gamma_R``; the side force is the constraint's multiplier."""
+    return (p.aligning_stiffness * x.contact_angle,)
+
+
+@kernel
+def curvature_rigid_constraints(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """R's velocity normal to the contact line, zero [m/s]: ``|v_long| gamma_R - v_lat``
+    (small angles: ``V psi - dy_c/dt + V gamma_R``)."""
+    lateral, forward = wheel_frame_velocities(u, p)
+    return (absolute(forward) * x.contact_angle - lateral,)
+
+
 @TIRES.register("curvature_rigid")
 @dataclass(frozen=True, kw_only=True)
-class CurvatureRigid(Tire):
+class CurvatureRigid(Block, Tire):
     """Curvature theory without the tire's elasticity (seed 003, theory 5; Figs 3.3, 3.8).
 
     With the lateral spring law dropped, R does not deflect (``eta_R = 0``)
@@ -242,12 +394,23 @@ class CurvatureRigid(Tire):
 
     It is the limit of :class:`Curvature` as ``c_lambda1 -> inf`` (tested:
     the gap falls like ``1/c_lambda1``), with the same steady cornering
-    stiffness ``kappa_Mzeta c_Mzeta / kappa_lambda1``.
+    stiffness ``kappa_Mzeta c_Mzeta / kappa_lambda1``.  The block's equations are
+    these, in the wheel frame (the module docstring); its ``derivatives`` read the
+    side force, its own constraint multiplier, as ``u.contact_fy``.
     """
 
     state_names = ("contact_angle",)
     state_units = ("rad",)
     rolling_constraint = True
+    state_declarations = (CONTACT_ANGLE,)
+    input_declarations = TURNING_INPUTS
+    output_declarations = LATERAL_LOADS
+    multiplier_outputs = ("contact.fy",)
+    feedthrough = False
+    equations = Equations(derivatives=curvature_rigid_derivatives,
+                          outputs=curvature_rigid_outputs,
+                          constraints=curvature_rigid_constraints)
+    source = "Sperling, seed 003 theory 5 without elasticity: eq 3.8, Figures 3.3 and 3.8"
 
     aligning_stiffness: Value = parameter(
         "N*m/rad", "moment per contact-line angle, positive restores", bound=Bound.POSITIVE,
@@ -260,6 +423,7 @@ class CurvatureRigid(Tire):
         "1/(N*m**2)", "path curvature per aligning moment", bound=Bound.POSITIVE,
         symbol="kappa_Mzeta",
     )
+    kinematics: str = setting(KINEMATICS, KINEMATICS_SETTING_HELP)
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`curvature_rigid_ports`."""
@@ -287,9 +451,21 @@ def kalker_ports(speed: Value, cornering_stiffness: Value, aligning_stiffness: V
                      e=empty(shape, 2, 0, kind))
 
 
+@kernel
+def kalker_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z)`` from the creepages at N: ``alpha_N = -(v_lat + kappa_N psi')/|v_long|``
+    and the spin ``psi'/|v_long|``."""
+    lateral, forward = wheel_frame_velocities(u, p)
+    rolling = absolute(forward)
+    rate = u.contact_yaw_rate
+    slip = -(lateral + p.pneumatic_caster * rate) / rolling
+    return (p.cornering_stiffness * slip,
+            -p.aligning_stiffness * slip - p.spin_moment * rate / rolling)
+
+
 @TIRES.register("kalker")
 @dataclass(frozen=True, kw_only=True)
-class Kalker(Tire):
+class Kalker(Block, Tire):
     """Kalker's theory (seed 003, theory 2), as seed 003 section 3.4d derives it.
 
     Reconstruction: Sperling obtains Kalker's theory from B. de Carbon's
@@ -306,10 +482,17 @@ class Kalker(Tire):
         F_y = C_Falpha alpha_N,
         M_z = -C_Malpha alpha_N - kappa_w psi'/V.
 
-    With ``kappa_N = kappa_w = 0`` it is the slip theory (tested).
+    With ``kappa_N = kappa_w = 0`` it is the slip theory (tested).  Kalker's creepages
+    are velocity ratios, so the block's equations are these with the wheel-frame
+    velocities (the module docstring): N's velocity across the wheel plane is
+    ``v_lat + kappa_N psi'``, and ``V`` is ``|v_long|``.
     """
 
     state_names = ()
+    input_declarations = TURNING_INPUTS
+    output_declarations = LATERAL_LOADS
+    equations = Equations(outputs=kalker_outputs)
+    source = "Sperling, seed 003 theory 2 (sec. 3.4d); Kalker (1967), linear creep theory"
 
     cornering_stiffness: Value = parameter("N/rad", "side force per slip angle",
                                            bound=Bound.POSITIVE, symbol="kappa_seta")
@@ -320,6 +503,7 @@ class Kalker(Tire):
                                         bound=Bound.SIGNED, default=0.0)
     spin_moment: Value = parameter("N*m**2/rad", "moment per spin creepage psi'/V of the "
                                    "finite width", symbol="kappa_w", default=0.0)
+    kinematics: str = setting(KINEMATICS, KINEMATICS_SETTING_HELP)
 
     def ports(self, speed: Value) -> TirePorts:
         """Port model; see :func:`kalker_ports`."""
