@@ -18,28 +18,44 @@ Magic Formula, as on the relaxation tire.  Seed 001's slip angle vanishes
 quadratically below ``V_eps``, "to prevent stiffness of the equations at
 small lateral velocity": its linearisation about straight running has no
 cornering stiffness at all, and lgdyn's linear model of it says so.
+
+The block form (:class:`Slip`'s ``equations``) is this nonlinear model, the
+one source of its linearisation and its time-domain kernel: ``v_lat`` and
+``v_long`` are the wheel-frame velocities of the contact centre with
+large-angle kinematics (``dy_c/dt - V psi`` and ``V`` with small angles), and
+the linear slip angle is ``-v_lat / V``.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numba
 import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.block import Block, Equations
 from lgdyn.components.catalogue import TIRES
-from lgdyn.components.nonlinear.tire_forces import seed001_slip_angle_compiled
-from lgdyn.components.parameters import option, parameter
-from lgdyn.components.tires._force_law import SideForceLaw, side_force
+from lgdyn.components.contact import SPEED, contact_inputs
+from lgdyn.components.nonlinear.tire_forces import seed001_slip_angle, seed001_slip_angle_compiled
+from lgdyn.components.parameters import option, parameter, setting
+from lgdyn.components.structures.torsion import KINEMATICS
+from lgdyn.components.tires._force_law import SideForceLaw, side_force, side_force_law
 from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty
+from lgdyn.components.tires.moreland import LATERAL_LOADS, wheel_frame_velocities
 from lgdyn.core.batch import batch_shape, dtype_of, vector
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import absolute, arctan2, select
 from lgdyn.core.types import FloatArray, Value
 
 #: Seed 001 eq 5: V_eps = g / 400 [m/s], "about an inch per second".
 V_EPS = 9.80665 / 400.0
+#: The choices of the ``slip_kinematics`` option, and their codes in the block's equations.
+SLIP_KINEMATICS = ("linear", "atan", "seed001")
+SLIP_ATAN, SLIP_SEED001 = (float(SLIP_KINEMATICS.index(c)) for c in ("atan", "seed001"))
 
 
 def slip_ports(speed: Value, cornering_stiffness: Value, aligning_stiffness: Value) -> TirePorts:
@@ -89,13 +105,38 @@ def slip_switches(x: FloatArray, offset: int, p: FloatArray, g: FloatArray,
     g[start + 1] = 1.0
 
 
+@kernel
+def slip_angle(u: Any, p: Any) -> Any:
+    """The slip angle [rad]: ``-v_lat/V``, ``atan2(-v_lat, |v_long|)`` or seed 001's eq 5
+    of ``(-v_lat, |v_long|)``, by ``slip_kinematics``."""
+    lateral, forward = wheel_frame_velocities(u, p)
+    rolling = absolute(forward)
+    return select(p.slip_kinematics == SLIP_SEED001, seed001_slip_angle(-lateral, rolling, V_EPS),
+                  select(p.slip_kinematics == SLIP_ATAN, arctan2(-lateral, rolling),
+                         -lateral / u.speed))
+
+
+@kernel
+def slip_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z)``: the side-force law at the slip angle, and ``-C_Malpha alpha``."""
+    alpha = slip_angle(u, p)
+    force = side_force_law(alpha, p.cornering_stiffness, 0.0, p.side_force_law,
+                           p.normal_force, p.friction_coefficient, p.shape_factor,
+                           p.curvature_factor)
+    return force, -p.aligning_stiffness * alpha
+
+
 @TIRES.register("slip")
 @dataclass(frozen=True, kw_only=True)
-class Slip(TireInertia, SideForceLaw, Tire):
+class Slip(TireInertia, SideForceLaw, Block, Tire):
     """Slip theory (seed 003, theory 1): side force proportional to the slip angle, no lag."""
 
     state_names = ()
     state_units = ()
+    input_declarations = (*contact_inputs("contact", ("vx", "vy", "yaw")), SPEED)
+    output_declarations = LATERAL_LOADS
+    equations = Equations(outputs=slip_outputs)
+    source = "Sperling, seed 003 theory 1; seed 001 eqs 4-7 (slip angle eq 5)"
     nonlinear_settings = ("slip_kinematics", "side_force_law")
 
     cornering_stiffness: Value = parameter("N/rad", "side force per slip angle",
@@ -104,9 +145,11 @@ class Slip(TireInertia, SideForceLaw, Tire):
         "N*m/rad", "aligning moment per slip angle, positive restores (0 in Sperling)",
         symbol="C_Malpha", default=0.0,
     )
-    slip_kinematics: str = option(("linear", "atan", "seed001"),
+    slip_kinematics: str = option(SLIP_KINEMATICS,
                                   "slip angle: -v_lat/V, atan of the velocities, or seed 001 "
                                   "eq 5 with V_eps = g/400 (time domain)")
+    kinematics: str = setting(KINEMATICS, "kinematics: linearised, or large angles (the run's)")
+
     def __post_init__(self) -> None:
         super().__post_init__()
         self.check_law()
