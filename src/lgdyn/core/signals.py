@@ -42,6 +42,9 @@ class Signal:
     size
         For a state: its number of components (a vector state, such as a
         delay line's memory); signals are scalars.
+    vector
+        For a state: a vector (components first) even with one component,
+        such as a delay line of order 1; a state with ``size > 1`` is one.
     """
 
     name: str
@@ -50,6 +53,7 @@ class Signal:
     flow: bool = False
     default: float | None = None
     size: int = 1
+    vector: bool = False
 
     def __post_init__(self) -> None:
         parts = self.name.split(".")
@@ -59,6 +63,11 @@ class Signal:
             raise ValueError(f"signal {self.name!r}: size must be at least 1")
         if self.flow and self.default is not None:
             raise ValueError(f"flow signal {self.name!r} sums its drivers; it takes no default")
+
+    @property
+    def is_vector(self) -> bool:
+        """Whether a state arrives as a vector (``(size, *batch)``), not a scalar."""
+        return self.vector or self.size > 1
 
     @property
     def field(self) -> str:

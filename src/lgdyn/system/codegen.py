@@ -133,7 +133,7 @@ class _Writer:
             fields, entries = [], []
             for s in states:
                 fields.append(s.field)
-                entries.append(f"x[{start}]" if s.size == 1 else f"x[{start}:{start + s.size}]")
+                entries.append(f"x[{start}:{start + s.size}]" if s.is_vector else f"x[{start}]")
                 start += s.size
             rec = self.source.record(tuple(fields))
             add(f"{_name('x', name)} = {rec}({', '.join(entries)})" if fields
@@ -215,7 +215,7 @@ class _Writer:
             add(f"{targets} = {function}(t, {_name('x', name)}, {self._inputs(name, block)}, "
                 f"{_name('p', name)})")
             for s, result in zip(states, results, strict=True):
-                if s.size == 1:
+                if not s.is_vector:
                     add(f"dx[{start}] = {result}")
                 else:
                     add(f"dx[{start}:{start + s.size}] = {result}")

@@ -78,7 +78,7 @@ class Evaluator:
         fields, values = [], []
         for s in block.state_signals():
             fields.append(s.field)
-            values.append(x[start] if s.size == 1 else x[start:start + s.size])
+            values.append(x[start:start + s.size] if s.is_vector else x[start])
             start += s.size
         return record(tuple(fields), values)
 
@@ -273,7 +273,7 @@ def _expanded_names(diagram: Diagram) -> tuple[str, ...]:
     names: list[str] = []
     for name, block in diagram.blocks.items():
         for s in block.state_signals():
-            if s.size == 1:
+            if not s.is_vector:
                 names.append(f"{name}.{s.name}")
             else:
                 names.extend(f"{name}.{s.name}_{i + 1}" for i in range(s.size))
@@ -288,7 +288,7 @@ def _rows(values: tuple[Any, ...], block: Block) -> list[Any]:
                          f"for {len(signals)} states")
     rows = []
     for value, s in zip(values, signals, strict=True):
-        if s.size == 1:
+        if not s.is_vector:
             rows.append(value)
         else:
             rows.extend(value[i] for i in range(s.size))
