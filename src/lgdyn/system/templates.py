@@ -79,9 +79,10 @@ def gear_diagram(gear: Structure, tire: Block, speed: Any, kinematics: str = "sm
     tire = with_kinematics(tire, kinematics)
     if dual is None:
         blocks["tire"] = tire
-        connections += [(hub, "tire.contact"), ("tire.contact.fy", "gear.contact.fy"),
-                        ("tire.contact.mz", "gear.contact.mz")]
-        if extra.profile is not None:
+        connections.append((hub, "tire.contact"))
+        if extra.profile is not None:  # the loads go round the profile block
+            connections += [("tire.contact.fy", "gear.contact.fy"),
+                            ("tire.contact.mz", "gear.contact.mz")]
             carriers.append(("tire.contact", "gear.contact"))
     else:
         if type(tire).multiplier_outputs:
