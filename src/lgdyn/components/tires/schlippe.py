@@ -21,23 +21,46 @@ refines them by Newton on the exact quasi-polynomial
 truncated Taylor series is :func:`delay_series`, studied in
 :mod:`lgdyn.analysis.delay`.  In steady cornering
 ``F_y = K_1 (L/a_1 + h) psi``: the cornering stiffness ``1/C`` of eq 20.
+
+As a block (:mod:`lgdyn.components.block`) the tire is these equations, which
+are linear by nature: the model is a transfer function, and its block
+equations are the state-space realisation above, with the forward speed
+``V`` the ``speed`` input rather than a fixed parameter.  The filter's
+matrices are constant tables in the dimensionless time ``t V/h``; the
+equations scale them by ``V/h``.  The force and moment need the rates
+``y_f'`` and ``y_f''`` of the footprint centre: the outputs form them from
+the state equations themselves (applied to the states' rates and the
+inputs' rates, at constant speed), so they need no acceleration.  The
+contact kinematics read are ``y_c = contact.y`` (the hub's lateral
+position), its rate, the yaw and the yaw rate.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.block import Block, Equations, Table
 from lgdyn.components.catalogue import TIRES
+from lgdyn.components.contact import SPEED, contact_inputs, contact_loads
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty
 from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import dot, matvec, outer
+from lgdyn.core.signals import Signal
 from lgdyn.core.types import ComplexArray, FloatArray, Value
+
+#: The contact kinematics the delay tires read (the hub's lateral position ``y_c``, its
+#: rate, the yaw and the yaw rate), and the loads they drive.
+DELAY_INPUTS = contact_inputs("contact", ("y", "vy", "yaw", "yaw_rate"))
+LATERAL_LOADS = contact_loads("contact", ("fy", "mz"))
 
 
 def pade_coefficients(order: int) -> tuple[FloatArray, FloatArray, float]:
@@ -140,10 +163,81 @@ def schlippe_ports(
                      d=outputs[..., m:], g=empty(shape, 0, 4), e=empty(shape, 2, 0))
 
 
+def delay_tables(realisation: tuple[FloatArray, FloatArray, FloatArray, float]
+                 ) -> dict[str, Any]:
+    """The constant ``(A, B, C, D)`` of a delay's realisation as a block's parameters."""
+    a, b, c, d = realisation
+    return {"delay_matrix": Table(a), "delay_input": Table(b), "delay_output": Table(c),
+            "delay_feedthrough": float(d)}
+
+
+@kernel
+def delay_line_rate(state: Any, drive: Any, rate: Any, matrix: Any, gain: Any) -> Any:
+    """``rate (A x + b u)``: a realisation in a dimensionless time, run at ``rate`` [1/s]."""
+    return rate * (matvec(matrix, state) + outer(gain, drive))
+
+
+@kernel
+def delay_line_output(state: Any, drive: Any, output: Any, feedthrough: Any) -> Any:
+    """``c . x + d u``: the delayed signal of a realisation."""
+    return dot(output, state) + feedthrough * drive
+
+
+@kernel
+def schlippe_rates(lead: Any, delay: Any, lateral: Any, yaw: Any, speed: Any,
+                   p: Any) -> tuple[Any, Any]:
+    """``(y_1', x_p')`` of eq 11 and the delay's filter, linear in ``(y_1, x_p, y_c, psi)``.
+
+    ``y_1' = V C_lambda (y_c - y_1) + V (1 + C_lambda h) psi``; the filter runs in
+    the time ``t V/h`` driven by ``y_1``.
+    """
+    c_lambda = p.decay_constant / p.relaxation_length
+    lead_rate = (speed * c_lambda * (lateral - lead)
+                 + speed * (1.0 + c_lambda * p.half_contact_length) * yaw)
+    delay_rate = delay_line_rate(delay, lead, speed / p.half_contact_length, p.delay_matrix,
+                                 p.delay_input)
+    return lead_rate, delay_rate
+
+
+@kernel
+def schlippe_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """The leading point's ground position (eq 11) and the footprint delay's filter."""
+    return schlippe_rates(x.leading_point, x.delay, u.contact_y, u.contact_yaw, u.speed, p)
+
+
+@kernel
+def schlippe_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``F_y = K_1 Delta + C_L Delta'``, ``M_z = -(mu_1 psi_t + mu_D psi_t')`` (eqs 25-27).
+
+    ``y_f`` is the filter's output; ``y_f'`` and ``y_f''`` are the same output of the
+    states' rates and second rates, which the (linear) state equations give from the
+    states and the inputs' rates.
+    """
+    lead_rate, delay_rate = schlippe_rates(x.leading_point, x.delay, u.contact_y,
+                                           u.contact_yaw, u.speed, p)
+    lead_second, delay_second = schlippe_rates(lead_rate, delay_rate, u.contact_vy,
+                                               u.contact_yaw_rate, u.speed, p)
+    c, d = p.delay_output, p.delay_feedthrough
+    centre = delay_line_output(x.delay, x.leading_point, c, d)
+    centre_rate = delay_line_output(delay_rate, lead_rate, c, d)
+    centre_second = delay_line_output(delay_second, lead_second, c, d)
+    force = (p.lateral_stiffness * (centre - u.contact_y)
+             + p.lateral_damping * (centre_rate - u.contact_vy))
+    twist = u.contact_yaw - centre_rate / u.speed
+    twist_rate = u.contact_yaw_rate - centre_second / u.speed
+    return force, -(p.torsional_stiffness * twist + p.torsional_damping * twist_rate)
+
+
 @TIRES.register("schlippe")
 @dataclass(frozen=True, kw_only=True)
-class Schlippe(TireInertia, Tire):
+class Schlippe(TireInertia, Block, Tire):
     """Von Schlippe-Dietrich tire of seed 000 (eq 15), the footprint delay as a Pade approximant."""
+
+    input_declarations = (*DELAY_INPUTS, SPEED)
+    output_declarations = LATERAL_LOADS
+    equations = Equations(derivatives=schlippe_derivatives, outputs=schlippe_outputs)
+    source = ("seed 000 eqs 2-15 and 25-27 (von Schlippe-Dietrich); the delay by the [n/n] "
+              "Pade approximant (Baker & Graves-Morris 1996)")
 
     lateral_stiffness: Value = parameter("N/m", "lateral spring rate of the tire", symbol="K_1")
     lateral_damping: Value = parameter("N*s/m", "lateral equivalent viscous damping",
@@ -172,6 +266,18 @@ class Schlippe(TireInertia, Tire):
             raise ParameterError("pade_order", f"must be a whole number from 1 to 16 (got {order})")
         if np.any(np.asarray(self.decay_constant) > 1.0):
             raise ParameterError("decay_constant", "a_1 lies in (0, 1] (seed 000, eq 2)")
+
+    def state_signals(self) -> tuple[Signal, ...]:
+        """The leading point's ground position ``y_1`` and the Pade filter's states."""
+        return (Signal("leading_point", "m", "ground position y_1 of the footprint's leading "
+                                             "point, positive left"),
+                Signal("delay", "m", "states of the footprint delay's Pade filter",
+                       size=int(self.pade_order), vector=True))
+
+    def parameter_values(self) -> dict[str, Any]:
+        """The declared parameters and the Pade filter's constant matrices."""
+        return {**super().parameter_values(),
+                **delay_tables(pade_delay(int(self.pade_order)))}
 
     @property
     def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
