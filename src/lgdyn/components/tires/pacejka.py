@@ -12,6 +12,16 @@ reactions of eqs 3.5-3.6 on that line are
 so the theory is the first-order stretched string with relaxation length
 ``L``, the leading point ``h`` ahead of the centre, and the string's cornering
 and aligning stiffnesses (:func:`lgdyn.components.tires.conversion.string_stiffnesses`).
+
+As blocks (:mod:`lgdyn.components.block`) both approximations are their
+linear equations, the models being linear by nature (approximation I is a
+transfer function with the delay ``exp(-s h/V)``, realised to an order),
+with the forward speed ``V`` the ``speed`` input rather than a fixed
+parameter.  The delay's matrices are constant tables in the dimensionless
+time ``t V/h``; the equations scale them by ``V/h``.  The nonlinear
+counterpart of approximation II is the relaxation tire
+(:class:`~lgdyn.components.tires.relaxation.Relaxation`) with the string's
+stiffnesses.
 """
 
 from __future__ import annotations
@@ -19,29 +29,71 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.block import Block, Equations
 from lgdyn.components.catalogue import TIRES
+from lgdyn.components.contact import SPEED, contact_inputs
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty, leading_point_rows
 from lgdyn.components.tires.conversion import string_stiffnesses
 from lgdyn.components.tires.relaxation import relaxation_ports
-from lgdyn.components.tires.schlippe import pade_delay, scaled_companion
+from lgdyn.components.tires.schlippe import (
+    DELAY_INPUTS,
+    LATERAL_LOADS,
+    delay_line_output,
+    delay_line_rate,
+    delay_tables,
+    pade_delay,
+    scaled_companion,
+)
 from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.errors import ParameterError, SpuriousRootWarning
+from lgdyn.core.kernel import kernel
+from lgdyn.core.signals import Signal
 from lgdyn.core.types import ComplexArray, FloatArray, Value
+
+
+@kernel
+def leading_point_rate(lead: Any, u: Any, p: Any) -> Any:
+    """``v_1' = -(V/L) v_1 + V psi - dy_c/dt - h dpsi/dt``: the string's leading point
+    (seed 003 eq 3.11), linear in its inputs."""
+    return (-(u.speed / p.relaxation_length) * lead + u.speed * u.contact_yaw - u.contact_vy
+            - p.half_contact_length * u.contact_yaw_rate)
+
+
+@kernel
+def string_tangent_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """Approximation II: the leading point's deflection ``v_1 = w``."""
+    return (leading_point_rate(x.deflection, u, p),)
+
+
+@kernel
+def string_tangent_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``F_y = C_Falpha w/L``, ``M_z = -C_Malpha w/L`` (the string's stiffnesses)."""
+    slip = x.deflection / p.relaxation_length
+    return p.cornering_stiffness * slip, -p.string_aligning_stiffness * slip
 
 
 @TIRES.register("pacejka_ii")
 @dataclass(frozen=True, kw_only=True)
-class PacejkaII(TireInertia, Tire):
+class PacejkaII(TireInertia, Block, Tire):
     """String model with a straight tangent contact line (seed 003, theory 10)."""
 
     state_names = ("deflection",)
     state_units = ("m",)
+    state_declarations = (Signal("deflection", "m", "lateral deflection v_1 of the leading "
+                                                     "contact point, positive left"),)
+    input_declarations = (*contact_inputs("contact", ("vy", "yaw", "yaw_rate")), SPEED)
+    output_declarations = LATERAL_LOADS
+    feedthrough = False
+    equations = Equations(derivatives=string_tangent_derivatives,
+                          outputs=string_tangent_outputs)
+    source = "seed 003 theory 10, eqs 3.5-3.6 and 3.9 (Figures 3.4-3.6)"
 
     foundation_stiffness: Value = parameter(
         "N/m**2", "lateral stiffness of the string's elastic foundation", symbol="c_B"
@@ -49,6 +101,14 @@ class PacejkaII(TireInertia, Tire):
     relaxation_length: Value = parameter("m", "relaxation length L = sqrt(S/c_B)",
                                          bound=Bound.POSITIVE, symbol="L")
     half_contact_length: Value = parameter("m", "half contact length", symbol="h")
+
+    def parameter_values(self) -> dict[str, Any]:
+        """The declared parameters and the string's cornering and aligning stiffnesses."""
+        stiff = string_stiffnesses(self.foundation_stiffness, self.relaxation_length,
+                                   self.half_contact_length)
+        return {**super().parameter_values(),
+                "cornering_stiffness": stiff["cornering_stiffness"],
+                "string_aligning_stiffness": stiff["aligning_stiffness"]}
 
     def ports(self, speed: Value) -> TirePorts:
         """The relaxation tire's port model with the string's stiffnesses."""
@@ -106,9 +166,30 @@ def pacejka_i_ports(speed: Value, foundation_stiffness: Value, relaxation_length
                      d=outputs[..., m:], g=empty(shape, 0, 4, kind), e=empty(shape, 2, 0, kind))
 
 
+@kernel
+def straight_line_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """Approximation I: the leading point ``v_1``, and the delay of its trace
+    ``Y_1 = y_c + h psi + v_1`` by ``h/V``, run in the time ``t V/h``."""
+    trace = u.contact_y + p.half_contact_length * u.contact_yaw + x.leading_deflection
+    delay = delay_line_rate(x.delay, trace, u.speed / p.half_contact_length, p.delay_matrix,
+                            p.delay_input)
+    return leading_point_rate(x.leading_deflection, u, p), delay
+
+
+@kernel
+def straight_line_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``F_y = 2 c_B (L + h) eta_R``, ``M_z = 2 c_B (L^2 + h L + h^2/3) (v_1 - eta_R)``,
+    ``eta_R`` the delayed trace less ``y_c``."""
+    trace = u.contact_y + p.half_contact_length * u.contact_yaw + x.leading_deflection
+    centre = delay_line_output(x.delay, trace, p.delay_output, p.delay_feedthrough) \
+        - u.contact_y
+    return (p.string_lateral_stiffness * centre,
+            p.string_aligning_stiffness / p.half_contact_length * (x.leading_deflection - centre))
+
+
 @TIRES.register("pacejka_i")
 @dataclass(frozen=True, kw_only=True)
-class PacejkaI(TireInertia, Tire):
+class PacejkaI(TireInertia, Block, Tire):
     """Von Schlippe-Dietrich/Smiley/Pacejka approximation I (seed 003, theory 9).
 
     Seed 003, Figures 3.4-3.5: the contact line is straight through the
@@ -133,6 +214,12 @@ class PacejkaI(TireInertia, Tire):
     ``"exact"``, the Pade form refined to the exact roots by Newton
     (:meth:`exact_transfer`).
     """
+
+    input_declarations = (*DELAY_INPUTS, SPEED)
+    output_declarations = LATERAL_LOADS
+    equations = Equations(derivatives=straight_line_derivatives, outputs=straight_line_outputs)
+    source = ("seed 003 theory 9, eqs 3.5-3.6 and 3.9 (Figures 3.4-3.5); the delay by the "
+              "truncated advance series or the [n/n] Pade approximant")
 
     foundation_stiffness: Value = parameter(
         "N/m**2", "lateral stiffness of the string's elastic foundation", symbol="c_B"
@@ -161,6 +248,27 @@ class PacejkaI(TireInertia, Tire):
                     f" so it adds unstable roots the exact model lacks at every speed; use "
                     f"delay = 'pade' or 'exact', or an order below 5", SpuriousRootWarning,
                     stacklevel=2)
+
+    def state_signals(self) -> tuple[Signal, ...]:
+        """The leading point's deflection ``v_1`` and the delay's states."""
+        return (Signal("leading_deflection", "m", "lateral deflection v_1 of the leading "
+                                                  "contact point, positive left"),
+                Signal("delay", "m", "states of the realised delay h/V of the leading "
+                                     "point's trace", size=int(self.delay_order), vector=True))
+
+    def realisation(self) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+        """``(A, B, C, D)`` of the delay in ``t V/h``: the advance series or Pade form."""
+        n = int(self.delay_order)
+        return advance_series_delay(n) if self.delay == "series" else pade_delay(n)
+
+    def parameter_values(self) -> dict[str, Any]:
+        """The declared parameters, the string's stiffnesses and the delay's matrices."""
+        stiff = string_stiffnesses(self.foundation_stiffness, self.relaxation_length,
+                                   self.half_contact_length)
+        return {**super().parameter_values(),
+                "string_lateral_stiffness": stiff["lateral_stiffness"],
+                "string_aligning_stiffness": stiff["aligning_stiffness"],
+                **delay_tables(self.realisation())}
 
     @property
     def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
