@@ -121,9 +121,21 @@ def matvec(matrix: Any, vector: Any) -> Any:
     """``matrix @ vector`` for a constant ``(m, n)`` matrix and a state vector.
 
     In NumPy the vector carries its components first, ``(n, *batch)``, and
-    the result is ``(m, *batch)``.
+    the result is ``(m, *batch)``.  A real matrix on a complex vector (the
+    complex step) is two real products, half the work of one complex product,
+    and the real one is skipped where the real part is zero (a linearisation
+    at rest): the same values, to rounding.
     """
-    return np.tensordot(np.asarray(matrix), vector, axes=(1, 0))
+    m = np.asarray(matrix)
+    if np.iscomplexobj(m) or not np.iscomplexobj(vector):
+        return np.tensordot(m, vector, axes=(1, 0))
+    v = np.asarray(vector)
+    imaginary = np.tensordot(m, v.imag, axes=(1, 0))
+    out = np.zeros(imaginary.shape, dtype=np.result_type(m, v))
+    out.imag = imaginary
+    if np.any(v.real):
+        out.real = np.tensordot(m, v.real, axes=(1, 0))
+    return out
 
 
 def lookup(table: Any, index: Any) -> Any:
