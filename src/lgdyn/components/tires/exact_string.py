@@ -47,23 +47,47 @@ Tire damping (seed 003's future-research list): a viscous foundation
 ``d_B`` acting with ``c_B`` on the deflection rate, along the contact line
 and on the transition curves (whose shape is kept that of the undamped free
 string), multiplies the soil reactions by ``1 + s d_B/c_B``.
+
+As a block (:mod:`lgdyn.components.block`) the string is its realisation's
+equations, which are linear: the model is a transfer function, and the block
+carries its state-space realisation with the forward speed ``V`` the
+``speed`` input rather than a fixed parameter.  The memory's matrices are
+constant tables in the dimensionless delay ``theta = t V/(2h)``; the
+equations scale them by ``V/(2h)``, and a derivative of the memory is one
+matrix-vector product.  The rates of the soil reactions (for ``d_B``) are
+the same reactions of the states' rates and the inputs' rates, from the
+state equations at constant speed; their memory part uses the constant
+products ``R A`` and ``R b`` of the output rows with the filter.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from lgdyn.components.base import Tire, TirePorts
+from lgdyn.components.block import Block, Equations, Table
 from lgdyn.components.catalogue import TIRES
+from lgdyn.components.contact import SPEED
 from lgdyn.components.parameters import Bound, option, parameter
 from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires._ports import empty, leading_point_rows
-from lgdyn.components.tires.schlippe import pade_coefficients, scaled_companion
+from lgdyn.components.tires.pacejka import leading_point_rate
+from lgdyn.components.tires.schlippe import (
+    DELAY_INPUTS,
+    LATERAL_LOADS,
+    delay_line_rate,
+    pade_coefficients,
+    scaled_companion,
+)
 from lgdyn.core.batch import batch_shape, dtype_of
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import matvec, outer
+from lgdyn.core.signals import Signal
 from lgdyn.core.types import ComplexArray, FloatArray, Value
 
 #: Below this ``|z|`` the phi functions are summed as their Taylor series.
@@ -223,10 +247,75 @@ def string_ports(speed: Value, foundation_stiffness: Value, relaxation_length: V
                      d=outputs[..., m:], g=empty(shape, 0, 4, kind), e=empty(shape, 2, 0, kind))
 
 
+def memory_tables(memory: tuple[FloatArray, FloatArray, FloatArray]) -> dict[str, Table]:
+    """The constant matrices of a realised memory (:func:`pade_memory`, :func:`grid_memory`)
+    as a block's parameters: the filter ``(A, b)``, the output rows ``R`` and feedthrough
+    ``f`` of the delayed trace and the two integrals, and ``R A``, ``R b`` for their rates."""
+    a, b, rows = memory
+    n = a.shape[0]
+    rows_on_states, feedthrough = rows[:, :n], rows[:, n]
+    return {"memory_matrix": Table(a), "memory_input": Table(b),
+            "memory_rows": Table(rows_on_states), "memory_feedthrough": Table(feedthrough),
+            "memory_rows_rate": Table(rows_on_states @ a),
+            "memory_feedthrough_rate": Table(rows_on_states @ b)}
+
+
+@kernel
+def string_loads(lead: Any, filtered: Any, lateral: Any, yaw: Any, p: Any) -> tuple[Any, Any]:
+    """Soil reactions ``(F_y, M_z)`` of seed 003 eqs 3.5-3.6 (module docstring), linear.
+
+    ``filtered`` holds the delayed trace ``Y_1(t - 2h/V)`` and the integrals over the
+    contact line's trace, ``phi_1 Y_1`` and ``phi_2 Y_1``; ``lateral`` and ``yaw`` are
+    ``y_c`` and ``psi``.
+    """
+    h, length = p.half_contact_length, p.relaxation_length
+    trail = filtered[0] - lateral + h * yaw
+    line_force = 2.0 * h * filtered[1] - 2.0 * h * lateral
+    line_moment = (2.0 * h**2 * filtered[1] - 4.0 * h**2 * filtered[2]
+                   - 2.0 * h**3 / 3.0 * yaw)
+    force = p.foundation_stiffness * (line_force + length * (lead + trail))
+    moment = p.foundation_stiffness * (line_moment + length * (h + length) * (lead - trail))
+    return force, moment
+
+
+@kernel
+def string_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """The leading point ``v_1`` (eq 3.11) and the memory of its trace ``Y_1``, carried
+    over the contact line in the time ``t V/(2h)``."""
+    trace = u.contact_y + p.half_contact_length * u.contact_yaw + x.leading_deflection
+    memory = delay_line_rate(x.memory, trace, u.speed / (2.0 * p.half_contact_length),
+                             p.memory_matrix, p.memory_input)
+    return leading_point_rate(x.leading_deflection, u, p), memory
+
+
+@kernel
+def string_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """The soil reactions, times ``1 + d_B/c_B d/dt`` (their rates from the state equations)."""
+    h = p.half_contact_length
+    trace = u.contact_y + h * u.contact_yaw + x.leading_deflection
+    filtered = matvec(p.memory_rows, x.memory) + outer(p.memory_feedthrough, trace)
+    force, moment = string_loads(x.leading_deflection, filtered, u.contact_y, u.contact_yaw, p)
+    lead_rate = leading_point_rate(x.leading_deflection, u, p)
+    trace_rate = u.contact_vy + h * u.contact_yaw_rate + lead_rate
+    filtered_rate = (u.speed / (2.0 * h) * (matvec(p.memory_rows_rate, x.memory)
+                                            + outer(p.memory_feedthrough_rate, trace))
+                     + outer(p.memory_feedthrough, trace_rate))
+    force_rate, moment_rate = string_loads(lead_rate, filtered_rate, u.contact_vy,
+                                           u.contact_yaw_rate, p)
+    tau = p.foundation_damping / p.foundation_stiffness
+    return force + tau * force_rate, moment + tau * moment_rate
+
+
 @TIRES.register("string")
 @dataclass(frozen=True, kw_only=True)
-class ExactString(TireInertia, Tire):
+class ExactString(TireInertia, Block, Tire):
     """The exact string of seed 003, section 3.4e: no sliding on the contact line, eq 3.11."""
+
+    input_declarations = (*DELAY_INPUTS, SPEED)
+    output_declarations = LATERAL_LOADS
+    equations = Equations(derivatives=string_derivatives, outputs=string_outputs)
+    source = ("seed 003 sec. 3.4e, eqs 3.5-3.6 and 3.10-3.11; the memory by the [n/n] Pade "
+              "form or a first-order upwind grid")
 
     foundation_stiffness: Value = parameter(
         "N/m**2", "lateral stiffness of the string's elastic foundation", symbol="c_B"
@@ -258,6 +347,23 @@ class ExactString(TireInertia, Tire):
     def memory_size(self) -> int:
         """Number of memory states of the realisation."""
         return int(self.pade_order if self.memory == "pade" else self.grid_points)
+
+    def state_signals(self) -> tuple[Signal, ...]:
+        """The leading point's deflection ``v_1``, then the memory of the contact line."""
+        return (Signal("leading_deflection", "m", "lateral deflection v_1 of the leading "
+                                                  "contact point, positive left"),
+                Signal("memory", "m", "the realised memory of the leading point's trace over "
+                                      "the contact line", size=self.memory_size, vector=True))
+
+    def realisation(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The memory chosen by ``memory``: :func:`pade_memory` or :func:`grid_memory`."""
+        if self.memory == "pade":
+            return pade_memory(int(self.pade_order))
+        return grid_memory(int(self.grid_points))
+
+    def parameter_values(self) -> dict[str, Any]:
+        """The declared parameters and the memory's constant matrices."""
+        return {**super().parameter_values(), **memory_tables(self.realisation())}
 
     @property
     def state_names(self) -> tuple[str, ...]:  # type: ignore[override]
