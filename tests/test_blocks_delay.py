@@ -249,3 +249,22 @@ def test_compiled_history_equals_the_legacy_linear_simulation() -> None:
     for states in (block_states[0], legacy_states[0]):
         assert np.all(np.abs(states - exact) <= 5e-8 * scale)
     assert np.all(np.abs(block_states[0] - legacy_states[0]) <= 1e-11 * scale)
+
+
+@pytest.mark.parametrize(("tire_name", "order", "variant"),
+                         [("schlippe", 3, "pade"), ("pacejka_i", 4, "series"),
+                          ("pacejka_ii", 1, "none"), ("string", 20, "grid")])
+def test_dual_wheel_block_linearisation_equals_the_legacy_assembly(tire_name: str, order: int,
+                                                                   variant: str) -> None:
+    # Two of each tire on one axle with the corotation moment (seed 000, eq 28).
+    from lgdyn.components.elements.dual_wheels import DualWheels
+
+    rng = np.random.default_rng(zlib.crc32(f"dual {tire_name}".encode()))
+    gear, tire = torsion(rng), TIRES[tire_name](rng, order, variant)
+    dual = DualWheels(wheel_polar_inertia=0.6, wheel_separation=0.35, axle_stiffness=2.0e4,
+                      slip_stiffness=1.5e5, rolling_radius=0.3, loaded_radius=0.28)
+    speeds = random_speeds(rng)
+    block = GearModel(gear=gear, tire=tire, dual=dual).linearise(speeds)
+    legacy = assemble(gear, tire, speeds, dual)
+    assert block.state_names == legacy.state_names
+    assert row_errors(block.matrix, legacy.matrix) < MATRIX_TOLERANCE
