@@ -94,6 +94,9 @@ from lgdyn.core.types import ComplexArray, FloatArray, Value
 SERIES_RADIUS = 0.25
 #: Most grid points of the ``"grid"`` memory.
 MAX_GRID_POINTS = 5000
+#: The rows of a memory's outputs (:func:`pade_memory`): the trace delayed over the whole
+#: contact line, and the integrals of ``phi_1`` and ``phi_2`` over it.
+DELAYED, FIRST_INTEGRAL, SECOND_INTEGRAL = 0, 1, 2
 
 
 def phi_functions(z: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
@@ -269,10 +272,10 @@ def string_loads(lead: Any, filtered: Any, lateral: Any, yaw: Any, p: Any) -> tu
     ``y_c`` and ``psi``.
     """
     h, length = p.half_contact_length, p.relaxation_length
-    trail = filtered[0] - lateral + h * yaw
-    line_force = 2.0 * h * filtered[1] - 2.0 * h * lateral
-    line_moment = (2.0 * h**2 * filtered[1] - 4.0 * h**2 * filtered[2]
-                   - 2.0 * h**3 / 3.0 * yaw)
+    first, second = filtered[FIRST_INTEGRAL], filtered[SECOND_INTEGRAL]
+    trail = filtered[DELAYED] - lateral + h * yaw
+    line_force = 2.0 * h * first - 2.0 * h * lateral
+    line_moment = 2.0 * h**2 * first - 4.0 * h**2 * second - 2.0 * h**3 / 3.0 * yaw
     force = p.foundation_stiffness * (line_force + length * (lead + trail))
     moment = p.foundation_stiffness * (line_moment + length * (h + length) * (lead - trail))
     return force, moment

@@ -76,7 +76,7 @@ def string_tangent_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
 def string_tangent_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """``F_y = C_Falpha w/L``, ``M_z = -C_Malpha w/L`` (the string's stiffnesses)."""
     slip = x.deflection / p.relaxation_length
-    return p.cornering_stiffness * slip, -p.string_aligning_stiffness * slip
+    return p.string_cornering_stiffness * slip, -p.string_aligning_stiffness * slip
 
 
 @TIRES.register("pacejka_ii")
@@ -107,7 +107,7 @@ class PacejkaII(TireInertia, Block, Tire):
         stiff = string_stiffnesses(self.foundation_stiffness, self.relaxation_length,
                                    self.half_contact_length)
         return {**super().parameter_values(),
-                "cornering_stiffness": stiff["cornering_stiffness"],
+                "string_cornering_stiffness": stiff["cornering_stiffness"],
                 "string_aligning_stiffness": stiff["aligning_stiffness"]}
 
     def ports(self, speed: Value) -> TirePorts:
