@@ -1,0 +1,123 @@
+"""C signatures, codes and the do-nothing callbacks of the solver package.
+
+Every model function is a numba ``cfunc`` on raw pointers, so the
+integrator compiles once for all models and is cached on disk (a numba
+first-class function type is keyed by its signature only).  ``n`` is the
+number of states, ``n_p`` the length of the parameter vector.
+
+========================  ==============================================  ===========
+callback                  C signature                                     writes
+========================  ==============================================  ===========
+right-hand side           ``rhs(t, x*, p*, dx*, n, n_p)``                  ``n``
+Jacobian                  ``jac(t, x*, p*, J*, n, n_p)``                   ``n*n``, row by row
+event functions           ``events(t, x*, p*, g*, n, n_p)``                ``k``
+reset                     ``reset(t, x*, p*, index, x_new*, n, n_p)``      ``n``
+sampled-data update       ``update(t, x*, p*, x_new*, n, n_p)``            ``n``
+watched outputs           ``outputs(t, x*, p*, y*, n, n_p)``               ``m``
+========================  ==============================================  ===========
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numba
+from numba import types
+
+_F = types.float64
+_P = types.CPointer(types.float64)
+_I = types.intp
+
+#: ``rhs(t, x*, p*, dx*, n, n_p)``: writes ``dx = f(t, x; p)``.
+RHS_SIGNATURE = types.void(_F, _P, _P, _P, _I, _I)
+#: ``jac(t, x*, p*, J*, n, n_p)``: writes ``J[i, j] = d f_i / d x_j`` row by row.
+JACOBIAN_SIGNATURE = RHS_SIGNATURE
+#: ``events(t, x*, p*, g*, n, n_p)``: writes the ``k`` event values; an event
+#: occurs where one changes sign (its sign is that of ``g < 0``).
+EVENT_SIGNATURE = RHS_SIGNATURE
+#: ``reset(t, x*, p*, index, x_new*, n, n_p)``: the state after event ``index``.
+RESET_SIGNATURE = types.void(_F, _P, _P, _I, _P, _I, _I)
+#: ``update(t, x*, p*, x_new*, n, n_p)``: the state after a sampling instant.
+UPDATE_SIGNATURE = RHS_SIGNATURE
+#: ``outputs(t, x*, p*, y*, n, n_p)``: the ``m`` watched output signals.
+OUTPUT_SIGNATURE = RHS_SIGNATURE
+
+# Run status.
+OK, DIVERGED, FAILED, STOPPED = 0, 1, 2, 3
+STATUS_NAMES = ("ok", "diverged", "failed", "stopped")
+
+# Why a run ended.
+REASON_NONE = 0
+REASON_STEP_UNDERFLOW = 1
+REASON_STEP_BUDGET = 2
+REASON_NORM_LIMIT = 3
+REASON_NON_FINITE = 4
+REASON_TERMINAL_EVENT = 5
+REASON_EXTREMA = 6
+REASON_NAMES = ("", "step-size underflow", "step budget used up", "state norm beyond its limit",
+                "non-finite state", "terminal event", "extremum count reached")
+
+# What an event does when it occurs.
+LOCATE = 0     # record its time only; the step is not cut
+SWITCH = 1     # a discontinuity of the right-hand side: the step ends there
+RESET = 2      # the step ends there and ``reset`` gives the new state
+TERMINATE = 3  # the step ends there and the run stops (status ``stopped``)
+ACTION_NAMES = ("locate", "switch", "reset", "terminate")
+
+# Which sign changes count.
+EITHER, RISING, FALLING = 0, 1, -1
+
+# Methods and step-size controllers.
+DOPRI5, RADAU5 = 0, 1
+METHOD_NAMES = ("dopri5", "radau5")
+INTEGRAL, PI, PREDICTIVE = 0, 1, 2
+CONTROLLER_NAMES = ("integral", "pi", "predictive")
+
+
+@numba.cfunc(RHS_SIGNATURE, cache=True)
+def no_function(t, x_ptr, p_ptr, out_ptr, n, n_p):  # pragma: no cover - compiled
+    """Writes nothing: no Jacobian, no events, no update or no outputs."""
+
+
+@numba.cfunc(RESET_SIGNATURE, cache=True)
+def no_reset(t, x_ptr, p_ptr, index, out_ptr, n, n_p):  # pragma: no cover - compiled
+    """Leaves the state as it is."""
+    x = numba.carray(x_ptr, (n,))
+    out = numba.carray(out_ptr, (n,))
+    for i in range(n):
+        out[i] = x[i]
+
+
+def array_cfunc(function: Callable[..., None], rows: int | None = None) -> Any:
+    """A pointer cfunc of :data:`RHS_SIGNATURE` from a jitted ``function(t, x, p, out)``.
+
+    ``out`` has ``n`` entries, or ``rows`` (events, outputs), or with
+    ``rows=-1`` is the ``(n, n)`` Jacobian.
+    """
+    if rows is None:
+        def pointer(t, x_ptr, p_ptr, out_ptr, n, n_p):  # pragma: no cover - compiled
+            function(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),
+                     numba.carray(out_ptr, (n,)))
+    elif rows == -1:
+        def pointer(t, x_ptr, p_ptr, out_ptr, n, n_p):  # pragma: no cover - compiled
+            function(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),
+                     numba.carray(out_ptr, (n, n)))
+    else:
+        count = int(rows)
+
+        def pointer(t, x_ptr, p_ptr, out_ptr, n, n_p):  # pragma: no cover - compiled
+            function(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),
+                     numba.carray(out_ptr, (count,)))
+
+    return numba.cfunc(RHS_SIGNATURE)(pointer)
+
+
+def reset_cfunc(function: Callable[..., None]) -> Any:
+    """A reset cfunc from a jitted ``function(t, x, p, index, x_new)`` on arrays."""
+
+    def pointer(t, x_ptr, p_ptr, index, out_ptr, n, n_p):  # pragma: no cover - compiled
+        function(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)), index,
+                 numba.carray(out_ptr, (n,)))
+
+    return numba.cfunc(RESET_SIGNATURE)(pointer)

@@ -1,0 +1,267 @@
+"""``solve``: the Python entry point of the solver package, and its ``Solution``."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from lgdyn.core.solvers import driver
+from lgdyn.core.solvers.signatures import (
+    ACTION_NAMES,
+    CONTROLLER_NAMES,
+    EITHER,
+    FALLING,
+    INTEGRAL,
+    METHOD_NAMES,
+    PREDICTIVE,
+    RADAU5,
+    REASON_NAMES,
+    RISING,
+    STATUS_NAMES,
+    no_function,
+    no_reset,
+)
+from lgdyn.core.types import FloatArray
+
+
+@dataclass(frozen=True)
+class Events:
+    """Event functions ``g(t, x; p)`` (an ``EVENT_SIGNATURE`` cfunc writing ``count`` values).
+
+    ``directions`` per event: ``RISING`` (+1), ``FALLING`` (-1) or ``EITHER`` (0);
+    ``actions`` per event: ``LOCATE``, ``SWITCH``, ``RESET`` or ``TERMINATE``;
+    ``reset`` a ``RESET_SIGNATURE`` cfunc, needed where an action is ``RESET``.
+    """
+
+    function: Any
+    directions: Sequence[int]
+    actions: Sequence[int]
+    reset: Any = None
+
+    @property
+    def count(self) -> int:
+        """Number of event functions."""
+        return len(self.actions)
+
+
+@dataclass(frozen=True)
+class SampledData:
+    """A sampled-data block: ``update`` (``UPDATE_SIGNATURE``) acts at ``t = k * period``, k >= 0.
+
+    ``period`` [s] is one value or one per trajectory.  Discrete states live in
+    ``x`` with zero derivative between samples.
+    """
+
+    update: Any
+    period: FloatArray | float
+
+
+@dataclass(frozen=True)
+class Watch:
+    """Signals whose extrema are found on the dense solution.
+
+    ``states``: indices of watched states; ``outputs``: an ``OUTPUT_SIGNATURE``
+    cfunc writing ``output_count`` further signals; ``capacity``: extrema kept
+    per signal at first (more are kept by running again); ``stop_after``: end
+    a run (``stopped``) once the first watched signal has this many extrema
+    (0: never).
+    """
+
+    states: Sequence[int] = ()
+    outputs: Any = None
+    output_count: int = 0
+    capacity: int = 256
+    stop_after: int = 0
+
+    @property
+    def count(self) -> int:
+        """Number of watched signals."""
+        return len(self.states) + (self.output_count if self.outputs is not None else 0)
+
+
+@dataclass(frozen=True)
+class Solution:
+    """What :func:`solve` returns, per trajectory ``b`` of a batch of ``B``.
+
+    ``states`` ``(B, T, N)`` at the output times, NaN after a run ended;
+    ``status`` codes (``STATUS_NAMES``) and ``reason`` codes (``REASON_NAMES``);
+    ``stop_time`` [s], where the run ended; ``info`` the integer statistics
+    (:mod:`.driver`'s ``INFO_*`` entries); ``extrema_times`` and
+    ``extrema_values`` ``(B, M, X)`` with ``extrema_counts`` ``(B, M)`` valid
+    entries; ``event_times``, ``event_indices`` ``(B, E)`` with
+    ``event_counts`` ``(B,)``.
+    """
+
+    times: FloatArray = field(repr=False)
+    states: FloatArray = field(repr=False)
+    status: np.ndarray
+    reason: np.ndarray
+    stop_time: FloatArray
+    info: np.ndarray = field(repr=False)
+    extrema_times: FloatArray = field(repr=False)
+    extrema_values: FloatArray = field(repr=False)
+    extrema_counts: np.ndarray = field(repr=False)
+    event_times: FloatArray = field(repr=False)
+    event_indices: np.ndarray = field(repr=False)
+    event_counts: np.ndarray = field(repr=False)
+
+    @property
+    def status_names(self) -> list[str]:
+        """``"ok"``, ``"diverged"``, ``"failed"`` or ``"stopped"`` per run."""
+        return [STATUS_NAMES[int(c)] for c in self.status]
+
+    @property
+    def reason_names(self) -> list[str]:
+        """Why each run ended (``""`` for one that reached its end)."""
+        return [REASON_NAMES[int(c)] for c in self.reason]
+
+    @property
+    def steps(self) -> np.ndarray:
+        """Steps tried per run (accepted, rejected and cut back at events)."""
+        return self.info[:, driver.INFO_STEPS]
+
+    @property
+    def events(self) -> np.ndarray:
+        """Events located per run."""
+        return self.info[:, driver.INFO_EVENTS]
+
+    def extrema(self, run: int, signal: int) -> tuple[FloatArray, FloatArray]:
+        """Times [s] and values of the extrema of one watched signal of one run."""
+        count = int(self.extrema_counts[run, signal])
+        return (self.extrema_times[run, signal, :count].copy(),
+                self.extrema_values[run, signal, :count].copy())
+
+
+def _codes(values: Sequence[int] | np.ndarray, allowed: tuple[int, ...], what: str) -> np.ndarray:
+    codes = np.asarray(values, dtype=np.int64).reshape(-1)
+    if not np.all(np.isin(codes, allowed)):
+        raise ValueError(f"{what} must be among {allowed}")
+    return codes
+
+
+def solve(
+    rhs: Any,
+    initial: FloatArray,
+    params: FloatArray,
+    times: FloatArray,
+    *,
+    method: str = "dopri5",
+    controller: str | None = None,
+    jacobian: Any = None,
+    rtol: float = 1e-8,
+    atol: float = 1e-12,
+    max_steps: int = 2_000_000,
+    divergence_norm: FloatArray | float = np.inf,
+    events: Events | None = None,
+    sampled: SampledData | None = None,
+    watch: Watch | None = None,
+    event_capacity: int = 256,
+    subsamples: int = 8,
+) -> Solution:
+    """Integrate a batch of trajectories of ``x' = rhs(t, x; p)`` from ``t = 0``.
+
+    Parameters
+    ----------
+    rhs
+        Right-hand side cfunc (``RHS_SIGNATURE``).
+    initial, params
+        ``(B, N)`` initial states and ``(B, P)`` parameter vectors.
+    times
+        Output times [s], increasing, from 0; the last is the end.
+    method
+        ``"dopri5"`` (explicit, non-stiff) or ``"radau5"`` (implicit, stiff).
+    controller
+        ``"integral"``, ``"pi"`` or ``"predictive"``; default integral for
+        DOPRI5 and predictive for Radau IIA.
+    jacobian
+        Jacobian cfunc (``JACOBIAN_SIGNATURE``) for Radau IIA; without one it
+        differences ``rhs``.
+    rtol, atol, max_steps
+        Tolerances and the step budget per run.
+    divergence_norm
+        State norm beyond which a run ends ``diverged`` (one, or one per run).
+    events, sampled, watch
+        See :class:`Events`, :class:`SampledData` and :class:`Watch`.
+    event_capacity
+        Event times kept per run (all are counted).
+    subsamples
+        Points per step at which watched signals are sampled for turning points.
+    """
+    x0 = np.ascontiguousarray(initial, dtype=float)
+    p = np.ascontiguousarray(params, dtype=float)
+    t = np.ascontiguousarray(times, dtype=float)
+    if x0.ndim != 2 or p.ndim != 2 or p.shape[0] != x0.shape[0] or x0.shape[1] == 0:
+        raise ValueError("initial must be (B, N) and params (B, P)")
+    if t.ndim != 1 or t.size == 0 or t[0] < 0.0 or np.any(np.diff(t) <= 0.0):
+        raise ValueError("times must be increasing and start at or after 0")
+    if method not in METHOD_NAMES:
+        raise ValueError(f"method must be one of {', '.join(METHOD_NAMES)}")
+    method_code = METHOD_NAMES.index(method)
+    if controller is None:
+        controller_code = PREDICTIVE if method_code == RADAU5 else INTEGRAL
+    elif controller in CONTROLLER_NAMES:
+        controller_code = CONTROLLER_NAMES.index(controller)
+    else:
+        raise ValueError(f"controller must be one of {', '.join(CONTROLLER_NAMES)}")
+    if not (0.0 < rtol < 1.0 and atol > 0.0 and max_steps >= 1 and subsamples >= 2):
+        raise ValueError("need 0 < rtol < 1, atol > 0, max_steps >= 1 and subsamples >= 2")
+    count = x0.shape[0]
+    if events is not None and events.count:
+        function = events.function
+        actions = _codes(events.actions, tuple(range(len(ACTION_NAMES))), "actions")
+        directions = _codes(events.directions, (EITHER, RISING, FALLING), "directions")
+        if directions.size != actions.size:
+            raise ValueError("give one direction and one action per event")
+        reset = no_reset if events.reset is None else events.reset
+        if events.reset is None and np.any(actions == ACTION_NAMES.index("reset")):
+            raise ValueError("a reset event needs a reset function")
+    else:
+        function, actions, directions, reset = no_function, np.zeros(0, np.int64), \
+            np.zeros(0, np.int64), no_reset
+    if sampled is not None:
+        update = sampled.update
+        periods = np.broadcast_to(np.asarray(sampled.period, dtype=float), (count,)).copy()
+        if not np.all(np.isfinite(periods) & (periods > 0.0)):
+            raise ValueError("sample periods must be finite and > 0")
+    else:
+        update, periods = no_function, np.zeros(count)
+    watch = watch or Watch()
+    states = np.asarray(watch.states, dtype=np.int64).reshape(-1)
+    if np.any((states < 0) | (states >= x0.shape[1])):
+        raise ValueError("watched states must be state indices")
+    outputs = watch.outputs if watch.outputs is not None else no_function
+    output_count = int(watch.output_count) if watch.outputs is not None else 0
+    signals = states.size + output_count
+    limits = np.broadcast_to(np.asarray(divergence_norm, dtype=float), (count,)).copy()
+    capacity = max(int(watch.capacity), 1)
+    events_kept = max(int(event_capacity), 1)
+    arguments = (method_code, controller_code, rhs,
+                 jacobian if jacobian is not None else no_function, jacobian is not None,
+                 function, directions, actions, reset, update)
+    while True:
+        out = np.empty((count, t.size, x0.shape[1]))
+        extreme_t = np.full((count, max(signals, 1), capacity), np.nan)
+        extreme_y = np.full((count, max(signals, 1), capacity), np.nan)
+        extreme_n = np.zeros((count, max(signals, 1)), dtype=np.int64)
+        event_t = np.full((count, events_kept), np.nan)
+        event_i = np.full((count, events_kept), -1, dtype=np.int64)
+        info = np.zeros((count, driver.INFO_SIZE), dtype=np.int64)
+        finfo = np.zeros((count, driver.FINFO_SIZE))
+        driver.run_batch(*arguments, periods, outputs, output_count, states, x0, p, t,
+                         float(rtol), float(atol), int(max_steps), limits,
+                         int(watch.stop_after), int(subsamples), out, extreme_t, extreme_y,
+                         extreme_n, event_t, event_i, info, finfo)
+        needed = int(extreme_n.max(initial=0))
+        if needed <= capacity:
+            break
+        capacity = needed  # deterministic: the same run again keeps every extremum
+    return Solution(times=t, states=out, status=info[:, driver.INFO_STATUS].copy(),
+                    reason=info[:, driver.INFO_REASON].copy(),
+                    stop_time=finfo[:, driver.FINFO_STOP_TIME].copy(), info=info,
+                    extrema_times=extreme_t[:, :signals], extrema_values=extreme_y[:, :signals],
+                    extrema_counts=np.minimum(extreme_n[:, :signals], capacity),
+                    event_times=event_t, event_indices=event_i,
+                    event_counts=np.minimum(info[:, driver.INFO_EVENT_RECORDS], events_kept))
