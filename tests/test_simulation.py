@@ -34,9 +34,11 @@ def test_linear_gear_matches_matrix_exponential() -> None:
 
 
 def test_error_follows_tolerance_like_a_4_5_pair() -> None:
-    # With error-per-step control of the 4th-order estimate, steps scale as tol^(1/5)
-    # and the global error as tol^(4/5): a hundredfold tighter tolerance cuts the error
-    # about 40x (measured 41-42).  The bounds 0.7-1.05 on the exponent are generous.
+    # Error-per-step control of the 4th-order estimate makes steps scale as tol^(1/5);
+    # advancing with the 5th-order solution (local extrapolation) then gives a global
+    # error of order h^5, proportional to tol, and the output comes from the order-4
+    # continuous extension, whose error is of the same order.  Measured exponents
+    # 1.03-1.06 per decade on this gear; 0.85-1.15 allows for the step pattern.
     model = somieski()
     a = model.linearise(60.0).matrix.reshape(1, -1)
     x0 = np.array([[YAW, 0.0, 0.0]])
@@ -49,7 +51,7 @@ def test_error_follows_tolerance_like_a_4_5_pair() -> None:
         errors.append(np.max(np.abs(out[0] - reference)))
     for coarse, fine in itertools.pairwise(errors):
         exponent = math.log(coarse / fine) / math.log(100.0)
-        assert 0.7 < exponent < 1.05
+        assert 0.85 < exponent < 1.15
 
 
 def test_batch_equals_single_runs() -> None:

@@ -69,6 +69,20 @@ def _norm(x):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
+def _signs_ahead(event_function, t, x, f, h, p, g, xs):  # pragma: no cover - compiled
+    """Event values just after ``t`` (by ``1e-6 h`` along ``f``), where the run goes on.
+
+    At a restart an event value may be zero to rounding (a ball on the
+    ground after its bounce); its sign for the coming step is the one it
+    takes next (as SUNDIALS' root finding does).
+    """
+    delta = 1e-6 * h
+    for i in range(x.size):
+        xs[i] = x[i] + delta * f[i]
+    event_function(t + delta, xs.ctypes, p.ctypes, g.ctypes, x.size, p.size)
+
+
+@numba.njit(cache=True)
 def _values(outputs, t, x, p, watch_states, ys, values):  # pragma: no cover - compiled
     """The watched signals at ``(t, x)``: the chosen states, then the outputs."""
     count = watch_states.size
@@ -139,13 +153,13 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
         next_sample = period
     rhs(t, x.ctypes, p.ctypes, k[0].ctypes, n, n_p)
     stats[0] += 1
-    if k_events:
-        event_function(t, x.ctypes, p.ctypes, g_old.ctypes, n, n_p)
     if n_watch:
         _values(outputs, t, x, p, watch_states, ys, values)
         for m in range(n_watch):
             last_y[m] = values[m]
     h = initial_step(x, k[0], rtol, atol, t_end)
+    if k_events:
+        _signs_ahead(event_function, t, x, k[0], h, p, g_old, xs)
     jacobian_current = False
     factored = False
     h_factored = 0.0
@@ -325,7 +339,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
             k[0, :] = k[6]
         if k_events:
             if restart:
-                event_function(t, x.ctypes, p.ctypes, g_old.ctypes, n, n_p)
+                _signs_ahead(event_function, t, x, k[0], h * factor, p, g_old, xs)
             else:
                 g_old[:] = g_new
         if implicit:

@@ -1,0 +1,292 @@
+"""The solver package on standard problems with known answers.
+
+Van der Pol at mu = 1000 (stiffness), a bouncing ball (resets, closed-form
+bounce times), a falling body (a terminal event), a sampled PI loop (a
+zero-order hold, against its discrete-time closed form), and the pieces
+alone: the LU solves, the Radau transformation, the dense output's order
+and the step-size controllers.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from lgdyn.core.integrate import linear_jacobian, linear_rhs
+from lgdyn.core.solvers import (
+    FALLING,
+    RESET,
+    TERMINATE,
+    Events,
+    SampledData,
+    Watch,
+    array_cfunc,
+    reset_cfunc,
+    solve,
+)
+from lgdyn.core.solvers import dopri5, radau5
+from lgdyn.core.solvers.control import step_factor
+from lgdyn.core.solvers.linalg import solve as lu_solve_dense
+from lgdyn.core.solvers.signatures import INTEGRAL, PI, PREDICTIVE
+
+
+@numba.njit
+def _vdp(t, x, p, dx):  # pragma: no cover - compiled
+    dx[0] = x[1]
+    dx[1] = p[0] * (1.0 - x[0] * x[0]) * x[1] - x[0]
+
+
+@numba.njit
+def _vdp_jacobian(t, x, p, jac):  # pragma: no cover - compiled
+    jac[0, 0] = 0.0
+    jac[0, 1] = 1.0
+    jac[1, 0] = -2.0 * p[0] * x[0] * x[1] - 1.0
+    jac[1, 1] = p[0] * (1.0 - x[0] * x[0])
+
+
+VDP = array_cfunc(_vdp)
+VDP_JACOBIAN = array_cfunc(_vdp_jacobian, rows=-1)
+MU = 1000.0
+
+
+def vdp_reference(times: np.ndarray) -> np.ndarray:
+    """scipy's Radau at rtol 1e-11: an independent implementation."""
+    sol = solve_ivp(lambda t, x: [x[1], MU * (1 - x[0] ** 2) * x[1] - x[0]], (0, times[-1]),
+                    [2.0, 0.0], method="Radau", rtol=1e-11, atol=1e-11, t_eval=times,
+                    jac=lambda t, x: [[0, 1], [-2 * MU * x[0] * x[1] - 1, MU * (1 - x[0] ** 2)]])
+    return sol.y.T
+
+
+def test_van_der_pol_stiff_radau_matches_an_independent_reference_and_the_period() -> None:
+    times = np.linspace(0.0, 3000.0, 31)
+    reference = vdp_reference(times)
+    for jacobian in (VDP_JACOBIAN, None):
+        sol = solve(VDP, np.array([[2.0, 0.0]]), np.array([[MU]]), times, method="radau5",
+                    jacobian=jacobian, rtol=1e-6, atol=1e-6, watch=Watch(states=(0,)))
+        assert sol.status_names == ["ok"]
+        # Global error at rtol 1e-6 on the relaxation oscillation: measured 5e-7 of
+        # the amplitude 2 in x away from the jumps; 1e-4 leaves room for the jumps.
+        assert np.max(np.abs(sol.states[0, :, 0] - reference[:, 0])) < 1e-4
+        assert sol.steps[0] < 2000  # DOPRI5 needs millions here (stability bound)
+        # The period of the relaxation oscillation, (3 - 2 ln 2) mu + 3 a mu^(-1/3)
+        # with a = 2.33811 (the Airy zero), to O(ln(mu)/mu) (Grasman, "Asymptotic
+        # methods for relaxation oscillations", 1987): 1614.40 s.
+        peak_t, peak_x = sol.extrema(0, 0)
+        period = 2.0 * np.mean(np.diff(peak_t))
+        expected = (3 - 2 * math.log(2)) * MU + 3 * 2.33811 * MU ** (-1 / 3)
+        assert abs(period / expected - 1) < 2e-5
+        assert np.allclose(np.abs(peak_x), 2.0, rtol=1e-3)
+
+
+def test_radau_on_a_stiff_linear_system_matches_the_exponential() -> None:
+    a = np.array([[-1e6, 1.0, 0.0], [0.0, -1.0, 10.0], [0.0, -10.0, -1.0]])
+    x0 = np.array([1.0, 1.0, 0.0])
+    times = np.linspace(0.0, 2.0, 21)
+    reference = np.array([expm(a * t) @ x0 for t in times])
+    for jacobian in (linear_jacobian, None):
+        sol = solve(linear_rhs, x0[None], a.reshape(1, -1), times, method="radau5",
+                    jacobian=jacobian, rtol=1e-9, atol=1e-12)
+        assert sol.status_names == ["ok"]
+        assert np.max(np.abs(sol.states[0] - reference)) < 1e-7
+        # scipy's Radau (the same method, in Python) takes 1804 steps here, and an
+        # explicit method at least 6e5 (|h lambda| <= 3.3 for lambda = -1e6).
+        assert sol.steps[0] < 2200
+    differenced = sol.info[0, 9]
+    assert differenced > 0  # the run without a Jacobian differenced rhs
+
+
+def test_radau_transformation_diagonalises_the_inverse_tableau_in_closed_form() -> None:
+    # Hairer & Wanner II, section IV.8: A^-1 has one real eigenvalue
+    # 3 + 3^(2/3) - 3^(1/3) and the pair 3 + (3^(1/3) - 3^(2/3))/2 +- i (3^(5/6) + 3^(7/6))/2.
+    gamma = 3 + 3 ** (2 / 3) - 3 ** (1 / 3)
+    alpha = 3 + 0.5 * (3 ** (1 / 3) - 3 ** (2 / 3))
+    beta = 0.5 * (3 ** (5 / 6) + 3 ** (7 / 6))
+    block = radau5.TRANSFORM_INVERSE @ np.linalg.inv(radau5.COEFFICIENTS) @ radau5.TRANSFORM
+    expected = np.array([[gamma, 0, 0], [0, alpha, beta], [0, -beta, alpha]])
+    assert np.allclose(block, expected, atol=1e-12)
+    assert radau5.MU_COMPLEX == pytest.approx(complex(alpha, -beta), abs=1e-12)
+    assert radau5.GAMMA == pytest.approx(gamma, abs=1e-12)
+
+
+@numba.njit
+def _exponential(t, x, p, dx):  # pragma: no cover - compiled
+    dx[0] = x[0]
+
+
+EXPONENTIAL = array_cfunc(_exponential)
+
+
+def test_dopri5_dense_output_is_of_order_four() -> None:
+    # One step of x' = x from x = 1: the continuous extension's local error at
+    # mid-step is O(h^5), so halving h divides it by about 32.
+    errors = []
+    for h in (0.2, 0.1, 0.05):
+        x, p = np.ones(1), np.zeros(1)
+        k = np.empty((7, 1))
+        k[0, 0] = 1.0
+        xs, xn, error, record = np.empty(1), np.empty(1), np.empty(1), np.empty((5, 1))
+        dopri5.attempt(EXPONENTIAL, 0.0, h, x, p, k, xs, xn, error, record, 1e-6, 1e-9,
+                       np.zeros(4, np.int64))
+        out = np.empty(1)
+        dopri5.dense(record, 0.5, out)
+        errors.append(abs(out[0] - math.exp(0.5 * h)))
+    ratios = np.array(errors[:-1]) / np.array(errors[1:])
+    assert np.all((ratios > 25) & (ratios < 40))
+
+
+G, E, H0 = 9.81, 0.8, 2.0
+
+
+@numba.njit
+def _ball(t, x, p, dx):  # pragma: no cover - compiled
+    dx[0] = x[1]
+    dx[1] = -p[0]
+
+
+@numba.njit
+def _ground(t, x, p, g):  # pragma: no cover - compiled
+    g[0] = x[0]
+
+
+@numba.njit
+def _bounce(t, x, p, index, x_new):  # pragma: no cover - compiled
+    x_new[0] = x[0]
+    x_new[1] = -p[1] * x[1]
+
+
+BALL, GROUND, BOUNCE = array_cfunc(_ball), array_cfunc(_ground, rows=1), reset_cfunc(_bounce)
+
+
+def test_bouncing_ball_bounces_at_the_closed_form_times() -> None:
+    # Dropped from H0: it lands at t1 = sqrt(2 H0 / g) with v1 = sqrt(2 g H0); each
+    # bounce returns e times the speed, so t_(k+1) = t_k + 2 e^k v1 / g, and the
+    # apex between is (e^k v1)^2 / (2 g).
+    v1 = math.sqrt(2 * G * H0)
+    bounces = 8
+    expected = [math.sqrt(2 * H0 / G)]
+    for k in range(1, bounces):
+        expected.append(expected[-1] + 2 * E ** k * v1 / G)
+    t_end = expected[-1] + 0.5 * E ** bounces * v1 / G
+    sol = solve(BALL, np.array([[H0, 0.0]]), np.array([[G, E]]), np.linspace(0, t_end, 11),
+                rtol=1e-10, atol=1e-12, watch=Watch(states=(0,)),
+                events=Events(function=GROUND, directions=[FALLING], actions=[RESET],
+                              reset=BOUNCE))
+    assert sol.status_names == ["ok"]
+    assert int(sol.event_counts[0]) == bounces
+    assert np.allclose(sol.event_times[0, :bounces], expected, rtol=1e-9, atol=0)
+    peak_t, peak_y = sol.extrema(0, 0)
+    apexes = peak_y[1::2]  # minima (the bounces, y = 0) and maxima alternate
+    assert np.allclose(peak_y[0::2], 0.0, atol=1e-9)
+    assert np.allclose(apexes, [(E ** k * v1) ** 2 / (2 * G) for k in range(1, bounces)],
+                       rtol=1e-8)
+
+
+def test_a_terminal_event_ends_the_run_at_its_time() -> None:
+    sol = solve(BALL, np.array([[H0, 0.0]]), np.array([[G, E]]), np.linspace(0, 2.0, 21),
+                rtol=1e-10, atol=1e-12,
+                events=Events(function=GROUND, directions=[FALLING], actions=[TERMINATE]))
+    assert sol.status_names == ["stopped"] and sol.reason_names == ["terminal event"]
+    assert sol.stop_time[0] == pytest.approx(math.sqrt(2 * H0 / G), rel=1e-10)
+    landed = np.linspace(0, 2.0, 21) > sol.stop_time[0]
+    assert np.isnan(sol.states[0, landed]).all() and np.isfinite(sol.states[0, ~landed]).all()
+
+
+@numba.njit
+def _plant(t, x, p, dx):  # pragma: no cover - compiled
+    dx[0] = -p[0] * x[0] + p[1] * x[2]  # the plant, driven by the held input x[2]
+    dx[1] = 0.0  # the controller's integral, a discrete state
+    dx[2] = 0.0
+
+
+@numba.njit
+def _pi_update(t, x, p, x_new):  # pragma: no cover - compiled
+    period, reference, kp, ki = p[2], p[3], p[4], p[5]
+    error = reference - x[0]
+    x_new[0] = x[0]
+    x_new[1] = x[1] + period * error
+    x_new[2] = kp * error + ki * x_new[1]
+
+
+PLANT, PI_UPDATE = array_cfunc(_plant), array_cfunc(_pi_update)
+
+
+def test_sampled_pi_loop_matches_its_discrete_time_closed_form() -> None:
+    # x' = -a x + b u with u held between samples: x_(k+1) = phi x_k + g u_k with
+    # phi = exp(-a T), g = (1 - phi) b / a; the PI law z_(k+1) = z_k + T e_k,
+    # u_k = kp e_k + ki z_(k+1) with e_k = r - x_k.  Output times at the sampling
+    # instants show the state just before each update.
+    a, b, period, r, kp, ki = 2.0, 3.0, 0.1, 1.0, 0.8, 2.5
+    samples = 60
+    phi, g = math.exp(-a * period), (1 - math.exp(-a * period)) * b / a
+    x, z, expected = 0.0, 0.0, []
+    for _ in range(samples + 1):
+        expected.append(x)
+        error = r - x
+        z += period * error
+        x = phi * x + g * (kp * error + ki * z)
+    times = period * np.arange(samples + 1)
+    params = np.array([[a, b, period, r, kp, ki]])
+    sol = solve(PLANT, np.zeros((1, 3)), params, times, rtol=1e-11, atol=1e-13,
+                sampled=SampledData(update=PI_UPDATE, period=period))
+    assert sol.status_names == ["ok"]
+    assert np.allclose(sol.states[0, :, 0], expected, rtol=0, atol=1e-10)
+    assert abs(expected[-1] - r) < 0.05  # the loop settles on the reference
+
+
+def test_budget_and_underflow_are_failures_with_their_time() -> None:
+    a = np.array([[0.0, 1.0], [-1e4, -1.0]]).reshape(1, -1)
+    sol = solve(linear_rhs, np.array([[1.0, 0.0]]), a, np.linspace(0, 10.0, 5), max_steps=50)
+    assert sol.status_names == ["failed"] and sol.reason_names == ["step budget used up"]
+    assert 0.0 < sol.stop_time[0] < 10.0 and np.isnan(sol.states[0, -1]).all()
+
+
+@numba.njit
+def _blow_up(t, x, p, dx):  # pragma: no cover - compiled
+    dx[0] = x[0] * x[0]
+
+
+def test_finite_time_blow_up_ends_at_its_time() -> None:
+    # x' = x^2, x(0) = 1: x = 1 / (1 - t) leaves every bound at t = 1.
+    sol = solve(array_cfunc(_blow_up), np.ones((1, 1)), np.zeros((1, 1)),
+                np.linspace(0.0, 2.0, 3), divergence_norm=1e12)
+    assert sol.status_names == ["diverged"] and sol.reason_names == ["state norm beyond its limit"]
+    assert sol.stop_time[0] == pytest.approx(1.0, abs=1e-8)
+
+
+def test_controllers_meet_the_tolerance_and_batches_equal_single_runs() -> None:
+    a = np.array([[0.0, 1.0], [-400.0, -2.0]])
+    times = np.linspace(0.0, 1.0, 11)
+    x0 = np.array([1.0, 0.0])
+    reference = np.array([expm(a * t) @ x0 for t in times])
+    for controller in ("integral", "pi", "predictive"):
+        sol = solve(linear_rhs, np.array([x0, 2 * x0]), np.array([a.ravel()] * 2), times,
+                    controller=controller, rtol=1e-9, atol=1e-12)
+        assert np.max(np.abs(sol.states[0] - reference)) < 1e-6
+        assert np.allclose(sol.states[1], 2 * sol.states[0], rtol=1e-6, atol=1e-12)
+
+
+def test_step_factor_bounds() -> None:
+    for controller in (INTEGRAL, PI, PREDICTIVE):
+        assert step_factor(controller, 1e-12, 0.5, 1.0, 1.0, 0.2, 0.9, 0.2, 5.0, True) == 5.0
+        assert step_factor(controller, 1e6, 0.5, 1.0, 1.0, 0.2, 0.9, 0.2, 5.0, False) == 0.2
+        assert step_factor(controller, 1.0, 1.0, 1.0, 1.0, 0.2, 0.9, 0.2, 5.0, True) \
+            == pytest.approx(0.9, rel=0.05)
+        assert step_factor(controller, 2.0, 1.0, 1.0, 1.0, 0.2, 0.9, 0.2, 5.0, False) < 1.0
+
+
+def test_lu_solves_real_and_complex_systems() -> None:
+    rng = np.random.default_rng(3)
+    for dtype in (float, complex):
+        matrix = rng.normal(size=(7, 7)).astype(dtype)
+        if dtype is complex:
+            matrix = matrix + 1j * rng.normal(size=(7, 7))
+        rhs = rng.normal(size=7).astype(dtype)
+        assert np.allclose(lu_solve_dense(matrix, rhs), np.linalg.solve(matrix, rhs),
+                           rtol=1e-12, atol=1e-12)
+    with pytest.raises(np.linalg.LinAlgError):
+        lu_solve_dense(np.zeros((2, 2)), np.ones(2))
