@@ -38,8 +38,18 @@ def test_left_vertical_force_follows_the_barrier_in_closed_form() -> None:
     assert np.all(run.vertical_forces[:, 0] == F_Z0)  # the right tire never meets it
     summary = run.to_dict()
     assert summary["lift_off"] is False
+    # The largest force, between output times: with theta = x / lambda the load is
+    # F_z0 + A (1 - cos theta) + B sin theta, A = k_z a, B = c_z V a sqrt(1/2) / lambda,
+    # whose maximum is F_z0 + A + sqrt(A^2 + B^2), read from the dense solution
+    # whatever the output grid (seen at 2001 samples and at 11).
+    big_a, big_b = K_Z * a, C_Z * speed * a * np.sqrt(0.5) / 0.15
+    expected = F_Z0 + big_a + np.hypot(big_a, big_b)
     assert summary["vertical_force"]["tire_left.vertical_force"]["max"] == pytest.approx(
-        float(np.max(F_Z0 + K_Z * h + C_Z * rate)), rel=1e-9)
+        expected, rel=1e-9)
+    coarse = simulate(model(), speed, 0.5, {}, barrier=Barrier(height_coefficient=k, start=1.0),
+                      samples=11).to_dict()
+    assert coarse["vertical_force"]["tire_left.vertical_force"]["max"] == pytest.approx(
+        expected, rel=1e-9)
 
 
 def test_barrier_excites_the_yaw_in_proportion_at_small_heights() -> None:

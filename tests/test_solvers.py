@@ -26,10 +26,11 @@ from lgdyn.core.solvers import (
     SampledData,
     Watch,
     array_cfunc,
+    dopri5,
+    radau5,
     reset_cfunc,
     solve,
 )
-from lgdyn.core.solvers import dopri5, radau5
 from lgdyn.core.solvers.control import step_factor
 from lgdyn.core.solvers.linalg import solve as lu_solve_dense
 from lgdyn.core.solvers.signatures import INTEGRAL, PI, PREDICTIVE
@@ -109,8 +110,8 @@ def test_radau_transformation_diagonalises_the_inverse_tableau_in_closed_form() 
     block = radau5.TRANSFORM_INVERSE @ np.linalg.inv(radau5.COEFFICIENTS) @ radau5.TRANSFORM
     expected = np.array([[gamma, 0, 0], [0, alpha, beta], [0, -beta, alpha]])
     assert np.allclose(block, expected, atol=1e-12)
-    assert radau5.MU_COMPLEX == pytest.approx(complex(alpha, -beta), abs=1e-12)
-    assert radau5.GAMMA == pytest.approx(gamma, abs=1e-12)
+    assert pytest.approx(complex(alpha, -beta), abs=1e-12) == radau5.MU_COMPLEX
+    assert pytest.approx(gamma, abs=1e-12) == radau5.GAMMA
 
 
 @numba.njit
@@ -179,7 +180,7 @@ def test_bouncing_ball_bounces_at_the_closed_form_times() -> None:
     assert sol.status_names == ["ok"]
     assert int(sol.event_counts[0]) == bounces
     assert np.allclose(sol.event_times[0, :bounces], expected, rtol=1e-9, atol=0)
-    peak_t, peak_y = sol.extrema(0, 0)
+    _, peak_y = sol.extrema(0, 0)
     apexes = peak_y[1::2]  # minima (the bounces, y = 0) and maxima alternate
     assert np.allclose(peak_y[0::2], 0.0, atol=1e-9)
     assert np.allclose(apexes, [(E ** k * v1) ** 2 / (2 * G) for k in range(1, bounces)],

@@ -1,38 +1,56 @@
 """``simulate``: time histories of a gear, many runs at once.
 
 Every run of a batch (speeds, parameter values, initial states, broadcast
-together) is integrated by the compiled Dormand-Prince 5(4) scheme of
-:mod:`lgdyn.core.integrate` with error control.  Where both components have
-compiled nonlinear kernels (the torsion gear on the relaxation tire, on one
-wheel or on dual wheels with the corotation moment) the right-hand side is
-their nonlinear one (:mod:`lgdyn.system.dynamics`);
-other pairs, linear by construction, integrate ``x' = A x`` with the
-assembled ``A``.
+together) is integrated by :mod:`lgdyn.core.solvers`: the explicit
+Dormand-Prince 5(4) method by default, or Radau IIA (``solver="radau5"``)
+for stiff models.  Where both components have compiled nonlinear kernels
+(the torsion gear on the relaxation or slip tire, on one wheel or on dual
+wheels with the corotation moment) the right-hand side is their nonlinear
+one (:mod:`lgdyn.system.dynamics`); other gears, linear by construction,
+integrate ``x' = A x`` with the assembled ``A``.
+
+Peaks, amplitudes and frequencies are read from the solver's dense solution
+(the turning points of the watched signals, located within each step), never
+from the output times, so no result depends on ``samples``.  A run that the
+solver cannot finish ends ``"failed"`` with the reason and the time, one
+that grows beyond its limit ``"diverged"`` with the time; a request that
+cannot finish within the step budget is refused before it starts.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from lgdyn.core.errors import ParameterError
-from lgdyn.core.integrate import STATUS_NAMES, integrate, linear_rhs
+from lgdyn.core.integrate import linear_jacobian, linear_rhs, switch_events
+from lgdyn.core.solvers import REASON_NAMES, STATUS_NAMES, Watch, solve
 from lgdyn.core.types import FloatArray, Value
+from lgdyn.simulation import outputs as output_functions
 from lgdyn.simulation.barrier import Barrier, barrier_parameters
 from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
 from lgdyn.system.assembly import port_outputs
 from lgdyn.system.dynamics import (
+    dual_output_kernel,
     dual_right_hand_side,
     dual_switching_functions,
     dual_tire_outputs,
+    output_kernel,
     parameter_vectors,
     right_hand_side,
     supports_time_domain,
     switching_functions,
     tire_outputs,
 )
+
+SOLVERS = ("dopri5", "radau5")
+#: DOPRI5 is stable for ``|h lambda| <= 3.3`` (its stability region's reach on the
+#: real and imaginary axes, Hairer, Norsett & Wanner I, Fig. IV.2.1 of vol. II).
+EXPLICIT_STABILITY_LIMIT = 3.3
+#: Largest output array simulate allocates [bytes].
+OUTPUT_MEMORY_LIMIT = 4 * 2**30
 
 
 def simulate(
@@ -49,6 +67,11 @@ def simulate(
     events: bool = True,
     runway_profile: tuple[FloatArray, FloatArray] | None = None,
     barrier: Barrier | None = None,
+    solver: str = "dopri5",
+    max_steps: int = 2_000_000,
+    watch: Sequence[str] | None = None,
+    forces: bool = True,
+    stop_after_extrema: int = 0,
 ) -> TimeHistory:
     """Simulate the gear from an initial state.
 
@@ -64,7 +87,9 @@ def simulate(
         Initial state by state name, e.g. ``{"gear.yaw": 0.05}`` [SI]; the
         other states start at 0.  Values may be arrays (a batch).
     samples
-        Output points, evenly spaced over ``[0, t_end]``.
+        Output points, evenly spaced over ``[0, t_end]``; they carry the
+        states for plots and files only (every peak, amplitude and
+        frequency comes from the solver's dense solution).
     rtol, atol
         Error tolerances of the integrator.
     growth_limit
@@ -86,11 +111,27 @@ def simulate(
         Locate the switches of non-smooth elements (clearance and freeplay
         edges, saturation knees, aligning cutoff) so that no step straddles
         one; without, the error control merely shrinks steps across them.
+    solver
+        ``"dopri5"`` (explicit, for non-stiff models) or ``"radau5"``
+        (implicit Radau IIA, for stiff ones).
+    max_steps
+        Step budget per run; a request whose explicit stability bound alone
+        needs more is refused up front.
+    watch
+        Signals (state names, ``tire.side_force``, ``tire.aligning_moment``,
+        ``tire_left.vertical_force``, ...) whose turning points the solver
+        locates; default every state and force.
+    forces
+        Give the force histories on the output times.
+    stop_after_extrema
+        End each run (status ``"stopped"``) once the first watched signal
+        has this many extrema (0: run to ``t_end``).
 
     Returns
     -------
     TimeHistory
-        States, and per run the status ``"ok"``, ``"diverged"`` or ``"failed"``.
+        States, and per run the status ``"ok"``, ``"diverged"``, ``"failed"``
+        or ``"stopped"``, when it ended and why.
 
     Notes
     -----
@@ -106,6 +147,10 @@ def simulate(
         raise ParameterError("samples", f"must lie in [2, 1e7] (got {samples})")
     if not (0.0 < rtol < 1.0 and atol > 0.0):
         raise ParameterError("rtol", "tolerances must satisfy 0 < rtol < 1 and atol > 0")
+    if solver not in SOLVERS:
+        raise ParameterError("solver", f"must be one of {', '.join(SOLVERS)} (got {solver!r})")
+    if not (isinstance(max_steps, int | np.integer) and max_steps >= 1):
+        raise ParameterError("max_steps", f"must be a whole number >= 1 (got {max_steps!r})")
     system = model.linearise(speed)
     names = system.state_names
     unknown = [k for k in initial if k not in names]
@@ -130,20 +175,27 @@ def simulate(
             and barrier is None:
         raise ParameterError("initial", "give a non-zero initial state, e.g. gear.yaw=3deg, "
                                         "or a torque pulse")
-    times = np.linspace(0.0, float(t_end), int(samples))
+    if solver == "dopri5":
+        _check_step_budget(system.matrix, float(t_end), max_steps)
     compiled = (model.fuselage is None and model.tire.inertia() is None
                 and supports_time_domain(model.gear, model.tire))
     if barrier is not None and not (compiled and model.dual is not None):
         raise ParameterError("barrier", "the barrier is crossed by one tire of a dual-wheel "
                              "gear: give [dual_wheels] on the torsion gear with the relaxation "
                              "or slip tire, without fuselage modes or tire mass")
+    output_count = 4 if barrier is not None else 2
+    jacobian = None
     if compiled:
         if model.dual is None:
             rhs = right_hand_side(model.gear, model.tire)
             switches, switch_count = switching_functions(model.gear, model.tire)
+            output_function = output_functions.single_wheel(output_kernel(model.gear,
+                                                                          model.tire))
         else:
             rhs = dual_right_hand_side(model.gear, model.tire)
             switches, switch_count = dual_switching_functions(model.gear, model.tire)
+            output_function = output_functions.dual_wheel(
+                dual_output_kernel(model.gear, model.tire), output_count)
         if not events:
             switches, switch_count = None, 0
         block = None
@@ -173,34 +225,127 @@ def simulate(
                 f"tire with nonlinear kernels; {model.gear.type_name!r} on "
                 f"{model.tire.type_name!r} simulates its linear model only"
             )
-        rhs, switches, switch_count = linear_rhs, None, 0
-        params = np.broadcast_to(system.matrix, (*batch, n, n)).reshape(-1, n * n)
+        rhs, switches, switch_count, jacobian = linear_rhs, None, 0, linear_jacobian
+        output_function = output_functions.linear()
+        # y = C x: the port model's outputs of unit states, after A in each parameter vector.
+        unit = port_outputs(model, np.asarray(speed, dtype=float), np.eye(n))
+        outputs_matrix = np.swapaxes(np.broadcast_to(unit, (*batch, n, 2)), -1, -2)
+        params = np.concatenate([np.broadcast_to(system.matrix, (*batch, n, n)).reshape(-1, n * n),
+                                 outputs_matrix.reshape(-1, 2 * n)], axis=-1)
+    runs = int(np.prod(batch, dtype=np.int64))
+    if runs * samples * (n + 4) * 8 > OUTPUT_MEMORY_LIMIT:
+        raise ParameterError("samples", f"{runs} runs x {samples} output points need more "
+                             f"than {OUTPUT_MEMORY_LIMIT / 2**30:.0f} GiB; give fewer")
+    output_names = (TimeHistory.FORCE_NAMES + TimeHistory.VERTICAL_NAMES)[:output_count]
+    watched = tuple(names) + output_names if watch is None else tuple(watch)
+    for name in watched:
+        if name not in names and name not in output_names:
+            raise ParameterError(name, "cannot watch it; signals: "
+                                 f"{', '.join(names + output_names)}")
+    state_watch = [names.index(w) for w in watched if w in names]
+    output_watch = [w for w in watched if w in output_names]
+    # The solver's signals: the watched states, then all outputs if any is watched.
+    solver_order = tuple(w for w in watched if w in names) + (output_names if output_watch
+                                                              else ())
     flat = x0.reshape(-1, n)
     norms = np.linalg.norm(flat, axis=-1)
     limits = growth_limit * np.where(norms > 0.0, norms, 1e-3)
-    vertical = None
-    states, codes, counts = integrate(rhs, flat, params, times, rtol=rtol, atol=atol,
-                                      divergence_norm=limits, switches=switches,
-                                      switch_count=switch_count)
-    status = np.array([STATUS_NAMES[c] for c in codes]).reshape(batch)
-    if rhs is linear_rhs:
-        forces = port_outputs(model, np.asarray(speed, dtype=float),
-                              states.reshape(*batch, times.size, n))
-    elif model.dual is None:
-        forces = tire_outputs(model.gear, model.tire, states, params).reshape(
-            *batch, times.size, 2)
-    else:
-        outputs = dual_tire_outputs(model.gear, model.tire, states, params, times).reshape(
-            *batch, times.size, 4)
-        forces = outputs[..., :2]
+    grid = np.linspace(0.0, float(t_end), int(samples))
+    tail = 0.9 * float(t_end)
+    times = np.union1d(grid, [tail])
+    on_grid = np.isin(times, grid)
+    solution = solve(rhs, flat, params, times, method=solver, jacobian=jacobian, rtol=rtol,
+                     atol=atol, max_steps=max_steps, divergence_norm=limits,
+                     events=switch_events(switches, switch_count),
+                     watch=Watch(states=state_watch,
+                                 outputs=output_function if output_watch else None,
+                                 output_count=output_count if output_watch else 0,
+                                 capacity=_capacity(system.matrix, float(t_end)),
+                                 stop_after=int(stop_after_extrema)))
+    states = solution.states
+    picks = [0, int(np.searchsorted(times, tail)), times.size - 1]
+    boundary = np.swapaxes(states[:, picks][..., state_watch], 1, 2)
+    if output_watch:
+        ends = _forces(model, speed, rhs, states[:, picks], params, times[picks], output_count)
+        boundary = np.concatenate([boundary, np.swapaxes(ends, 1, 2)], axis=1)
+    status = np.array([STATUS_NAMES[c] for c in solution.status]).reshape(batch)
+    force_history = vertical = None
+    if forces:
+        values_out = _forces(model, speed, rhs, states[:, on_grid], params, grid, output_count)
+        force_history = values_out[..., :2].reshape(*batch, grid.size, 2)
         if barrier is not None:
-            vertical = outputs[..., 2:].copy()
+            vertical = values_out[..., 2:4].reshape(*batch, grid.size, 2).copy()
+    keep = [solver_order.index(w) for w in watched]
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), batch).copy()
-    return TimeHistory(times=times, states=states.reshape(*batch, times.size, n),
-                       state_names=names, status=status, speed=speeds,
-                       steps=counts[:, 0].reshape(batch), events=counts[:, 1].reshape(batch),
-                       forces=np.broadcast_to(forces, (*batch, times.size, 2)).copy(),
-                       vertical_forces=vertical)
+    reasons = np.array([REASON_NAMES[c] for c in solution.reason]).reshape(batch)
+    messages = np.array([_message(STATUS_NAMES[c], REASON_NAMES[r], float(t), max_steps,
+                                  growth_limit, solver)
+                         for c, r, t in zip(solution.status, solution.reason,
+                                            solution.stop_time, strict=True)]).reshape(batch)
+    size = solution.extrema_times.shape[-1]
+    return TimeHistory(
+        times=grid, states=states[:, on_grid].reshape(*batch, grid.size, n), state_names=names,
+        status=status, speed=speeds, steps=solution.steps.reshape(batch),
+        events=solution.events.reshape(batch), forces=force_history, vertical_forces=vertical,
+        stop_time=solution.stop_time.reshape(batch), reason=reasons, message=messages,
+        extrema_names=watched,
+        extrema_times=solution.extrema_times[:, keep].reshape(*batch, len(keep), size),
+        extrema_values=solution.extrema_values[:, keep].reshape(*batch, len(keep), size),
+        extrema_counts=solution.extrema_counts[:, keep].reshape(*batch, len(keep)),
+        boundary_values=boundary[:, keep].reshape(*batch, len(keep), 3), atol=float(atol))
+
+
+def _forces(model: GearModel, speed: Value, rhs: object, states: FloatArray,
+            params: FloatArray, times: FloatArray, count: int) -> FloatArray:
+    """Force outputs ``(B, T, count)`` of flattened states ``(B, T, N)``."""
+    n = states.shape[-1]
+    if rhs is linear_rhs:
+        matrix = params[:, n * n:].reshape(-1, 2, n)
+        return np.einsum("brn,btn->btr", matrix, states)
+    if model.dual is None:
+        return tire_outputs(model.gear, model.tire, states, params)
+    return dual_tire_outputs(model.gear, model.tire, states, params, times)[..., :count]
+
+
+def _check_step_budget(matrix: FloatArray, t_end: float, max_steps: int) -> None:
+    """Refuse a run whose explicit stability bound alone needs more than ``max_steps``."""
+    fastest = float(np.max(np.abs(np.linalg.eigvals(matrix))))
+    needed = t_end * fastest / EXPLICIT_STABILITY_LIMIT
+    if needed > max_steps:
+        raise ParameterError(
+            "t_end", f"{t_end:.6g} s needs at least {needed:.3g} steps of the explicit solver "
+            f"(fastest mode of the linearised gear |lambda| = {fastest:.4g} 1/s, stable for "
+            f"|h lambda| <= {EXPLICIT_STABILITY_LIMIT}), more than max_steps = {max_steps}: "
+            "shorten t_end, raise max_steps, or use solver='radau5' if the fast modes are "
+            "damped")
+
+
+def _capacity(matrix: FloatArray, t_end: float) -> int:
+    """Extrema kept per signal at first: four per period of the fastest oscillation."""
+    frequency = float(np.max(np.abs(np.linalg.eigvals(matrix).imag))) / (2 * np.pi)
+    return int(min(max(64.0, 4.0 * t_end * frequency + 64.0), 1e6))
+
+
+def _message(status: str, reason: str, stop: float, max_steps: int, growth_limit: float,
+             solver: str) -> str:
+    """What happened to a run that did not finish, when, and what to do."""
+    if status == "ok":
+        return ""
+    at = f"at t = {stop:.6g} s"
+    if status == "diverged":
+        if reason == REASON_NAMES[3]:
+            return (f"diverged {at}: the state norm exceeded {growth_limit:g} x its initial "
+                    "value (an unstable gear, or raise growth_limit)")
+        return f"diverged {at}: the state became non-finite"
+    if status == "stopped":
+        return f"stopped {at}: {reason}"
+    if reason == REASON_NAMES[2]:
+        return (f"failed {at}: the step budget of {max_steps} steps was used up; shorten "
+                "t_end, raise max_steps"
+                + (", or use solver='radau5' for a stiff model" if solver == "dopri5" else ""))
+    return (f"failed {at}: step-size underflow (h < 1e-14 (1 + |t|)); the model is stiff or "
+            "non-smooth there: check its parameters, loosen rtol"
+            + (", or use solver='radau5'" if solver == "dopri5" else ""))
 
 
 def _onto_constraints(rows: FloatArray, x0: FloatArray, n: int) -> FloatArray:

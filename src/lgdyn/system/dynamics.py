@@ -104,13 +104,18 @@ def _outputs(kinematics: Any, tire_kernel: Any, n: int, structure_size: int) -> 
     return gear_outputs
 
 
+def output_kernel(structure: Structure, tire: Tire) -> Any:
+    """The jitted ``outputs(states (B, T, N), params (B, P), out (B, T, 2))`` of the pair."""
+    kinematics, _ = type(structure).kernels  # type: ignore[attr-defined]
+    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    return _outputs(kinematics, type(tire).kernel,  # type: ignore[attr-defined]
+                    len(structure.coordinate_names), size)
+
+
 def tire_outputs(structure: Structure, tire: Tire, states: FloatArray,
                  params: FloatArray) -> FloatArray:
     """Side force [N] and aligning moment [N m] of the nonlinear tire, ``(B, T, 2)``."""
-    kinematics, _ = type(structure).kernels  # type: ignore[attr-defined]
-    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
-    function = _outputs(kinematics, type(tire).kernel,  # type: ignore[attr-defined]
-                        len(structure.coordinate_names), size)
+    function = output_kernel(structure, tire)
     out = np.empty((*states.shape[:2], 2))
     function(np.ascontiguousarray(states), np.ascontiguousarray(params), out)
     return out
@@ -420,13 +425,18 @@ def dual_tire_outputs(structure: Structure, tire: Tire, states: FloatArray,
                       params: FloatArray, times: FloatArray) -> FloatArray:
     """Summed side force [N] and moment [N m] (both tires, ``M_w``, the barrier's push),
     and the right and left vertical loads [N] (NaN without a barrier), ``(B, T, 4)``."""
-    kinematics, _ = type(structure).kernels  # type: ignore[attr-defined]
-    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
-    tire_size = np.shape(tire.kernel_parameters())[-1]  # type: ignore[attr-defined]
-    function = _outputs_dual(kinematics, type(tire).kernel,  # type: ignore[attr-defined]
-                             len(structure.coordinate_names), size, tire_size,
-                             len(tire.state_names))
+    function = dual_output_kernel(structure, tire)
     out = np.empty((*states.shape[:2], 4))
     function(np.ascontiguousarray(states), np.ascontiguousarray(params),
              np.ascontiguousarray(times, dtype=float), out)
     return out
+
+
+def dual_output_kernel(structure: Structure, tire: Tire) -> Any:
+    """The jitted ``outputs(states, params, times, out (B, T, 4))`` of a dual-wheel gear."""
+    kinematics, _ = type(structure).kernels  # type: ignore[attr-defined]
+    size = np.shape(structure.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    tire_size = np.shape(tire.kernel_parameters())[-1]  # type: ignore[attr-defined]
+    return _outputs_dual(kinematics, type(tire).kernel,  # type: ignore[attr-defined]
+                         len(structure.coordinate_names), size, tire_size,
+                         len(tire.state_names))

@@ -69,7 +69,7 @@ def step_factor(controller, err, err_old, h, h_old, exponent, safety, minimum,
 
 @numba.njit(cache=True)
 def initial_step(x, f, rtol, atol, t_span):  # pragma: no cover - compiled
-    """A first step: ``0.01 ||x|| / ||f||`` in the weighted norm (ibid. I, II.4), within the span."""
+    """A first step, ``0.01 |x| / |f|`` in the weighted norm (ibid. I, II.4), within the span."""
     n = x.size
     d0 = 0.0
     d1 = 0.0

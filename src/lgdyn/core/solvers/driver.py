@@ -303,6 +303,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                              largest, True)
         err_old, h_old = max(err, 1e-4), h
         restart = False
+        jumped = False
         if acting >= 0:
             events.dense(method, records[current], theta_cut, x)
             t = t_cut
@@ -317,6 +318,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
             if actions[acting] == RESET:
                 reset(t, x.ctypes, p.ctypes, acting, xs.ctypes, n, n_p)
                 x[:] = xs
+                jumped = True
             restart = True
         else:
             t = t_new
@@ -327,7 +329,8 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
             samples_done += 1
             next_sample = samples_done * period
             restart = True
-        if restart and n_watch:
+            jumped = True
+        if jumped and n_watch:
             _values(outputs, t, x, p, watch_states, ys, values)
             events.observe(method, outputs, records, slot_t0, slot_h, slots, t, values, p,
                            watch_states, last_t, before_t, last_y, last_sign, extreme_t,

@@ -11,7 +11,7 @@ kink its own event).
 Extrema of watched signals (states or model outputs) are the turning points
 of the dense solution: each accepted step is sampled at ``S`` equally
 spaced points, a change of the sign of the difference between samples
-brackets a turning point, and golden-section search on the dense output
+(differences within ``1e-13`` of the value count as none) brackets a turning point, and golden-section search on the dense output
 (over the two last steps' records) refines it to the rounding of the time.
 No result depends on the output grid.
 """
@@ -30,6 +30,8 @@ BISECTIONS = 50
 #: Golden-section iterations in refining an extremum.
 GOLDEN_ITERATIONS = 60
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+#: Relative change of a watched signal below which it counts as unchanged.
+ROUNDING = 1e-13
 
 
 @numba.njit(cache=True)
@@ -150,7 +152,10 @@ def observe(method, outputs, records, slot_t0, slot_h, slots, time, values, p, w
     for m in range(values.size):
         y = values[m]
         difference = y - last_y[m]
-        sign = 1.0 if difference > 0.0 else (-1.0 if difference < 0.0 else 0.0)
+        # A change at the rounding level (one step's end against the next's start)
+        # is no change: it would make turning points of nothing.
+        level = ROUNDING * max(abs(y), abs(last_y[m]))
+        sign = 1.0 if difference > level else (-1.0 if difference < -level else 0.0)
         if sign != 0.0 and last_sign[m] != 0.0 and sign != last_sign[m]:
             sense = last_sign[m]
             t_found, y_found = refine(method, outputs, records, slot_t0, slot_h, slots,
