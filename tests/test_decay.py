@@ -7,8 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from lgdyn import critical_damping
-from lgdyn.analysis.decay import critical_damping_decay, decay_ratios
+from lgdyn import critical_damping, eigen_analysis
+from lgdyn.analysis.decay import (
+    critical_damping_decay,
+    decay_ratios,
+    default_excitation,
+    first_peak_scales,
+    first_peaks,
+)
 from lgdyn.simulation import simulate
 from tests.conftest import somieski
 
@@ -57,12 +63,12 @@ def test_quasi_stable_criterion_on_a_squared_damper() -> None:
     model = somieski(torsional_damping=0.0)
     speeds = np.array([40.0])
     small = critical_damping_decay(model, "gear.squared_damping", speeds,
-                                   initial={"gear.yaw": math.radians(2.0)})
+                                   initial_amplitude=math.radians(2.0))
     large = critical_damping_decay(model, "gear.squared_damping", speeds,
-                                   initial={"gear.yaw": math.radians(4.0)})
+                                   initial_amplitude=math.radians(4.0))
     assert small.points[0].critical_value > 1.5 * large.points[0].critical_value
     quasi = critical_damping_decay(model, "gear.squared_damping", speeds,
-                                   criterion="quasi_stable")
+                                   criterion="quasi_stable", amplitude="release_angle")
     assert quasi.method == "quasi_stable" and quasi.points[0].status == "found"
     tuned = model.with_values({"gear.squared_damping": quasi.points[0].critical_value})
     history = simulate(tuned, 40.0, 0.6, {"gear.yaw": math.radians(3.0)})
@@ -88,10 +94,77 @@ def test_criterion_study_linear_damper_curves_coincide_clearance_spreads_them() 
     assert np.all(with_clearance[0] > 1.05 * with_clearance[1])
     # A clearance of 0.5 deg leaves a limit cycle of ~0.6 deg that no damper behind it
     # can remove: from a 2 deg start the criterion is unreachable (reported, not NaN'd).
-    wide = critical_damping_decay(somieski().with_values({"gear.clearance_angle":
-                                                          math.radians(0.5)}),
-                                  DAMPER, np.array([50.0]), initial={"gear.yaw":
-                                                                    math.radians(2.0)})
+    # With the first peak as the initial amplitude, a damper large enough that no
+    # release can make a 2 deg first peak leaves the criterion undecidable there:
+    # failed, not a number.
+    clear = somieski().with_values({"gear.clearance_angle": math.radians(0.5)})
+    wide = critical_damping_decay(clear, DAMPER, np.array([50.0]),
+                                  initial={"gear.yaw": math.radians(2.0)},
+                                  amplitude="release_angle")
     assert wide.points[0].status == "unreachable"
+    peaked = critical_damping_decay(clear, DAMPER, np.array([50.0]),
+                                    initial_amplitude=math.radians(2.0))
+    assert peaked.points[0].status in ("unreachable", "failed")
+    assert peaked.points[0].critical_value is None
     ds = study.to_xarray()
     assert ds["critical_value"].dims == ("initial_amplitude", "clearance_angle", "speed")
+
+
+def test_first_peak_scales_find_the_excitation_and_refuse_an_unreachable_peak() -> None:
+    # A saturating response, peak = 2 tanh(s): the scale for 1 is atanh(1/2); no
+    # scale gives 3.
+    def peaks(scales: np.ndarray) -> np.ndarray:
+        return 2.0 * np.tanh(scales)
+
+    assert first_peak_scales(peaks, 1.0, 1)[0] == pytest.approx(math.atanh(0.5), rel=1e-5)
+    assert np.isnan(first_peak_scales(peaks, 3.0, 1)[0])
+
+
+def test_the_criterion_is_applied_to_the_requested_first_peak() -> None:
+    # Seed 001's initial amplitude is the first peak after the excitation.  At the
+    # critical squared damper the found release gives a first peak of 3 deg (to 1e-6),
+    # and the amplitude three periods on is a quarter of it (to the bisection's
+    # resolution, 12 halvings).
+    model = somieski(torsional_damping=0.0)
+    speeds = np.array([10.0, 45.0, 80.0])
+    peak = math.radians(3.0)
+    result = critical_damping_decay(model, "gear.squared_damping", speeds,
+                                    initial_amplitude=peak)
+    values = np.array([p.critical_value for p in result.points])
+    assert all(p.status == "found" for p in result.points)
+    tuned = model.with_values({"gear.squared_damping": values})
+    shape = default_excitation(model, speeds, "gear.yaw", peak)
+    window = 10.0 / min(m.frequency_hz for s in speeds
+                        for m in eigen_analysis(model, float(s)).modes if m.frequency_hz > 0)
+
+    def run(scales: np.ndarray, stop: int):  # type: ignore[no-untyped-def]
+        return simulate(tuned, speeds, window, {k: v * scales for k, v in shape.items()},
+                        samples=2, watch=("gear.yaw",), forces=False, stop_after_extrema=stop)
+
+    scales = first_peak_scales(lambda s: first_peaks(run(s, 1), "gear.yaw"), peak, 3)
+    history = run(scales, 0)
+    assert np.allclose(first_peaks(history, "gear.yaw"), peak, rtol=1e-6)
+    assert np.allclose(decay_ratios(history, "gear.yaw", 3), 0.25, rtol=2e-3)
+    # The older variant, a release from 3 deg, gives smaller first peaks against
+    # the squared damper, and so a different critical coefficient.
+    release = critical_damping_decay(model, "gear.squared_damping", speeds,
+                                     amplitude="release_angle",
+                                     initial={"gear.yaw": peak})
+    assert all(abs(r.critical_value / v - 1) > 0.05 for r, v in
+               zip(release.points, values, strict=True))
+
+
+def test_a_release_that_cannot_produce_the_first_peak_is_a_failure() -> None:
+    # Against a squared damper a release's first peak saturates as the release grows
+    # (at 40 m/s and 64 N m s^2/rad^2 none gives 2 deg): the criterion cannot be
+    # judged there, and the search says so instead of giving a number.
+    model = somieski(torsional_damping=0.0)
+    result = critical_damping_decay(model, "gear.squared_damping", np.array([40.0]),
+                                    initial={"gear.yaw": math.radians(2.0)},
+                                    upper_limit=1e4)
+    point = result.points[0]
+    assert point.status == "failed" and point.critical_value is None
+    kicked = critical_damping_decay(model, "gear.squared_damping", np.array([40.0]),
+                                    initial_amplitude=math.radians(2.0), excitation="kick",
+                                    upper_limit=1e4)
+    assert kicked.points[0].status == "found"

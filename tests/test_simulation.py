@@ -164,3 +164,83 @@ def test_runway_profile_forces_the_gear_at_v_over_wavelength() -> None:
     assert amplitudes[1] / amplitudes[0] == pytest.approx(2.0, rel=1e-6)
     with pytest.raises(ParameterError, match="runway_profile"):
         simulate(somieski(), speed, 1.0, {}, runway_profile=(distance[::-1], distance))
+
+
+def test_results_come_from_the_dense_solution_not_the_output_grid() -> None:
+    # Issue 8: on the nonlinear Somieski gear at 80 m/s, 4001 samples over 100 s
+    # aliased the 53.69 Hz oscillation to 13.78 Hz.  Extrema now come from the
+    # solver's dense solution: every summary is identical for 51 and 100001 samples
+    # (here over 20 s, 2.5 samples per period against 93), and the frequency is the
+    # linearised gear's 53.69 Hz to 0.1 % (the 3 deg start runs 0.07 % slower).
+    from lgdyn.io import load_config
+
+    model = load_config("examples/somieski_nlg_nonlinear.toml").model
+    coarse = simulate(model, 80.0, 20.0, {"gear.yaw": YAW}, samples=51).to_dict()
+    fine = simulate(model, 80.0, 20.0, {"gear.yaw": YAW}, samples=100_001).to_dict()
+    for key in ("frequency_hz", "peak_amplitudes", "steady_amplitude",
+                "quasi_stable_amplitude", "status"):
+        assert coarse[key] == fine[key]
+    assert coarse["frequency_hz"] == pytest.approx(53.6899, rel=1e-3)
+    assert len(coarse["peak_amplitudes"]["gear.yaw"]) > 2000  # 2 per period, 20 s
+
+
+def test_dense_peaks_of_a_linear_gear_match_the_closed_form() -> None:
+    # x = Re(c exp(s t)) on the least damped mode: successive extrema one half
+    # period apart shrink by exp(Re(s) pi / Im(s)); a run from that mode's shape.
+    model = somieski()
+    a = model.linearise(60.0).matrix
+    values, vectors = np.linalg.eig(a)
+    mode = int(np.argmax(values.imag))
+    x0 = (vectors[:, mode] / vectors[0, mode]).real * YAW
+    history = simulate(model, 60.0, 0.5, dict(zip(model.state_names, x0, strict=True)),
+                       samples=11)
+    times, peaks = history.turning_points("gear.yaw")[0]
+    assert np.allclose(np.diff(times), math.pi / values[mode].imag, rtol=1e-6)
+    ratios = np.abs(peaks[1:] / peaks[:-1])
+    assert np.allclose(ratios, math.exp(values[mode].real * math.pi / values[mode].imag),
+                       rtol=1e-6)
+
+
+def test_a_run_the_solver_cannot_finish_is_refused_or_failed_with_its_reason() -> None:
+    # --t-end 1e9: the explicit stability bound alone needs ~1e11 steps.
+    with pytest.raises(ParameterError, match=r"t_end.*steps of the explicit solver"):
+        simulate(somieski(), 80.0, 1e9, {"gear.yaw": YAW})
+    # A torsional stiffness of 1e12 N m/rad (a 1e6 rad/s mode) over 100 s: refused too.
+    with pytest.raises(ParameterError, match="max_steps"):
+        simulate(somieski(torsional_stiffness=1e12), 80.0, 100.0, {"gear.yaw": YAW})
+    # A budget used up at run time: failed, with the time and the way out.
+    history = simulate(somieski(), 80.0, 1.0, {"gear.yaw": YAW}, max_steps=500)
+    assert history.status == "failed" and history.reason == "step budget used up"
+    assert 0.0 < float(history.stop_time) < 1.0
+    data = history.to_dict()
+    assert data["status"] == "failed" and "step budget of 500" in data["message"]
+    assert data["frequency_hz"] is None and data["steady_amplitude"]["gear.yaw"] is None
+
+
+def test_a_diverged_run_says_when_and_reports_no_stale_numbers() -> None:
+    # Issue 8: the barrier at k = 1e6 (a 50 km crest) diverged, yet the JSON showed
+    # the static 30 kN as the vertical force's maximum and lift_off false.
+    from lgdyn.io import load_config
+    from lgdyn.simulation import Barrier
+
+    model = load_config("examples/dual_wheel_barrier.toml").model
+    history = simulate(model, 20.0, 0.5, {}, barrier=Barrier(height_coefficient=1e6))
+    data = history.to_dict()
+    assert data["status"] == "diverged"
+    assert 0.0 < data["stop_time"] < 0.5 and "diverged at t =" in data["message"]
+    assert "vertical_force" not in data and data["lift_off"] is None
+    assert data["frequency_hz"] is None
+
+
+def test_time_history_plot_marks_a_run_that_did_not_finish(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from lgdyn.plotting import time_history_plot
+
+    history = simulate(somieski(torsional_damping=0.0), 60.0, 5.0, {"gear.yaw": YAW},
+                       growth_limit=100.0)
+    ax = time_history_plot(history, case_label="Somieski, undamped")
+    title = ax.get_title()
+    assert "DIVERGED at t =" in title and "Somieski, undamped" in title
+    stop = float(history.stop_time)
+    assert any(np.allclose(line.get_xdata(), stop) for line in ax.get_lines()
+               if len(line.get_xdata()) == 2)  # the vertical line where it stopped
+    ax.figure.savefig(tmp_path / "diverged.png")

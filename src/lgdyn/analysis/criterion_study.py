@@ -2,26 +2,33 @@
 
 The study of seed 001's Figures 11, 12 and 16: the decay (or quasi-stable)
 criterion's critical coefficient at each speed, for several initial
-amplitudes and steering clearances.  With a linear damper and no clearance the
-curves coincide (seed 001: within 3 %); with a squared damper or a clearance
-they spread, because the criterion then depends on the amplitude.
+amplitudes and steering clearances.  An initial amplitude is, as in seed
+001, the first peak of the torsion angle that the excitation produces
+(:mod:`lgdyn.analysis.decay`), unless ``amplitude="release_angle"``.  With
+a linear damper and no clearance the curves coincide (seed 001: within
+3 %); with a squared damper or a clearance they spread, because the
+criterion then depends on the amplitude.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import xarray as xr
 
 from lgdyn.analysis.critical_damping import CriticalDamping
 from lgdyn.analysis.decay import (
+    AMPLITUDE_DEFINITIONS,
     QUASI_STABLE_PERIODS,
+    Excitation,
     _window,
     bisect_critical,
     critical_damping_decay,
-    output_samples,
+    default_excitation,
+    first_peak_scales,
+    first_peaks,
 )
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
@@ -41,6 +48,8 @@ class CriterionStudy:
     speeds: FloatArray = field(repr=False)
     values: FloatArray = field(repr=False)
     curves: tuple[CriticalDamping, ...] = field(repr=False)
+    #: How the initial amplitudes are defined (:data:`AMPLITUDE_DEFINITIONS`).
+    amplitude: str = "first_peak"
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``initial_amplitude``, ``clearance_angle`` and ``speed``."""
@@ -52,7 +61,8 @@ class CriterionStudy:
                                           {"units": "rad"}),
                     "clearance_angle": ("clearance_angle", self.clearances, {"units": "rad"}),
                     "speed": ("speed", self.speeds, {"units": "m/s"})},
-            attrs={"parameter": self.parameter, "criterion": self.criterion},
+            attrs={"parameter": self.parameter, "criterion": self.criterion,
+                   "initial_amplitude": self.amplitude},
         )
 
 
@@ -66,6 +76,8 @@ def criterion_study(
     criterion: str = "decay",
     state: str = "gear.yaw",
     progress: Callable[[int, int], None] | None = None,
+    amplitude: str = "first_peak",
+    excitation: str = "release",
 ) -> CriterionStudy:
     """Critical coefficient by the time-domain criterion over amplitudes and clearances.
 
@@ -74,12 +86,17 @@ def criterion_study(
     model, parameter, speeds
         As for :func:`lgdyn.analysis.decay.critical_damping_decay`.
     amplitudes
-        Initial values of ``state`` [rad], each > 0.
+        Initial amplitudes of ``state`` [rad], each > 0: first peaks after the
+        release, or with ``amplitude="release_angle"`` the release angles.
     clearances
         Steering clearance angles [rad], >= 0 (``gear.clearance_angle``).
     criterion
         ``"decay"`` or ``"quasi_stable"``.
+    amplitude, excitation
+        As for :func:`lgdyn.analysis.decay.critical_damping_decay`.
     """
+    if amplitude not in AMPLITUDE_DEFINITIONS:
+        raise ParameterError("amplitude", f"must be one of {', '.join(AMPLITUDE_DEFINITIONS)}")
     starts = np.asarray(amplitudes, dtype=float)
     gaps = np.asarray(clearances, dtype=float)
     if starts.ndim != 1 or starts.size == 0 or not np.all(starts > 0):
@@ -96,9 +113,12 @@ def criterion_study(
         local = model
         if "clearance_angle" in model.gear.parameter_specs():
             local = model.with_values({"gear.clearance_angle": float(clearance) or None})
-        for i, amplitude in enumerate(starts):
-            curve = critical_damping_decay(local, parameter, speeds, initial={state: amplitude},
-                                           state=state, criterion=criterion)
+        for i, start in enumerate(starts):
+            release = {state: start} if amplitude == "release_angle" else None
+            curve = critical_damping_decay(local, parameter, speeds, initial=release,
+                                           initial_amplitude=float(start), state=state,
+                                           criterion=criterion, amplitude=amplitude,
+                                           excitation=excitation)
             values[i, j] = curve.values
             curves.append(curve)
             done += 1
@@ -106,7 +126,7 @@ def criterion_study(
                 progress(done, total)
     return CriterionStudy(parameter=parameter, unit=curves[0].unit, criterion=criterion,
                           amplitudes=starts, clearances=gaps, speeds=speeds,
-                          values=values, curves=tuple(curves))
+                          values=values, curves=tuple(curves), amplitude=amplitude)
 
 
 @dataclass(frozen=True)
@@ -204,20 +224,29 @@ def force_amplitude_study(
     state: str = "gear.yaw",
     barrier: Barrier | None = None,
     progress: Callable[[int, int], None] | None = None,
+    amplitude: str = "first_peak",
+    excitation: str = "release",
 ) -> ForceAmplitudeStudy:
     """Seed 001 Figs 17-18: side-force amplitude at given quasi-stable torsion amplitudes.
 
     For each clearance and target stable amplitude ``A`` of ``state``, the
     bisection of the decay criterion (:func:`lgdyn.analysis.decay.bisect_critical`,
     batched over the speeds) finds the damper value whose stable amplitude,
-    after a release from ``initial_amplitude``, is ``A``; one batched run at
-    those values then gives the side force's stable amplitude.  With a
-    ``barrier`` (a dual-wheel gear) the excitation is seed 001's: the left
-    tire crosses it from rest, and the study also gives the largest and
-    smallest vertical force on that tire (Figs 19-21).
+    after an excitation of ``initial_amplitude`` (the first peak of the
+    ``excitation`` of :func:`lgdyn.analysis.decay.default_excitation` scaled
+    to produce it, or with ``amplitude="release_angle"`` a release from that
+    angle), is ``A``; one
+    batched run at those values then gives the side force's stable
+    amplitude.  With a ``barrier`` (a dual-wheel gear) the excitation is
+    seed 001's, as given: the left tire crosses it from rest, and the study
+    also gives the largest and smallest vertical force on that tire (Figs
+    19-21).  Every amplitude and extreme comes from the solver's dense
+    solution.
     """
     targets = np.asarray(stable_amplitudes, dtype=float)
     gaps = np.asarray(clearances, dtype=float)
+    if amplitude not in AMPLITUDE_DEFINITIONS:
+        raise ParameterError("amplitude", f"must be one of {', '.join(AMPLITUDE_DEFINITIONS)}")
     if targets.ndim != 1 or targets.size == 0 or not np.all(
             (targets > 0) & ((targets < initial_amplitude) | (barrier is not None))):
         raise ParameterError("stable_amplitudes", "give amplitudes > 0 and below the initial "
@@ -230,44 +259,59 @@ def force_amplitude_study(
     shape = (gaps.size, targets.size, speeds.size)
     coefficient, torsion, force, peak, vertical_max, vertical_min = (
         np.full(shape, np.nan) for _ in range(6))
+    signals = (state, "tire.side_force") + (("tire_left.vertical_force",) if barrier else ())
+    excite = Excitation(release={} if barrier is not None else default_excitation(
+        model, speeds, state, initial_amplitude, excitation))
     total, done = gaps.size * targets.size, 0
     for j, clearance in enumerate(gaps):
         local = model
         if "clearance_angle" in model.gear.parameter_specs():
             local = model.with_values({"gear.clearance_angle": float(clearance) or None})
         duration = _window(local, speeds, max(QUASI_STABLE_PERIODS))
-        samples = output_samples(local, speeds, duration)
 
         def run(values: FloatArray, local: GearModel = local, duration: float = duration,
-                samples: int = samples) -> TimeHistory:
-            start = {} if barrier is not None else {state: initial_amplitude}
-            return simulate(local.with_values({parameter: values}), speeds, duration,
-                            start, samples=samples, barrier=barrier)
+                watch: tuple[str, ...] = (state,)) -> TimeHistory:
+            trial = local.with_values({parameter: values})
+
+            def simulate_scaled(scales: FloatArray, stop: int) -> TimeHistory:
+                return simulate(trial, speeds, duration, excite.release_state(scales),
+                                samples=2, barrier=barrier, watch=watch, forces=False,
+                                stop_after_extrema=stop)
+
+            scales = np.ones(speeds.size)
+            if amplitude == "first_peak" and barrier is None:
+                scales = first_peak_scales(lambda s: first_peaks(simulate_scaled(s, 1), state),
+                                           initial_amplitude, speeds.size)
+            history = simulate_scaled(np.where(np.isfinite(scales), scales, 1.0), 0)
+            failed = ~np.isfinite(scales)
+            if failed.any():  # no excitation gave the initial amplitude: not a result
+                history = replace(history, status=np.where(failed, "failed", history.status))
+            return history
 
         for i, target in enumerate(targets):
             def ratio(values: FloatArray, target: float = float(target)) -> FloatArray:
                 history = run(values)
-                amplitude = stable_amplitude(history, state)
-                return np.where(history.status == "diverged", np.inf, amplitude / target)
+                amplitude_found = stable_amplitude(history, state)
+                return np.where(history.status == "diverged", np.inf, amplitude_found / target)
 
             lo, hi, passing, unreachable, failed = bisect_critical(ratio, speeds.size, 1.0)
             found = ~passing & ~unreachable & ~failed
             values = np.where(found, 0.5 * (lo + hi), np.nan)
             coefficient[j, i] = values
             if found.any():
-                history = run(np.where(found, values, 0.0))
+                history = run(np.where(found, values, 0.0), watch=signals)
                 achieved = stable_amplitude(history, state)
                 found &= np.isfinite(achieved)  # the final run must show the amplitude too
                 coefficient[j, i] = np.where(found, values, np.nan)
                 torsion[j, i] = np.where(found, achieved, np.nan)
                 force[j, i] = np.where(found, stable_amplitude(history, "tire.side_force"),
                                        np.nan)
-                peak[j, i] = np.where(found, np.nanmax(np.abs(history.signal(
-                    "tire.side_force")), axis=-1), np.nan)
-                if history.vertical_forces is not None:
-                    left = history.signal("tire_left.vertical_force")
-                    vertical_max[j, i] = np.where(found, np.nanmax(left, axis=-1), np.nan)
-                    vertical_min[j, i] = np.where(found, np.nanmin(left, axis=-1), np.nan)
+                low, high = history.value_range("tire.side_force")
+                peak[j, i] = np.where(found, np.maximum(np.abs(low), np.abs(high)), np.nan)
+                if barrier is not None:
+                    low, high = history.value_range("tire_left.vertical_force")
+                    vertical_max[j, i] = np.where(found, high, np.nan)
+                    vertical_min[j, i] = np.where(found, low, np.nan)
             done += 1
             if progress is not None:
                 progress(done, total)

@@ -5,6 +5,7 @@ Speed axes carry a second scale in knots, since design reviews quote both.
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -269,10 +270,21 @@ def save_figure(ax: Axes, path: str | Path) -> Path:
 
 
 def time_history_plot(
-    result: TimeHistory, states: tuple[str, ...] = ("gear.yaw",), ax: Axes | None = None
+    result: TimeHistory, states: tuple[str, ...] = ("gear.yaw",), ax: Axes | None = None,
+    case_label: str | None = None,
 ) -> Axes:
-    """States against time, one line per run (angles in degrees)."""
+    """States against time, one line per run (angles in degrees).
+
+    A run that did not finish (diverged, failed or stopped) is marked where
+    it ended, with a cross on its last value and a dashed vertical line, and
+    the title says what happened and when.
+    """
     ax = _axes(ax)
+    statuses = result.status.reshape(-1)
+    stops = (result.stop_time.reshape(-1) if result.stop_time is not None
+             else np.full(statuses.size, np.nan))
+    messages = (result.message.reshape(-1) if result.message is not None
+                else np.full(statuses.size, ""))
     for state in states:
         signal = result.signal(state).reshape(-1, result.times.size)
         angle = state.endswith("yaw") or state.endswith("angle")
@@ -280,12 +292,32 @@ def time_history_plot(
         for run, values in enumerate(signal):
             label = f"{state} [{'deg' if angle else 'SI'}]"
             if signal.shape[0] > 1:
-                label += f", run {run} ({result.status.reshape(-1)[run]})"
+                label += f", run {run} ({statuses[run]})"
             ax.plot(result.times, scale * values, lw=1.0, label=label)
+            if statuses[run] != "ok":
+                finite = np.flatnonzero(np.isfinite(values))
+                if finite.size:
+                    last = finite[-1]
+                    ax.plot(result.times[last], scale * values[last], marker="X", ms=10,
+                            color="red", zorder=5)
+                if np.isfinite(stops[run]):
+                    ax.axvline(stops[run], color="red", ls="--", lw=1.0,
+                               label=f"{statuses[run]} at t = {stops[run]:.4g} s")
     ax.set_xlabel("time [s]")
-    ax.set_title("time history")
+    title = "time history"
+    unfinished = [i for i, st in enumerate(statuses) if st != "ok"]
+    if len(unfinished) == 1 and statuses.size == 1:
+        title = f"time history: {statuses[0].upper()} at t = {stops[0]:.4g} s"
+        if messages[0]:
+            title += "\n" + textwrap.shorten(str(messages[0]), 110)
+    elif unfinished:
+        title = (f"time history: {len(unfinished)} of {statuses.size} runs did not finish "
+                 f"({', '.join(sorted({str(statuses[i]) for i in unfinished}))})")
+    if case_label:
+        title = f"{case_label}\n{title}"
+    ax.set_title(title, color="red" if unfinished else "black", fontsize="medium")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best")
+    ax.legend(loc="upper right", fontsize="small")
     return ax
 
 

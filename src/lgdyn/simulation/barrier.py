@@ -38,34 +38,45 @@ class Barrier:
     Attributes
     ----------
     height_coefficient
-        ``k`` [-]: the crest is ``50 k`` mm high.
+        ``k`` [-]: the crest is ``50 k`` mm high; an array gives one per run.
     width
         ``lambda`` [m], 0.150 in seed 001.
     start
         Distance run [m] at which the left wheel reaches the barrier.
     """
 
-    height_coefficient: float
+    height_coefficient: float | FloatArray
     width: float = 0.150
     start: float = 1.0
 
     def __post_init__(self) -> None:
         for name in ("height_coefficient", "width", "start"):
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value >= 0.0):
+            value = np.asarray(getattr(self, name), dtype=float)
+            if not np.all(np.isfinite(value) & (value >= 0.0)):
                 raise ParameterError(f"barrier.{name}", f"must be finite and >= 0 (got {value})")
+        if np.ndim(self.width) or np.ndim(self.start):
+            raise ParameterError("barrier.width", "width and start are single values; only "
+                                 "the height coefficient may vary over a batch")
         if self.width == 0.0:
             raise ParameterError("barrier.width", "must be > 0 m")
 
 
 def barrier_parameters(barrier: Barrier | None, vertical_stiffness: float | None,
                        vertical_damping: float, static_load: float | None) -> FloatArray:
-    """The barrier block of a dual-wheel parameter vector (zeros: no barrier)."""
+    """The barrier block of a dual-wheel parameter vector, ``(*batch, 7)`` (zeros: none).
+
+    ``batch`` is the shape of the height coefficient (one value: none).
+    """
     if barrier is None:
         return np.zeros(BARRIER_SIZE)
     if vertical_stiffness is None or static_load is None:
         raise ParameterError("dual_wheels.vertical_stiffness",
                              "a barrier needs the tires' vertical_stiffness and static_load "
                              "in [dual_wheels]")
-    return np.array([1.0, 0.025 * barrier.height_coefficient, barrier.width, barrier.start,
-                     float(vertical_stiffness), float(vertical_damping), float(static_load)])
+    height = np.asarray(barrier.height_coefficient, dtype=float)
+    block = np.empty((*height.shape, BARRIER_SIZE))
+    block[..., 0] = 1.0
+    block[..., 1] = 0.025 * height
+    block[..., 2:] = [barrier.width, barrier.start, float(vertical_stiffness),
+                      float(vertical_damping), float(static_load)]
+    return block

@@ -152,14 +152,24 @@ class TimeHistory:
         """Absolute values of the successive extrema of ``state``, one array per run."""
         return [np.abs(v) for _, v in self.turning_points(state)]
 
-    def _range(self, name: str) -> tuple[float, float]:
-        """Smallest and largest value of a watched signal over a finished single run."""
+    def value_range(self, name: str) -> tuple[FloatArray, FloatArray]:
+        """Smallest and largest value of a watched signal over each run, shape ``batch``.
+
+        From its turning points and its values at the start, ``0.9 t_end`` and
+        the end, so between output times too; NaN for a run that did not finish.
+        """
         m = self._watched(name)
         assert self.boundary_values is not None
-        _, values = self.turning_points(name)[0]
-        ends = self.boundary_values.reshape(-1, len(self.extrema_names), 3)[0, m]
-        everything = np.concatenate([values, ends])
-        return float(np.min(everything)), float(np.max(everything))
+        ends = self.boundary_values.reshape(-1, len(self.extrema_names), 3)[:, m]
+        low, high = [], []
+        for status, (_, values), edge in zip(self.status.reshape(-1),
+                                             self.turning_points(name), ends, strict=True):
+            everything = np.concatenate([values, edge])
+            finished = status == "ok"
+            low.append(float(np.min(everything)) if finished else np.nan)
+            high.append(float(np.max(everything)) if finished else np.nan)
+        shape = self.status.shape
+        return np.array(low).reshape(shape), np.array(high).reshape(shape)
 
     def to_dict(self, oscillating_state: str = "gear.yaw") -> dict[str, Any]:
         """JSON projection of a single run, every value in SI.
@@ -211,7 +221,8 @@ class TimeHistory:
         }
         if self.vertical_forces is not None:
             if finished:
-                ranges = {name: self._range(name) for name in self.VERTICAL_NAMES}
+                ranges = {name: tuple(float(v.reshape(-1)[0]) for v in self.value_range(name))
+                          for name in self.VERTICAL_NAMES}
                 out["vertical_force"] = {name: {"max": high, "min": low}
                                          for name, (low, high) in ranges.items()}
                 out["lift_off"] = bool(min(low for low, _ in ranges.values()) <= 0.0)

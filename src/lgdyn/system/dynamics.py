@@ -388,15 +388,17 @@ def dual_parameters(dual: Any, barrier: FloatArray | None = None) -> FloatArray:
                                dual.loaded_radius])
     block = np.zeros(BARRIER_SIZE) if barrier is None else np.array(barrier, dtype=float)
     if dual.vertical_stiffness is not None and dual.static_load is not None:
-        block[4:7] = [float(dual.vertical_stiffness), float(dual.vertical_damping),
-                      float(dual.static_load)]
+        block[..., 4:7] = [float(dual.vertical_stiffness), float(dual.vertical_damping),
+                           float(dual.static_load)]
     heave = np.zeros(HEAVE_SIZE)
     if dual.unsprung_mass is not None:
         heave[:] = [1.0, float(dual.unsprung_mass), float(dual.strut_stiffness),
                     float(dual.strut_damping)]
-    tail = np.concatenate([block, heave])
-    return np.concatenate([corotation_block, np.broadcast_to(
-        tail, (*corotation_block.shape[:-1], tail.size))], axis=-1)
+    tail = np.concatenate([block, np.broadcast_to(heave, (*block.shape[:-1], HEAVE_SIZE))],
+                          axis=-1)
+    shape = np.broadcast_shapes(corotation_block.shape[:-1], tail.shape[:-1])
+    return np.concatenate([np.broadcast_to(corotation_block, (*shape, COROTATION_SIZE)),
+                           np.broadcast_to(tail, (*shape, tail.shape[-1]))], axis=-1)
 
 
 def dual_right_hand_side(structure: Structure, tire: Tire) -> Any:

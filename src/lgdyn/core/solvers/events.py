@@ -11,8 +11,9 @@ kink its own event).
 Extrema of watched signals (states or model outputs) are the turning points
 of the dense solution: each accepted step is sampled at ``S`` equally
 spaced points, a change of the sign of the difference between samples
-(differences within ``1e-13`` of the value count as none) brackets a turning point, and golden-section search on the dense output
-(over the two last steps' records) refines it to the rounding of the time.
+(differences within ``1e-13`` of the value count as none) brackets a
+turning point, and golden-section search on the dense output (over the
+two last steps' records) refines it to the rounding of the time.
 No result depends on the output grid.
 """
 
