@@ -9,8 +9,10 @@ small Python module whose functions numba compiles:
   built from slots of ``x`` and ``p`` (the layout's, never a hand-written
   index), the structures' Lagrange equations unrolled;
 * ``switches(t, x, p, g)``: the blocks' switching functions, for events;
-* ``rhs_pointer`` and ``switch_pointer``: the same as C callbacks of the
-  integrator's signature (:mod:`lgdyn.core.integrate`);
+* ``watched(t, x, p, y)``: sums of output signals that a run watches;
+* ``pointer(name)``: the right-hand side, switches, watched outputs and the
+  complex-step Jacobian as C callbacks of the solvers' signature
+  (:mod:`lgdyn.core.solvers`), compiled when first asked for;
 * ``jacobian(x0, p, out)``: ``df/dx`` of a batch by the complex step, in
   parallel, for linearisations too large for NumPy.
 
@@ -25,6 +27,7 @@ not once per process, and a changed component gives a new module.
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 import importlib.util
 import inspect
 import os
@@ -44,7 +47,7 @@ from lgdyn.system.diagram import Diagram
 from lgdyn.system.layout import ParameterLayout, parameter_layout
 
 #: Bumped when the generated code's form changes.
-GENERATOR_VERSION = 1
+GENERATOR_VERSION = 2
 _LOADED: dict[str, ModuleType] = {}
 
 
@@ -302,8 +305,31 @@ def _carried_inertia(diagram: Diagram, block: str, port: str) -> Any:
     return type(diagram.blocks[block]).carried_inertia[port]
 
 
-def generate(diagram: Diagram, layout: ParameterLayout) -> tuple[str, int]:
-    """The source of the kernel module of ``diagram``, and its number of switches."""
+def _watched(writer: _Writer, source: _Source,
+             watched: tuple[tuple[tuple[str, str], ...], ...]) -> list[str]:
+    """``watched(t, x, p, y)``: each entry of ``watched`` a sum of block outputs."""
+    start = len(source.lines)
+    source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+    source.lines.append("def watched(t, x, p, y):")
+    writer.records()
+    writer.outputs()
+    for row, terms in enumerate(watched):
+        value = " + ".join(_name("s", *term) for term in terms) or "0.0"
+        source.add(f"y[{row}] = ({value}).real")
+    if not watched:
+        source.add("pass")
+    lines = source.lines[start:]
+    del source.lines[start:]
+    return lines
+
+
+def generate(diagram: Diagram, layout: ParameterLayout,
+             watched: tuple[tuple[tuple[str, str], ...], ...] = ()) -> tuple[str, int]:
+    """The source of the kernel module of ``diagram``, and its number of switches.
+
+    ``watched`` lists the output signals a run watches: each a sum of
+    ``(block, output)`` terms (the loads on a structure from several blocks).
+    """
     source = _Source()
     writer = _Writer(diagram, layout, source)
     source.lines.append("@numba.njit(cache=True, error_model='numpy')")
@@ -332,25 +358,57 @@ def generate(diagram: Diagram, layout: ParameterLayout) -> tuple[str, int]:
         "from collections import namedtuple",
         "import lgdyn.core.ops_numba",
         "from lgdyn.core.ops_numba import solve_small",
-        "from lgdyn.core.integrate import RHS_SIGNATURE, SWITCH_SIGNATURE",
+        "from lgdyn.core.solvers.signatures import RHS_SIGNATURE",
     ]
     for (module, qualname), alias in source.imports.items():
         header.append(f"from {module} import {qualname} as {alias}")
     for fields, rec in source.records.items():
         header.append(f"{rec} = namedtuple({rec!r}, {list(fields)!r})")
+    watched_lines = _watched(writer, source, watched)
     footer = [
         "",
         "",
-        "@numba.cfunc(RHS_SIGNATURE, cache=True, error_model='numpy')",
-        "def rhs_pointer(t, x_ptr, p_ptr, dx_ptr, n, n_p):",
+        *watched_lines,
+        "",
+        "",
+        "def _rhs_entry(t, x_ptr, p_ptr, dx_ptr, n, n_p):",
         "    evaluate(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),",
         "             numba.carray(dx_ptr, (n,)))",
         "",
         "",
-        "@numba.cfunc(SWITCH_SIGNATURE, cache=True, error_model='numpy')",
-        "def switch_pointer(t, x_ptr, p_ptr, g_ptr, n, n_p):",
+        "def _switch_entry(t, x_ptr, p_ptr, g_ptr, n, n_p):",
         "    switches(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),",
         f"             numba.carray(g_ptr, ({max(count, 1)},)))",
+        "",
+        "",
+        "def _watched_entry(t, x_ptr, p_ptr, y_ptr, n, n_p):",
+        "    watched(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),",
+        f"            numba.carray(y_ptr, ({max(len(watched), 1)},)))",
+        "",
+        "",
+        "@numba.njit(cache=True, error_model='numpy')",
+        "def jacobian_rows(t, x0, p, out):",
+        "    n = x0.size",
+        "    x = np.empty(n, dtype=np.complex128)",
+        "    dx = np.empty(n, dtype=np.complex128)",
+        "    for j in range(n):",
+        "        for i in range(n):",
+        "            x[i] = x0[i]",
+        "        x[j] += 1e-20j",
+        "        evaluate(t, x, p, dx)",
+        "        for i in range(n):",
+        "            out[i * n + j] = dx[i].imag * 1e20",
+        "",
+        "",
+        "def _jacobian_entry(t, x_ptr, p_ptr, j_ptr, n, n_p):",
+        "    jacobian_rows(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),",
+        "                  numba.carray(j_ptr, (n * n,)))",
+        "",
+        "",
+        "def pointer(name):",
+        "    entry = {'rhs': _rhs_entry, 'switches': _switch_entry, 'watched': _watched_entry,",
+        "             'jacobian': _jacobian_entry}[name]",
+        "    return numba.cfunc(RHS_SIGNATURE, cache=True, error_model='numpy')(entry)",
         "",
         "",
         "@numba.njit(cache=True, error_model='numpy', parallel=True)",
@@ -372,8 +430,11 @@ def generate(diagram: Diagram, layout: ParameterLayout) -> tuple[str, int]:
 
 
 def _version() -> str:
-    from lgdyn import __version__
-    return str(__version__)
+    """The installed lgdyn's version (the package metadata; no import of the top package)."""
+    try:
+        return importlib.metadata.version("lgdyn")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown"
 
 
 def _digest(module: str) -> str:
@@ -384,11 +445,17 @@ def _digest(module: str) -> str:
 
 @dataclass(frozen=True)
 class CompiledSystem:
-    """The compiled kernels of one diagram; see the module docstring."""
+    """The compiled kernels of one diagram; see the module docstring.
+
+    The C callbacks compile on first use (and are cached on disk), so a run
+    pays only for what it calls: the Jacobian's complex arithmetic only for
+    the implicit solver.
+    """
 
     module: ModuleType
     layout: ParameterLayout
     switch_count: int
+    watched_count: int
 
     @property
     def evaluate(self) -> Any:
@@ -398,12 +465,22 @@ class CompiledSystem:
     @property
     def rhs(self) -> Any:
         """The right-hand side as the integrator's C callback."""
-        return self.module.rhs_pointer
+        return _pointer(self.module, "rhs")
 
     @property
     def switches(self) -> Any:
         """The switching functions as the integrator's C callback."""
-        return self.module.switch_pointer
+        return _pointer(self.module, "switches")
+
+    @property
+    def watched(self) -> Any:
+        """The watched output signals as the solver's C callback."""
+        return _pointer(self.module, "watched")
+
+    @property
+    def jacobian_rows(self) -> Any:
+        """``df/dx`` by the complex step, row by row, as the solver's C callback."""
+        return _pointer(self.module, "jacobian")
 
     @property
     def jacobian(self) -> Any:
@@ -411,10 +488,20 @@ class CompiledSystem:
         return self.module.jacobian
 
 
-def compile_diagram(diagram: Diagram) -> CompiledSystem:
-    """The compiled kernels of ``diagram``, generated once per machine (module docstring)."""
+def _pointer(module: ModuleType, name: str) -> Any:
+    """A module's C callback ``name``, compiled once per process."""
+    cache = module.__dict__.setdefault("_pointers", {})
+    if name not in cache:
+        cache[name] = module.pointer(name)
+    return cache[name]
+
+
+def compile_diagram(diagram: Diagram,
+                    watched: tuple[tuple[tuple[str, str], ...], ...] = ()) -> CompiledSystem:
+    """The compiled kernels of ``diagram``, generated once per machine (module docstring);
+    ``watched``: output sums for the solver to watch (:func:`generate`)."""
     layout = parameter_layout(diagram.blocks)
-    text, count = generate(diagram, layout)
+    text, count = generate(diagram, layout, watched)
     key = hashlib.sha256(text.encode()).hexdigest()[:20]
     if key not in _LOADED:
         directory = cache_directory()
@@ -431,4 +518,5 @@ def compile_diagram(diagram: Diagram) -> CompiledSystem:
         sys.modules[spec.name] = module
         spec.loader.exec_module(module)
         _LOADED[key] = module
-    return CompiledSystem(module=_LOADED[key], layout=layout, switch_count=count)
+    return CompiledSystem(module=_LOADED[key], layout=layout, switch_count=count,
+                          watched_count=len(watched))

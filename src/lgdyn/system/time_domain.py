@@ -3,9 +3,10 @@
 :func:`time_domain` expands a :class:`~lgdyn.system.assembly.GearModel` with its
 excitations into a block diagram (:mod:`lgdyn.system.templates`), compiles it
 (:mod:`lgdyn.system.codegen`) and fills the parameter vectors of a batch.
-The signals of a finished run (the loads on the structure, the tires'
-vertical loads) are evaluated afterwards from the states, by the same block
-equations in NumPy, at every output time at once.
+The watched signals (the loads on the structure, the tires' vertical
+loads) are compiled for the solver, which finds their extrema on its dense
+solution; their histories on the output times are evaluated afterwards by
+the same block equations in NumPy, at every output time at once.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ class TimeDomainModel:
     diagram: Diagram
     compiled: CompiledSystem
     parameters: FloatArray
+    watched: tuple[tuple[tuple[str, str], ...], ...]
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -49,18 +51,16 @@ class TimeDomainModel:
         return {name: np.broadcast_to(np.real(result.signals[name]), shape).copy()
                 for name in names}
 
-    def structure_loads(self, times: FloatArray, states: FloatArray) -> FloatArray:
-        """Side force [N] and yaw moment [N m] on the structure's hub, ``(*batch, T, 2)``."""
-        drivers = self.diagram.drivers["gear"]
-        wanted = tuple(src for signal in ("contact.fy", "contact.mz")
-                       for src in drivers[signal])
+    def outputs(self, times: FloatArray, states: FloatArray) -> FloatArray:
+        """The watched sums (:func:`watched_loads`) along histories, ``(*batch, T, m)``."""
+        terms = self.watched
+        wanted = tuple(dict.fromkeys(term for group in terms for term in group))
         values = self.signals(times, states, wanted)
-        shape = states.shape[:-1]
-        loads = np.zeros((*shape, 2))
-        for column, signal in enumerate(("contact.fy", "contact.mz")):
-            for source in drivers[signal]:
-                loads[..., column] += values[source]
-        return loads
+        out = np.zeros((*states.shape[:-1], len(terms)))
+        for column, group in enumerate(terms):
+            for term in group:
+                out[..., column] += values[term]
+        return out
 
 
 def _along_time(parameters: dict[str, Any]) -> dict[str, Any]:
@@ -73,9 +73,24 @@ def _along_time(parameters: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def time_domain(model: Any, speed: Any, excitation: Excitation | None = None) -> TimeDomainModel:
-    """The time-domain model of ``model`` (a block gear) at ``speed`` [m/s] with excitations."""
+def watched_loads(diagram: Diagram, vertical: bool) -> tuple[tuple[tuple[str, str], ...], ...]:
+    """The side force and yaw moment on the structure's hub (each the sum of its drivers),
+    and with ``vertical`` the dual wheels' right and left vertical loads."""
+    drivers = diagram.drivers["gear"]
+    terms: tuple[tuple[tuple[str, str], ...], ...] = (drivers["contact.fy"],
+                                                       drivers["contact.mz"])
+    if vertical:
+        terms += ((("dual_wheels", "load_right"),), (("dual_wheels", "load_left"),))
+    return terms
+
+
+def time_domain(model: Any, speed: Any, excitation: Excitation | None = None,
+                vertical: bool = False) -> TimeDomainModel:
+    """The time-domain model of ``model`` (a block gear) at ``speed`` [m/s] with excitations;
+    its watched outputs are the loads on the structure (and with ``vertical`` the tires'
+    vertical loads)."""
     diagram = model.diagram(speed, excitation)
-    compiled = compile_diagram(diagram)
+    watched = watched_loads(diagram, vertical)
+    compiled = compile_diagram(diagram, watched)
     return TimeDomainModel(diagram=diagram, compiled=compiled,
-                           parameters=compiled.layout.vectors(diagram.blocks))
+                           parameters=compiled.layout.vectors(diagram.blocks), watched=watched)
