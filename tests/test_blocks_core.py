@@ -287,3 +287,59 @@ def test_an_impossible_operating_point_is_an_error() -> None:
     with pytest.raises(EquilibriumError, match="singular"):
         equilibrium(diagram, adjust=["gear.squared_damping"],
                     targets={"gear.contact.yaw": 0.01})
+
+
+# -- parameter derivatives ---------------------------------------------------------------
+
+def test_dual_numbers_differentiate_exactly() -> None:
+    """Forward-mode tangents equal the closed-form derivatives to rounding."""
+    from lgdyn.core.dual import Dual
+    x = Dual(np.array([0.3, 1.2]), 1.0)
+    y = np.sin(x) * np.exp(x) / (1.0 + x**2) + np.arctan(x) - np.sqrt(x)
+    a = np.array([0.3, 1.2])
+    exact = ((np.cos(a) + np.sin(a)) * np.exp(a) / (1 + a**2)
+             - np.sin(a) * np.exp(a) * 2 * a / (1 + a**2) ** 2 + 1 / (1 + a**2)
+             - 0.5 / np.sqrt(a))
+    assert np.allclose(y.tangent, exact, rtol=1e-14, atol=0.0)
+    z = ops.select(x > 1.0, x * x, -x)
+    assert np.array_equal(z.tangent, [-1.0, 2.4])
+    with pytest.raises(TypeError, match="not supported on duals"):
+        np.linalg.eigvals(x)
+
+
+@pytest.mark.parametrize("example", ["somieski_nlg.toml", "sperling_swivel.toml",
+                                     "main_gear.toml", "dual_wheel_barrier.toml"])
+def test_matrix_derivatives_against_central_differences(example: str) -> None:
+    """``dA/dtheta`` from the dual-number linearisation against 4th-order central differences
+    of the exact matrix (step 1e-3 of the value: truncation ~1e-12, rounding ~1e-13), for
+    every scalar parameter, the speed included.  With a rolling constraint the deflation
+    rate is held (its projector annihilates the physical right eigenvectors), so the two
+    are compared on those eigenvectors."""
+    from lgdyn.analysis.spectrum import eigensystem
+    model = load_config(EXAMPLES / example).model
+    system = model.linearise(30.0)
+    physical = eigensystem(system)[1] if system.constraint_count else np.eye(len(
+        system.state_names))
+    paths = ["speed"] + [f"{section}.{name}"
+                         for section, component in (("gear", model.gear), ("tire", model.tire),
+                                                    ("dual_wheels", model.dual))
+                         if component is not None
+                         for name in component.parameter_specs()
+                         if getattr(component, name) is not None]
+    for path in paths:
+        derivative = model.matrix_derivative(path, 30.0)
+        value = 30.0 if path == "speed" else float(model.value(path))
+        step = 1e-3 * max(abs(value), 1e-3)
+
+        def matrix(v: float, path: str = path) -> np.ndarray:
+            if path == "speed":
+                return model.linearise(v).matrix
+            return model.with_values({path: v}).linearise(30.0).matrix
+
+        if model.spec(path).bound.name != "SIGNED" and value - 2 * step < 0:
+            continue  # a one-sided parameter at its bound (zero dampings)
+        central = (8 * (matrix(value + step) - matrix(value - step))
+                   - (matrix(value + 2 * step) - matrix(value - 2 * step))) / (12 * step)
+        scale = max(np.abs(central @ physical).max(), np.abs(derivative @ physical).max())
+        noise = 1e-10 * np.abs(system.matrix).max() / max(abs(value), 1e-300)  # rounding
+        assert np.abs((derivative - central) @ physical).max() <= 1e-7 * scale + noise, path

@@ -40,7 +40,7 @@ from lgdyn.core.types import FloatArray, Value
 from lgdyn.system.diagram import Diagram
 from lgdyn.system.evaluation import Evaluator
 from lgdyn.system.linear import LinearSystem, eliminate_constraints
-from lgdyn.system.templates import Excitation, expandable, gear_diagram
+from lgdyn.system.templates import Excitation, expandable, gear_diagram, parameter_targets
 
 #: The forward speed as a sweepable parameter.
 SPEED = ParameterSpec(
@@ -331,7 +331,11 @@ class GearModel:
                             self.dual, self.fuselage, excitation)
 
     def matrix_derivative(self, path: str, speed: float) -> FloatArray:
-        """Exact ``dA/d theta`` of the system matrix at ``speed`` [SI], by the complex step.
+        """Exact ``dA/d theta`` of the system matrix at ``speed`` [SI].
+
+        A block gear: the complex-step linearisation evaluated on the dual number
+        ``theta + eps`` (:meth:`lgdyn.system.evaluation.Evaluator.matrix_derivative`).
+        Otherwise, by the complex step on the hand-derived assembly:
 
         ``A(theta + i h)`` for ``h = 1e-20 max(1, |theta|)`` has imaginary part
         ``h dA/d theta`` to rounding, with no subtractive cancellation (Squire &
@@ -340,6 +344,11 @@ class GearModel:
         real; it multiplies a projector that annihilates every physical right
         eigenvector, so eigenvalue derivatives from this matrix are exact.
         """
+        if expandable(self.gear, self.tire, self.dual, self.fuselage):
+            if path not in SPEED_PATHS:
+                self._split(path)  # an unknown path names itself
+            targets = parameter_targets(path, self.dual)
+            return Evaluator(self.diagram(float(speed))).matrix_derivative(targets)[1]
         if path in SPEED_PATHS:
             step = 1e-20 * max(1.0, abs(speed))
             shifted_speed = speed + 1j * step

@@ -14,18 +14,20 @@ perturbed the same way for ``B = df/dlambda``, and the constraints for
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from lgdyn.components.base import StructureMatrices
-from lgdyn.components.block import Block, Table
+from lgdyn.components.block import Block, Table, replaced
 from lgdyn.components.mechanics import PortMotion, Structure
+from lgdyn.core import dual
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.system.diagram import Diagram
-from lgdyn.system.linear import LinearSystem, eliminate_constraints
+from lgdyn.system.linear import LinearSystem, eliminate_constraints, eliminated_derivative
 from lgdyn.system.records import record
 
 #: The complex step (Martins, Sturdza & Alonso 2003: any h below ~1e-8 of the scale works).
@@ -167,13 +169,10 @@ class Evaluator:
                     parts.extend(_rows(values, block))
                 if equations.constraints is not None:
                     residuals.extend(equations.constraints(t, states, u, p[name]))
-            batch = np.broadcast_shapes(np.shape(x)[1:], *(np.shape(v) for v in parts))
-            kind = np.result_type(x, *parts)
-            dx = np.empty((self.size, *batch), dtype=kind)
-            for row, v in enumerate(parts):
-                dx[row] = v
-            res = np.array([np.broadcast_to(r, batch) for r in residuals]) if residuals \
-                else np.zeros((0, *batch))
+            batch = np.broadcast_shapes(np.shape(x)[1:], *(np.shape(v) for v in parts),
+                                        *(np.shape(r) for r in residuals))
+            dx = dual.stack(parts, batch)
+            res = dual.stack(residuals, batch) if residuals else np.zeros((0, *batch))
         return Evaluation(derivatives=dx, signals=signals, residuals=res)
 
     def _inertia(self, structure: str, p: dict[str, Any]) -> dict[str, list[Any]]:
@@ -205,6 +204,21 @@ class Evaluator:
             constraints, the deflated matrix (:mod:`lgdyn.system.linear`).
         """
         p = self.parameters() if parameters is None else parameters
+        a0, b, rows, batch = self._jacobians(x0, t, p)
+        names = _expanded_names(self.diagram)
+        if rows is None:
+            _check_finite(a0)
+            return LinearSystem(matrix=a0, state_names=names, constraint_count=0,
+                                deflation_rate=np.zeros(batch))
+        a, beta, multipliers = eliminate_constraints(a0, rows, b)
+        _check_finite(a)
+        return LinearSystem(matrix=a, state_names=names, constraint_count=rows.shape[-2],
+                            deflation_rate=beta, constraint_rows=rows, multipliers=multipliers)
+
+    def _jacobians(self, x0: Any, t: float, p: dict[str, Any]) -> tuple[Any, Any, Any, Any]:
+        """``A0 = df/dx``, ``B = df/dlambda`` and ``L = dphi/dx`` by the complex step (duals
+        where a parameter is one), and the batch shape; ``B`` and ``L`` are ``None``
+        without constraints."""
         n, k = self.size, self.constraint_count
         x0 = np.zeros(n) if x0 is None else np.asarray(x0)
         batch = np.broadcast_shapes(x0.shape[1:], *_record_shapes(p))
@@ -217,22 +231,47 @@ class Evaluator:
             lam = np.broadcast_to(lam0[:, None], (k, directions, *batch)).astype(complex)
             lam[np.arange(k), n + np.arange(k)] += 1j * STEP
         result = self.evaluate(t, x, p, lam)
-        jac = np.moveaxis(result.derivatives.imag / STEP, (0, 1), (-2, -1))
-        jac = np.broadcast_to(jac, (*batch, n, directions))
-        a0 = np.ascontiguousarray(jac[..., :n])
-        names = _expanded_names(self.diagram)
+
+        def matrix(rows: Any, count: int) -> Any:
+            return np.broadcast_to(np.moveaxis(rows.imag / STEP, (0, 1), (-2, -1)),
+                                   (*batch, count, directions))
+
+        jac = matrix(result.derivatives, n)
         if not k:
-            _check_finite(a0)
-            return LinearSystem(matrix=a0, state_names=names, constraint_count=0,
-                                deflation_rate=np.zeros(batch))
-        b = np.ascontiguousarray(jac[..., n:])
-        rows = np.moveaxis(np.broadcast_to(result.residuals.imag / STEP,
-                                           (k, directions, *batch)), (0, 1), (-2, -1))
-        rows = np.ascontiguousarray(rows[..., :n])
-        a, beta, multipliers = eliminate_constraints(a0, rows, b)
-        _check_finite(a)
-        return LinearSystem(matrix=a, state_names=names, constraint_count=k,
-                            deflation_rate=beta, constraint_rows=rows, multipliers=multipliers)
+            return _contiguous(jac[..., :n]), None, None, batch
+        rows = matrix(result.residuals, k)
+        return (_contiguous(jac[..., :n]), _contiguous(jac[..., n:]), _contiguous(rows[..., :n]),
+                batch)
+
+    def matrix_derivative(self, targets: Sequence[tuple[str, str]], x0: Any = None,
+                          t: float = 0.0) -> tuple[FloatArray, FloatArray]:
+        """``A`` and its exact derivative ``dA/dtheta`` for a parameter ``theta`` that sets
+        ``block.field`` of every ``(block, field)`` in ``targets`` (one configuration key
+        may feed several blocks: a tire doubled on an axle).
+
+        The parameter enters as the dual number ``theta + eps``
+        (:mod:`lgdyn.core.dual`) and the complex-step linearisation runs on it, so
+        both come exactly from the one source.  With rolling constraints the
+        elimination is differentiated by the product rule, the deflation rate held
+        fixed: its projector annihilates every physical right eigenvector, so
+        eigenvalue derivatives from ``dA/dtheta`` are exact.
+        """
+        blocks = dict(self.diagram.blocks)
+        for block, field in targets:
+            value = getattr(blocks[block], field)
+            if value is None or np.ndim(value) != 0:
+                raise ParameterError(f"{block}.{field}", "derivatives need a scalar value "
+                                                         "that is set")
+            blocks[block] = replaced(blocks[block], {field: dual.Dual(float(value), 1.0)},
+                                     validate=False)
+        p = self.parameters(blocks)
+        a0, b, rows, _ = self._jacobians(x0, t, p)
+        value_of, tangent_of = dual.value_of, dual.tangent_of
+        if rows is None:
+            return value_of(a0), np.broadcast_to(tangent_of(a0), np.shape(value_of(a0)))
+        a, beta, _ = eliminate_constraints(value_of(a0), value_of(rows), value_of(b))
+        return a, eliminated_derivative(value_of(a0), tangent_of(a0), value_of(b),
+                                        tangent_of(b), value_of(rows), tangent_of(rows), beta)
 
     def structure_matrices(self, name: str = "gear", t: float = 0.0,
                            parameters: dict[str, Any] | None = None) -> StructureMatrices:
@@ -306,6 +345,14 @@ class Evaluator:
         return np.moveaxis(np.linalg.solve(lb, -(rows @ f0[..., None]))[..., 0], -1, 0)
 
 
+def _contiguous(x: Any) -> Any:
+    """A contiguous copy of an array, or of a dual's parts."""
+    if isinstance(x, dual.Dual):
+        return dual.Dual(np.ascontiguousarray(np.broadcast_to(x.value, x.shape)),
+                         np.ascontiguousarray(np.broadcast_to(x.tangent, x.shape)))
+    return np.ascontiguousarray(x)
+
+
 def _directions(x0: Any, directions: int, batch: tuple[int, ...]) -> Any:
     """``x0`` ``(N, *b)`` copied to ``(N, directions, *batch)``, complex, for the steps."""
     n, own = x0.shape[0], x0.shape[1:]
@@ -316,7 +363,9 @@ def _directions(x0: Any, directions: int, batch: tuple[int, ...]) -> Any:
 def _array(value: Any) -> Any:
     if isinstance(value, Table):
         return Constant(value.values)
-    return value if isinstance(value, np.ndarray | float | complex) else np.asarray(value)
+    if isinstance(value, np.ndarray | float | complex | dual.Dual):
+        return value
+    return np.asarray(value)
 
 
 class Constant(np.ndarray):
@@ -411,15 +460,11 @@ def _structure_derivatives(block: Structure, t: Any, states: Any, u: Any, p: Any
     else:
         shape = np.broadcast_shapes(*(np.shape(v) for row in mass for v in row),
                                     *(np.shape(v) for v in forces))
-        kind = np.result_type(*(v for row in mass for v in row), *forces)
-        matrix = np.empty((n, n, *shape), dtype=kind)
-        vector = np.empty((n, *shape), dtype=kind)
-        for i in range(n):
-            vector[i] = forces[i]
-            for j in range(n):
-                matrix[i, j] = mass[i][j]
-        solved = np.moveaxis(np.linalg.solve(np.moveaxis(matrix, (0, 1), (-2, -1)),
-                                             np.moveaxis(vector, 0, -1)[..., None])[..., 0],
-                             -1, 0)
-        accelerations = [solved[i] for i in range(n)]
+        vector = dual.stack(forces, shape)
+        flat = dual.stack([v for row in mass for v in row], shape)
+        matrix = flat[np.arange(n * n)].reshape(n, n, *shape) if not isinstance(flat, dual.Dual) \
+            else dual.Dual(flat.value.reshape(n, n, *shape), flat.tangent.reshape(n, n, *shape))
+        move: Any = np.moveaxis  # dispatches to duals (lgdyn.core.dual)
+        solved = dual.solve(move(matrix, (0, 1), (-2, -1)), move(vector, 0, -1)[..., None])
+        accelerations = [solved[..., i, 0] for i in range(n)]
     return [*rates, *accelerations]

@@ -83,3 +83,21 @@ def eliminate_constraints(a0: FloatArray, rows: FloatArray, b: FloatArray
         rows @ np.swapaxes(rows, -1, -2), rows
     )
     return a - beta[..., None, None] * projector, beta, multipliers
+
+
+def eliminated_derivative(a0: FloatArray, da0: FloatArray, b: FloatArray, db: FloatArray,
+                          rows: FloatArray, drows: FloatArray, beta: FloatArray) -> FloatArray:
+    """``dA/dtheta`` of :func:`eliminate_constraints`' matrix, given the derivatives of its
+    inputs, with ``beta`` held fixed (product rule on ``A0 + B Lambda - beta P``)."""
+    lb = rows @ b
+    multipliers = -np.linalg.solve(lb, rows @ a0)
+    dlb = drows @ b + rows @ db
+    dmultipliers = -np.linalg.solve(lb, dlb @ multipliers + drows @ a0 + rows @ da0)
+    gram = rows @ np.swapaxes(rows, -1, -2)
+    dgram = drows @ np.swapaxes(rows, -1, -2) + rows @ np.swapaxes(drows, -1, -2)
+    inverse = np.linalg.inv(gram)
+    dinverse = -inverse @ dgram @ inverse
+    rt = np.swapaxes(rows, -1, -2)
+    drt = np.swapaxes(drows, -1, -2)
+    dprojector = drt @ inverse @ rows + rt @ dinverse @ rows + rt @ inverse @ drows
+    return da0 + db @ multipliers + b @ dmultipliers - beta[..., None, None] * dprojector

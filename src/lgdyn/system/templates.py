@@ -112,3 +112,17 @@ def gear_diagram(gear: Structure, tire: Block, speed: Any, kinematics: str = "sm
         connections.append(("pulse.moment", "gear.steering_moment"))
     blocks["run"] = ConstantSpeed(speed=speed)
     return interconnect(blocks, connections, carriers=carriers)
+
+
+def parameter_targets(path: str, dual: DualWheels | None) -> list[tuple[str, str]]:
+    """The ``(block, field)`` pairs of the template's diagram that the configuration key
+    ``path`` sets (``tire.x`` feeds both tires of an axle; ``dual_wheels.wheel_separation``
+    also the axle's kinematics; ``speed`` the run)."""
+    section, _, name = path.partition(".")
+    if path in ("speed", "run.speed"):
+        return [("run", "speed")]
+    if section == "tire" and dual is not None:
+        return [("tire_right", name), ("tire_left", name)]
+    if section == "dual_wheels" and name == "wheel_separation":
+        return [("dual_wheels", name), ("axle", name)]
+    return [(section, name)]

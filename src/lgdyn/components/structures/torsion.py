@@ -107,8 +107,7 @@ def torsion_forces(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
                     clearance_factor(psi, p.clearance_angle))
     damper = active * (-p.torsional_damping * rate
                        + squared_damper_moment(rate, p.squared_damping))
-    rub = select(real(p.friction_torque) > 0.0,
-                 coulomb_moment(rate, p.friction_torque, p.friction_smoothing_rate), 0.0)
+    rub = coulomb_moment(rate, p.friction_torque, p.friction_smoothing_rate)
     return (spring + damper + rub + u.steering_moment,)
 
 
