@@ -123,6 +123,18 @@ class Structure(Block):
         """Each port's hub kinematics."""
         return tuple(s for port in self.ports() for s in port_signals(port, KINEMATICS))
 
+    def attachment_influence(self, height: Any) -> tuple[Any, Any, Any]:
+        """How a rigid motion of the gear's attachment moves the gear, for mounting it on a
+        fuselage (:func:`lgdyn.system.templates.fuselage_mount`).
+
+        For an attachment displacement ``r_a = (y_a, psi_a, phi_a)`` [m, rad, rad]
+        at ``height`` [m] above the ground, returns ``T`` ``(n, 3)``, the
+        displacement of the coordinates that the motion carries with it, and
+        ``d_c``, ``d_psi`` ``(3,)``, the further lateral displacement and yaw of the
+        hub (parts that no coordinate describes, such as a rigid strut).
+        """
+        raise NotImplementedError
+
     def kinematic_inputs(self) -> tuple[Signal, ...]:
         """The inputs the kinematics read: the potential extra inputs."""
         return tuple(s for s in type(self).extra_inputs if not s.flow)

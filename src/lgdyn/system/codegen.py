@@ -38,6 +38,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+import numpy as np
+
 from lgdyn.components.block import Block
 from lgdyn.components.mechanics import Structure
 from lgdyn.core import ops_numba  # noqa: F401  (registers the kernels with numba)
@@ -173,31 +175,98 @@ class _Writer:
             targets = ", ".join(names) + ("," if len(names) == 1 else "")
             add(f"{targets} = {function}(t, {_name('x', name)}, {u}, {_name('p', name)})")
 
+    def _coordinates(self, name: str, rates: bool = False) -> list[str]:
+        block = self.diagram.blocks[name]
+        n = len(block.coordinates())  # type: ignore[attr-defined]
+        start = self.offsets[name] + (n if rates else 0)
+        return [f"x[{start + i}]" for i in range(n)]
+
+    def _group_rates(self, name: str) -> list[str]:
+        mount = self.diagram.mount_of(name)
+        rates = self._coordinates(name, rates=True)
+        return rates if mount is None else rates + self._coordinates(mount.parent, rates=True)
+
+    def _absolute(self, name: str, block: Structure) -> str:
+        """The name of the structure's state record with its mount's motion added."""
+        mount = self.diagram.mount_of(name)
+        if mount is None:
+            return _name("x", name)
+        q, rates = self._coordinates(mount.parent), self._coordinates(mount.parent, True)
+        values = []
+        for own, carried in ((self._coordinates(name), q),
+                             (self._coordinates(name, True), rates)):
+            for i, value in enumerate(own):
+                values.append(value + "".join(f" + {mount.influence[i, j]!r} * {carried[j]}"
+                                              for j in range(len(q))
+                                              if mount.influence[i, j] != 0.0))
+        fields = tuple(s.field for s in block.state_signals())
+        target = _name("xa", name)
+        self.source.add(f"{target} = {self.source.record(fields)}({', '.join(values)})")
+        return target
+
+    def _motion_terms(self, name: str, port: str, motion: str
+                      ) -> tuple[list[str], list[list[str]], list[list[str]], str, str]:
+        """Position, Jacobian rows over the group's coordinates, yaw and camber of a port."""
+        block = self.diagram.blocks[name]
+        n = len(block.coordinates())  # type: ignore[attr-defined]
+        mount = self.diagram.mount_of(name)
+        own_t = [[f"{motion}.translation[{r}][{i}]" for i in range(n)] for r in range(3)]
+        own_r = [[f"{motion}.rotation[{r}][{i}]" for i in range(n)] for r in range(3)]
+        position = [f"{motion}.position[{r}]" for r in range(3)]
+        yaw, camber = f"{motion}.yaw", f"{motion}.camber"
+        if mount is None:
+            return position, own_t, own_r, yaw, camber
+        q = self._coordinates(mount.parent)
+        offset, turn = mount.translation[port], mount.rotation[port]
+
+        def extend(rows: list[list[str]], extra: np.ndarray) -> list[list[str]]:
+            out = []
+            for r, row in enumerate(rows):
+                added = []
+                for j in range(len(q)):
+                    terms = [f"{row[k]} * {mount.influence[k, j]!r}" for k in range(n)
+                             if mount.influence[k, j] != 0.0]
+                    if extra[r, j] != 0.0:
+                        terms.append(repr(float(extra[r, j])))
+                    added.append("(" + (" + ".join(terms) or "0.0") + ")")
+                out.append(row + added)
+            return out
+
+        def shifted(base: str, row: np.ndarray) -> str:
+            return base + "".join(f" + {row[j]!r} * {q[j]}" for j in range(len(q))
+                                  if row[j] != 0.0)
+
+        position = [shifted(position[r], offset[r]) for r in range(3)]
+        return (position, extend(own_t, offset), extend(own_r, turn), shifted(yaw, turn[2]),
+                shifted(camber, turn[0]))
+
     def _structure_outputs(self, name: str, block: Structure) -> None:
         add = self.source.add
+        if not block.ports():
+            return
         kinematic = tuple(s.name for s in block.kinematic_inputs())
         u = self._inputs(name, block, only=kinematic)
         function = self.source.function(block.mechanics.kinematics)
         ports = [_name("m", name, port) for port in block.ports()]
         targets = ", ".join(ports) + ("," if len(ports) == 1 else "")
-        add(f"{targets} = {function}(t, {_name('x', name)}, {u}, {_name('p', name)})")
-        n = len(block.coordinates())
-        start = self.offsets[name]
-        rates = [f"x[{start + n + i}]" for i in range(n)]
+        states = self._absolute(name, block)
+        add(f"{targets} = {function}(t, {states}, {u}, {_name('p', name)})")
+        rates = self._group_rates(name)
         for port, motion in zip(block.ports(), ports, strict=True):
             s = {key: _name("s", name, f"{port}.{key}") for key in
                  ("x", "y", "z", "vx", "vy", "vz", "yaw", "yaw_rate", "camber", "camber_rate")}
+            position, translation, rotation, yaw, camber = self._motion_terms(name, port, motion)
             for axis, key in enumerate(("x", "y", "z")):
-                add(f"{s[key]} = {motion}.position[{axis}]")
+                add(f"{s[key]} = {position[axis]}")
             for axis, key in enumerate(("vx", "vy", "vz")):
-                terms = " + ".join(f"{motion}.translation[{axis}][{i}] * {rates[i]}"
-                                   for i in range(n))
+                terms = " + ".join(f"{translation[axis][i]} * {rates[i]}"
+                                   for i in range(len(rates)))
                 add(f"{s[key]} = {terms} + {motion}.drift[{axis}]")
-            angular = [" + ".join(f"{motion}.rotation[{axis}][{i}] * {rates[i]}"
-                                  for i in range(n)) for axis in range(3)]
-            add(f"{s['yaw']} = {motion}.yaw")
+            angular = [" + ".join(f"{rotation[axis][i]} * {rates[i]}"
+                                  for i in range(len(rates))) for axis in range(3)]
+            add(f"{s['yaw']} = {yaw}")
             add(f"{s['yaw_rate']} = {angular[2]}")
-            add(f"{s['camber']} = {motion}.camber")
+            add(f"{s['camber']} = {camber}")
             add(f"{s['camber_rate']} = ({angular[0]}) * {motion}.heading[0] + "
                 f"({angular[1]}) * {motion}.heading[1]")
 
@@ -225,57 +294,93 @@ class _Writer:
                 start += s.size
 
     def _structure_derivatives(self, name: str, block: Structure) -> None:
+        """Lagrange's equations of a structure's group (itself, or a mounted pair, written
+        once, at its first member)."""
+        members = self.diagram.group(name)
+        if name != members[0]:
+            return
         add = self.source.add
-        n = len(block.coordinates())
-        start = self.offsets[name]
-        mech = block.mechanics
-        xs, ps = _name("x", name), _name("p", name)
-        mass = _name("mass", name)
-        force = _name("force", name)
-        add(f"{mass} = {self.source.function(mech.mass_matrix)}({xs}, {ps})")
-        add(f"{force} = {self.source.function(mech.forces)}(t, {xs}, "
-            f"{self._inputs(name, block)}, {ps})")
-        add(f"M = np.empty(({n}, {n}), dtype=x.dtype)")
-        add(f"Q = np.empty({n}, dtype=x.dtype)")
-        for i in range(n):
-            add(f"Q[{i}] = {force}[{i}]")
-            for j in range(n):
-                add(f"M[{i}, {j}] = {mass}[{i}][{j}]")
-        carried = self.diagram.carried.get(name, {})
-        for port in block.ports():
-            motion = _name("m", name, port)
-            load = {c: self._input(name, f"{port}.{c}", None)
-                    for c in ("fx", "fy", "fz", "mx", "my", "mz")}
-            add(f"c, s = {motion}.heading")
-            add(f"F0 = ({load['fx']}) * c - ({load['fy']}) * s")
-            add(f"F1 = ({load['fx']}) * s + ({load['fy']}) * c")
-            add(f"F2 = {load['fz']}")
-            add(f"T0 = ({load['mx']}) * c - ({load['my']}) * s")
-            add(f"T1 = ({load['mx']}) * s + ({load['my']}) * c")
-            add(f"T2 = {load['mz']}")
+        sizes = [len(self.diagram.blocks[m].coordinates()) for m in members]  # type: ignore[attr-defined]
+        total = sum(sizes)
+        add(f"M = np.zeros(({total}, {total}), dtype=x.dtype)")
+        add(f"Q = np.zeros({total}, dtype=x.dtype)")
+        start = 0
+        for member, n in zip(members, sizes, strict=True):
+            owner = self.diagram.blocks[member]
+            assert isinstance(owner, Structure)
+            mech = owner.mechanics
+            mass, force = _name("mass", member), _name("force", member)
+            absolute = _name("xa", member) if self.diagram.mount_of(member) else \
+                _name("x", member)
+            add(f"{mass} = {self.source.function(mech.mass_matrix)}({absolute}, "
+                f"{_name('p', member)})")
+            add(f"{force} = {self.source.function(mech.forces)}(t, {_name('x', member)}, "
+                f"{self._inputs(member, owner)}, {_name('p', member)})")
             for i in range(n):
-                add(f"Q[{i}] += " + " + ".join(
-                    [f"{motion}.translation[{r}][{i}] * F{r}" for r in range(3)]
-                    + [f"{motion}.rotation[{r}][{i}] * T{r}" for r in range(3)]))
-            for carrier, local in carried.get(port, ()):
-                inertia = _name("inertia", carrier, local)
-                function = self.source.function(_carried_inertia(self.diagram, carrier, local))
-                add(f"{inertia} = {function}({_name('p', carrier)})")
-                for i in range(n):
-                    for j in range(n):
-                        add(f"M[{i}, {j}] += " + " + ".join(
-                            [f"{inertia}[0] * {motion}.translation[{r}][{i}] * "
-                             f"{motion}.translation[{r}][{j}]" for r in range(3)]
-                            + [f"{inertia}[{r + 1}] * {motion}.rotation[{r}][{i}] * "
-                               f"{motion}.rotation[{r}][{j}]" for r in range(3)]))
-        for i in range(n):
-            add(f"dx[{start + i}] = x[{start + n + i}]")
-        if n == 1:
-            add(f"dx[{start + 1}] = Q[0] / M[0, 0]")
+                add(f"Q[{start + i}] = {force}[{i}]")
+                for j in range(n):
+                    add(f"M[{start + i}, {start + j}] = {mass}[{i}][{j}]")
+            start += n
+        mount = self.diagram.mount_of(members[0])
+        if mount is not None:
+            n, m = sizes
+            for i in range(n):
+                for j in range(m):
+                    terms = [f"M[{i}, {k}] * {mount.influence[k, j]!r}" for k in range(n)
+                             if mount.influence[k, j] != 0.0]
+                    if terms:
+                        add(f"M[{i}, {n + j}] = " + " + ".join(terms))
+                        add(f"M[{n + j}, {i}] = M[{i}, {n + j}]")
+            for i in range(m):
+                for j in range(m):
+                    terms = [f"{mount.influence[k, i]!r} * M[{k}, {n + j}]" for k in range(n)
+                             if mount.influence[k, i] != 0.0]
+                    if terms:
+                        add(f"M[{n + i}, {n + j}] += " + " + ".join(terms))
+        for member in members:
+            owner = self.diagram.blocks[member]
+            assert isinstance(owner, Structure)
+            carried = self.diagram.carried.get(member, {})
+            for port in owner.ports():
+                motion = _name("m", member, port)
+                _, translation, rotation, _, _ = self._motion_terms(member, port, motion)
+                load = {c: self._input(member, f"{port}.{c}", None)
+                        for c in ("fx", "fy", "fz", "mx", "my", "mz")}
+                add(f"c, s = {motion}.heading")
+                add(f"F0 = ({load['fx']}) * c - ({load['fy']}) * s")
+                add(f"F1 = ({load['fx']}) * s + ({load['fy']}) * c")
+                add(f"F2 = {load['fz']}")
+                add(f"T0 = ({load['mx']}) * c - ({load['my']}) * s")
+                add(f"T1 = ({load['mx']}) * s + ({load['my']}) * c")
+                add(f"T2 = {load['mz']}")
+                width = len(translation[0])
+                for i in range(width):
+                    add(f"Q[{i}] += " + " + ".join(
+                        [f"{translation[r][i]} * F{r}" for r in range(3)]
+                        + [f"{rotation[r][i]} * T{r}" for r in range(3)]))
+                for carrier, local in carried.get(port, ()):
+                    inertia = _name("inertia", carrier, local)
+                    function = self.source.function(_carried_inertia(self.diagram, carrier,
+                                                                     local))
+                    add(f"{inertia} = {function}({_name('p', carrier)})")
+                    for i in range(width):
+                        for j in range(width):
+                            add(f"M[{i}, {j}] += " + " + ".join(
+                                [f"{inertia}[0] * {translation[r][i]} * {translation[r][j]}"
+                                 for r in range(3)]
+                                + [f"{inertia}[{r + 1}] * {rotation[r][i]} * {rotation[r][j]}"
+                                   for r in range(3)]))
+        if total == 1:
+            add("Q[0] = Q[0] / M[0, 0]")
         else:
             add("solve_small(M, Q)")
+        start = 0
+        for member, n in zip(members, sizes, strict=True):
+            offset = self.offsets[member]
             for i in range(n):
-                add(f"dx[{start + n + i}] = Q[{i}]")
+                add(f"dx[{offset + i}] = x[{offset + n + i}]")
+                add(f"dx[{offset + n + i}] = Q[{start + i}]")
+            start += n
 
     def switches(self) -> int:
         """Every block's switching functions into ``g``; returns how many."""

@@ -28,6 +28,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from lgdyn.components.block import Block
 from lgdyn.components.mechanics import Structure
 from lgdyn.core.errors import ParameterError
@@ -44,6 +46,34 @@ class Wire:
 
     def __str__(self) -> str:
         return f"{'.'.join(self.source)} -> {'.'.join(self.target)}"
+
+
+@dataclass(frozen=True)
+class Mount:
+    """A structure mounted on another's attachment (the gear on the fuselage).
+
+    The child's coordinates are relative to the attachment.  A rigid motion of
+    the parent displaces them by ``influence @ q_parent`` and the child's ports
+    further by ``translation[port] @ q_parent`` (three rows: x, y, z) and
+    ``rotation[port] @ q_parent`` (about x, y, z).  The assembly forms the
+    pair's joint mass matrix by Lagrange's equations
+    (:mod:`lgdyn.system.evaluation`).
+
+    Attributes
+    ----------
+    child, parent
+        Block names.
+    influence
+        ``T`` ``(n_child, n_parent)``.
+    translation, rotation
+        ``(3, n_parent)`` per child port.
+    """
+
+    child: str
+    parent: str
+    influence: np.ndarray
+    translation: dict[str, np.ndarray]
+    rotation: dict[str, np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -72,6 +102,19 @@ class Diagram:
     drivers: dict[str, dict[str, tuple[tuple[str, str], ...]]]
     output_order: tuple[str, ...]
     carried: dict[str, dict[str, tuple[tuple[str, str], ...]]]
+    mounts: tuple[Mount, ...] = ()
+
+    def mount_of(self, structure: str) -> Mount | None:
+        """The mount of ``structure`` as a child, if it is mounted."""
+        return next((m for m in self.mounts if m.child == structure), None)
+
+    def group(self, structure: str) -> tuple[str, ...]:
+        """The structures solved with ``structure``: itself, or the mounted pair (child
+        first)."""
+        for m in self.mounts:
+            if structure in (m.child, m.parent):
+                return (m.child, m.parent)
+        return (structure,)
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -137,7 +180,8 @@ def _expand(source: str, target: str, blocks: Mapping[str, Block]) -> list[Wire]
 def interconnect(blocks: Mapping[str, Block],
                  connections: Sequence[tuple[str, str]] = (),
                  automatic: bool = True,
-                 carriers: Sequence[tuple[str, str]] = ()) -> Diagram:
+                 carriers: Sequence[tuple[str, str]] = (),
+                 mounts: Sequence[Mount] = ()) -> Diagram:
     """Validate and join ``blocks`` by ``connections``; see the module docstring.
 
     Parameters
@@ -152,6 +196,8 @@ def interconnect(blocks: Mapping[str, Block],
         ``("tire.contact", "gear.contact")``: the structure port that carries a
         block's inertia at its port, where the block's port is not driven by a
         structure directly (two tires behind an axle block).
+    mounts
+        Structures mounted on others (:class:`Mount`), one level deep.
     """
     for name, block in blocks.items():
         if not isinstance(block, Block):
@@ -179,8 +225,30 @@ def interconnect(blocks: Mapping[str, Block],
             drivers[name][signal.name] = tuple(w.source for w in feeds)
     order = _output_order(blocks, drivers)
     carried = _carried(blocks, drivers, carriers)
+    _check_mounts(blocks, mounts)
     return Diagram(blocks=dict(blocks), wires=tuple(wires), drivers=drivers, output_order=order,
-                   carried=carried)
+                   carried=carried, mounts=tuple(mounts))
+
+
+def _check_mounts(blocks: Mapping[str, Block], mounts: Sequence[Mount]) -> None:
+    """Mounts join two structures, once each, with matrices of their sizes."""
+    seen: set[str] = set()
+    for m in mounts:
+        child, parent = blocks.get(m.child), blocks.get(m.parent)
+        if not isinstance(child, Structure) or not isinstance(parent, Structure):
+            raise ParameterError(f"{m.child} on {m.parent}", "a mount joins two structures")
+        if {m.child, m.parent} & seen:
+            raise ParameterError(f"{m.child} on {m.parent}", "a structure takes part in one "
+                                                             "mount only")
+        seen |= {m.child, m.parent}
+        shape = (len(child.coordinates()), len(parent.coordinates()))
+        rows = (3, shape[1])
+        if m.influence.shape != shape or any(
+                port not in m.translation or port not in m.rotation
+                or m.translation[port].shape != rows or m.rotation[port].shape != rows
+                for port in child.ports()):
+            raise ParameterError(f"{m.child} on {m.parent}", f"the influence must be {shape} "
+                                 f"and each port's rows (3, {shape[1]})")
 
 
 def _carried(blocks: Mapping[str, Block],

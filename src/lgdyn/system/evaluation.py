@@ -137,10 +137,9 @@ class Evaluator:
                 block = blocks[name]
                 states = self._states(name, block, x)
                 if isinstance(block, Structure):
-                    kinematic = tuple(s.name for s in block.kinematic_inputs())
-                    u = self._inputs(name, block, signals, only=kinematic)
-                    motions[name] = block.mechanics.kinematics(t, states, u, p[name])
-                    _port_outputs(name, block, states, motions[name], signals)
+                    motions[name] = self._motions(name, t, x, signals, p)
+                    _port_outputs(name, block, self._group_rates(name, x), motions[name],
+                                  signals)
                     continue
                 equations = block.equation_set()
                 if equations.outputs is None:
@@ -156,12 +155,15 @@ class Evaluator:
                     signals[(name, output)] = value
             parts: list[Any] = []
             residuals: list[Any] = []
+            mechanical: dict[str, list[Any]] = {}
+            for name, block in blocks.items():
+                if isinstance(block, Structure) and name not in mechanical:
+                    mechanical.update(self._mechanics(name, t, x, signals, p, motions))
             for name, block in blocks.items():
                 states = self._states(name, block, x)
                 u = self._inputs(name, block, signals)
                 if isinstance(block, Structure):
-                    parts.extend(_structure_derivatives(block, t, states, u, p[name],
-                                                        motions[name], self._inertia(name, p)))
+                    parts.extend(mechanical[name])
                     continue
                 equations = block.equation_set()
                 if block.state_signals():
@@ -174,6 +176,143 @@ class Evaluator:
             dx = dual.stack(parts, batch)
             res = dual.stack(residuals, batch) if residuals else np.zeros((0, *batch))
         return Evaluation(derivatives=dx, signals=signals, residuals=res)
+
+    def _coordinates(self, name: str, x: Any, rates: bool = False) -> list[Any]:
+        """A structure's coordinates (or their rates) as rows of ``x``."""
+        block = self.diagram.blocks[name]
+        n = len(block.coordinates())  # type: ignore[attr-defined]
+        start = self.offsets[name] + (n if rates else 0)
+        return [x[start + i] for i in range(n)]
+
+    def _group_rates(self, name: str, x: Any) -> list[Any]:
+        """The rates of the coordinates a structure's ports move with: its own, then its
+        mount's parent's."""
+        rates = self._coordinates(name, x, rates=True)
+        mount = self.diagram.mount_of(name)
+        return rates if mount is None else rates + self._coordinates(mount.parent, x, True)
+
+    def _absolute(self, name: str, x: Any) -> Any:
+        """A structure's state record, its coordinates carried by its mount's motion."""
+        block = self.diagram.blocks[name]
+        states = self._states(name, block, x)
+        mount = self.diagram.mount_of(name)
+        if mount is None:
+            return states
+        q = self._coordinates(mount.parent, x)
+        rates = self._coordinates(mount.parent, x, rates=True)
+        values = list(states)
+        n = len(values) // 2
+        for i in range(n):
+            values[i] = values[i] + sum(mount.influence[i, j] * q[j] for j in range(len(q)))
+            values[n + i] = values[n + i] + sum(mount.influence[i, j] * rates[j]
+                                                for j in range(len(q)))
+        return record(states._fields, values)
+
+    def _motions(self, name: str, t: Any, x: Any, signals: dict[tuple[str, str], Any],
+                 p: dict[str, Any]) -> tuple[PortMotion, ...]:
+        """A structure's port motions; mounted, over its and its parent's coordinates."""
+        block = self.diagram.blocks[name]
+        assert isinstance(block, Structure)
+        kinematic = tuple(s.name for s in block.kinematic_inputs())
+        u = self._inputs(name, block, signals, only=kinematic)
+        motions = block.mechanics.kinematics(t, self._absolute(name, x), u, p[name])
+        mount = self.diagram.mount_of(name)
+        if mount is None:
+            return tuple(motions)
+        q = self._coordinates(mount.parent, x)
+        extended = []
+        for port, motion in zip(block.ports(), motions, strict=True):
+            offset, turn = mount.translation[port], mount.rotation[port]
+            position = tuple(motion.position[r] + sum(offset[r, j] * q[j] for j in range(len(q)))
+                             for r in range(3))
+            def extend(rows: Any, extra: np.ndarray) -> Any:
+                return tuple(
+                    (*row, *(sum(row[i] * mount.influence[i, j] for i in range(len(row)))
+                             + extra[r, j] for j in range(len(q))))
+                    for r, row in enumerate(rows))
+
+            translation = extend(motion.translation, offset)
+            rotation = extend(motion.rotation, turn)
+            yaw = motion.yaw + sum(turn[2, j] * q[j] for j in range(len(q)))
+            camber = motion.camber + sum(turn[0, j] * q[j] for j in range(len(q)))
+            extended.append(motion._replace(position=position, yaw=yaw, camber=camber,
+                                            translation=translation, rotation=rotation))
+        return tuple(extended)
+
+    def _assemble(self, name: str, t: Any, x: Any, signals: dict[tuple[str, str], Any],
+                  p: dict[str, Any], motions: dict[str, tuple[PortMotion, ...]],
+                  loads: bool = True) -> tuple[list[list[Any]], list[Any], tuple[str, ...],
+                                                list[int]]:
+        """The joint mass matrix and forces of a structure's group (itself, or a mounted
+        pair): Lagrange's equations, with the ports' loads by virtual work (``loads``)
+        and the inertia carried at the ports."""
+        members = self.diagram.group(name)
+        sizes = [len(self.diagram.blocks[m].coordinates()) for m in members]  # type: ignore[attr-defined]
+        total = sum(sizes)
+        mass: list[list[Any]] = [[0.0] * total for _ in range(total)]
+        forces: list[Any] = [0.0] * total
+        start = 0
+        for member, n in zip(members, sizes, strict=True):
+            block = self.diagram.blocks[member]
+            assert isinstance(block, Structure)
+            own = block.mechanics.mass_matrix(self._absolute(member, x), p[member])
+            local = block.mechanics.forces(t, self._states(member, block, x),
+                                           self._inputs(member, block, signals), p[member])
+            for i in range(n):
+                forces[start + i] = local[i]
+                for j in range(n):
+                    mass[start + i][start + j] = own[i][j]
+            start += n
+        mount = self.diagram.mount_of(members[0])
+        if mount is not None:  # the child's inertia moves with the parent: M T, T^T M T
+            n, m = sizes
+            child = [[mass[i][j] for j in range(n)] for i in range(n)]
+            carry = [[sum(child[i][k] * mount.influence[k, j] for k in range(n))
+                      for j in range(m)] for i in range(n)]
+            for i in range(n):
+                for j in range(m):
+                    mass[i][n + j] = carry[i][j]
+                    mass[n + j][i] = carry[i][j]
+            for i in range(m):
+                for j in range(m):
+                    mass[n + i][n + j] = mass[n + i][n + j] + sum(
+                        mount.influence[k, i] * carry[k][j] for k in range(n))
+        for member in members:
+            block = self.diagram.blocks[member]
+            assert isinstance(block, Structure)
+            u = self._inputs(member, block, signals)
+            inertia = self._inertia(member, p)
+            for port, motion in zip(block.ports(), motions[member], strict=True):
+                _add_port(mass, forces if loads else [0.0] * total, u, port, motion,
+                          inertia.get(port, []))
+        return mass, forces, members, sizes
+
+    def _mechanics(self, name: str, t: Any, x: Any, signals: dict[tuple[str, str], Any],
+                   p: dict[str, Any], motions: dict[str, tuple[PortMotion, ...]]
+                   ) -> dict[str, list[Any]]:
+        """``(q', q'')`` rows of a structure, or of a mounted pair solved together."""
+        mass, forces, members, sizes = self._assemble(name, t, x, signals, p, motions)
+        total = sum(sizes)
+        rates = [r for member in members for r in self._coordinates(member, x, rates=True)]
+        if total == 1:
+            accelerations = [forces[0] / mass[0][0]]
+        else:
+            shape = np.broadcast_shapes(*(np.shape(v) for row in mass for v in row),
+                                        *(np.shape(v) for v in forces))
+            vector = dual.stack(forces, shape)
+            flat = dual.stack([v for row in mass for v in row], shape)
+            matrix = flat.reshape(total, total, *shape) if not isinstance(flat, dual.Dual) \
+                else dual.Dual(flat.value.reshape(total, total, *shape),
+                               flat.tangent.reshape(total, total, *shape))
+            move: Any = np.moveaxis  # dispatches to duals (lgdyn.core.dual)
+            solved = dual.solve(move(matrix, (0, 1), (-2, -1)), move(vector, 0, -1)[..., None])
+            accelerations = [solved[..., i, 0] for i in range(total)]
+        out = {}
+        start = 0
+        for member, n in zip(members, sizes, strict=True):
+            out[member] = [*rates[start:start + n], *accelerations[start:start + n]]
+            start += n
+        return out
 
     def _inertia(self, structure: str, p: dict[str, Any]) -> dict[str, list[Any]]:
         """The inertia entries other blocks carry at each port of ``structure``."""
@@ -280,51 +419,46 @@ class Evaluator:
         ``M`` (with the inertia carried at its ports), ``K = -dQ/dq`` and
         ``C = -dQ/dq'`` of its own forces (the loads held at their values at rest),
         and the rows of the hub's lateral displacement ``J_c`` and yaw ``J_psi`` at
-        its first port, batched ``(*batch, n, n)``.  For analyses that close the
-        loop with an exact tire transfer function (:mod:`lgdyn.analysis.exact`).
+        its first port, batched ``(*batch, n, n)``; for a mounted structure, over
+        the pair's coordinates (the gear's, then the fuselage's).  For analyses
+        that close the loop with an exact tire transfer function
+        (:mod:`lgdyn.analysis.exact`).
         """
         block = self.diagram.blocks[name]
         if not isinstance(block, Structure):
             raise ParameterError(name, "is not a structure")
         p = self.parameters() if parameters is None else parameters
-        n = len(block.coordinates())
         rest = self.evaluate(t, np.zeros(self.size), p)
-        u = self._inputs(name, block, rest.signals)
         batch = np.broadcast_shapes(*_record_shapes(p))
+        members = self.diagram.group(name)
+        rows = [self.offsets[m] + i for m in members
+                for i in range(len(self.diagram.blocks[m].coordinates()))]  # type: ignore[attr-defined]
+        n = len(rows)
+        rate_rows = [self.offsets[m] + len(self.diagram.blocks[m].coordinates()) + i  # type: ignore[attr-defined]
+                     for m in members
+                     for i in range(len(self.diagram.blocks[m].coordinates()))]  # type: ignore[attr-defined]
         x = np.zeros((self.size, 2 * n, *batch), dtype=complex)
-        start = self.offsets[name]
-        x[start + np.arange(2 * n), np.arange(2 * n)] += 1j * STEP
-        states = self._states(name, block, x)
-        forces = block.mechanics.forces(t, states, u, p[name])
+        x[np.array(rows + rate_rows), np.arange(2 * n)] += 1j * STEP
+        motions = {m: self._motions(m, t, np.zeros(self.size), rest.signals, p) for m in members}
+        moving = {m: self._motions(m, t, x, rest.signals, p) for m in members}
+        _, forces, _, _ = self._assemble(name, t, x, rest.signals, p, moving, loads=False)
+        mass, _, _, _ = self._assemble(name, t, np.zeros(self.size), rest.signals, p, motions,
+                                       loads=False)
         derivative = -np.moveaxis(np.array(np.broadcast_arrays(*forces)).imag / STEP, (0, 1),
                                   (-2, -1))
         derivative = np.broadcast_to(derivative, (*batch, n, 2 * n))
-        still = self._states(name, block, np.zeros(self.size))
-        kinematic = tuple(s.name for s in block.kinematic_inputs())
-        motion = block.mechanics.kinematics(t, still, self._inputs(name, block, rest.signals,
-                                                                   only=kinematic), p[name])[0]
-        mass = [list(row) for row in block.mechanics.mass_matrix(still, p[name])]
-        for carried in self._inertia(name, p).get(block.ports()[0], []):
-            for i in range(n):
-                for j in range(n):
-                    mass[i][j] = mass[i][j] + sum(
-                        carried[0] * motion.translation[r][i] * motion.translation[r][j]
-                        + carried[r + 1] * motion.rotation[r][i] * motion.rotation[r][j]
-                        for r in range(3))
+        motion = motions[members[0]][0]
 
-        def stack(rows: Any, width: int) -> FloatArray:
-            return np.moveaxis(np.array([np.broadcast_to(np.real(v), batch) for v in rows],
-                                        dtype=float).reshape(len(rows) // width, width, *batch),
-                               (0, 1), (-2, -1)) if width else np.zeros(0)
+        def rows_of(values: Any) -> FloatArray:
+            return np.moveaxis(np.array([np.broadcast_to(np.real(v), batch) for v in values],
+                                        dtype=float), 0, -1)
 
-        matrix = stack([v for row in mass for v in row], n)
-        contact = np.moveaxis(np.array([np.broadcast_to(np.real(v), batch)
-                                        for v in motion.translation[1]], dtype=float), 0, -1)
-        yaw = np.moveaxis(np.array([np.broadcast_to(np.real(v), batch)
-                                    for v in motion.rotation[2]], dtype=float), 0, -1)
+        matrix = np.moveaxis(np.array([[np.broadcast_to(np.real(v), batch) for v in row]
+                                       for row in mass], dtype=float), (0, 1), (-2, -1))
         return StructureMatrices(mass=matrix, damping=np.ascontiguousarray(derivative[..., n:]),
                                  stiffness=np.ascontiguousarray(derivative[..., :n]),
-                                 contact=contact, yaw=yaw)
+                                 contact=rows_of(motion.translation[1]),
+                                 yaw=rows_of(motion.rotation[2]))
 
     def _consistent_multipliers(self, t: float, x0: Any, p: dict[str, Any],
                                 batch: tuple[int, ...]) -> Any:
@@ -413,10 +547,10 @@ def _check_finite(a: FloatArray) -> None:
                                            "for extreme values or a zero speed")
 
 
-def _port_outputs(name: str, block: Structure, states: Any, motions: tuple[PortMotion, ...],
-                  signals: dict[tuple[str, str], Any]) -> None:
-    """The hub kinematics of each port (:mod:`lgdyn.components.mechanics`)."""
-    rates = [getattr(states, f"{c.field}_rate") for c in block.coordinates()]
+def _port_outputs(name: str, block: Structure, rates: list[Any],
+                  motions: tuple[PortMotion, ...], signals: dict[tuple[str, str], Any]) -> None:
+    """The hub kinematics of each port (:mod:`lgdyn.components.mechanics`), with ``rates``
+    the coordinates' rates the ports' Jacobians act on."""
     for port, motion in zip(block.ports(), motions, strict=True):
         velocity = [sum((j * r for j, r in zip(row, rates, strict=True)), drift)
                     for row, drift in zip(motion.translation, motion.drift, strict=True)]
@@ -430,41 +564,24 @@ def _port_outputs(name: str, block: Structure, states: Any, motions: tuple[PortM
             signals[(name, f"{port}.{field}")] = value
 
 
-def _structure_derivatives(block: Structure, t: Any, states: Any, u: Any, p: Any,
-                           motions: tuple[PortMotion, ...],
-                           inertia: dict[str, list[Any]]) -> list[Any]:
-    """``(q', q'')`` by Lagrange's equations with the ports' loads by virtual work."""
-    n = len(block.coordinates())
-    mass = [list(row) for row in block.mechanics.mass_matrix(states, p)]
-    forces = list(block.mechanics.forces(t, states, u, p))
-    for port, motion in zip(block.ports(), motions, strict=True):
-        cos, sin = motion.heading
-        f = [getattr(u, f"{port}_{c}") for c in ("fx", "fy", "fz")]
-        m = [getattr(u, f"{port}_{c}") for c in ("mx", "my", "mz")]
-        ground_force = (f[0] * cos - f[1] * sin, f[0] * sin + f[1] * cos, f[2])
-        ground_moment = (m[0] * cos - m[1] * sin, m[0] * sin + m[1] * cos, m[2])
+def _add_port(mass: list[list[Any]], forces: list[Any], u: Any, port: str,
+              motion: PortMotion, inertia: list[Any]) -> None:
+    """A port's loads by virtual work, ``J_v^T R F + J_w^T R T``, and the inertia carried
+    there, ``m J_v^T J_v + J_w^T diag(I) J_w``, over the coordinates of the Jacobians."""
+    n = len(forces)
+    cos, sin = motion.heading
+    f = [getattr(u, f"{port}_{c}") for c in ("fx", "fy", "fz")]
+    m = [getattr(u, f"{port}_{c}") for c in ("mx", "my", "mz")]
+    ground_force = (f[0] * cos - f[1] * sin, f[0] * sin + f[1] * cos, f[2])
+    ground_moment = (m[0] * cos - m[1] * sin, m[0] * sin + m[1] * cos, m[2])
+    for i in range(n):
+        forces[i] = forces[i] + sum(motion.translation[r][i] * ground_force[r]
+                                    for r in range(3)) \
+            + sum(motion.rotation[r][i] * ground_moment[r] for r in range(3))
+    for carried in inertia:
         for i in range(n):
-            forces[i] = forces[i] + sum(motion.translation[r][i] * ground_force[r]
-                                        for r in range(3)) \
-                + sum(motion.rotation[r][i] * ground_moment[r] for r in range(3))
-        for carried in inertia.get(port, []):
-            for i in range(n):
-                for j in range(n):
-                    mass[i][j] = mass[i][j] + sum(
-                        carried[0] * motion.translation[r][i] * motion.translation[r][j]
-                        + carried[r + 1] * motion.rotation[r][i] * motion.rotation[r][j]
-                        for r in range(3))
-    rates = [getattr(states, f"{c.field}_rate") for c in block.coordinates()]
-    if n == 1:
-        accelerations = [forces[0] / mass[0][0]]
-    else:
-        shape = np.broadcast_shapes(*(np.shape(v) for row in mass for v in row),
-                                    *(np.shape(v) for v in forces))
-        vector = dual.stack(forces, shape)
-        flat = dual.stack([v for row in mass for v in row], shape)
-        matrix = flat[np.arange(n * n)].reshape(n, n, *shape) if not isinstance(flat, dual.Dual) \
-            else dual.Dual(flat.value.reshape(n, n, *shape), flat.tangent.reshape(n, n, *shape))
-        move: Any = np.moveaxis  # dispatches to duals (lgdyn.core.dual)
-        solved = dual.solve(move(matrix, (0, 1), (-2, -1)), move(vector, 0, -1)[..., None])
-        accelerations = [solved[..., i, 0] for i in range(n)]
-    return [*rates, *accelerations]
+            for j in range(n):
+                mass[i][j] = mass[i][j] + sum(
+                    carried[0] * motion.translation[r][i] * motion.translation[r][j]
+                    + carried[r + 1] * motion.rotation[r][i] * motion.rotation[r][j]
+                    for r in range(3))

@@ -7,7 +7,8 @@ so that every analysis runs on the one open assembly
 (:mod:`lgdyn.system.diagram`):
 
 * ``run``: the forward motion (:class:`~lgdyn.components.motion.ConstantSpeed`);
-* ``gear``: the structure;
+* ``gear``: the structure; with ``[fuselage]``, mounted on ``fuselage``'s
+  attachment (its coordinates relative to it; :class:`~lgdyn.system.diagram.Mount`);
 * one wheel: ``tire``, its ``contact`` port joined to the structure's;
 * dual wheels: ``axle`` (:class:`~lgdyn.components.elements.dual_wheels.DualAxle`)
   takes the structure's hub kinematics to ``tire_right`` and ``tire_left``,
@@ -27,14 +28,17 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from lgdyn.components.block import Block
 from lgdyn.components.elements.dual_wheels import DualAxle, DualWheels
+from lgdyn.components.elements.fuselage import Fuselage
 from lgdyn.components.excitation import CosineBarrier, LateralProfile, TorquePulse
 from lgdyn.components.mechanics import Structure
 from lgdyn.components.motion import ConstantSpeed
 from lgdyn.components.parameters import settings_of
 from lgdyn.core.errors import ParameterError
-from lgdyn.system.diagram import Diagram, interconnect
+from lgdyn.system.diagram import Diagram, Mount, interconnect
 
 
 @dataclass(frozen=True)
@@ -57,18 +61,43 @@ def with_kinematics(block: Block, kinematics: str) -> Block:
 
 def expandable(gear: Any, tire: Any, dual: Any = None, fuselage: Any = None) -> bool:
     """Whether the template covers this gear (every part written as a block)."""
-    return (isinstance(gear, Structure) and isinstance(tire, Block) and fuselage is None
+    return (isinstance(gear, Structure) and isinstance(tire, Block)
+            and (fuselage is None or isinstance(fuselage, Structure))
             and (dual is None or isinstance(dual, Block)))
 
 
+def fuselage_mount(gear: Structure, fuselage: Fuselage) -> Mount:
+    """The gear mounted on the fuselage's attachment: ``T`` and the hub's further motion from
+    the gear's :meth:`attachment_influence` at the attachment's height, over the
+    attachment's three coordinates (the modes move the gear only through it)."""
+    try:
+        influence, contact, yaw = (np.asarray(v, dtype=float) for v in
+                                   gear.attachment_influence(float(fuselage.attachment_height)))
+    except NotImplementedError:
+        raise ParameterError("fuselage", f"the {type(gear).type_name!r} structure does not "
+                                         "say how it hangs from the airframe") from None
+    size = len(fuselage.coordinates())
+    full = np.zeros((influence.shape[0], size))
+    full[:, :3] = influence
+    translation = np.zeros((3, size))
+    translation[1, :3] = contact
+    rotation = np.zeros((3, size))
+    rotation[2, :3] = yaw
+    return Mount(child="gear", parent="fuselage", influence=full,
+                 translation={port: translation for port in gear.ports()},
+                 rotation={port: rotation for port in gear.ports()})
+
+
 def gear_diagram(gear: Structure, tire: Block, speed: Any, kinematics: str = "small_angle",
-                 dual: DualWheels | None = None, fuselage: Any = None,
+                 dual: DualWheels | None = None, fuselage: Fuselage | None = None,
                  excitation: Excitation | None = None) -> Diagram:
     """The block diagram of a structure on a tire (or on dual wheels) at ``speed`` [m/s]."""
-    if fuselage is not None:
-        raise ParameterError("fuselage", "fuselage modes are coupled by the legacy assembly")
     extra = excitation or Excitation()
     blocks: dict[str, Block] = {"gear": with_kinematics(gear, kinematics)}
+    mounts = []
+    if fuselage is not None:
+        blocks["fuselage"] = fuselage
+        mounts.append(fuselage_mount(gear, fuselage))
     connections: list[tuple[str, str]] = []
     carriers: list[tuple[str, str]] = []
     hub = "gear.contact"
@@ -111,7 +140,7 @@ def gear_diagram(gear: Structure, tire: Block, speed: Any, kinematics: str = "sm
         blocks["pulse"] = extra.pulse
         connections.append(("pulse.moment", "gear.steering_moment"))
     blocks["run"] = ConstantSpeed(speed=speed)
-    return interconnect(blocks, connections, carriers=carriers)
+    return interconnect(blocks, connections, carriers=carriers, mounts=mounts)
 
 
 def parameter_targets(path: str, dual: DualWheels | None) -> list[tuple[str, str]]:

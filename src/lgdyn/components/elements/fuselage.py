@@ -39,12 +39,18 @@ attachment by ``+H phi_a``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from lgdyn.components.base import Component, StructureMatrices
+from lgdyn.components.block import Table
+from lgdyn.components.mechanics import MechanicalEquations, PortMotion, Structure
 from lgdyn.components.parameters import Bound, parameter
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.kernel import kernel
+from lgdyn.core.ops import matvec
+from lgdyn.core.signals import Signal
 from lgdyn.core.types import FloatArray, Value
 
 #: Names of the attachment's coordinates, in the order of ``r_a``.
@@ -71,11 +77,44 @@ class FuselageMode(Component):
                                   bound=Bound.SIGNED, symbol="delta_phi", default=0.0)
 
 
+@kernel
+def fuselage_mass_matrix(x: Any, p: Any) -> Any:
+    """``diag(M_g, m_i)``: the gear's rigid inertia at the attachment, the modal masses."""
+    return p.mass_matrix
+
+
+@kernel
+def fuselage_forces(t: Any, x: Any, u: Any, p: Any) -> Any:
+    """``-K q - C q'``: the local flexibility between the attachment and the reference
+    point, the modes' stiffness and their equivalent viscous damping (module docstring)."""
+    values = np.array(x)
+    size = values.shape[0] // 2
+    return -(matvec(p.stiffness_matrix, values[:size])
+             + matvec(p.damping_matrix, values[size:]))
+
+
+@kernel
+def fuselage_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion, ...]:
+    """No wheel ports: a gear is mounted on the attachment (:mod:`lgdyn.system.diagram`)."""
+    return ()
+
+
 @dataclass(frozen=True, kw_only=True)
-class Fuselage(Component):
-    """Fuselage modes, local flexibility and the gear's rigid inertia at the attachment."""
+class Fuselage(Structure):
+    """Fuselage modes, local flexibility and the gear's rigid inertia at the attachment.
+
+    As a block it is a structure without wheel ports, linear by nature, whose
+    coordinates are the attachment's three and one per mode; the gear structure
+    is mounted on its attachment, with coordinates relative to it (:func:`couple`'s
+    Lagrange equations, formed by the assembly for any gear,
+    :mod:`lgdyn.system.mounting`).
+    """
 
     type_name = "fuselage"
+    port_names = ()
+    mechanics = MechanicalEquations(mass_matrix=fuselage_mass_matrix, forces=fuselage_forces,
+                                    kinematics=fuselage_kinematics)
+    source = "seed 000 eqs 22-24 (22-23 rebuilt in their standard modal form)"
 
     modes: tuple[FuselageMode, ...] = ()
     loss_factor: Value = parameter("1", "structural loss factor of the fuselage modes",
@@ -128,6 +167,38 @@ class Fuselage(Component):
     def coordinate_names(self) -> tuple[str, ...]:
         """The attachment's three coordinates, then one per mode."""
         return (*ATTACHMENT, *(f"mode_{i + 1}" for i in range(len(self.modes))))
+
+    def coordinates(self) -> tuple[Signal, ...]:
+        """The attachment's displacement (lateral, yaw, roll) and the modal coordinates."""
+        return tuple(Signal(name, unit, f"fuselage coordinate {name}")
+                     for name, unit in zip(self.coordinate_names, self.coordinate_units,
+                                           strict=True))
+
+    def linear_matrices(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(M, K, C)`` over the attachment and modal coordinates (module docstring)."""
+        k = len(self.modes)
+        size = 3 + k
+        delta = self.shapes()
+        local = np.linalg.inv(self.flexibility())
+        masses = np.array([m.modal_mass for m in self.modes]).reshape(k)
+        stiff = np.array([m.modal_stiffness for m in self.modes]).reshape(k)
+        mass = np.zeros((size, size))
+        mass[:3, :3] = self.gear_inertia()
+        mass[3:, 3:] = np.diag(masses)
+        stiffness = np.zeros((size, size))
+        stiffness[:3, :3] = local
+        stiffness[:3, 3:] = -local @ delta.T
+        stiffness[3:, :3] = -delta @ local
+        stiffness[3:, 3:] = np.diag(stiff) + delta @ local @ delta.T
+        damping = np.zeros((size, size))
+        damping[3:, 3:] = np.diag(float(self.loss_factor) * np.sqrt(stiff * masses))
+        return mass, stiffness, damping
+
+    def parameter_values(self) -> dict[str, Any]:
+        """The linear matrices, as tables (the fuselage's values take no sweeps)."""
+        mass, stiffness, damping = self.linear_matrices()
+        return {"mass_matrix": Table(mass), "stiffness_matrix": Table(stiffness),
+                "damping_matrix": Table(damping)}
 
     @property
     def coordinate_units(self) -> tuple[str, ...]:
