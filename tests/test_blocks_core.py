@@ -343,3 +343,38 @@ def test_matrix_derivatives_against_central_differences(example: str) -> None:
         scale = max(np.abs(central @ physical).max(), np.abs(derivative @ physical).max())
         noise = 1e-10 * np.abs(system.matrix).max() / max(abs(value), 1e-300)  # rounding
         assert np.abs((derivative - central) @ physical).max() <= 1e-7 * scale + noise, path
+
+
+# -- sampled data ------------------------------------------------------------------------
+
+def test_a_sampled_pi_loop_of_blocks_follows_its_discrete_closed_form() -> None:
+    """A lag ``tau y' + y = K u`` under a sampled PI controller with a zero-order hold.
+    Between samples the held command makes the lag's step exact:
+    ``y_(k+1) = e^(-T/tau) y_k + (1 - e^(-T/tau)) K u_k``, with ``e_k = -y_k``,
+    ``I_k = I_(k-1) + T e_k``, ``u_k = K_p e_k + K_i I_k``.  The solver (rtol 1e-11) must
+    meet that recurrence at every sample to 1e-9."""
+    from lgdyn.components.control import FirstOrderLag, SampledPI
+    from lgdyn.core.solvers import SampledData, solve
+    period, gain, tau, kp, ki = 0.05, 2.0, 0.5, 0.8, 3.0
+    diagram = interconnect(
+        {"plant": FirstOrderLag(gain=gain, time_constant=tau),
+         "pi": SampledPI(proportional_gain=kp, integral_gain=ki, sample_period=period)},
+        [("pi.command", "plant.input"), ("plant.output", "pi.measurement")])
+    compiled = compile_diagram(diagram)
+    p = compiled.layout.vectors(diagram.blocks)[None]
+    samples = 40
+    times = np.arange(samples + 1) * period
+    solution = solve(compiled.rhs, np.array([[1.0, 0.0, 0.0]]), p, times,
+                     sampled=SampledData(update=compiled.update, period=period), rtol=1e-11,
+                     atol=1e-14)
+    decay = np.exp(-period / tau)
+    y, integral = 1.0, 0.0
+    expected = [y]
+    for _ in range(samples):
+        error = -y
+        integral += period * error
+        command = kp * error + ki * integral
+        y = decay * y + (1.0 - decay) * gain * command
+        expected.append(y)
+    assert solution.status[0] == 0
+    assert np.allclose(solution.states[0, :, 0], expected, rtol=0.0, atol=1e-9)

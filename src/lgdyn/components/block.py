@@ -11,6 +11,8 @@ declared parameters with units and bounds) that also declares
       y  = outputs(t, x, u, p)            (a tuple, in output order)
       0  = constraints(t, x, u, p)        (optional: rolling constraints)
       g  = switches(t, x, u, p)           (optional: where the equations switch)
+      x+ = update(t, x, u, p)             (optional: a sampled-data block's states at
+                                           each sampling instant)
 
   where ``x``, ``u`` and ``p`` are records whose fields are the signal and
   parameter names (``x.deflection``, ``u.contact_vy``, ``p.relaxation_length``).
@@ -58,6 +60,10 @@ class Equations:
     #: clearance edge), for event location; ``switch_count`` of them.
     switches: Callable[..., tuple[Any, ...]] | None = None
     switch_count: int = 0
+    #: A sampled-data block's new states at each sampling instant ``t = k T``
+    #: (``T`` its ``sample_period`` parameter); between samples its derivatives
+    #: are zero for those states.
+    update: Callable[..., tuple[Any, ...]] | None = None
 
 
 @dataclass(frozen=True)

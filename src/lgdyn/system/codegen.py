@@ -382,6 +382,29 @@ class _Writer:
                 add(f"dx[{offset + n + i}] = Q[{start + i}]")
             start += n
 
+    def updates(self) -> int:
+        """Every sampled-data block's new states into ``x_new``; returns how many blocks."""
+        add = self.source.add
+        count = 0
+        for name, block in self.diagram.blocks.items():
+            function = None if isinstance(block, Structure) else block.equation_set().update
+            if function is None:
+                continue
+            states = block.state_signals()
+            results = [_name("n", name, s.name) for s in states]
+            targets = ", ".join(results) + ("," if len(results) == 1 else "")
+            add(f"{targets} = {self.source.function(function)}(t, {_name('x', name)}, "
+                f"{self._inputs(name, block)}, {_name('p', name)})")
+            start = self.offsets[name]
+            for s, result in zip(states, results, strict=True):
+                if s.size == 1:
+                    add(f"x_new[{start}] = {result}")
+                else:
+                    add(f"x_new[{start}:{start + s.size}] = {result}")
+                start += s.size
+            count += 1
+        return count
+
     def switches(self) -> int:
         """Every block's switching functions into ``g``; returns how many."""
         add = self.source.add
@@ -453,6 +476,17 @@ def generate(diagram: Diagram, layout: ParameterLayout,
     if not count:
         del source.lines[start:]
         source.add("pass")
+    source.lines.append("")
+    source.lines.append("")
+    source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+    source.lines.append("def update(t, x, p, x_new):")
+    start = len(source.lines)
+    source.add("x_new[:] = x")
+    writer.records()
+    writer.outputs()
+    if not writer.updates():
+        del source.lines[start:]
+        source.add("x_new[:] = x")
     header = [
         f'"""Kernels of one lgdyn block diagram (generator {GENERATOR_VERSION}); generated, '
         'do not edit."""',
@@ -505,6 +539,11 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         "            out[i * n + j] = dx[i].imag * 1e20",
         "",
         "",
+        "def _update_entry(t, x_ptr, p_ptr, x_new_ptr, n, n_p):",
+        "    update(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),",
+        "           numba.carray(x_new_ptr, (n,)))",
+        "",
+        "",
         "def _jacobian_entry(t, x_ptr, p_ptr, j_ptr, n, n_p):",
         "    jacobian_rows(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),",
         "                  numba.carray(j_ptr, (n * n,)))",
@@ -512,7 +551,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         "",
         "def pointer(name):",
         "    entry = {'rhs': _rhs_entry, 'switches': _switch_entry, 'watched': _watched_entry,",
-        "             'jacobian': _jacobian_entry}[name]",
+        "             'jacobian': _jacobian_entry, 'update': _update_entry}[name]",
         "    return numba.cfunc(RHS_SIGNATURE, cache=True, error_model='numpy')(entry)",
         "",
         "",
@@ -581,6 +620,11 @@ class CompiledSystem:
     def watched(self) -> Any:
         """The watched output signals as the solver's C callback."""
         return _pointer(self.module, "watched")
+
+    @property
+    def update(self) -> Any:
+        """The sampled-data blocks' update at a sampling instant, as the solver's C callback."""
+        return _pointer(self.module, "update")
 
     @property
     def jacobian_rows(self) -> Any:
