@@ -378,3 +378,41 @@ def test_a_sampled_pi_loop_of_blocks_follows_its_discrete_closed_form() -> None:
         expected.append(y)
     assert solution.status[0] == 0
     assert np.allclose(solution.states[0, :, 0], expected, rtol=0.0, atol=1e-9)
+
+
+# -- the general form ----------------------------------------------------------------------
+
+def test_a_block_model_is_the_template_model() -> None:
+    """Somieski's gear written as blocks and connections gives the template's matrices,
+    derivatives and paths."""
+    from lgdyn.system.model import BlockModel
+    model = BlockModel(blocks={"gear": STRUCTURES[0], "tire": relaxation(),
+                               "run": ConstantSpeed(speed=30.0)},
+                       connections=(("gear.contact", "tire.contact"),))
+    reference = load_config(EXAMPLES / "somieski_nlg.toml").model
+    speeds = np.array([10.0, 80.0])
+    assert np.array_equal(model.linearise(speeds).matrix, reference.linearise(speeds).matrix)
+    assert np.array_equal(model.matrix_derivative("gear.caster", 40.0),
+                          reference.matrix_derivative("gear.caster", 40.0))
+    changed = model.with_values({"speed": 50.0, "gear.caster": 0.2})
+    assert changed.value("gear.caster") == 0.2 and changed.value("speed") == 50.0
+    with pytest.raises(ParameterError, match=r"gear\.mass.*no parameter 'mass'"):
+        model.spec("gear.mass")
+
+
+def test_a_speed_that_is_a_state_linearises_at_its_operating_point() -> None:
+    """With the forward speed a state (an aircraft mass and no drag), the shimmy roots are
+    the constant-speed ones and the speed adds one neutral root."""
+    from lgdyn.components.motion import ForwardMotion
+    from lgdyn.system.model import BlockModel
+    model = BlockModel(blocks={"gear": STRUCTURES[0], "tire": relaxation(),
+                               "aircraft": ForwardMotion(mass=5000.0)},
+                       connections=(("gear.contact", "tire.contact"),))
+    assert model.speed_is_state and model.state_names[-1] == "aircraft.speed"
+    roots = np.sort_complex(np.linalg.eigvals(model.linearise(80.0).matrix))
+    shimmy = np.sort_complex(np.linalg.eigvals(
+        Evaluator(gear_diagram(STRUCTURES[0], relaxation(), 80.0)).linearise().matrix))
+    assert np.allclose(np.sort_complex(roots[np.abs(roots) > 1e-9]), shimmy, rtol=1e-13)
+    assert np.sum(np.abs(roots) <= 1e-9) == 1
+    with pytest.raises(ParameterError, match="the speed is a state"):
+        model.matrix_derivative("speed", 80.0)

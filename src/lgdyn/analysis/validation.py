@@ -18,6 +18,7 @@ import numpy as np
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.system import GearModel
+from lgdyn.system.model import BlockModel
 
 #: Bytes one solved point of an ``n``-state sweep holds at its peak, per ``n^2``:
 #: the state matrix (8 bytes an entry), LAPACK's copy and workspace, and the
@@ -31,9 +32,10 @@ MEMORY_SHARE = 0.5
 
 
 def require_model(model: Any, name: str = "model") -> GearModel:
-    """``model`` itself, if it is a :class:`GearModel`; else a :class:`TypeError`."""
-    if isinstance(model, GearModel):
-        return model
+    """``model`` itself, if it is a :class:`GearModel` or a
+    :class:`~lgdyn.system.model.BlockModel` (the general form); else a :class:`TypeError`."""
+    if isinstance(model, GearModel | BlockModel):
+        return model  # type: ignore[return-value]
     hint = ""
     if hasattr(model, "model") and isinstance(model.model, GearModel):
         hint = "; pass its .model (a loaded configuration holds its GearModel there)"

@@ -68,5 +68,5 @@ def contact_loads(port: str, names: tuple[str, ...]) -> tuple[Signal, ...]:
 
 #: The forward speed of the aircraft over the runway.
 SPEED = Signal("speed", "m/s", "forward speed over the runway")
-#: The distance run from the start.
-DISTANCE = Signal("distance", "m", "distance run over the runway from the start")
+#: The distance run from the start (zero, the start of the runway, where nothing drives it).
+DISTANCE = Signal("distance", "m", "distance run over the runway from the start", default=0.0)

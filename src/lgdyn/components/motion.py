@@ -1,9 +1,9 @@
 """The aircraft's forward motion over the runway: a fixed speed, or a speed that is a state.
 
-Shimmy analyses hold the forward speed as a parameter (:class:`ConstantSpeed`);
-braking makes it a state (:class:`ForwardMotion`): the aircraft's mass
-decelerated by the drag of its tires and brakes.  Either drives the signals
-``speed`` [m/s] and ``distance`` [m] that structures and tires read.
+Shimmy analyses hold the forward speed as a parameter (:class:`ConstantSpeed`,
+which also drives the distance run, ``V t``); braking makes it a state
+(:class:`ForwardMotion`): the aircraft's mass decelerated by the drag of its
+tires and brakes.  Structures and tires read the ``speed`` [m/s].
 """
 
 from __future__ import annotations
@@ -39,15 +39,15 @@ class ConstantSpeed(Block):
 
 
 @kernel
-def forward_motion_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
-    """``(V', s')``: Newton's law along the runway, ``m V' = F_x + T``, and ``s' = V``."""
-    return (u.longitudinal_force + p.thrust) / p.mass, x.speed
+def forward_motion_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """``V'``: Newton's law along the runway, ``m V' = F_x + T``."""
+    return ((u.longitudinal_force + p.thrust) / p.mass,)
 
 
 @kernel
-def forward_motion_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
-    """The speed and the distance run, from the states."""
-    return x.speed, x.distance
+def forward_motion_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """The speed, from the state."""
+    return (x.speed,)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -56,16 +56,17 @@ class ForwardMotion(Block):
 
     ``m V' = sum F_x + T`` with the horizontal forces of the gears on the
     airframe, forward positive (a braking tire's ``fx`` is negative), and a
-    constant thrust or reverse thrust ``T``.
+    constant thrust or reverse thrust ``T``.  It drives the speed only; the
+    structures then place their hubs at the start of the runway (their
+    ``distance`` input's default), which only runway excitations read.
     """
 
     type_name = "forward_motion"
-    state_declarations = (Signal("speed", "m/s", "forward speed over the runway"),
-                          Signal("distance", "m", "distance run from the start"))
+    state_declarations = (Signal("speed", "m/s", "forward speed over the runway"),)
     input_declarations = (Signal("longitudinal_force", "N",
                                  "horizontal force of the gears on the airframe, forward",
                                  flow=True),)
-    output_declarations = (SPEED, DISTANCE)
+    output_declarations = (SPEED,)
     feedthrough = False
     equations = Equations(derivatives=forward_motion_derivatives,
                           outputs=forward_motion_outputs)

@@ -1,0 +1,227 @@
+"""A model in the general form: named blocks and their connections, for any gear.
+
+:class:`BlockModel` is what an analysis needs of a model, for any diagram:
+its states, its parameters by path (``block.parameter``), linearisation at
+a forward speed, exact parameter derivatives, and the diagram itself for
+simulation.  :class:`~lgdyn.system.assembly.GearModel` (the configuration's
+``[gear]``/``[tire]`` slots) expands into one through
+:mod:`lgdyn.system.templates`; a configuration that lists ``[[block]]`` and
+``[[connection]]`` tables gives one directly.
+
+The forward speed is whichever block drives the ``speed`` signal:
+
+* a :class:`~lgdyn.components.motion.ConstantSpeed` block: the speed is its
+  parameter, and a linearisation is about rest at that speed;
+* a :class:`~lgdyn.components.motion.ForwardMotion` block (the speed a state,
+  as in braking): a linearisation is about the operating point with that
+  speed held (:func:`~lgdyn.system.equilibrium.equilibrium`; the other held
+  states, adjusted parameters and targets of :attr:`BlockModel.operating`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from lgdyn.components.block import Block
+from lgdyn.components.motion import ConstantSpeed, ForwardMotion
+from lgdyn.components.parameters import Bound, ParameterSpec
+from lgdyn.core.errors import ParameterError
+from lgdyn.core.types import FloatArray, Value
+from lgdyn.system.diagram import Diagram, Mount, interconnect
+from lgdyn.system.equilibrium import OperatingPoint, equilibrium
+from lgdyn.system.evaluation import Evaluator
+from lgdyn.system.linear import LinearSystem
+
+#: The forward speed as a sweepable parameter.
+SPEED = ParameterSpec(
+    name="speed", unit="m/s", bound=Bound.POSITIVE, description="forward speed", symbol="V"
+)
+#: Accepted spellings of the speed in parameter paths.
+SPEED_PATHS = ("speed", "run.speed")
+
+
+@dataclass(frozen=True)
+class Operating:
+    """How the operating point of a model whose speed is a state is found.
+
+    ``hold`` states kept at their given values (the speed always), ``guess``
+    starting values, ``adjust`` parameters solved for,
+    one per ``targets`` entry (``block.signal`` -> value) (:mod:`lgdyn.system.equilibrium`).
+    """
+
+    hold: tuple[str, ...] = ()
+    guess: Mapping[str, float] = field(default_factory=dict)
+    adjust: tuple[str, ...] = ()
+    targets: Mapping[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class BlockModel:
+    """Blocks joined by named signals; see the module docstring.
+
+    Attributes
+    ----------
+    blocks
+        Block instances by name (the state prefix), in stacking order.
+    connections
+        ``(source, target)`` pairs (:func:`~lgdyn.system.diagram.interconnect`).
+    carriers, mounts
+        As :func:`~lgdyn.system.diagram.interconnect` takes them.
+    operating
+        The operating point's conditions, for a speed that is a state.
+    """
+
+    blocks: Mapping[str, Block]
+    connections: tuple[tuple[str, str], ...] = ()
+    carriers: tuple[tuple[str, str], ...] = ()
+    mounts: tuple[Mount, ...] = ()
+    operating: Operating = field(default_factory=Operating)
+
+    def __post_init__(self) -> None:
+        for name, block in self.blocks.items():
+            if not isinstance(block, Block):
+                raise TypeError(f"blocks[{name!r}]: expected a lgdyn Block, got "
+                                f"{type(block).__name__}")
+        self.diagram()  # every connection checked at construction
+
+    # -- the speed ------------------------------------------------------------------------
+    @property
+    def speed_block(self) -> str:
+        """The block that drives the forward speed."""
+        drivers = [name for name, block in self.blocks.items()
+                   if isinstance(block, ConstantSpeed | ForwardMotion)]
+        if len(drivers) != 1:
+            raise ParameterError("speed", "a model needs one block that drives the forward "
+                                          "speed (constant_speed or forward_motion), found "
+                                          f"{len(drivers)}")
+        return drivers[0]
+
+    @property
+    def speed_is_state(self) -> bool:
+        """Whether the forward speed is a state (braking) rather than a parameter."""
+        return isinstance(self.blocks[self.speed_block], ForwardMotion)
+
+    def diagram(self, speed: Value | None = None) -> Diagram:
+        """The validated diagram, with the constant speed set to ``speed`` [m/s] if given."""
+        blocks = dict(self.blocks)
+        if speed is not None and not self.speed_is_state:
+            name = self.speed_block
+            blocks[name] = dataclasses.replace(blocks[name], speed=speed)  # type: ignore[type-var]
+        return interconnect(blocks, self.connections, carriers=self.carriers,
+                            mounts=self.mounts)
+
+    # -- analyses' view ------------------------------------------------------------------
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The states, ``block.state``."""
+        return Evaluator(self.diagram()).state_names
+
+    @property
+    def state_units(self) -> dict[str, str]:
+        """SI unit of each state, by name."""
+        units = {}
+        for name, block in self.blocks.items():
+            for s in block.state_signals():
+                names = [s.name] if s.size == 1 else [f"{s.name}_{i + 1}"
+                                                      for i in range(s.size)]
+                units.update({f"{name}.{n}": s.unit for n in names})
+        return units
+
+    def operating_point(self, speed: float) -> OperatingPoint:
+        """The steady (quasi-steady, the speed held) state at ``speed`` [m/s]."""
+        motion = self.speed_block
+        hold = tuple(dict.fromkeys((f"{motion}.speed", *self.operating.hold)))
+        guess = {**self.operating.guess, f"{motion}.speed": float(speed)}
+        return equilibrium(self.diagram(), guess=guess, hold=hold,
+                           adjust=self.operating.adjust, targets=self.operating.targets)
+
+    def linearise(self, speed: Value) -> LinearSystem:
+        """The exact linearisation at ``speed`` [m/s] (scalar or array).
+
+        A constant speed: about rest.  A speed that is a state: about the operating
+        point at that speed (:meth:`operating_point`), one per speed.
+        """
+        checked = SPEED.require(speed)
+        if not self.speed_is_state:
+            return Evaluator(self.diagram(checked)).linearise()
+        systems = []
+        for value in np.atleast_1d(checked).ravel():
+            point = self.operating_point(float(value))
+            evaluator = Evaluator(self._adjusted(point))
+            systems.append(evaluator.linearise(point.states))
+        if np.ndim(checked) == 0:
+            return systems[0]
+        shape = np.shape(checked)
+        return LinearSystem(
+            matrix=np.stack([s.matrix for s in systems]).reshape(*shape, *systems[0].matrix.shape),
+            state_names=systems[0].state_names, constraint_count=systems[0].constraint_count,
+            deflation_rate=np.stack([np.asarray(s.deflation_rate) for s in systems]).reshape(shape))
+
+    def _adjusted(self, point: OperatingPoint) -> Diagram:
+        """The diagram with the operating point's adjusted parameters set."""
+        if not point.parameters:
+            return self.diagram()
+        return self.with_values(point.parameters).diagram()
+
+    def matrix_derivative(self, path: str, speed: float) -> FloatArray:
+        """Exact ``dA/dtheta`` at ``speed`` [m/s] (dual numbers on the complex step)."""
+        targets = self.targets(path)
+        if not self.speed_is_state:
+            return Evaluator(self.diagram(float(speed))).matrix_derivative(targets)[1]
+        point = self.operating_point(float(speed))
+        return Evaluator(self._adjusted(point)).matrix_derivative(targets, point.states)[1]
+
+    def targets(self, path: str) -> list[tuple[str, str]]:
+        """The ``(block, field)`` pairs that the parameter ``path`` sets."""
+        if path in SPEED_PATHS:
+            if self.speed_is_state:
+                raise ParameterError(path, "the speed is a state of this model: it is held at "
+                                           "the operating point, not a parameter")
+            return [(self.speed_block, "speed")]
+        self.spec(path)
+        block, _, name = path.partition(".")
+        return [(block, name)]
+
+    def spec(self, path: str) -> ParameterSpec:
+        """The declaration of a parameter path ``block.parameter`` (or ``speed``)."""
+        if path in SPEED_PATHS:
+            return SPEED
+        block, _, name = path.partition(".")
+        if block not in self.blocks:
+            raise ParameterError(path, f"no block {block!r}; blocks: {', '.join(self.blocks)}")
+        specs = self.blocks[block].parameter_specs()
+        if name not in specs:
+            raise ParameterError(path, f"{type(self.blocks[block]).type_name!r} has no "
+                                       f"parameter {name!r}; valid: {', '.join(specs) or 'none'}")
+        return specs[name]
+
+    def value(self, path: str) -> Value:
+        """A parameter's current value [SI]."""
+        if path in SPEED_PATHS:
+            return self.blocks[self.speed_block].speed  # type: ignore[attr-defined, no-any-return]
+        self.spec(path)
+        block, _, name = path.partition(".")
+        return getattr(self.blocks[block], name)  # type: ignore[no-any-return]
+
+    def with_values(self, values: Mapping[str, Any]) -> BlockModel:
+        """A copy with parameters replaced [SI], scalars or broadcasting arrays."""
+        changes: dict[str, dict[str, Any]] = {}
+        for path, value in values.items():
+            if path in SPEED_PATHS:
+                path = f"{self.speed_block}.speed"
+            self.spec(path)
+            block, _, name = path.partition(".")
+            changes.setdefault(block, {})[name] = value
+        blocks = dict(self.blocks)
+        for block, change in changes.items():
+            try:
+                blocks[block] = dataclasses.replace(blocks[block], **change)  # type: ignore[type-var]
+            except ParameterError as error:
+                raise error.within(block) from None
+        return dataclasses.replace(self, blocks=blocks)
+
