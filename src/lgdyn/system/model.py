@@ -206,7 +206,7 @@ class BlockModel:
             return self.blocks[self.speed_block].speed  # type: ignore[attr-defined, no-any-return]
         self.spec(path)
         block, _, name = path.partition(".")
-        return getattr(self.blocks[block], name)  # type: ignore[no-any-return]
+        return getattr(self.blocks[block], name)
 
     def with_values(self, values: Mapping[str, Any]) -> BlockModel:
         """A copy with parameters replaced [SI], scalars or broadcasting arrays."""
