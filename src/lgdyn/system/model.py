@@ -203,7 +203,7 @@ class BlockModel:
     def value(self, path: str) -> Value:
         """A parameter's current value [SI]."""
         if path in SPEED_PATHS:
-            return self.blocks[self.speed_block].speed  # type: ignore[attr-defined, no-any-return]
+            return self.blocks[self.speed_block].speed  # type: ignore[attr-defined]
         self.spec(path)
         block, _, name = path.partition(".")
         return getattr(self.blocks[block], name)
