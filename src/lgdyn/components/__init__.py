@@ -9,12 +9,16 @@ from lgdyn.components.base import (
     Tire,
     TirePorts,
 )
-from lgdyn.components.catalogue import STRUCTURES, TIRES
+from lgdyn.components.catalogue import STRUCTURES, TIRES, block_types
 from lgdyn.components.parameters import Bound, ParameterSpec, parameter
 
 # Importing the packages registers their components.
 from lgdyn.components import structures as _structures  # noqa: F401  isort: skip
 from lgdyn.components import tires as _tires  # noqa: F401  isort: skip
+from lgdyn.components import control as _control  # noqa: F401  isort: skip
+from lgdyn.components import elements as _elements  # noqa: F401  isort: skip
+from lgdyn.components import excitation as _excitation  # noqa: F401  isort: skip
+from lgdyn.components import motion as _motion  # noqa: F401  isort: skip
 
 __all__ = [
     "PORT_INPUTS",
@@ -28,5 +32,6 @@ __all__ = [
     "StructureMatrices",
     "Tire",
     "TirePorts",
+    "block_types",
     "parameter",
 ]
