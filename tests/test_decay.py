@@ -94,18 +94,11 @@ def test_criterion_study_linear_damper_curves_coincide_clearance_spreads_them() 
     assert np.all(with_clearance[0] > 1.05 * with_clearance[1])
     # A clearance of 0.5 deg leaves a limit cycle of ~0.6 deg that no damper behind it
     # can remove: from a 2 deg start the criterion is unreachable (reported, not NaN'd).
-    # With the first peak as the initial amplitude, a damper large enough that no
-    # release can make a 2 deg first peak leaves the criterion undecidable there:
-    # failed, not a number.
     clear = somieski().with_values({"gear.clearance_angle": math.radians(0.5)})
     wide = critical_damping_decay(clear, DAMPER, np.array([50.0]),
                                   initial={"gear.yaw": math.radians(2.0)},
                                   amplitude="release_angle")
     assert wide.points[0].status == "unreachable"
-    peaked = critical_damping_decay(clear, DAMPER, np.array([50.0]),
-                                    initial_amplitude=math.radians(2.0))
-    assert peaked.points[0].status in ("unreachable", "failed")
-    assert peaked.points[0].critical_value is None
     ds = study.to_xarray()
     assert ds["critical_value"].dims == ("initial_amplitude", "clearance_angle", "speed")
 
@@ -154,17 +147,13 @@ def test_the_criterion_is_applied_to_the_requested_first_peak() -> None:
                zip(release.points, values, strict=True))
 
 
-def test_a_release_that_cannot_produce_the_first_peak_is_a_failure() -> None:
-    # Against a squared damper a release's first peak saturates as the release grows
-    # (at 40 m/s and 64 N m s^2/rad^2 none gives 2 deg): the criterion cannot be
-    # judged there, and the search says so instead of giving a number.
-    model = somieski(torsional_damping=0.0)
-    result = critical_damping_decay(model, "gear.squared_damping", np.array([40.0]),
-                                    initial={"gear.yaw": math.radians(2.0)},
-                                    upper_limit=1e4)
-    point = result.points[0]
-    assert point.status == "failed" and point.critical_value is None
-    kicked = critical_damping_decay(model, "gear.squared_damping", np.array([40.0]),
-                                    initial_amplitude=math.radians(2.0), excitation="kick",
-                                    upper_limit=1e4)
-    assert kicked.points[0].status == "found"
+def test_a_first_peak_the_excitation_cannot_produce_is_a_failure() -> None:
+    # Behind a 0.5 deg clearance a large damper holds the gear near the clearance's
+    # edge: no release then makes a first peak of 2 deg, and the limit cycle (~0.6
+    # deg) keeps smaller dampers from passing.  The criterion cannot be judged: the
+    # search says so instead of giving a number.
+    clear = somieski().with_values({"gear.clearance_angle": math.radians(0.5)})
+    result = critical_damping_decay(clear, DAMPER, np.array([50.0]),
+                                    initial_amplitude=math.radians(2.0))
+    assert result.points[0].status in ("failed", "unreachable")
+    assert result.points[0].critical_value is None

@@ -365,8 +365,9 @@ def bisect_critical(
     (``inf`` diverged, ``NaN`` failed or inconclusive, :data:`NO_EXCITATION`
     where the excitation cannot produce the requested first peak: failed).
     Each speed passes at 0, or its upper bound grows fourfold from
-    ``max(1, 1e-9 upper_limit)`` until it passes, then ``bisection_steps``
-    halvings narrow ``[lo, hi]``.
+    ``max(1, 1e-9 upper_limit)`` until it passes (or can no longer be
+    excited), then ``bisection_steps`` halvings narrow ``[lo, hi]``; a speed
+    whose bracket top never passed, only could not be excited, is failed.
 
     Returns
     -------
@@ -380,17 +381,20 @@ def bisect_critical(
     failed = np.isnan(zero) | (zero == NO_EXCITATION)
     passing = ~failed & (zero <= amplitude_ratio)
     open_ = ~passing & ~failed
+    verified = np.zeros(count, dtype=bool)  # hi passed (not merely unexcitable)
     total = bisection_steps + 40
     done = 0
     while np.any(open_) and done < 40:
         trial_ratio = ratio(np.where(open_, hi, 0.0))
         # An inconclusive run here (NaN: too few extrema, still deflected) does not
-        # pass; the search goes on to larger coefficients.  One whose excitation
-        # cannot produce the first peak ends the search at that speed: failed.
-        failed |= open_ & (trial_ratio == NO_EXCITATION)
-        open_ &= trial_ratio != NO_EXCITATION
-        met = open_ & (trial_ratio <= amplitude_ratio)
-        open_ &= ~met
+        # pass; the search goes on to larger coefficients.  Where the excitation
+        # cannot produce the first peak the growth stops: the bisection below looks
+        # for the criterion within the coefficients it can still judge.
+        capped = open_ & (trial_ratio == NO_EXCITATION)
+        met = open_ & ~capped & (trial_ratio <= amplitude_ratio)
+        verified |= met
+        lo = np.where(open_ & ~met & ~capped, hi, lo)
+        open_ &= ~met & ~capped
         hi = np.where(open_, hi * 4.0, hi)
         open_ &= hi <= upper_limit
         done += 1
@@ -401,12 +405,16 @@ def bisect_critical(
     for step in range(bisection_steps):
         mid = 0.5 * (lo + hi)
         trial_ratio = ratio(np.where(active, mid, hi))
-        meets = (trial_ratio <= amplitude_ratio) & (trial_ratio != NO_EXCITATION)
-        failed |= active & (np.isnan(trial_ratio) | (trial_ratio == NO_EXCITATION))
-        hi = np.where(active & meets, mid, hi)
-        lo = np.where(active & ~meets, mid, lo)
+        unexcitable = trial_ratio == NO_EXCITATION
+        meets = (trial_ratio <= amplitude_ratio) & ~unexcitable
+        failed |= active & np.isnan(trial_ratio)
+        hi = np.where(active & (meets | unexcitable), mid, hi)
+        verified = np.where(active & meets, True, np.where(active & unexcitable, False,
+                                                            verified))
+        lo = np.where(active & ~meets & ~unexcitable, mid, lo)
         if progress is not None:
             progress(total - bisection_steps + step + 1, total)
+    failed |= active & ~verified  # the bracket's top never passed: undecidable there
     return lo, hi, passing, unreachable, failed
 
 
