@@ -26,6 +26,7 @@ best of three, in this run, on one thread.
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import os
 import subprocess
@@ -145,7 +146,7 @@ def main() -> int:
     def time_at(points: list[tuple[float, float, float]]) -> float:
         """Seconds at the target error, log-log between the runs either side of it."""
         pts = sorted((e, s) for _, s, e in points if e > 0)
-        for (e0, s0), (e1, s1) in zip(pts, pts[1:], strict=False):
+        for (e0, s0), (e1, s1) in itertools.pairwise(pts):
             if e0 <= target <= e1:
                 w = math.log(target / e0) / math.log(e1 / e0)
                 return math.exp((1 - w) * math.log(s0) + w * math.log(s1))

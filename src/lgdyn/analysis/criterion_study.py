@@ -30,6 +30,7 @@ from lgdyn.analysis.decay import (
     first_peak_scales,
     first_peaks,
 )
+from lgdyn.analysis.provenance import describe
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.simulation import Barrier, TimeHistory, simulate
@@ -53,7 +54,7 @@ class CriterionStudy:
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``initial_amplitude``, ``clearance_angle`` and ``speed``."""
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"critical_value": (("initial_amplitude", "clearance_angle", "speed"), self.values,
                                 {"units": self.unit,
                                  "long_name": f"critical {self.parameter}"})},
@@ -63,7 +64,7 @@ class CriterionStudy:
                     "speed": ("speed", self.speeds, {"units": "m/s"})},
             attrs={"parameter": self.parameter, "criterion": self.criterion,
                    "initial_amplitude": self.amplitude},
-        )
+        ), "criterion study")
 
 
 def criterion_study(
@@ -158,7 +159,7 @@ class ForceAmplitudeStudy:
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``clearance_angle``, ``stable_amplitude`` and ``speed``."""
         dims = ("clearance_angle", "stable_amplitude", "speed")
-        return xr.Dataset(
+        return describe(xr.Dataset(
             {"coefficient": (dims, self.coefficient, {"units": self.unit,
                                                       "long_name": self.parameter}),
              "torsion_amplitude": (dims, self.torsion_amplitude, {"units": "rad"}),
@@ -172,7 +173,7 @@ class ForceAmplitudeStudy:
                                          {"units": "rad"}),
                     "speed": ("speed", self.speeds, {"units": "m/s"})},
             attrs={"parameter": self.parameter, "initial_amplitude": self.initial_amplitude},
-        )
+        ), "side-force amplitude study")
 
     def to_dict(self) -> dict[str, object]:
         """JSON projection in SI; ``null`` where NaN."""

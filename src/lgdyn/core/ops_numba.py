@@ -116,6 +116,32 @@ def _matvec(matrix, vector):
     return impl
 
 
+@overload(ops.lookup)
+def _lookup(table, index):
+    def impl(table, index):
+        position = int(math.floor(index.real))  # noqa: RUF046 (numba: floor of a float is a float)
+        position = min(max(position, 0), table.shape[0] - 1)
+        return table[position]
+    return impl
+
+
+@overload(ops.dot)
+def _dot(vector, state):
+    def impl(vector, state):
+        total = 0.0 * state[0]
+        for i in range(state.size):
+            total += vector[i] * state[i]
+        return total
+    return impl
+
+
+@overload(ops.outer)
+def _outer(vector, value):
+    def impl(vector, value):
+        return vector * value
+    return impl
+
+
 @numba.njit(cache=True)
 def solve_small(matrix, rhs):  # pragma: no cover - compiled
     """Solve ``matrix @ x = rhs`` in place by Gaussian elimination, partial pivoting on

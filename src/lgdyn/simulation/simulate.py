@@ -3,11 +3,11 @@
 Every run of a batch (speeds, parameter values, initial states, broadcast
 together) is integrated by :mod:`lgdyn.core.solvers`: the explicit
 Dormand-Prince 5(4) method by default, or Radau IIA (``solver="radau5"``)
-for stiff models.  Where both components have compiled nonlinear kernels
-(the torsion gear on the relaxation or slip tire, on one wheel or on dual
-wheels with the corotation moment) the right-hand side is their nonlinear
-one (:mod:`lgdyn.system.dynamics`); other gears, linear by construction,
-integrate ``x' = A x`` with the assembled ``A``.
+for stiff models, with the exact Jacobian.  A gear whose parts are written
+as blocks integrates its nonlinear block equations, compiled
+(:mod:`lgdyn.system.time_domain`), with its excitations as blocks; a gear
+with a rolling constraint or fuselage modes integrates ``x' = A x`` with its
+linearisation.
 
 Peaks, amplitudes and frequencies are read from the solver's dense solution
 (the turning points of the watched signals, located within each step), never
@@ -23,27 +23,18 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from lgdyn.components.excitation import CosineBarrier, LateralProfile, TorquePulse
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.integrate import linear_jacobian, linear_rhs, switch_events
 from lgdyn.core.solvers import REASON_NAMES, STATUS_NAMES, Watch, solve
 from lgdyn.core.types import FloatArray, Value
 from lgdyn.simulation import outputs as output_functions
-from lgdyn.simulation.barrier import Barrier, barrier_parameters
+from lgdyn.simulation.barrier import Barrier
 from lgdyn.simulation.history import TimeHistory
 from lgdyn.system import GearModel
 from lgdyn.system.assembly import port_outputs
-from lgdyn.system.dynamics import (
-    dual_output_kernel,
-    dual_right_hand_side,
-    dual_switching_functions,
-    dual_tire_outputs,
-    output_kernel,
-    parameter_vectors,
-    right_hand_side,
-    supports_time_domain,
-    switching_functions,
-    tire_outputs,
-)
+from lgdyn.system.templates import Excitation, expandable
+from lgdyn.system.time_domain import TimeDomainModel, time_domain
 
 SOLVERS = ("dopri5", "radau5")
 #: DOPRI5 is stable for ``|h lambda| <= 3.3`` (its stability region's reach on the
@@ -177,35 +168,33 @@ def simulate(
                                         "or a torque pulse")
     if solver == "dopri5":
         _check_step_budget(system.matrix, float(t_end), max_steps)
-    compiled = (model.fuselage is None and model.tire.inertia() is None
-                and supports_time_domain(model.gear, model.tire))
-    if barrier is not None and not (compiled and model.dual is not None):
+    blockwise = (expandable(model.gear, model.tire, model.dual, model.fuselage)
+                 and not system.constraint_count)
+    if barrier is not None and not (blockwise and model.dual is not None):
         raise ParameterError("barrier", "the barrier is crossed by one tire of a dual-wheel "
-                             "gear: give [dual_wheels] on the torsion gear with the relaxation "
-                             "or slip tire, without fuselage modes or tire mass")
+                             "gear: give [dual_wheels] on a structure and tire written as "
+                             "blocks, without fuselage modes")
     output_count = 4 if barrier is not None else 2
     jacobian = None
-    if compiled:
-        if model.dual is None:
-            rhs = right_hand_side(model.gear, model.tire)
-            switches, switch_count = switching_functions(model.gear, model.tire)
-            output_function = output_functions.single_wheel(output_kernel(model.gear,
-                                                                          model.tire))
-        else:
-            rhs = dual_right_hand_side(model.gear, model.tire)
-            switches, switch_count = dual_switching_functions(model.gear, model.tire)
-            output_function = output_functions.dual_wheel(
-                dual_output_kernel(model.gear, model.tire), output_count)
-        if not events:
+    domain: TimeDomainModel | None = None
+    if blockwise:
+        excitation = Excitation(
+            pulse=None if torque_pulse is None else TorquePulse(
+                moment=pulse[0], start=pulse[1], duration=pulse[2]),
+            profile=_profile(runway_profile),
+            barrier=None if barrier is None else _barrier(barrier, model))
+        domain = time_domain(model, np.asarray(speed, dtype=float), excitation,
+                             vertical=barrier is not None)
+        if domain.state_names != names:
+            raise AssertionError("the block diagram's states differ from the linear model's")
+        rhs = domain.compiled.rhs
+        switches, switch_count = domain.compiled.switches, domain.compiled.switch_count
+        output_function = domain.compiled.watched
+        if solver == "radau5":
+            jacobian = domain.compiled.jacobian_rows
+        if not events or not switch_count:
             switches, switch_count = None, 0
-        block = None
-        if barrier is not None and model.dual is not None:
-            block = barrier_parameters(barrier, model.dual.vertical_stiffness,  # type: ignore[arg-type]
-                                       float(model.dual.vertical_damping),
-                                       model.dual.static_load)  # type: ignore[arg-type]
-        params = parameter_vectors(model.gear, model.tire, np.asarray(speed, dtype=float),
-                                   model.kinematics == "large_angle", pulse,
-                                   _profile(runway_profile), model.dual, block)
+        params = domain.parameters
         batch = np.broadcast_shapes(batch, params.shape[:-1])
         x0 = np.broadcast_to(x0, (*batch, n))
         params = np.broadcast_to(params, (*batch, params.shape[-1])).reshape(-1, params.shape[-1])
@@ -213,17 +202,17 @@ def simulate(
         settings = model.gear.nonlinear_in_use() + model.tire.nonlinear_in_use()
         if settings:
             raise ParameterError(
-                settings[0], "this nonlinear setting needs the torsion gear on the relaxation "
-                "or slip tire (one wheel or dual wheels), without fuselage modes or tire mass; "
-                "this model simulates linearly only"
+                settings[0], "this nonlinear setting needs a gear and tire written as blocks, "
+                "without fuselage modes or a rolling constraint; this model simulates "
+                "linearly only"
             )
         if (model.kinematics != "small_angle" or torque_pulse is not None
                 or runway_profile is not None):
             raise ParameterError(
                 "run.kinematics", f"large-angle kinematics, torque pulses and runway profiles "
-                f"need a gear and "
-                f"tire with nonlinear kernels; {model.gear.type_name!r} on "
-                f"{model.tire.type_name!r} simulates its linear model only"
+                f"need a gear and tire written as blocks, without fuselage modes or a rolling "
+                f"constraint; {model.gear.type_name!r} on {model.tire.type_name!r} "
+                f"simulates its linear model only"
             )
         rhs, switches, switch_count, jacobian = linear_rhs, None, 0, linear_jacobian
         output_function = output_functions.linear()
@@ -266,12 +255,12 @@ def simulate(
     picks = [0, int(np.searchsorted(times, tail)), times.size - 1]
     boundary = np.swapaxes(states[:, picks][..., state_watch], 1, 2)
     if output_watch:
-        ends = _forces(model, speed, rhs, states[:, picks], params, times[picks], output_count)
+        ends = _forces(domain, rhs, states[:, picks], params, times[picks], output_count)
         boundary = np.concatenate([boundary, np.swapaxes(ends, 1, 2)], axis=1)
     status = np.array([STATUS_NAMES[c] for c in solution.status]).reshape(batch)
     force_history = vertical = None
     if forces:
-        values_out = _forces(model, speed, rhs, states[:, on_grid], params, grid, output_count)
+        values_out = _forces(domain, rhs, states[:, on_grid], params, grid, output_count)
         force_history = values_out[..., :2].reshape(*batch, grid.size, 2)
         if barrier is not None:
             vertical = values_out[..., 2:4].reshape(*batch, grid.size, 2).copy()
@@ -295,16 +284,21 @@ def simulate(
         boundary_values=boundary[:, keep].reshape(*batch, len(keep), 3), atol=float(atol))
 
 
-def _forces(model: GearModel, speed: Value, rhs: object, states: FloatArray,
+def _forces(domain: TimeDomainModel | None, rhs: object, states: FloatArray,
             params: FloatArray, times: FloatArray, count: int) -> FloatArray:
-    """Force outputs ``(B, T, count)`` of flattened states ``(B, T, N)``."""
+    """Force outputs ``(B, T, count)`` of flattened states ``(B, T, N)``.
+
+    A block gear's from its block equations (the watched sums, evaluated in
+    NumPy); a linear model's as ``y = C x``.
+    """
     n = states.shape[-1]
-    if rhs is linear_rhs:
+    if domain is None:
         matrix = params[:, n * n:].reshape(-1, 2, n)
         return np.einsum("brn,btn->btr", matrix, states)
-    if model.dual is None:
-        return tire_outputs(model.gear, model.tire, states, params)
-    return dual_tire_outputs(model.gear, model.tire, states, params, times)[..., :count]
+    batch = domain.parameters.shape[:-1]
+    shaped = states.reshape(*batch, *states.shape[-2:]) if batch else states[0]
+    out = domain.outputs(times, shaped)[..., :count]
+    return out.reshape(-1, times.size, count)
 
 
 def _check_step_budget(matrix: FloatArray, t_end: float, max_steps: int) -> None:
@@ -364,8 +358,8 @@ def _onto_constraints(rows: FloatArray, x0: FloatArray, n: int) -> FloatArray:
     return x
 
 
-def _profile(profile: tuple[FloatArray, FloatArray] | None) -> FloatArray | None:
-    """``(ds, y_r...)`` on an even grid, from ``(distance, offset)`` samples."""
+def _profile(profile: tuple[FloatArray, FloatArray] | None) -> LateralProfile | None:
+    """The profile block, on an even grid at the samples' smallest spacing."""
     if profile is None:
         return None
     distance, offset = (np.asarray(v, dtype=float) for v in profile)
@@ -379,4 +373,15 @@ def _profile(profile: tuple[FloatArray, FloatArray] | None) -> FloatArray | None
     if count > 1_000_000:
         raise ParameterError("runway_profile", "over a million samples at its finest spacing")
     grid = np.arange(count) * spacing
-    return np.concatenate([[spacing], np.interp(grid, distance, offset)])
+    return LateralProfile(spacing=spacing, offsets=np.interp(grid, distance, offset))
+
+
+def _barrier(barrier: Barrier, model: GearModel) -> CosineBarrier:
+    """The barrier block; the tires' vertical springs must be given."""
+    dual = model.dual
+    if dual is None or dual.vertical_stiffness is None or dual.static_load is None:
+        raise ParameterError("dual_wheels.vertical_stiffness",
+                             "a barrier needs the tires' vertical_stiffness and static_load "
+                             "in [dual_wheels]")
+    return CosineBarrier(amplitude=0.025 * barrier.height_coefficient, width=barrier.width,
+                         start=barrier.start)

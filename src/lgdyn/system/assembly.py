@@ -37,7 +37,10 @@ from lgdyn.core.assembly_kernel import assemble_free
 from lgdyn.core.batch import dtype_of, matmul
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray, Value
+from lgdyn.system.diagram import Diagram
+from lgdyn.system.evaluation import Evaluator
 from lgdyn.system.linear import LinearSystem, eliminate_constraints
+from lgdyn.system.templates import Excitation, expandable, gear_diagram
 
 #: The forward speed as a sweepable parameter.
 SPEED = ParameterSpec(
@@ -289,7 +292,14 @@ class GearModel:
         return state_names(self.gear, self.tire, self.dual, self.fuselage)
 
     def structure_matrices(self) -> StructureMatrices:
-        """The gear's structural matrices, with the fuselage coupled in where given."""
+        """The gear's structural matrices, with the fuselage coupled in where given.
+
+        For a block gear: exact derivatives of its Lagrange equations at rest
+        (:meth:`lgdyn.system.evaluation.Evaluator.structure_matrices`), at a nominal
+        speed of 1 m/s, which the structures' forces do not read.
+        """
+        if expandable(self.gear, self.tire, self.dual, self.fuselage):
+            return Evaluator(self.diagram(1.0)).structure_matrices("gear")
         return structure_matrices(self.gear, self.fuselage, self.tire, self.dual)
 
     @property
@@ -304,9 +314,21 @@ class GearModel:
         return dict(zip(self.state_names, units + rates + ports, strict=True))
 
     def linearise(self, speed: Value) -> LinearSystem:
-        """Linear system about straight running at ``speed`` [m/s] (scalar or array)."""
+        """Linear system about straight running at ``speed`` [m/s] (scalar or array).
+
+        A gear whose parts are all blocks is linearised exactly from its block
+        equations (:meth:`diagram`, :mod:`lgdyn.system.evaluation`).
+        """
         checked = SPEED.require(speed)
+        if expandable(self.gear, self.tire, self.dual, self.fuselage):
+            return Evaluator(self.diagram(checked)).linearise()
         return assemble(self.gear, self.tire, checked, self.dual, self.fuselage)
+
+    def diagram(self, speed: Value, excitation: Excitation | None = None) -> Diagram:
+        """The block diagram of this gear at ``speed`` [m/s] (:mod:`lgdyn.system.templates`),
+        with the time-domain excitations given."""
+        return gear_diagram(self.gear, self.tire, speed, self.kinematics,  # type: ignore[arg-type]
+                            self.dual, self.fuselage, excitation)
 
     def matrix_derivative(self, path: str, speed: float) -> FloatArray:
         """Exact ``dA/d theta`` of the system matrix at ``speed`` [SI], by the complex step.

@@ -42,11 +42,11 @@ from lgdyn.components.catalogue import STRUCTURES
 from lgdyn.components.contact import DISTANCE, SPEED
 from lgdyn.components.mechanics import MechanicalEquations, PortMotion, Structure
 from lgdyn.components.nonlinear.steering import freeplay_moment, freeplay_moment_compiled
-from lgdyn.components.parameters import Bound, option, parameter
+from lgdyn.components.parameters import Bound, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE, STEERING_MOMENT
 from lgdyn.core.batch import matrix, vector
 from lgdyn.core.kernel import kernel
-from lgdyn.core.ops import select
+from lgdyn.core.ops import absolute, real, select
 from lgdyn.core.signals import Signal
 from lgdyn.core.types import FloatArray, Value
 
@@ -148,6 +148,13 @@ def swivel_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion]:
     ),)
 
 
+@kernel
+def main_gear_switches(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """The torque link's freeplay edges, ``|psi| - delta_f`` (1.0 without freeplay)."""
+    return (select(real(p.torque_link_freeplay) > 0.0,
+                   absolute(x.yaw) - p.torque_link_freeplay, 1.0),)
+
+
 @numba.njit(cache=True)
 def swivel_kinematics_legacy(x: FloatArray, p: FloatArray, speed: float,
                       large: bool) -> tuple[float, float, float, float, float]:  # pragma: no cover
@@ -227,7 +234,7 @@ class Swivel(Structure, LegacyStructure):
     yaw_damping: Value = parameter(
         "N*m*s/rad", "yaw viscous damper about G (shimmy damper)", symbol="d_gamma", default=0.0
     )
-    kinematics: str = option(KINEMATICS, "kinematics: linearised, or large angles")
+    kinematics: str = setting(KINEMATICS, "kinematics: linearised, or large angles (the run's)")
 
     def attachment_influence(self, height: Value) -> tuple[FloatArray, FloatArray, FloatArray]:
         """G's springs hang from the attachment: G moves by ``y_a + H phi_a`` (taken at
@@ -279,7 +286,8 @@ class MainGear(Swivel):
 
     nonlinear_settings = ("torque_link_freeplay",)
     mechanics = MechanicalEquations(mass_matrix=swivel_mass_matrix, forces=main_gear_forces,
-                                    kinematics=swivel_kinematics)
+                                    kinematics=swivel_kinematics, switches=main_gear_switches,
+                                    switch_count=1)
     source = "seed 000 (main landing gear shimmy) on Sperling's swivel, seed 003 sec. 2"
 
     def matrices(self) -> StructureMatrices:
