@@ -19,7 +19,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--method", choices=["eigen", "decay"], default="eigen",
                         help="eigen: least-damped mode reaches the target damping ratio; "
                         f"decay: {FENG_2014}'s criterion on simulated responses")
-    arguments.add_initial(parser, "decay: initial excitation (default gear.yaw=3deg)")
+    arguments.add_initial(parser, "decay: the excitation, an initial state; by default "
+                          "scaled to give its gear.yaw as the first peak (default a release "
+                          "from gear.yaw=3deg)")
+    parser.add_argument("--amplitude", choices=["first-peak", "release-angle"],
+                        default="first-peak", help="decay: the initial amplitude is the first "
+                        f"peak after the excitation ({FENG_2014}; default), or the release "
+                        "angle itself (the older variant)")
+    parser.add_argument("--excitation", choices=["release", "kick"], default="release",
+                        help="decay, without --initial: a release from gear.yaw, or a kick "
+                        "(an initial gear.yaw_rate), scaled to the first peak")
     parser.add_argument("--t-end", help="decay: duration of each run (default from the modes)")
     parser.add_argument("--criterion", choices=["decay", "quasi-stable"], default="decay",
                         help="decay: amplitude after --periods; quasi-stable: mean of the "
@@ -86,7 +95,8 @@ def run(args: argparse.Namespace) -> None:
                     config.model, args.param, speeds, initial=initial,
                     periods=int(args.periods), amplitude_ratio=args.amplitude_ratio,
                     t_end=t_end, criterion=args.criterion.replace("-", "_"), upper_limit=upper,
-                    progress=progress)
+                    progress=progress, amplitude=args.amplitude.replace("-", "_"),
+                    excitation=args.excitation)
             else:
                 result = critical_damping(config.model, args.param, speeds,
                                           target_damping_ratio=_target(args),

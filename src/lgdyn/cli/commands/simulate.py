@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
@@ -12,6 +13,10 @@ from lgdyn.io.quantities import parse_option
 
 #: Largest --samples (output points): 1e6 points of a 20-state gear are 160 MB.
 MAX_SAMPLES = 1_000_000
+#: Largest --max-steps.
+MAX_STEPS = 1_000_000_000
+#: Exit status of a run the solver could not finish.
+FAILED_RUN = 1
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -28,6 +33,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "(crest 50 k mm)")
     parser.add_argument("--barrier-start", default="1 m",
                         help="distance run when the left wheel reaches it (default 1 m)")
+    parser.add_argument("--solver", choices=["dopri5", "radau5"], default="dopri5",
+                        help="dopri5: explicit, for non-stiff gears (default); radau5: "
+                        "implicit Radau IIA, for stiff ones")
+    parser.add_argument("--max-steps", type=arguments.count(MAX_STEPS), default=2_000_000,
+                        help=f"step budget of the run, 1 to {MAX_STEPS} (default 2000000)")
 
 
 def _shown(value: float | None, unit: str) -> str:
@@ -39,7 +49,7 @@ def _shown(value: float | None, unit: str) -> str:
     return f"{value:.6g} {unit}"
 
 
-def run(args: argparse.Namespace) -> None:
+def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from lgdyn.simulation import Barrier, simulate
@@ -56,7 +66,7 @@ def run(args: argparse.Namespace) -> None:
         if not initial and barrier is None:
             initial = {"gear.yaw": float(np.deg2rad(3.0))}
         result = simulate(config.model, speed, t_end, initial, samples=args.samples,
-                          barrier=barrier)
+                          barrier=barrier, solver=args.solver, max_steps=args.max_steps)
         units = config.model.state_units
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args,
                                                        state_units=units))
@@ -78,7 +88,13 @@ def run(args: argparse.Namespace) -> None:
                  + (", LIFT-OFF" if data["lift_off"] else ""))
     if files:
         text += "; " + arguments.written(files)
+    if data["status"] != "ok":
+        text = f"{data['message']}\n{text}"
     arguments.emit(args, data, text)
+    if data["status"] == "failed":  # the solver could not finish: not a result
+        print(f"\nlgdyn: error: {data['message']}", file=sys.stderr)
+        return FAILED_RUN
+    return 0
 
 
 COMMAND = Command("simulate", "time history from an initial state", add_arguments, run)
