@@ -16,7 +16,7 @@ Solvers, each given the exact Jacobian:
 * lgdyn's explicit DOPRI5 at rtol 1e-6, to show what stiffness costs it.
 
 Accuracy is the error of ``x(3000)`` against scipy's Radau at rtol 1e-12.
-Every implicit solver runs at rtol 1e-4 ... 1e-9 (atol = rtol); its time at
+Every implicit solver runs at rtol 1e-4 ... 1e-10 (atol = rtol); its time at
 the error that lgdyn's Radau reaches at rtol 1e-6 is read off its
 work-precision line (log-log interpolation between the two neighbouring
 runs), and the ratios are taken at that equal accuracy.  All timings are the
@@ -42,7 +42,7 @@ from scipy.integrate import solve_ivp
 from lgdyn.core.solvers import Watch, array_cfunc, solve
 
 MU, T_END, X0 = 1000.0, 3000.0, (2.0, 0.0)
-RTOLS = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9)
+RTOLS = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
 MATCH_RTOL = 1e-6
 
 
@@ -161,6 +161,9 @@ def main() -> int:
     ours_time = time_at(lines["lgdyn radau5 (numba)"])
     for name, points in lines.items():
         seconds = time_at(points)
+        if math.isnan(seconds):
+            print(f"  {name:34s} did not reach that error at rtol {RTOLS[-1]:g}")
+            continue
         print(f"  {name:34s} {seconds * 1e3:9.2f} ms  {seconds / ours_time:7.1f}x lgdyn's time")
     batch_seconds, _ = best(lambda: ours(MATCH_RTOL, batch=64))
     print(f"\nlgdyn radau5, a batch of 64 at rtol {MATCH_RTOL:g}: {batch_seconds * 1e3:.1f} ms, "

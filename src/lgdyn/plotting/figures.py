@@ -265,7 +265,7 @@ def time_history_plot(
     if len(unfinished) == 1 and statuses.size == 1:
         title = f"time history: {statuses[0].upper()} at t = {stops[0]:.4g} s"
         if messages[0]:
-            title += "\n" + textwrap.shorten(str(messages[0]), 110)
+            title += "\n" + textwrap.fill(str(messages[0]), 90)
     elif unfinished:
         title = (f"time history: {len(unfinished)} of {statuses.size} runs did not finish "
                  f"({', '.join(sorted({str(statuses[i]) for i in unfinished}))})")

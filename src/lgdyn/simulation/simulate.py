@@ -310,8 +310,8 @@ def _check_step_budget(matrix: FloatArray, t_end: float, max_steps: int) -> None
             "t_end", f"{t_end:.6g} s needs at least {needed:.3g} steps of the explicit solver "
             f"(fastest mode of the linearised gear |lambda| = {fastest:.4g} 1/s, stable for "
             f"|h lambda| <= {EXPLICIT_STABILITY_LIMIT}), more than max_steps = {max_steps}: "
-            "shorten t_end, raise max_steps, or use solver='radau5' if the fast modes are "
-            "damped")
+            "shorten t_end, raise max_steps (--max-steps), or use solver='radau5' "
+            "(--solver radau5) if the fast modes are damped")
 
 
 def _capacity(matrix: FloatArray, t_end: float) -> int:
@@ -335,11 +335,12 @@ def _message(status: str, reason: str, stop: float, max_steps: int, growth_limit
         return f"stopped {at}: {reason}"
     if reason == REASON_NAMES[2]:
         return (f"failed {at}: the step budget of {max_steps} steps was used up; shorten "
-                "t_end, raise max_steps"
-                + (", or use solver='radau5' for a stiff model" if solver == "dopri5" else ""))
+                "t_end, raise max_steps (--max-steps)"
+                + (", or use solver='radau5' (--solver radau5) for a stiff model"
+                   if solver == "dopri5" else ""))
     return (f"failed {at}: step-size underflow (h < 1e-14 (1 + |t|)); the model is stiff or "
             "non-smooth there: check its parameters, loosen rtol"
-            + (", or use solver='radau5'" if solver == "dopri5" else ""))
+            + (", or use solver='radau5' (--solver radau5)" if solver == "dopri5" else ""))
 
 
 def _onto_constraints(rows: FloatArray, x0: FloatArray, n: int) -> FloatArray:
