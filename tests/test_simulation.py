@@ -207,7 +207,8 @@ def test_a_run_the_solver_cannot_finish_is_refused_or_failed_with_its_reason() -
         simulate(somieski(), 80.0, 1e9, {"gear.yaw": YAW})
     # A torsional stiffness of 1e12 N m/rad (a 1e6 rad/s mode) over 100 s: refused too.
     with pytest.raises(ParameterError, match="max_steps"):
-        simulate(somieski(torsional_stiffness=1e12), 80.0, 100.0, {"gear.yaw": YAW})
+        simulate(somieski().with_values({"gear.torsional_stiffness": 1e12}), 80.0, 100.0,
+                 {"gear.yaw": YAW})
     # A budget used up at run time: failed, with the time and the way out.
     history = simulate(somieski(), 80.0, 1.0, {"gear.yaw": YAW}, max_steps=500)
     assert history.status == "failed" and history.reason == "step budget used up"
