@@ -645,12 +645,54 @@ def _pointer(module: ModuleType, name: str) -> Any:
     return cache[name]
 
 
+def structure_key(diagram: Diagram, layout: ParameterLayout,
+                  watched: tuple[tuple[tuple[str, str], ...], ...]) -> tuple[Any, ...]:
+    """What the generated source depends on: the blocks' types, signals, equation functions
+    and parameter layout, the wiring, the carried inertia, the mounts and the watched sums;
+    not the parameters' values (those travel in the vectors)."""
+    blocks = []
+    for name, block in diagram.blocks.items():
+        equations = (block.mechanics if isinstance(block, Structure) else block.equation_set())
+        blocks.append((name, type(block).__module__, type(block).__qualname__,
+                       tuple((s.name, s.size) for s in block.state_signals()),
+                       tuple((s.name, s.flow, s.default) for s in block.input_signals()),
+                       tuple(s.name for s in block.output_signals()),
+                       tuple(sorted((k, id(v)) for k, v in vars(equations).items()
+                                    if callable(v))),
+                       block.feedthrough))
+    mounts = tuple((m.child, m.parent, m.influence.tobytes(),
+                    tuple((k, v.tobytes()) for k, v in sorted(m.translation.items())),
+                    tuple((k, v.tobytes()) for k, v in sorted(m.rotation.items())))
+                   for m in diagram.mounts)
+    drivers = tuple((b, tuple(sorted(d.items()))) for b, d in diagram.drivers.items())
+    carried = tuple((s, tuple(sorted(p.items()))) for s, p in diagram.carried.items())
+    return (GENERATOR_VERSION, tuple(blocks), drivers, diagram.output_order, carried, mounts,
+            tuple((s.path, s.shape) for s in layout.slots), watched)
+
+
+_BY_STRUCTURE: dict[tuple[Any, ...], tuple[ModuleType, int]] = {}
+
+
 def compile_diagram(diagram: Diagram,
                     watched: tuple[tuple[tuple[str, str], ...], ...] = ()) -> CompiledSystem:
     """The compiled kernels of ``diagram``, generated once per machine (module docstring);
-    ``watched``: output sums for the solver to watch (:func:`generate`)."""
+    ``watched``: output sums for the solver to watch (:func:`generate`).
+
+    Within a process a diagram of the same structure (other parameter values)
+    reuses the module without generating its source again.
+    """
     layout = parameter_layout(diagram.blocks)
-    text, count = generate(diagram, layout, watched)
+    signature = structure_key(diagram, layout, watched)
+    if signature not in _BY_STRUCTURE:
+        text, count = generate(diagram, layout, watched)
+        _BY_STRUCTURE[signature] = (_load(text), count)
+    module, count = _BY_STRUCTURE[signature]
+    return CompiledSystem(module=module, layout=layout, switch_count=count,
+                          watched_count=len(watched))
+
+
+def _load(text: str) -> ModuleType:
+    """The generated module of source ``text``, written once into the cache directory."""
     key = hashlib.sha256(text.encode()).hexdigest()[:20]
     if key not in _LOADED:
         directory = cache_directory()
@@ -667,5 +709,4 @@ def compile_diagram(diagram: Diagram,
         sys.modules[spec.name] = module
         spec.loader.exec_module(module)
         _LOADED[key] = module
-    return CompiledSystem(module=_LOADED[key], layout=layout, switch_count=count,
-                          watched_count=len(watched))
+    return _LOADED[key]
