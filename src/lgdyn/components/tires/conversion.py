@@ -17,6 +17,8 @@ models have the same steady cornering stiffness.
 
 from __future__ import annotations
 
+import numpy as np
+
 from lgdyn.core.types import Value
 
 
@@ -118,6 +120,31 @@ def vsd_cornering_stiffness(lateral_stiffness: Value, relaxation_length: Value,
     return lateral_stiffness * (relaxation_length / decay_constant + half_contact_length)
 
 
+def vsd_cornering_coefficient(lateral_stiffness: Value, relaxation_length: Value,
+                              half_contact_length: Value, decay_constant: Value = 1.0) -> Value:
+    """Seed 000 eq 5, the "cornering power" ``N`` of the von Schlippe-Dietrich tire [N/rad].
+
+    ``N = (K_1 / (2 C_lambda)) (1 + exp(2 C_lambda h))`` with ``C_lambda = a_1/L``
+    (eq 4), as the text gives it (it states the result, not its derivation).
+    It is the mean of ``K_1/C_lambda`` and ``K_1 exp(2 C_lambda h)/C_lambda``, which
+    reads as a footprint whose deflection, ``1/C_lambda`` per radian of slip at
+    the leading point, grows as ``exp(C_lambda s)`` along the footprint and is
+    averaged between its two ends (a reading; the text does not say).  Eq 20's
+    ``1/C = K_1 (1/C_lambda + h)`` (:func:`vsd_cornering_stiffness`) is the
+    footprint of the model itself,
+    eqs 11-15: the deflection grows linearly behind the leading point (the
+    footprint adheres to the ground).  With ``x = C_lambda h`` the two agree to
+    first order, ``N C = (1 + e^(2x)) / (2 (1 + x)) = 1 + x^2 + O(x^3)``:
+    on ``examples/tire_data_nlg.toml`` (``K_1 = 6e5 N/m``, ``L = 0.2 m``,
+    ``a_1 = 0.9``, ``h = 0.1 m``: ``x = 0.45``) eq 5 gives 230,640 N/rad and
+    eq 20 193,333 N/rad (eq 5 is 19.3 % higher).  lgdyn's tire models use
+    eq 20, which is what their own equations give in steady cornering (tested).
+    """
+    c_lambda = decay_constant / relaxation_length
+    return lateral_stiffness / (2.0 * c_lambda) * (1.0 + np.exp(2.0 * c_lambda
+                                                                 * half_contact_length))
+
+
 def string_stiffnesses(foundation_stiffness: Value, relaxation_length: Value,
                        half_contact_length: Value) -> dict[str, Value]:
     """Steady stiffnesses of the stretched string on an elastic foundation (seed 003, sec. 3).
@@ -151,6 +178,67 @@ def string_stiffnesses(foundation_stiffness: Value, relaxation_length: Value,
         "aligning_stiffness": moment,
         "torsional_stiffness": moment,
     }
+
+
+def beam_stiffnesses(foundation_stiffness: Value, relaxation_length: Value,
+                     half_contact_length: Value, bending_stiffness: Value) -> dict[str, Value]:
+    """Steady stiffnesses of Sperling's beam tire (:mod:`lgdyn.components.tires.beam`).
+
+    With the free beam's lengths ``a = sqrt(L^2 + 2 l_b^2)``, ``b = l_b^2``,
+    ``l_b = (EI/c_B)^(1/4)`` (:func:`lgdyn.components.tires.beam.beam_lengths`):
+
+    * pure lateral deflection of the standing tire (contact line straight,
+      the free beams leaving it level): ``K_1 = 2 c_B (a + h)``;
+    * steady slip (the contact line straight along the path from the
+      leading point, whose deflection is ``a alpha``):
+      ``C_Falpha = 2 c_B (a + h)^2`` and the restoring
+      ``C_Malpha = 2 c_B [h (a^2 + a h + h^2/3) + a b]``.
+
+    With ``EI = 0`` these are the string's (:func:`string_stiffnesses`).
+    """
+    c, h = foundation_stiffness, half_contact_length
+    l_b2 = np.sqrt(np.divide(bending_stiffness, c))
+    a = np.sqrt(np.square(relaxation_length) + 2.0 * l_b2)
+    return {
+        "lateral_stiffness": 2.0 * c * (a + h),
+        "cornering_stiffness": 2.0 * c * (a + h) ** 2,
+        "aligning_stiffness": 2.0 * c * (h * (a**2 + a * h + h**2 / 3.0) + a * l_b2),
+    }
+
+
+def string_from_relaxation(cornering_stiffness: Value, relaxation_length: Value,
+                           half_contact_length: Value) -> dict[str, Value]:
+    """String parameters ``(c_B, L, h)`` of a first-order relaxation tire.
+
+    The inverse of the mapping that feeds the relaxation theory from a string
+    (:mod:`lgdyn.analysis.compare`: ``C_Falpha = 2 c_B (L + h)^2`` of
+    :func:`string_stiffnesses`, ``sigma = L``, ``a = h``):
+
+        L = sigma,   h = a,   c_B = C_Falpha / (2 (sigma + a)^2).
+
+    The cornering stiffness, the relaxation length and the leading point are
+    kept; the string then has its own aligning stiffness
+    ``2 c_B h (L^2 + h L + h^2/3)``, which in general differs from the
+    relaxation tire's ``C_Malpha`` (a string has one parameter fewer).
+
+    Parameters
+    ----------
+    cornering_stiffness
+        ``C_Falpha`` [N/rad], > 0.
+    relaxation_length
+        ``sigma`` [m], > 0.
+    half_contact_length
+        ``a`` [m], > 0 (the string needs a contact line).
+
+    Returns
+    -------
+    dict
+        ``foundation_stiffness`` [N/m^2], ``relaxation_length`` [m],
+        ``half_contact_length`` [m].
+    """
+    sigma, a = relaxation_length, half_contact_length
+    return {"foundation_stiffness": cornering_stiffness / (2.0 * (sigma + a) ** 2),
+            "relaxation_length": sigma, "half_contact_length": a}
 
 
 def rolling_radius_estimate(unloaded_radius: Value, vertical_deflection: Value) -> Value:

@@ -1,0 +1,96 @@
+"""A gear ready for the time integrator: compiled kernels, parameter vectors, outputs.
+
+:func:`time_domain` expands a :class:`~lgdyn.system.assembly.GearModel` with its
+excitations into a block diagram (:mod:`lgdyn.system.templates`), compiles it
+(:mod:`lgdyn.system.codegen`) and fills the parameter vectors of a batch.
+The watched signals (the loads on the structure, the tires' vertical
+loads) are compiled for the solver, which finds their extrema on its dense
+solution; their histories on the output times are evaluated afterwards by
+the same block equations in NumPy, at every output time at once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from lgdyn.core.types import FloatArray
+from lgdyn.system.codegen import CompiledSystem, compile_diagram
+from lgdyn.system.diagram import Diagram
+from lgdyn.system.evaluation import Constant, Evaluator
+from lgdyn.system.records import record
+from lgdyn.system.templates import Excitation
+
+
+@dataclass(frozen=True)
+class TimeDomainModel:
+    """The compiled kernels and parameter vectors of one gear and its excitations."""
+
+    diagram: Diagram
+    compiled: CompiledSystem
+    parameters: FloatArray
+    watched: tuple[tuple[tuple[str, str], ...], ...]
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The states, in the order of the integrator's vector."""
+        return Evaluator(self.diagram).state_names
+
+    def signals(self, times: FloatArray, states: FloatArray,
+                names: tuple[tuple[str, str], ...]) -> dict[tuple[str, str], FloatArray]:
+        """Signals ``(block, output)`` along histories ``states`` ``(*batch, T, N)`` [SI].
+
+        Evaluated in NumPy from the block equations; NaN where a run stopped.
+        """
+        evaluator = Evaluator(self.diagram)
+        x = np.moveaxis(states, -1, 0)
+        result = evaluator.evaluate(np.asarray(times), x, _along_time(evaluator.parameters()))
+        shape = states.shape[:-1]
+        return {name: np.broadcast_to(np.real(result.signals[name]), shape).copy()
+                for name in names}
+
+    def outputs(self, times: FloatArray, states: FloatArray) -> FloatArray:
+        """The watched sums (:func:`watched_loads`) along histories, ``(*batch, T, m)``."""
+        terms = self.watched
+        wanted = tuple(dict.fromkeys(term for group in terms for term in group))
+        values = self.signals(times, states, wanted)
+        out = np.zeros((*states.shape[:-1], len(terms)))
+        for column, group in enumerate(terms):
+            for term in group:
+                out[..., column] += values[term]
+        return out
+
+
+def _along_time(parameters: dict[str, Any]) -> dict[str, Any]:
+    """Parameter records whose batched values gain a trailing axis for the output times."""
+    out = {}
+    for name, rec in parameters.items():
+        values = [v if isinstance(v, Constant) or np.ndim(v) == 0 else np.asarray(v)[..., None]
+                  for v in rec]
+        out[name] = record(rec._fields, values)
+    return out
+
+
+def watched_loads(diagram: Diagram, vertical: bool) -> tuple[tuple[tuple[str, str], ...], ...]:
+    """The side force and yaw moment on the structure's hub (each the sum of its drivers),
+    and with ``vertical`` the dual wheels' right and left vertical loads."""
+    drivers = diagram.drivers["gear"]
+    terms: tuple[tuple[tuple[str, str], ...], ...] = (drivers["contact.fy"],
+                                                       drivers["contact.mz"])
+    if vertical:
+        terms += ((("dual_wheels", "load_right"),), (("dual_wheels", "load_left"),))
+    return terms
+
+
+def time_domain(model: Any, speed: Any, excitation: Excitation | None = None,
+                vertical: bool = False) -> TimeDomainModel:
+    """The time-domain model of ``model`` (a block gear) at ``speed`` [m/s] with excitations;
+    its watched outputs are the loads on the structure (and with ``vertical`` the tires'
+    vertical loads)."""
+    diagram = model.diagram(speed, excitation)
+    watched = watched_loads(diagram, vertical)
+    compiled = compile_diagram(diagram, watched)
+    return TimeDomainModel(diagram=diagram, compiled=compiled,
+                           parameters=compiled.layout.vectors(diagram.blocks), watched=watched)
