@@ -43,8 +43,13 @@ def run(args: argparse.Namespace) -> None:
         lines += [f"  {c.speed:12.6g} {c.frequency_hz:15.6g}  {c.direction}"
                   for c in result.crossings]
     else:
-        lines.append("  none: the gear is " + ("stable" if result.stable_at_start
-                                              else "unstable") + " throughout")
+        lines.append(f"  none: the gear is {result.status_at_start} throughout")
+    if result.marginal_speeds:
+        lines.append("  a root touches the imaginary axis without crossing at "
+                     + ", ".join(f"{v:.6g}" for v in result.marginal_speeds) + " m/s")
+    if result.status_at_start != result.status_at_stop or result.crossings:
+        lines.append(f"  {result.status_at_start} at {start:.6g} m/s, "
+                     f"{result.status_at_stop} at {stop:.6g} m/s")
     if files:
         lines.append(arguments.written(files))
     arguments.emit(args, result.to_dict(), "\n".join(lines))

@@ -9,6 +9,13 @@ from lgdyn.cli.commands import Command
 
 KNOT = 1852.0 / 3600.0  # m/s
 
+
+def modal_hz(eigenvalue: complex) -> float:
+    """The frequency of a root [Hz]."""
+    import math
+
+    return abs(eigenvalue.imag) / (2.0 * math.pi)
+
 LEGEND = ("  growth rate: real part of the eigenvalue s; frequency: |Im s| / (2 pi); "
           "damping ratio: -Re s / |s|")
 
@@ -33,7 +40,17 @@ def run(args: argparse.Namespace) -> None:
     if result.root_errors is not None:
         lines.append(f"Newton on the exact characteristic equation; largest relative root "
                      f"error {result.root_errors.max():.1e}")
-    lines.append("stable: no root grows" if result.stable else "UNSTABLE: a root grows")
+    status = result.status
+    if status == "stable":
+        lines.append("stable: every root decays")
+    elif status == "marginal":
+        lines.append("MARGINAL: no root grows, but these are neutral (on the imaginary axis "
+                     "within their tolerance):")
+        lines += [f"  {mode.multiplicity} x s = {mode.eigenvalue.real:.6g} "
+                  f"{mode.eigenvalue.imag:+.6g}i 1/s ({modal_hz(mode.eigenvalue):.6g} Hz), "
+                  f"states {', '.join(mode.states)}" for mode in result.neutral_modes]
+    else:
+        lines.append("UNSTABLE: a root grows")
     arguments.emit(args, result.to_dict(), "\n".join(lines))
 
 
