@@ -18,6 +18,7 @@ from lgdyn.analysis.spectrum import (
 )
 from lgdyn.analysis.stability_map import stability_map
 from lgdyn.analysis.sweep import Sweep
+from lgdyn.analysis.tracking import RootSet, track
 from lgdyn.system import GearModel
 from tests.conftest import somieski
 
@@ -133,3 +134,28 @@ def test_map_classifies_and_zeroes_neutral_roots() -> None:
     assert np.all(unstable.status == STATUS_CODES["unstable"])
     ds = result.to_xarray()
     assert ds["stability"].attrs["flag_meanings"] == "stable marginal unstable"
+
+
+def test_a_branch_on_the_axis_at_an_end_crosses_there() -> None:
+    # Synthetic pair with Re s = (p - 2) / 1000: exactly on the axis at p = 2.
+    def solve(parameters, seeds):  # type: ignore[no-untyped-def]
+        real = (parameters - 2.0) * 1e-3
+        roots = real[:, None] + np.array([50j, -50j])
+        return [RootSet(r, np.full(2, 1e-12)) for r in roots]
+
+    def margin(v, t):  # type: ignore[no-untyped-def]
+        return v.real, t, np.abs(v)
+
+    starting = track(solve, margin, 2.0, 10.0)
+    assert [(e.parameter, e.direction, e.multiplicity) for e in starting.events] == [(2.0, 1, 2)]
+    assert starting.neutral(0).size == 2
+    ending = track(solve, margin, 1.0, 2.0)
+    assert [(e.parameter, e.direction) for e in ending.events] == [(2.0, 1)]
+
+
+def test_a_range_that_starts_at_a_crossing() -> None:
+    model = somieski(torsional_damping=0.0)
+    critical = critical_speeds(model, 1.0, 20.0).crossings[0].speed
+    result = critical_speeds(model, critical, 20.0)
+    assert result.status_at_stop == "unstable"
+    assert [c.speed for c in result.crossings] == pytest.approx([critical], rel=1e-9)

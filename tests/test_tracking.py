@@ -122,6 +122,29 @@ def test_random_gears_against_a_dense_scan(seed: int) -> None:
     check_against_dense(model, result, 40_000)
 
 
+def random_swivel(seed: int) -> GearModel:
+    """Sperling's swivel (lateral and yaw freedom) on a random theory, the rigid wheel too."""
+    from lgdyn import Swivel
+
+    rng = np.random.default_rng(1000 + seed)
+    names = ["rigid", "relaxation", "schlippe", "modified_moreland", "curvature_rigid", "slip"]
+    name = names[seed % len(names)]
+    tire = theory_tires(10 ** rng.uniform(5.0, 6.0), rng.uniform(0.1, 0.5),
+                        rng.uniform(0.03, 0.15), [name])[name]
+    gear = Swivel(mass=10 ** rng.uniform(1.0, 2.5), radius_of_gyration=rng.uniform(0.05, 0.3),
+                  cg_offset=rng.uniform(-0.1, 0.3), caster=rng.uniform(0.02, 0.4),
+                  lateral_stiffness=10 ** rng.uniform(4.0, 6.0),
+                  yaw_stiffness=10 ** rng.uniform(2.0, 4.5),
+                  lateral_damping=rng.uniform(0.0, 500.0), yaw_damping=rng.uniform(0.0, 30.0))
+    return GearModel(gear=gear, tire=tire)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_swivels_against_a_dense_scan(seed: int) -> None:
+    model = random_swivel(seed)
+    check_against_dense(model, critical_speeds(model, START, STOP), 40_000)
+
+
 def test_every_example_against_a_dense_scan() -> None:
     for name in ("somieski_nlg", "pacejka_i_nlg", "tire_data_nlg", "main_gear", "sperling_swivel",
                  "dual_wheel_barrier", "dual_wheel_fuselage", "string_nlg"):

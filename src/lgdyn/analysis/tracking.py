@@ -28,7 +28,8 @@ critical damper.  :func:`track` answers it by following every root branch:
    method on that branch (the root nearest its interpolant at each trial
    value) finds the crossing to ``rtol``.  A conjugate pair is one crossing
    of multiplicity 2.  A branch that reaches its neutral band and returns
-   is a *touch* (marginal there), not a crossing.
+   is a *touch* (marginal there), not a crossing; one that starts (ends) the
+   range in its neutral band and leaves it crosses where it leaves.
 
 Every root set is solved once: solves are cached by parameter value and
 counted.
@@ -369,6 +370,8 @@ def _grid(start: float, stop: float, resolution: float, min_samples: int) -> Flo
     if not (np.isfinite(resolution) and SMALLEST_RESOLUTION <= resolution <= 1.0):
         raise ParameterError("resolution", f"must lie in [{SMALLEST_RESOLUTION:g}, 1] "
                              f"(got {resolution:g})")
+    if min_samples > MAX_SAMPLES:
+        raise ParameterError("samples", f"at most {MAX_SAMPLES} (got {min_samples})")
     count = max(3, min_samples,
                 math.ceil(math.log(stop / start) / math.log1p(resolution)) + 1)
     if count > MAX_SAMPLES:
@@ -453,19 +456,33 @@ def _lost_near_zero(parameters: FloatArray, g: FloatArray, scale: FloatArray) ->
 
 def _events(cache: _Cache, margin: Margin, parameters: FloatArray, values: ComplexArray,
             g: FloatArray, tol: FloatArray, rtol: float) -> tuple[list[Event], list[float]]:
+    """Crossings and touches of every branch.  A branch within its neutral band at
+    either end of the range that leaves it inside the range crosses there too: it
+    starts (or ends) on the axis."""
     events: list[Event] = []
     touches: set[float] = set()
+    last_sample = parameters.size - 1
     with np.errstate(invalid="ignore"):
         sign = np.where(np.abs(g) <= tol, 0.0, np.sign(g))  # NaN where the branch is absent
     for b in range(g.shape[1]):
-        significant = np.flatnonzero(~np.isnan(sign[:, b]) & (sign[:, b] != 0.0))
-        if significant.size < 2:
+        present = np.flatnonzero(~np.isnan(sign[:, b]))
+        significant = present[sign[present, b] != 0.0]
+        if significant.size == 0:
             continue
+        brackets: list[tuple[int, int, int]] = []  # (first, last, direction)
+        if present[0] == 0 and significant[0] > 0:  # on the axis at the start
+            brackets.append((int(significant[0]) - 1, int(significant[0]),
+                             int(sign[significant[0], b])))
         before, after = significant[:-1], significant[1:]
         changes = sign[before, b] != sign[after, b]
-        for first, last in zip(before[changes], after[changes], strict=True):
-            event = _locate(cache, margin, parameters, values[:, b], g[:, b], int(first),
-                            int(last), rtol)
+        brackets += [(int(i), int(j), int(sign[j, b]))
+                     for i, j in zip(before[changes], after[changes], strict=True)]
+        if present[-1] == last_sample and significant[-1] < last_sample:  # on it at the stop
+            brackets.append((int(significant[-1]), int(significant[-1]) + 1,
+                             -int(sign[significant[-1], b])))
+        for first, last, direction in brackets:
+            event = _locate(cache, margin, parameters, values[:, b], g[:, b], first, last,
+                            direction, rtol)
             if event is not None:
                 events.append(event)
         gaps = ~changes & (after - before > 1)
@@ -475,9 +492,10 @@ def _events(cache: _Cache, margin: Margin, parameters: FloatArray, values: Compl
 
 
 def _locate(cache: _Cache, margin: Margin, parameters: FloatArray, branch: ComplexArray,
-            g: FloatArray, first: int, last: int, rtol: float) -> Event | None:
-    """The crossing of one branch between samples ``first`` and ``last``; None for the
-    lower member of a conjugate pair (its partner reports it)."""
+            g: FloatArray, first: int, last: int, direction: int, rtol: float) -> Event | None:
+    """The crossing of one branch between samples ``first`` and ``last`` (at the neutral
+    end where the margins there share their sign); None for the lower member of a
+    conjugate pair (its partner reports it)."""
     for k in range(first, last):  # the first pair of neighbours whose raw margins differ
         if g[k] * g[k + 1] <= 0.0:
             break
@@ -500,7 +518,6 @@ def _locate(cache: _Cache, margin: Margin, parameters: FloatArray, branch: Compl
         return float(margin(np.array([s]), np.zeros(1))[0][0])
 
     p = bracketed_root(value, float(a), float(b), rtol)
-    direction = 1 if g[last] > 0.0 else -1
     s = root(p)
     if s.imag < 0.0:
         s = s.conjugate()
