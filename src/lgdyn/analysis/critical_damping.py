@@ -38,6 +38,8 @@ from lgdyn.system import GearModel
 FOUND = "found"
 NOT_NEEDED = "not_needed"
 UNREACHABLE = "unreachable"
+#: The search could not resolve the roots below the answer (see ``Track.unresolved``).
+UNRESOLVED = "unresolved"
 #: Bottom of the searched coefficients, as a fraction of the upper limit.
 LOWEST = 1e-15
 
@@ -54,7 +56,8 @@ class CriticalPoint:
         Smallest coefficient [SI] that meets the target; 0 if none is needed,
         ``None`` if no coefficient up to the search limit does.
     status
-        ``"found"``, ``"not_needed"`` or ``"unreachable"``.
+        ``"found"``, ``"not_needed"``, ``"unreachable"``, or ``"unresolved"`` where
+        the search could not resolve the roots below its answer (no value given).
     """
 
     speed: float
@@ -117,14 +120,18 @@ class CriticalDamping:
 
 def damping_margin(target: float) -> Margin:
     """The tracker's margin for a critical damper: ``zeta(s) - target``, its band
-    ``tau / |s|`` (0 for a root at the origin, whose damping ratio is 0), and 1."""
+    ``tau / |s|``, and 1.  A root within its tolerance of the origin is the origin,
+    whose damping ratio is 0 (:func:`lgdyn.core.modal.damping_ratio`): rounding would
+    otherwise flip it between 1 and 0."""
 
     def margin(values: ComplexArray, tolerances: FloatArray
                ) -> tuple[FloatArray, FloatArray, FloatArray]:
         size = np.abs(values)
+        origin = size <= tolerances
         with np.errstate(all="ignore"):
-            band = np.where(size > tolerances, tolerances / size, 0.0)
-        return modal.damping_ratio(values) - target, band, np.ones(values.shape)
+            band = np.where(origin, 0.0, tolerances / size)
+        zeta = np.where(origin, 0.0, modal.damping_ratio(values))
+        return zeta - target, band, np.ones(values.shape)
 
     return margin
 
@@ -223,11 +230,17 @@ def _critical_point(model: GearModel, parameter: str, speed: float, margin: Marg
 
         root = bracketed_root(least, 0.0, lowest, rtol)
         return CriticalPoint(speed=speed, critical_value=float(root), status=FOUND)
+    answer: float | None = None
     for event in result.events:
         count -= event.direction * event.multiplicity
         if count <= 0:
-            return CriticalPoint(speed=speed, critical_value=event.parameter, status=FOUND)
-    return CriticalPoint(speed=speed, critical_value=None, status=UNREACHABLE)
+            answer = event.parameter
+            break
+    if result.unresolved and (answer is None or min(result.unresolved) <= answer):
+        return CriticalPoint(speed=speed, critical_value=None, status=UNRESOLVED)
+    if answer is None:
+        return CriticalPoint(speed=speed, critical_value=None, status=UNREACHABLE)
+    return CriticalPoint(speed=speed, critical_value=answer, status=FOUND)
 
 
 def _one(solve: Callable[[FloatArray, Sequence[ComplexArray]], list[RootSet]], value: float

@@ -53,6 +53,9 @@ What it can and cannot miss
 * **Not resolved:** two crossings closer than ``SMALLEST_STEP`` (relative)
   to each other, and roots that the solver does not return (for an exact
   tire: roots its realisation does not seed, see the solver's notes).
+  Intervals still asking to be split when the samples reach ``SPLIT_BUDGET``
+  times the first grid (rounding noise beyond the roots' tolerances does
+  that) are returned as ``unresolved``, never silently passed.
 """
 
 from __future__ import annotations
@@ -83,7 +86,14 @@ RELEVANT = 0.1
 #: Rounds of splitting at most, and samples at most (bounds memory and time).
 ROUNDS = 80
 MAX_SAMPLES = 200_000
-#: Largest parameter range [stop/start] and smallest resolution accepted.
+#: Splitting adds at most this many times the first grid's samples (or SPLIT_FLOOR):
+#: smooth branches need a few per cent more; only noise (a matrix whose roots rounding
+#: scatters beyond their tolerances) asks for more, and is reported as unresolved.
+SPLIT_BUDGET = 10
+SPLIT_FLOOR = 2000
+#: Crossings located at most; brackets beyond are reported as unresolved.
+MAX_EVENTS = 1000
+#: Smallest resolution accepted.
 SMALLEST_RESOLUTION = 1e-4
 
 
@@ -410,6 +420,7 @@ def track(solve: Solver, margin: Margin, start: float, stop: float, *,
     cache = _Cache(solve)
     grid = _grid(start, stop, resolution, min_samples)
     samples = _Samples(grid, cache(grid, [np.empty(0, complex)] * grid.size))
+    budget = min(MAX_SAMPLES, grid.size + max(SPLIT_BUDGET * grid.size, SPLIT_FLOOR))
     unresolved: list[float] = []
     for round_ in range(ROUNDS):
         index = samples.branch_table()
@@ -420,7 +431,7 @@ def track(solve: Solver, margin: Margin, start: float, stop: float, *,
             progress(round_ + 1, round_ + 1 + int(split.size > 0))
         if split.size == 0:
             break
-        if len(samples.parameters) + split.size > MAX_SAMPLES or round_ == ROUNDS - 1:
+        if len(samples.parameters) + split.size > budget or round_ == ROUNDS - 1:
             unresolved += [samples.parameters[k] for k in split]
             break
         middles = np.sqrt(np.array(samples.parameters)[split]
@@ -436,7 +447,8 @@ def track(solve: Solver, margin: Margin, start: float, stop: float, *,
     parameters = np.array(samples.parameters)
     if samples.gate:
         unresolved += _lost_near_zero(parameters, g, scale)
-    events, touches = _events(cache, margin, parameters, values, g, tol, rtol)
+    events, touches, skipped = _events(cache, margin, parameters, values, g, tol, rtol)
+    unresolved += skipped
     return Track(parameters=parameters, branches=values, margins=g, margin_tolerances=tol,
                  events=tuple(events), touches=tuple(touches),
                  unresolved=tuple(sorted(set(unresolved))), solves=cache.solves)
@@ -455,12 +467,17 @@ def _lost_near_zero(parameters: FloatArray, g: FloatArray, scale: FloatArray) ->
 
 
 def _events(cache: _Cache, margin: Margin, parameters: FloatArray, values: ComplexArray,
-            g: FloatArray, tol: FloatArray, rtol: float) -> tuple[list[Event], list[float]]:
-    """Crossings and touches of every branch.  A branch within its neutral band at
-    either end of the range that leaves it inside the range crosses there too: it
-    starts (or ends) on the axis."""
+            g: FloatArray, tol: FloatArray, rtol: float
+            ) -> tuple[list[Event], list[float], list[float]]:
+    """Crossings, touches, and the brackets beyond :data:`MAX_EVENTS`, of every branch.
+
+    A branch within its neutral band at either end of the range that leaves it
+    inside the range crosses there too: it starts (or ends) on the axis.
+    """
     events: list[Event] = []
     touches: set[float] = set()
+    skipped: list[float] = []
+    located = 0
     last_sample = parameters.size - 1
     with np.errstate(invalid="ignore"):
         sign = np.where(np.abs(g) <= tol, 0.0, np.sign(g))  # NaN where the branch is absent
@@ -481,6 +498,10 @@ def _events(cache: _Cache, margin: Margin, parameters: FloatArray, values: Compl
             brackets.append((int(significant[-1]), int(significant[-1]) + 1,
                              -int(sign[significant[-1], b])))
         for first, last, direction in brackets:
+            if located >= MAX_EVENTS:
+                skipped.append(float(parameters[first]))
+                continue
+            located += 1
             event = _locate(cache, margin, parameters, values[:, b], g[:, b], first, last,
                             direction, rtol)
             if event is not None:
@@ -488,7 +509,7 @@ def _events(cache: _Cache, margin: Margin, parameters: FloatArray, values: Compl
         gaps = ~changes & (after - before > 1)
         touches.update(float(parameters[k + 1]) for k in before[gaps])
     events.sort(key=lambda e: e.parameter)
-    return events, sorted(touches)
+    return events, sorted(touches), skipped
 
 
 def _locate(cache: _Cache, margin: Margin, parameters: FloatArray, branch: ComplexArray,
