@@ -23,12 +23,13 @@ from matplotlib.image import AxesImage
 from matplotlib.text import Text
 
 from lgdyn import ParameterError, Sweep, eigen_analysis, plotting, root_locus, stability_map
-from lgdyn.analysis import CriterionStudy, CriticalSpeeds, RootLocus, StabilityMap, spectrum
+from lgdyn.analysis import CriterionStudy, CriticalSpeeds, RootLocus, StabilityMap
 from lgdyn.analysis.compare import THEORIES
 from lgdyn.analysis.criterion_study import ForceAmplitudeStudy
 from lgdyn.analysis.critical_speed import Crossing
 from lgdyn.analysis.delay import DelayStudy
 from lgdyn.analysis.frequency_response import YawResponse
+from lgdyn.analysis.spectrum import MARGINAL, STABLE, STATUS_CODES, UNSTABLE
 from lgdyn.analysis.studies import TheoryMaps
 from lgdyn.plotting import style
 from tests.conftest import somieski
@@ -60,13 +61,15 @@ def _texts(ax) -> str:
     return "\n".join(t.get_text() for t in figure.findobj(Text))
 
 
+def _status(growth: np.ndarray) -> np.ndarray:
+    """The map's classification of growth rates with neutral roots at 0."""
+    return np.where(growth > 0.0, STATUS_CODES[UNSTABLE], np.where(
+        growth == 0.0, STATUS_CODES[MARGINAL], STATUS_CODES[STABLE])).astype(np.int8)
+
+
 def _map(**values: object) -> StabilityMap:
-    """A :class:`StabilityMap` from its arrays, with status codes where it has them."""
-    codes = getattr(spectrum, "STATUS_CODES", None)
-    if "status" in {f.name for f in dataclasses.fields(StabilityMap)} and codes is not None:
-        growth = np.asarray(values["max_growth_rate"])
-        values["status"] = np.where(growth > 0.0, codes["unstable"], np.where(
-            growth == 0.0, codes["marginal"], codes["stable"])).astype(np.int8)
+    """A :class:`StabilityMap` from its arrays and the status codes they imply."""
+    values["status"] = _status(np.asarray(values["max_growth_rate"]))
     return StabilityMap(**values)  # type: ignore[arg-type]
 
 
@@ -165,15 +168,11 @@ def test_uneven_axes_fall_back_to_a_mesh() -> None:
     assert len(mesh) == 1 and _red(mesh[0].cmap(mesh[0].norm(uneven.min_damping_ratio.min())))
 
 
-def test_marginal_cells_get_their_own_colour(monkeypatch) -> None:
-    codes = {"stable": 0, "marginal": 1, "unstable": 2}  # as the search branch defines them
-    monkeypatch.setattr(spectrum, "STATUS_CODES", codes, raising=False)
+def test_marginal_cells_get_their_own_colour() -> None:
     base = _readme_like_map()
-    status = np.where(base.max_growth_rate > 0.0, 2, 0).astype(np.int8)
-    status[3, 4] = 1
-    result = SimpleNamespace(**{name: getattr(base, name) for name in (
-        "x", "y", "x_unit", "y_unit", "speed", "max_growth_rate", "min_damping_ratio",
-        "least_damped_frequency_hz", "unstable_fraction")}, status=status)
+    growth = base.max_growth_rate.copy()
+    growth[3, 4] = 0.0  # a neutral root, as the map reports one
+    result = dataclasses.replace(base, max_growth_rate=growth, status=_status(growth))
     ax = plotting.stability_map_plot(result)
     images = [a for a in ax.get_children() if isinstance(a, AxesImage)]
     assert len(images) == 2
@@ -182,8 +181,7 @@ def test_marginal_cells_get_their_own_colour(monkeypatch) -> None:
     assert to_rgba(images[1].cmap(images[1].norm(1.0))) == to_rgba(style.MARGINAL_COLOUR)
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "marginal (neutral mode)" in labels
-    status[3, 4] = 0
-    ax = plotting.stability_map_plot(result)
+    ax = plotting.stability_map_plot(base)
     assert len([a for a in ax.get_children() if isinstance(a, AxesImage)]) == 1
 
 
@@ -335,11 +333,9 @@ def test_critical_speeds_shade_exactly_the_unstable_interval() -> None:
 
 
 def test_marginal_and_unresolved_speeds_are_marked() -> None:
-    result = SimpleNamespace(**{f.name: getattr(_critical_speeds(), f.name)
-                                for f in dataclasses.fields(CriticalSpeeds)},
-                             marginal_speeds=(30.0,), unresolved_speeds=(80.0, 90.0),
-                             status_at_start="marginal")
-    result.stable_at_start = False  # marginal at the start: not stable, not unstable
+    result = dataclasses.replace(_critical_speeds(), marginal_speeds=(30.0,),
+                                 unresolved_speeds=(80.0, 90.0), status_at_start=MARGINAL,
+                                 stable_at_start=False)  # marginal: not stable, not unstable
     ax = plotting.critical_speeds_plot(result)
     spans = [p for p in ax.patches if p.get_label() == "unstable speeds"]
     assert [(s.get_x(), s.get_x() + s.get_width()) for s in spans] == [(15.26, 70.0)]
@@ -351,10 +347,8 @@ def test_marginal_and_unresolved_speeds_are_marked() -> None:
 
 def test_a_gear_unstable_from_the_start_is_shaded_from_the_start() -> None:
     result = _critical_speeds()
-    result = CriticalSpeeds(start=1.0, stop=100.0, crossings=result.crossings[1:],
-                            eigen_solves=10, scan_speeds=result.scan_speeds,
-                            scan_max_growth_rate=result.scan_max_growth_rate,
-                            stable_at_start=False)
+    result = dataclasses.replace(result, crossings=result.crossings[1:],
+                                 stable_at_start=False, status_at_start=UNSTABLE)
     ax = plotting.critical_speeds_plot(result)
     spans = [p for p in ax.patches if p.get_label() == "unstable speeds"]
     assert spans[0].get_x() == pytest.approx(1.0)
@@ -365,7 +359,8 @@ def _delay_study() -> DelayStudy:
     exact = np.array([-1.0 + 5.0j, -1.0 - 5.0j])
     return DelayStudy(speed=60.0, orders=(1, 2), exact=exact,
                       taylor=(exact, np.append(exact, 40.0 + 0j)),
-                      pade=(exact * (1 + 1e-6), exact * (1 + 1e-9)))
+                      pade=(exact * (1 + 1e-6), exact * (1 + 1e-9)),
+                      taylor_radius=(np.full(2, 1e-6), np.full(3, 1e-6)))
 
 
 def _criterion_study() -> CriterionStudy:

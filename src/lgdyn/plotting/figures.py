@@ -26,6 +26,7 @@ from lgdyn.analysis import (
 )
 from lgdyn.analysis.criterion_study import ForceAmplitudeStudy
 from lgdyn.analysis.delay import DelayStudy
+from lgdyn.analysis.spectrum import UNSTABLE
 from lgdyn.core.errors import ParameterError
 from lgdyn.plotting.style import (
     MARGINAL_COLOUR,
@@ -136,8 +137,7 @@ def delay_study_plot(result: DelayStudy, ax: Axes | None = None,
 
 def _unstable_at_start(result: CriticalSpeeds) -> bool:
     """Whether the gear grows at the start of the range; a marginal start is not unstable."""
-    status = getattr(result, "status_at_start", None)  # "stable", "marginal", "unstable"
-    return status == "unstable" if status is not None else not result.stable_at_start
+    return result.status_at_start == UNSTABLE
 
 
 def _unstable_intervals(result: CriticalSpeeds) -> list[tuple[float, float]]:
@@ -169,10 +169,10 @@ def critical_speeds_plot(result: CriticalSpeeds, ax: Axes | None = None,
         ax.axvline(crossing.speed, color=UNSTABLE_COLOUR if destabilising else "tab:green",
                    ls="--", label=f"{crossing.speed:.4g} m/s, {crossing.frequency_hz:.3g} Hz, "
                    f"{crossing.direction}")
-    for k, speed in enumerate(getattr(result, "marginal_speeds", ())):
+    for k, speed in enumerate(result.marginal_speeds):
         ax.axvline(speed, color=MARGINAL_COLOUR, lw=2.0, ls=":",
                    label="marginal: a root touches zero" if k == 0 else None)
-    for k, speed in enumerate(getattr(result, "unresolved_speeds", ())):
+    for k, speed in enumerate(result.unresolved_speeds):
         ax.axvline(speed, color="0.4", lw=1.5, ls="-.",
                    label="not resolved by the search" if k == 0 else None)
     ax.set_xlabel("speed [m/s]")

@@ -11,7 +11,8 @@ from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from lgdyn.analysis import StabilityMap, spectrum
+from lgdyn.analysis import StabilityMap
+from lgdyn.analysis.spectrum import MARGINAL, STATUS_CODES, UNSTABLE
 from lgdyn.analysis.studies import TheoryMaps
 from lgdyn.plotting.style import (
     CRITERION_DAMPING_RATIO,
@@ -48,17 +49,9 @@ def _draw_cells(ax: Axes, x: np.ndarray, y: np.ndarray, data: np.ndarray,
 
 
 def _marginal_cells(result: StabilityMap) -> np.ndarray | None:
-    """Where the map is marginal (a neutral root and no growing one), ``(x, y)``.
-
-    Reads the map's ``status`` codes (:data:`lgdyn.analysis.spectrum.STATUS_CODES`,
-    issue 8 section 2, from the ``search`` branch); ``None`` where the map
-    carries no classification or no marginal point.
-    """
-    status = getattr(result, "status", None)
-    codes = getattr(spectrum, "STATUS_CODES", None)
-    if status is None or codes is None:
-        return None
-    cells = np.asarray(status) == codes["marginal"]
+    """Where the map is marginal (a neutral root and no growing one), ``(x, y)``; ``None``
+    where there is no such point."""
+    cells = np.asarray(result.status) == STATUS_CODES[MARGINAL]
     return cells if cells.any() else None
 
 
@@ -99,7 +92,7 @@ def stability_map_plot(
     data = np.asarray(getattr(result, variable)).T
     growth = np.asarray(result.max_growth_rate).T
     zeta = np.asarray(result.min_damping_ratio).T
-    unstable = growth > 0.0
+    unstable = np.asarray(result.status).transpose() == STATUS_CODES[UNSTABLE]
     handles: list[Any] = []
     if variable == "least_damped_frequency_hz":
         cells = _draw_cells(ax, x, y, data, cmap="viridis")
