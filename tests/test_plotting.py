@@ -502,3 +502,24 @@ def test_plot_lines_have_labels_only_where_they_mean_something() -> None:
     labelled = [line.get_label() for line in ax.get_lines()
                 if not line.get_label().startswith("_")]
     assert sorted(labelled) == sorted(THEORIES)
+
+
+# ------------------------------------------------------------------------------ the CLI
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+@pytest.mark.parametrize("command", [
+    ["map", "--x", "speed=60:100:6", "--y", "gear.caster=2 cm:20 cm:5"],
+    ["root-locus", "--speeds", "5:40:12"],
+    ["critical-speed", "--speeds", "5:40"],
+])
+def test_cli_figures_carry_the_title_and_overrides(tmp_path: Path, command: list[str]) -> None:
+    from lgdyn.cli.main import main
+
+    figure = tmp_path / "f.svg"  # matplotlib's SVG keeps each text in a comment
+    argv = [command[0], str(EXAMPLES / "somieski_nlg.toml"), *command[1:],
+            "--set", "gear.torsional_damping=40", "--png", str(figure)]
+    assert main(argv) == 0
+    text = figure.read_text(encoding="utf-8")
+    assert "<!-- Somieski (1997) nose landing gear; gear.torsional_damping=40 -->" in text

@@ -337,6 +337,13 @@ def netcdf_writer(dataset: Any, config: Config, args: argparse.Namespace,
                                      analysis=analysis)
 
 
+def case_label(args: argparse.Namespace, config: Config) -> str:
+    """The figure's case label: the configuration's title and the ``--set`` overrides."""
+    from lgdyn.plotting import format_case_label
+
+    return format_case_label(config.title, args.set or ())
+
+
 def figure_writer(axes: Any) -> Callable[[Path], object]:
     """A writer of the figure of ``axes``."""
     from lgdyn.plotting import save_figure

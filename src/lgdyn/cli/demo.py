@@ -99,6 +99,7 @@ def run_demo(out: Path,
     from lgdyn.plotting import (
         critical_damping_plot,
         critical_speeds_plot,
+        format_case_label,
         root_locus_plot,
         save_figure,
         stability_map_plot,
@@ -108,6 +109,7 @@ def run_demo(out: Path,
     with importlib.resources.as_file(source) as path:
         config = load_config(path)
     model = config.model
+    case = format_case_label(config.title)
     attrs: dict[str, Any] = {"config": config.as_json(), "case": config.title,
                              "input_file": "lgdyn/data/nose_gear_demo.toml"}
     created = not out.exists()
@@ -122,7 +124,7 @@ def run_demo(out: Path,
             staged.write("stability_map.nc", lambda p: write_netcdf(smap.to_xarray(), p, attrs))
             target = decay_criterion_damping_ratio()
             staged.write("stability_map.png", lambda p: save_figure(
-                stability_map_plot(smap, target_damping_ratio=target), p))
+                stability_map_plot(smap, target_damping_ratio=target, case_label=case), p))
             step(1, steps)
 
             speeds = np.linspace(2.0, 100.0, 50)
@@ -130,20 +132,25 @@ def run_demo(out: Path,
             staged.write("critical_damping.nc",
                          lambda p: write_netcdf(damping.to_xarray(), p, attrs))
             staged.write("critical_damping.png",
-                         lambda p: save_figure(critical_damping_plot(damping), p))
+                         lambda p: save_figure(critical_damping_plot(damping,
+                                                                     case_label=case), p))
             staged.write("critical_damping.json", lambda p: p.write_text(
                 json.dumps(damping.to_dict(), indent=2) + "\n", encoding="utf-8"))
             step(2, steps)
 
             locus = root_locus(model, np.linspace(2.0, 100.0, 300))
             staged.write("root_locus.nc", lambda p: write_netcdf(locus.to_xarray(), p, attrs))
-            staged.write("root_locus.png", lambda p: save_figure(root_locus_plot(locus), p))
+            staged.write("root_locus.png", lambda p: save_figure(
+                root_locus_plot(locus, case_label=case), p))
             step(3, steps)
 
             undamped = model.with_values({DAMPER: 0.0})
             crossings = critical_speeds(undamped, 2.0, 100.0)
             staged.write("critical_speeds.png",
-                         lambda p: save_figure(critical_speeds_plot(crossings), p))
+                         lambda p: save_figure(critical_speeds_plot(
+                             crossings, case_label=format_case_label(
+                                 config.title, [f"{DAMPER}=0 (no shimmy damper: undamped)"])),
+                             p))
             step(4, steps)
 
             nominal = float(model.value(DAMPER))

@@ -38,7 +38,8 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import theory_comparison_plot
 
-            outputs.write("--png", arguments.figure_writer(theory_comparison_plot(result)))
+            outputs.write("--png", arguments.figure_writer(theory_comparison_plot(
+                result, case_label=arguments.case_label(args, config))))
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
         if yaw_speed is not None:
             from lgdyn.analysis.frequency_response import compare_yaw_response
@@ -47,7 +48,8 @@ def run(args: argparse.Namespace) -> None:
             tires = theory_tires(c_b, length, h, names)
             response = compare_yaw_response(tires, yaw_speed, length,
                                             np.geomspace(0.01, 10.0, 80))
-            outputs.write("--yaw-response", arguments.figure_writer(yaw_response_plot(response)))
+            outputs.write("--yaw-response", arguments.figure_writer(yaw_response_plot(
+                response, case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     data = result.to_dict()
     lines = [f"each tire theory on this gear ({SPERLING}), over {start:.6g}..{stop:.6g} m/s:",

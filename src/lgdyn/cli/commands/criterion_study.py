@@ -47,7 +47,8 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import criterion_study_plot
 
-            outputs.write("--png", arguments.figure_writer(criterion_study_plot(result)))
+            outputs.write("--png", arguments.figure_writer(criterion_study_plot(
+                result, case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     values = result.values
     data = {"param": result.parameter, "criterion": result.criterion,

@@ -95,7 +95,8 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import critical_damping_plot
 
-            outputs.write("--png", arguments.figure_writer(critical_damping_plot(result)))
+            outputs.write("--png", arguments.figure_writer(critical_damping_plot(
+                result, case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     criterion = (f"{args.criterion} criterion on simulated responses" if args.method == "decay"
                  else f"least-damped mode at damping ratio {result.target_damping_ratio:.6g}")

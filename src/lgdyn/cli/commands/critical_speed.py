@@ -33,7 +33,8 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import critical_speeds_plot
 
-            outputs.write("--png", arguments.figure_writer(critical_speeds_plot(result)))
+            outputs.write("--png", arguments.figure_writer(critical_speeds_plot(
+                result, case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     lines = [f"critical speeds in {start:.6g}..{stop:.6g} m/s "
              f"({result.eigen_solves} eigen-solves):"]

@@ -45,7 +45,8 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import delay_study_plot
 
-            outputs.write("--png", arguments.figure_writer(delay_study_plot(result)))
+            outputs.write("--png", arguments.figure_writer(delay_study_plot(
+                result, case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     ds = result.to_xarray()
     data = {"speed": speed, "orders": list(result.orders),

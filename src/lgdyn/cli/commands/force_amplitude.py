@@ -55,13 +55,15 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import force_amplitude_plot
 
-            outputs.write("--png", arguments.figure_writer(force_amplitude_plot(result)))
+            outputs.write("--png", arguments.figure_writer(force_amplitude_plot(
+                result, case_label=arguments.case_label(args, config))))
         if "--vertical-png" in outputs:
             from lgdyn.plotting import vertical_force_plot
 
             if result.vertical_force_max is None:
                 raise ParameterError("--vertical-png", "this gear gave no vertical forces")
-            outputs.write("--vertical-png", arguments.figure_writer(vertical_force_plot(result)))
+            outputs.write("--vertical-png", arguments.figure_writer(vertical_force_plot(
+                result, case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     lines = ["side-force amplitude [N] of the quasi-stable oscillation (rows: clearance [deg], "
              "quasi-stable torsion amplitude [deg]; columns: speed [m/s]; -: not reached)",

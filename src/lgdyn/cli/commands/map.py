@@ -38,7 +38,8 @@ def run(args: argparse.Namespace) -> None:
             from lgdyn.plotting import stability_map_plot
 
             outputs.write("--png", arguments.figure_writer(
-                stability_map_plot(result, variable=args.variable)))
+                stability_map_plot(result, variable=args.variable,
+                                   case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     data: dict[str, Any] = {
         "x": x.path, "y": y.path, "points": int(x.values.size * y.values.size),

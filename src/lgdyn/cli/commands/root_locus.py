@@ -27,7 +27,8 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import root_locus_plot
 
-            outputs.write("--png", arguments.figure_writer(root_locus_plot(result)))
+            outputs.write("--png", arguments.figure_writer(root_locus_plot(
+                result, case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     data = {"speeds": result.speeds.tolist(),
             "eigenvalues": [[[s.real, s.imag] for s in row] for row in result.eigenvalues]}

@@ -59,7 +59,8 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import theory_maps_plot
 
-            outputs.write("--png", arguments.figure_writer(theory_maps_plot(result)))
+            outputs.write("--png", arguments.figure_writer(theory_maps_plot(
+                result, case_label=arguments.case_label(args, config))))
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
         files = outputs.commit()
     data = result.to_dict()
