@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 
 from lgdyn.analysis.compare import compare_theories, string_inputs, theory_names, theory_tires
 from lgdyn.analysis.studies import kinematic_shimmy, massless_roots, wheel_without_caster
+from lgdyn.cli.main import main
 from lgdyn.components.tires import Relaxation, Rigid
 from lgdyn.components.tires.conversion import string_stiffnesses
 from lgdyn.core.errors import ParameterError
@@ -128,3 +130,48 @@ def test_the_beam_theory_in_compare() -> None:
     assert beam == pytest.approx([77.4202], rel=1e-5)
     limp = compare_theories(*args, names=["beam"], samples=4, bending_stiffness=1e-9)
     assert [c.speed for c in limp.results[0].crossings] == pytest.approx(string, rel=2e-3)
+
+
+def _cli_json(capsys: pytest.CaptureFixture[str], *argv: str) -> dict:
+    assert main([*argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_cli_compare_takes_a_relaxation_tire_and_says_how(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    # lgdyn compare on Somieski's relaxation-tire config: the string parameters are
+    # derived and the derivation is printed and in the JSON; the relaxation theory fed
+    # back from them has Somieski's C_Falpha, sigma and a (the same crossings as the
+    # config's tire without its C_Malpha and tread-width moment).
+    data = _cli_json(capsys, "compare", str(EXAMPLES / "somieski_nlg.toml"), "--theories",
+                     "relaxation,string", "--speeds", "5:100")
+    inputs = data["string_parameters"]
+    assert inputs["foundation_stiffness"] == pytest.approx(562_500.0, rel=1e-12)
+    assert inputs["relaxation_length"] == 0.3 and inputs["half_contact_length"] == 0.1
+    assert inputs["bending_stiffness"] is None
+    assert "C_Falpha/(2 (sigma + a)^2)" in inputs["derivation"]
+    assert main(["compare", str(EXAMPLES / "somieski_nlg.toml"), "--theories", "slip",
+                 "--speeds", "5:100"]) == 0
+    assert "string parameters: from the relaxation tire" in capsys.readouterr().out
+
+
+def test_cli_compare_with_the_beam(capsys: pytest.CaptureFixture[str]) -> None:
+    # A beam config: 'all' includes the beam, fed its own EI; on a string config the beam
+    # theory needs --bending-stiffness, and a bad one is one line naming the option.
+    data = _cli_json(capsys, "compare", str(EXAMPLES / "beam_exact.toml"), "--theories",
+                     "string,beam", "--speeds", "50:200")
+    beam = next(t for t in data["theories"] if t["name"] == "beam")
+    assert [c["speed"] for c in beam["crossings"]] == pytest.approx([77.4202], rel=1e-5)
+    string = str(EXAMPLES / "string_exact.toml")
+    data = _cli_json(capsys, "compare", string, "--theories", "beam", "--speeds", "50:200",
+                     "--bending-stiffness", "10 N*m^2")
+    assert [c["speed"] for c in data["theories"][0]["crossings"]] == pytest.approx(
+        [77.4202], rel=1e-5)
+    for argv, key in ((["--theories", "beam"], "bending_stiffness"),
+                      (["--theories", "beam", "--bending-stiffness", "-1 N*m^2"],
+                       "--bending-stiffness"),
+                      (["--theories", "beam", "--bending-stiffness", "3 kg"],
+                       "--bending-stiffness")):
+        assert main(["compare", string, "--speeds", "50:200", *argv]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and key in err[0] and "Traceback" not in err[0]

@@ -194,16 +194,20 @@ def angles(text: str, option: str) -> list[float]:
 
 
 def theory_names(text: str, option: str = "--theories") -> tuple[str, ...]:
-    """``all`` or a comma-separated list of tire theories, each known and named once."""
-    from lgdyn.analysis.compare import THEORIES
+    """``all`` or a comma-separated list of tire theories, each known and named once.
+
+    ``all`` is the theories the string parameters feed; name ``beam`` (which
+    also needs a bending stiffness) explicitly, or let the command add it.
+    """
+    from lgdyn.analysis.compare import ALL_THEORIES, THEORIES
 
     if text.strip() == "all":
         return THEORIES
     names = tuple(items(text, option))
-    unknown = [name for name in names if name not in THEORIES]
+    unknown = [name for name in names if name not in ALL_THEORIES]
     if unknown:
         raise ParameterError(option, f"unknown theory {unknown[0]!r}; choose 'all' or from "
-                                     + ", ".join(THEORIES))
+                                     + ", ".join(ALL_THEORIES))
     return names
 
 

@@ -1,4 +1,9 @@
-"""``lgdyn compare``: every tire theory on the same gear, from the string parameters."""
+"""``lgdyn compare``: every tire theory on the same gear, from the string parameters.
+
+The string parameters come from a string-family or beam tire, or are derived
+from a relaxation tire (:func:`lgdyn.analysis.compare.string_inputs`, which
+says how); the beam theory also takes a bending stiffness.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +11,7 @@ import argparse
 
 from lgdyn.cli import arguments
 from lgdyn.cli.commands import Command
+from lgdyn.core.errors import ParameterError
 from lgdyn.io.papers import SPERLING
 
 NO_COUNT = "each theory's crossings are searched, not sampled"
@@ -20,21 +26,39 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     arguments.add_output(parser, "--yaw-response", arguments.FIGURE,
                          "figure of each theory's response to harmonic yaw")
     arguments.add_speed(parser, "speed of the yaw response (default: [run] speed)")
+    parser.add_argument("--bending-stiffness", metavar="EI",
+                        help="bending stiffness of the beam theory, e.g. '10 N*m^2' (default: "
+                             "a 'beam' tire's; with it 'all' includes the beam)")
 
 
 def run(args: argparse.Namespace) -> None:
     import numpy as np
 
-    from lgdyn.analysis.compare import compare_theories, theory_tires
-    from lgdyn.analysis.studies import string_parameters
+    from lgdyn.analysis.compare import (
+        compare_theories,
+        string_inputs,
+        theory_names,
+        theory_tires,
+    )
+    from lgdyn.io.quantities import parse_option
 
     names = arguments.theory_names(args.theories)
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
         start, stop = arguments.speed_range(args, NO_COUNT)
         yaw_speed = arguments.speed(args, config) if "--yaw-response" in outputs else None
-        c_b, length, h = string_parameters(config.model)
-        result = compare_theories(config.model.gear, c_b, length, h, start, stop, names)
+        inputs = string_inputs(config.model.tire)
+        bending = inputs.bending_stiffness
+        if args.bending_stiffness is not None:
+            bending = parse_option(args.bending_stiffness, "N*m**2", "--bending-stiffness")
+            if not bending > 0:
+                raise ParameterError("--bending-stiffness", "must be > 0")
+        if args.theories.strip() == "all":
+            names = theory_names(bending)
+        c_b, length, h = (inputs.foundation_stiffness, inputs.relaxation_length,
+                          inputs.half_contact_length)
+        result = compare_theories(config.model.gear, c_b, length, h, start, stop, names,
+                                  bending_stiffness=bending)
         if "--png" in outputs:
             from lgdyn.plotting import theory_comparison_plot
 
@@ -44,13 +68,17 @@ def run(args: argparse.Namespace) -> None:
             from lgdyn.analysis.frequency_response import compare_yaw_response
             from lgdyn.plotting import yaw_response_plot
 
-            tires = theory_tires(c_b, length, h, names)
+            tires = theory_tires(c_b, length, h, names, bending)
             response = compare_yaw_response(tires, yaw_speed, length,
                                             np.geomspace(0.01, 10.0, 80))
             outputs.write("--yaw-response", arguments.figure_writer(yaw_response_plot(response)))
         files = outputs.commit()
-    data = result.to_dict()
+    data = {**result.to_dict(), "string_parameters": {
+        "foundation_stiffness": c_b, "relaxation_length": length, "half_contact_length": h,
+        "bending_stiffness": bending, "derivation": inputs.derivation}}
     lines = [f"each tire theory on this gear ({SPERLING}), over {start:.6g}..{stop:.6g} m/s:",
+             f"  string parameters: {inputs.derivation}"
+             + ("" if bending is None else f"; beam EI = {bending:.6g} N*m^2"),
              "  crossings: critical speed [m/s] (frequency [Hz], + destabilising or - "
              "stabilising as speed rises); min zeta: smallest damping ratio over the range",
              f"{'theory':18s} {'crossings':52s} {'min zeta':>10s}"]

@@ -56,7 +56,9 @@ def run(args: argparse.Namespace) -> None:
             "exact_roots": [[s.real, s.imag] for s in result.exact]}
     lines = [f"the delay at {speed:.6g} m/s as a truncated series and as a Pade approximation "
              f"of each order ({SPERLING}, the jumping phenomenon):",
-             "  spurious: roots of the series that the exact delay model lacks; unstable: those "
+             "  spurious: roots of the series that the exact delay model lacks (no exact root "
+             "within the root's own error estimate, the Kantorovich radius of Newton on the "
+             "exact equation); unstable: those "
              "that grow; Pade error: relative error of the Pade model's critical root",
              f"{'order':>5} {'spurious':>9} {'unstable':>9} {'Pade error':>11}"]
     for i, n in enumerate(result.orders):
