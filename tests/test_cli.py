@@ -188,4 +188,5 @@ def test_compare_json_contract(tmp_path: Path, capsys) -> None:
     assert by_name["curvature"]["min_damping_ratio"] == pytest.approx(
         by_name["improved_moreland"]["min_damping_ratio"], rel=1e-9)
     assert (tmp_path / "c.png").exists()
-    assert main(["compare", NLG, "--speeds", "2:100"]) == 2  # not string parameters
+    # A rigid wheel gives no string parameters (a relaxation tire does: tests/test_compare.py).
+    assert main(["compare", str(EXAMPLES / "with_checks.toml"), "--speeds", "2:100"]) == 2

@@ -290,7 +290,7 @@ def test_missing_speed_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[st
       "--initial", "gear.yaw=2"], "gear.yaw"),
     (["simulate", NLG, "--t-end", "1 kg"], "--t-end"),
     (["root-locus", NLG, "--speeds", "1:60:5", "--out", "/nonexistent/dir/r.nc"], "--out"),
-    (["compare", NLG, "--speeds", "2:100"], "tire"),
+    (["compare", str(EXAMPLES / "with_checks.toml"), "--speeds", "2:100"], "tire"),  # rigid
     (["study", NLG, "--kind", "kinematic", "--x", "1:2:3:4"], "--x"),
     (["eig", NLG, "--set", "gear.caster"], "--set"),
     (["critical-damping", NLG, "--param", DAMPER, "--speeds", "-5:80:4"], "--speeds"),
