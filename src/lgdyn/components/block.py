@@ -24,7 +24,9 @@ the time integrator.  A block whose outputs do not read its inputs says so
 
 A block with a rolling constraint (the rigid wheel) names the outputs that
 are the constraint's Lagrange multipliers (``multiplier_outputs``); the
-assembly sets them, and its ``outputs`` returns the others.
+assembly sets them, and its ``outputs`` returns the others.  Its own
+equations read them in ``u`` by name (``u.contact_fy``), so that a state of
+the block may be driven by its reaction (the rigid curvature theory).
 
 Gear structures, whose equations are Lagrange's, are the subclass
 :class:`~lgdyn.components.mechanics.Structure`.
