@@ -160,10 +160,30 @@ GEARS: dict[str, Callable[..., Any]] = {"torsion": torsion, "swivel": swivel}
 BATCH = 64
 
 
-def row_relative(a: np.ndarray, b: np.ndarray) -> float:
-    """Largest ``|a - b|`` in each row over the row's largest ``|b|``."""
-    scale = np.abs(b).max(axis=-1, keepdims=True)
+def row_relative(a: np.ndarray, b: np.ndarray, terms: np.ndarray | None = None) -> float:
+    """Largest ``|a - b|`` in each row over the row's largest term (default ``|b|``)."""
+    scale = np.abs(b if terms is None else terms).max(axis=-1, keepdims=True)
     return float((np.abs(a - b) / np.where(scale > 0.0, scale, 1.0)).max())
+
+
+def projector(system: Any) -> np.ndarray:
+    """``P = L^T (L L^T)^-1 L`` of the constraint rows ``L``: the deflation is ``-beta P``."""
+    rows = system.constraint_rows
+    return np.swapaxes(rows, -1, -2) @ np.linalg.solve(rows @ np.swapaxes(rows, -1, -2), rows)
+
+
+def reaction_terms(diagram: Diagram, system: Any) -> np.ndarray:
+    """``|B Lambda|`` by entry: the reaction's part of ``A0 + B Lambda``, with
+    ``B = df/dlambda`` by the complex step."""
+    evaluator = Evaluator(diagram)
+    n, k = evaluator.size, evaluator.constraint_count
+    reactions = []
+    for j in range(k):
+        step = np.zeros((k, 1), dtype=complex)
+        step[j] = 1e-20j
+        result = evaluator.evaluate(0.0, np.zeros((n, 1), dtype=complex), multipliers=step)
+        reactions.append(np.moveaxis(result.derivatives.imag / 1e-20, 0, -1))
+    return np.abs(np.stack(reactions, axis=-1) @ system.multipliers)
 
 
 @pytest.mark.parametrize("gear_name", list(GEARS))
@@ -174,16 +194,33 @@ def test_block_linearisation_is_the_legacy_assembly(tire_name: str, gear_name: s
     speed = spread(rng, 0.5, 400.0, BATCH)
     reference = assemble(gear, tire, speed)
     for kinematics in KINEMATICS:  # large-angle equations linearise to the same at rest
-        system = Evaluator(gear_diagram(gear, tire, speed, kinematics)).linearise()
+        diagram = gear_diagram(gear, tire, speed, kinematics)
+        system = Evaluator(diagram).linearise()
         assert system.state_names == reference.state_names
         assert system.constraint_count == reference.constraint_count
-        assert row_relative(system.matrix, reference.matrix) < 1e-12
-        if reference.constraint_count:  # the deflated constraint, and the spectrum
-            mine = np.sort_complex(np.linalg.eigvals(system.matrix))
-            theirs = np.sort_complex(np.linalg.eigvals(reference.matrix))
-            radius = np.abs(theirs).max(axis=-1, keepdims=True)
-            assert np.abs(mine - theirs).max() < 1e-10 * radius.max()
-            assert row_relative(system.multipliers, reference.multipliers) < 1e-12
+        if not reference.constraint_count:
+            assert row_relative(system.matrix, reference.matrix) < 1e-12
+            continue
+        # The constraint, its reaction, the constrained matrix A0 + B Lambda (the deflated
+        # A plus beta P), the deflation rate and the spectrum.  A0 + B Lambda is compared
+        # against its terms: where the reaction nearly cancels the free dynamics (a slow
+        # rigid wheel stiffens the gear by orders of magnitude), its rounding is of their
+        # size, not of the sum's; beta = 1 + 2 max row sum of it inherits that rounding.
+        assert row_relative(system.constraint_rows, reference.constraint_rows) < 1e-12
+        assert row_relative(system.multipliers, reference.multipliers) < 1e-12
+        rate, theirs_rate = system.deflation_rate, reference.deflation_rate
+        deflation = rate[..., None, None] * projector(system)
+        constrained = system.matrix + deflation
+        theirs = reference.matrix + theirs_rate[..., None, None] * projector(reference)
+        terms = (np.abs(constrained) + 2.0 * reaction_terms(diagram, system)
+                 + 2.0 * np.abs(deflation))
+        assert row_relative(constrained, theirs, terms) < 1e-12
+        assert np.all(np.abs(rate - theirs_rate)
+                      < 1e-12 * (1.0 + 2.0 * terms.sum(axis=-1).max(axis=-1)))
+        mine = np.sort_complex(np.linalg.eigvals(system.matrix))
+        spectrum = np.sort_complex(np.linalg.eigvals(reference.matrix))
+        radius = np.abs(spectrum).max(axis=-1)
+        assert (np.abs(mine - spectrum).max(axis=-1) / radius).max() < 1e-10
 
 
 @pytest.mark.parametrize("angle", SLIP_ANGLES)
