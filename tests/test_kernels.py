@@ -88,7 +88,9 @@ def test_compiled_assembly_matches_numpy(model: GearModel) -> None:
     speeds = np.linspace(2.0, 90.0, 70)[:, None]
     casters = np.linspace(-0.05, 0.3, 65)[None, :]
     varied = model.with_values({"gear.caster": casters})
-    compiled = varied.linearise(speeds).matrix
+    # The legacy assembly (compiled above COMPILED_BATCH points); a block gear's
+    # linearise() is checked against it in tests/test_blocks_*.py.
+    compiled = assembly.assemble(varied.gear, varied.tire, speeds).matrix
     sm, tp = varied.gear.matrices(), varied.tire.ports(speeds)
     loads = np.stack(np.broadcast_arrays(sm.contact, sm.yaw), axis=-1)
     reference = assembly._assemble_numpy(sm, tp, np.linalg.inv(sm.mass), loads, (70, 65))
