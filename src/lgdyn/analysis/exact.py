@@ -24,7 +24,7 @@ from lgdyn.analysis.spectrum import spectrum
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import ComplexArray, FloatArray
 from lgdyn.system import GearModel
-from lgdyn.system.transfer import characteristic_matrix
+from lgdyn.system.transfer import model_transfer
 
 #: Newton iterations at most.
 ITERATIONS = 60
@@ -56,26 +56,97 @@ class ExactRoots:
     dropped: int
 
 
-def _step(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
+class _Characteristic:
+    """``K(s)`` of one model at one speed, its structure assembled once.
+
+    The same matrix as :func:`lgdyn.system.transfer.characteristic_matrix`
+    (tested), which rebuilds the structure matrices at every call; a Newton
+    iteration or a contour evaluates ``K`` hundreds of times.
+    """
+
+    def __init__(self, model: GearModel, speed: float) -> None:
+        sm = model.structure_matrices()
+        if np.ndim(sm.mass) != 2:
+            raise ParameterError("parameters", "the exact characteristic matrix takes one "
+                                               "model, not a batch")
+        self.model, self.speed = model, speed
+        self.mass, self.damping, self.stiffness = (np.asarray(m, float) for m in
+                                                   (sm.mass, sm.damping, sm.stiffness))
+        self.loads = np.stack([np.asarray(sm.contact, float), np.asarray(sm.yaw, float)],
+                              axis=-1)
+
+    def __call__(self, s: ComplexArray) -> ComplexArray:
+        s = np.asarray(s, dtype=complex)[..., None, None]
+        transfer = model_transfer(self.model, self.speed, s[..., 0, 0])
+        out: ComplexArray = (self.mass * s**2 + self.damping * s + self.stiffness
+                             - self.loads @ transfer @ self.loads.T)
+        return out
+
+
+def _step(model: GearModel | _Characteristic, speed: float, s: ComplexArray) -> ComplexArray:
     """Newton corrections ``1 / tr(K^-1 K')`` at ``s``."""
+    k_of = model if isinstance(model, _Characteristic) else _Characteristic(model, speed)
     delta = 1e-6 * np.maximum(np.abs(s), 1e-3)
-    k = characteristic_matrix(model, speed, s)
-    slope = (characteristic_matrix(model, speed, s + delta)
-             - characteristic_matrix(model, speed, s - delta)) / (2.0 * delta)[..., None, None]
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"):  # far left, e^(-z) overflows: the step is NaN, dropped
+        k, ahead, behind = k_of(np.stack([s, s + delta, s - delta]))
+        slope = (ahead - behind) / (2.0 * delta)[..., None, None]
         trace = np.trace(np.linalg.solve(k, slope), axis1=-2, axis2=-1)
         return np.where(np.isfinite(trace), 1.0 / trace, np.nan)
+
+
+def _single_step(model: GearModel | _Characteristic, speed: float, s: complex) -> complex:
+    """The Newton correction at one ``s``; 0 where ``K(s)`` is exactly singular (a root)."""
+    try:
+        return complex(_step(model, speed, np.array([s]))[0])
+    except np.linalg.LinAlgError:
+        return 0j
+
+
+#: Kantorovich: Newton converges from a start where ``h = 2 |delta_2| / |delta_1| <= 1/2``.
+CONTRACTION = 0.25
+
+
+def newton_radius(model: GearModel, speed: float, s: ComplexArray) -> FloatArray:
+    """Error estimate of approximate roots ``s`` [1/s]: how far the exact root can lie.
+
+    Two Newton corrections ``delta_1``, ``delta_2`` on the exact characteristic
+    function ``f = det K`` from each point.  Kantorovich's theorem: with
+    ``h = M |delta_1| / |f'|`` (``M`` bounding ``|f''|`` nearby) at most 1/2, a
+    root of ``f`` lies within ``2 |delta_1|`` of the start and Newton converges
+    to it.  One step gives ``|delta_2| ~ h |delta_1| / 2``, so ``h`` is estimated
+    by ``2 |delta_2| / |delta_1|``: where it is at most 1/2
+    (``|delta_2| <= |delta_1| / 4``) the radius is ``2 |delta_1|``, elsewhere
+    NaN (no estimate: the point is not near a root by this test).  A floor of
+    ``1e-12 max(|s|, 1)``, the refined roots' own accuracy, is added.
+    """
+    s = np.asarray(s, dtype=complex)
+    first = _corrections(model, speed, s)
+    second = _corrections(model, speed, s - first)
+    size1, size2 = np.abs(first), np.abs(second)
+    contracts = np.isfinite(size1) & np.isfinite(size2) & (size2 <= CONTRACTION * size1)
+    floor = 1e-12 * np.maximum(np.abs(s), 1.0)  # the exact roots' own accuracy
+    return np.asarray(np.where(contracts, 2.0 * size1 + floor, np.nan))
+
+
+def _corrections(model: GearModel, speed: float, s: ComplexArray) -> ComplexArray:
+    """Newton corrections at each of ``s``, 0 where ``K(s)`` is exactly singular."""
+    k_of = _Characteristic(model, speed)
+    out = np.empty(s.shape, dtype=complex)
+    for index, point in np.ndenumerate(s):
+        out[index] = _single_step(k_of, speed, complex(point))
+    return out
 
 
 def residual(model: GearModel, speed: float, s: ComplexArray) -> FloatArray:
     """Smallest singular value of ``K(s)`` over the size of its terms [-]: 0 at a root."""
     s = np.asarray(s, dtype=complex)
-    sm = model.structure_matrices()
-    k = characteristic_matrix(model, speed, s)
-    magnitude = (np.linalg.norm(sm.mass, 2) * np.abs(s) ** 2
-                 + np.linalg.norm(sm.damping, 2) * np.abs(s) + np.linalg.norm(sm.stiffness, 2)
-                 + np.linalg.norm(k - (sm.mass * s[..., None, None] ** 2
-                                       + sm.damping * s[..., None, None] + sm.stiffness),
+    k_of = _Characteristic(model, speed)
+    k = k_of(s)
+    mass, damping, stiffness = k_of.mass, k_of.damping, k_of.stiffness
+    magnitude = (np.linalg.norm(mass, 2) * np.abs(s) ** 2
+                 + np.linalg.norm(damping, 2) * np.abs(s) + np.linalg.norm(stiffness, 2)
+                 + np.linalg.norm(k - (mass * s[..., None, None] ** 2
+                                       + damping * s[..., None, None] + stiffness),
                                   2, axis=(-2, -1)))
     return np.asarray(np.linalg.svd(k, compute_uv=False)[..., -1] / magnitude)
 
@@ -91,6 +162,7 @@ def refine_roots(model: GearModel, speed: float, guesses: ComplexArray,
     """
     if not (np.isfinite(speed) and speed > 0):
         raise ParameterError("speed", "must be > 0 m/s")
+    k_of = _Characteristic(model, speed)
     start = np.asarray(guesses, dtype=complex).ravel()
     s = start.copy()
     error = np.full(s.shape, np.inf)
@@ -99,9 +171,9 @@ def refine_roots(model: GearModel, speed: float, guesses: ComplexArray,
         if not active.any():
             break
         try:
-            step = _step(model, speed, s[active])
-        except np.linalg.LinAlgError:  # exactly singular: s is a root
-            step = np.zeros(int(active.sum()), dtype=complex)
+            step = _step(k_of, speed, s[active])
+        except np.linalg.LinAlgError:  # K exactly singular at one s (a root): the others
+            step = np.array([_single_step(k_of, speed, x) for x in s[active]])  # still move
         s[active] = s[active] - step
         size = np.abs(step) / np.maximum(np.abs(s[active]), 1e-3)
         error[active] = size
@@ -181,8 +253,10 @@ def growing_root_count(model: GearModel, speed: float, radius: float,
     line = shift + 1j * radius * np.linspace(1.0, -1.0, 4001)[1:]
     points = np.concatenate([arc, line])
 
+    k_of = _Characteristic(model, speed)
+
     def phase(s: ComplexArray) -> FloatArray:
-        sign, _ = np.linalg.slogdet(characteristic_matrix(model, speed, s))
+        sign, _ = np.linalg.slogdet(k_of(s))
         if np.any(sign == 0):
             raise ParameterError("speed", "a root lies on the counting contour; move it")
         return np.asarray(np.angle(sign))

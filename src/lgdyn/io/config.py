@@ -26,9 +26,8 @@ import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from lgdyn.analysis.model_check import CheckCase
 from lgdyn.components import STRUCTURES, TIRES
 from lgdyn.components.base import Component
 from lgdyn.components.elements import DualWheels, Fuselage, FuselageMode
@@ -36,8 +35,12 @@ from lgdyn.components.parameters import required_of
 from lgdyn.components.registry import Registry
 from lgdyn.components.tires.data import TireData, tire_parameters
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.quantities import NOT_DECIMAL as _NOT_DECIMAL
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system import SPEED, GearModel
+
+if TYPE_CHECKING:
+    from lgdyn.analysis.model_check import CheckCase
 
 _SECTIONS = ("gear", "tire", "tire_data", "run", "dual_wheels", "fuselage")
 _RUN_KEYS = {"speed": SPEED}
@@ -74,9 +77,14 @@ def load_config(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -
     """Read a TOML file, apply ``PATH=VALUE`` overrides and build the model."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise ParameterError(str(path), f"cannot read the configuration: {error}") from None
+        # utf-8-sig: a byte-order mark, which some Windows editors write, is skipped.
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise ParameterError(str(path), f"cannot read the configuration: not UTF-8 text "
+                                        f"(byte {error.start}: {error.reason})") from None
+    except OSError as error:
+        raise ParameterError(str(path), "cannot read the configuration: "
+                                        f"{error.strerror or error}") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
@@ -102,6 +110,10 @@ def apply_override(data: dict[str, Any], item: str) -> None:
             path, f"unknown section {section!r}; use one of {', '.join(_SECTIONS)}"
         )
     raw = raw.strip()
+    if _NOT_DECIMAL.match(raw):
+        # TOML would read 0x10 or 1_000 as an integer; a quantity is written in decimal.
+        raise ParameterError(path, f"cannot read {raw!r}: write a decimal number, such as "
+                                   "1000, 0.25 or 1e3")
     try:
         value: Any = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
@@ -169,6 +181,10 @@ def _checks(entries: Any, model: GearModel) -> tuple[CheckCase, ...]:
     """``[[check]]`` tables: model checks against ground tests (seed 001, section 2.7)."""
     if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
         raise ParameterError("check", "write model checks as [[check]] tables")
+    if not entries:
+        return ()
+    from lgdyn.analysis.model_check import CheckCase  # and scipy.linalg: only for checks
+
     cases = []
     for number, entry in enumerate(entries, start=1):
         key = f"check[{number}]"
