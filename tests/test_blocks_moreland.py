@@ -459,3 +459,23 @@ def test_slip_block_kernel_is_the_legacy_kernel(compiled: Any) -> None:
             worst = max(worst, float((np.abs(dx[rows] - reference) / scale[rows]).max()))
             assert np.all(np.isfinite(reference))
     assert worst < 1e-13
+
+
+def test_small_angle_kernels_are_the_legacy_linear_models(compiled: Any) -> None:
+    # With small angles and the linear laws these tires' equations are linear: the compiled
+    # right-hand side at any state (not only its slope at rest) is the legacy x' = A x,
+    # to the rounding of the terms of A x.
+    rng = np.random.default_rng(31)
+    for _ in range(10):
+        speed = spread(rng, 0.5, 400.0, None)
+        diagram = compiled_diagram(rng, speed, "small_angle")
+        names = diagram.state_names
+        x = random_state(rng, names)
+        dx = evaluate_compiled(compiled, diagram, x)
+        for name in COMPILED:
+            gear, tire = diagram.blocks[f"gear_{name}"], diagram.blocks[f"tire_{name}"]
+            rows = [i for i, n in enumerate(names) if n.split(".")[0] in (f"gear_{name}",
+                                                                         f"tire_{name}")]
+            matrix = assemble(gear, tire, speed).matrix  # type: ignore[arg-type]
+            terms = np.abs(matrix) @ np.abs(x[rows])
+            assert np.all(np.abs(dx[rows] - matrix @ x[rows]) <= 1e-13 * terms)
