@@ -45,6 +45,11 @@ LOADS = (
 )
 #: Driven by a wheel block, not the structure.
 SPIN_RATE = Signal("spin_rate", "rad/s", "spin of the wheel about its axle, rolling forward")
+#: Driven by an axle that carries the wheel off the structure's hub (dual wheels): where the
+#: wheel's hub runs in straight running.  A tire whose states are ground positions (a trace
+#: laid on the runway) measures them from it, so that straight running is its rest.
+ROLLING_LINE = Signal("rolling_line", "m", "lateral position of the wheel's straight rolling "
+                                           "line, positive left", default=0.0)
 
 
 def port_signals(port: str, signals: tuple[Signal, ...]) -> tuple[Signal, ...]:
@@ -55,7 +60,7 @@ def port_signals(port: str, signals: tuple[Signal, ...]) -> tuple[Signal, ...]:
 
 def contact_inputs(port: str, names: tuple[str, ...]) -> tuple[Signal, ...]:
     """The kinematic inputs ``names`` of a tire at ``port``, in that order."""
-    known = {s.name: s for s in (*KINEMATICS, SPIN_RATE)}
+    known = {s.name: s for s in (*KINEMATICS, SPIN_RATE, ROLLING_LINE)}
     return port_signals(port, tuple(known[n] for n in names))
 
 

@@ -35,7 +35,13 @@ import numpy as np
 from lgdyn.components.base import TirePorts
 from lgdyn.components.block import Block, Equations
 from lgdyn.components.contact import KINEMATICS as HUB
-from lgdyn.components.contact import SPEED, contact_inputs, contact_loads, port_signals
+from lgdyn.components.contact import (
+    ROLLING_LINE,
+    SPEED,
+    contact_inputs,
+    contact_loads,
+    port_signals,
+)
 from lgdyn.components.parameters import Bound, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE
 from lgdyn.components.tires._ports import empty
@@ -58,7 +64,7 @@ def dual_axle_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
     left one opposite; with large angles the yaw rate adds ``+-(l_s/2) psi'``
     along the heading (the right wheel runs faster when the gear yaws left).
     Small angles keep the lateral offset of the positions and the centre's
-    velocities.
+    velocities.  Each wheel's straight rolling line lies ``l_s/2`` to its side.
     """
     half = 0.5 * p.wheel_separation
     large = p.kinematics == LARGE_ANGLE
@@ -71,7 +77,7 @@ def dual_axle_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
     left = (u.contact_x - forward, u.contact_y + lateral, u.contact_z,
             u.contact_vx - along * cos, u.contact_vy - along * sin, u.contact_vz)
     turn = (u.contact_yaw, u.contact_yaw_rate, u.contact_camber, u.contact_camber_rate)
-    return right + turn + left + turn
+    return right + turn + (-half,) + left + turn + (half,)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -80,7 +86,8 @@ class DualAxle(Block):
 
     type_name = "dual_axle"
     input_declarations = port_signals("contact", HUB)
-    output_declarations = (*port_signals("right", HUB), *port_signals("left", HUB))
+    output_declarations = (*port_signals("right", (*HUB, ROLLING_LINE)),
+                           *port_signals("left", (*HUB, ROLLING_LINE)))
     equations = Equations(outputs=dual_axle_outputs)
     source = "rigid-axle kinematics; seed 000 eq 28's wheel separation"
 
