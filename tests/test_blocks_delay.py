@@ -264,7 +264,13 @@ def test_dual_wheel_block_linearisation_equals_the_legacy_assembly(tire_name: st
     dual = DualWheels(wheel_polar_inertia=0.6, wheel_separation=0.35, axle_stiffness=2.0e4,
                       slip_stiffness=1.5e5, rolling_radius=0.3, loaded_radius=0.28)
     speeds = random_speeds(rng)
-    block = GearModel(gear=gear, tire=tire, dual=dual).linearise(speeds)
+    model = GearModel(gear=gear, tire=tire, dual=dual)
+    block = model.linearise(speeds)
     legacy = assemble(gear, tire, speeds, dual)
     assert block.state_names == legacy.state_names
     assert row_errors(block.matrix, legacy.matrix) < MATRIX_TOLERANCE
+    # Straight running is rest: the tires' ground positions are measured from each wheel's
+    # rolling line, l_s/2 to its side (else they start 0.175 m from rest, and a stable gear
+    # started with a small yaw is reported diverged).
+    evaluator = Evaluator(model.diagram(speeds))
+    assert np.all(evaluator.evaluate(0.0, np.zeros((evaluator.size, BATCH))).derivatives == 0.0)

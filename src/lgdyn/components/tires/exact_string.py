@@ -80,6 +80,7 @@ from lgdyn.components.tires.schlippe import (
     DELAY_INPUTS,
     LATERAL_LOADS,
     delay_line_rate,
+    lateral_displacement,
     pade_coefficients,
     scaled_companion,
 )
@@ -285,7 +286,8 @@ def string_loads(lead: Any, filtered: Any, lateral: Any, yaw: Any, p: Any) -> tu
 def string_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """The leading point ``v_1`` (eq 3.11) and the memory of its trace ``Y_1``, carried
     over the contact line in the time ``t V/(2h)``."""
-    trace = u.contact_y + p.half_contact_length * u.contact_yaw + x.leading_deflection
+    trace = lateral_displacement(u) + p.half_contact_length * u.contact_yaw \
+        + x.leading_deflection
     memory = delay_line_rate(x.memory, trace, u.speed / (2.0 * p.half_contact_length),
                              p.memory_matrix, p.memory_input)
     return leading_point_rate(x.leading_deflection, u, p), memory
@@ -294,10 +296,10 @@ def string_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
 @kernel
 def string_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """The soil reactions, times ``1 + d_B/c_B d/dt`` (their rates from the state equations)."""
-    h = p.half_contact_length
-    trace = u.contact_y + h * u.contact_yaw + x.leading_deflection
+    h, lateral = p.half_contact_length, lateral_displacement(u)
+    trace = lateral + h * u.contact_yaw + x.leading_deflection
     filtered = matvec(p.memory_rows, x.memory) + outer(p.memory_feedthrough, trace)
-    force, moment = string_loads(x.leading_deflection, filtered, u.contact_y, u.contact_yaw, p)
+    force, moment = string_loads(x.leading_deflection, filtered, lateral, u.contact_yaw, p)
     lead_rate = leading_point_rate(x.leading_deflection, u, p)
     trace_rate = u.contact_vy + h * u.contact_yaw_rate + lead_rate
     filtered_rate = (u.speed / (2.0 * h) * (matvec(p.memory_rows_rate, x.memory)

@@ -48,6 +48,7 @@ from lgdyn.components.tires.schlippe import (
     delay_line_output,
     delay_line_rate,
     delay_tables,
+    lateral_displacement,
     pade_delay,
     scaled_companion,
 )
@@ -170,7 +171,8 @@ def pacejka_i_ports(speed: Value, foundation_stiffness: Value, relaxation_length
 def straight_line_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """Approximation I: the leading point ``v_1``, and the delay of its trace
     ``Y_1 = y_c + h psi + v_1`` by ``h/V``, run in the time ``t V/h``."""
-    trace = u.contact_y + p.half_contact_length * u.contact_yaw + x.leading_deflection
+    trace = lateral_displacement(u) + p.half_contact_length * u.contact_yaw \
+        + x.leading_deflection
     delay = delay_line_rate(x.delay, trace, u.speed / p.half_contact_length, p.delay_matrix,
                             p.delay_input)
     return leading_point_rate(x.leading_deflection, u, p), delay
@@ -180,9 +182,9 @@ def straight_line_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]
 def straight_line_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """``F_y = 2 c_B (L + h) eta_R``, ``M_z = 2 c_B (L^2 + h L + h^2/3) (v_1 - eta_R)``,
     ``eta_R`` the delayed trace less ``y_c``."""
-    trace = u.contact_y + p.half_contact_length * u.contact_yaw + x.leading_deflection
-    centre = delay_line_output(x.delay, trace, p.delay_output, p.delay_feedthrough) \
-        - u.contact_y
+    lateral = lateral_displacement(u)
+    trace = lateral + p.half_contact_length * u.contact_yaw + x.leading_deflection
+    centre = delay_line_output(x.delay, trace, p.delay_output, p.delay_feedthrough) - lateral
     return (p.string_lateral_stiffness * centre,
             p.string_aligning_stiffness / p.half_contact_length * (x.leading_deflection - centre))
 

@@ -31,8 +31,11 @@ equations scale them by ``V/h``.  The force and moment need the rates
 ``y_f'`` and ``y_f''`` of the footprint centre: the outputs form them from
 the state equations themselves (applied to the states' rates and the
 inputs' rates, at constant speed), so they need no acceleration.  The
-contact kinematics read are ``y_c = contact.y`` (the hub's lateral
-position), its rate, the yaw and the yaw rate.
+contact kinematics read are ``y_c``, the hub's lateral position
+``contact.y`` measured from the wheel's straight rolling line
+``contact.rolling_line`` (zero but on an axle of dual wheels), its rate, the
+yaw and the yaw rate.  The states are ground positions, so measured from
+the rolling line straight running is their rest on any wheel.
 """
 
 from __future__ import annotations
@@ -57,10 +60,17 @@ from lgdyn.core.ops import dot, matvec, outer
 from lgdyn.core.signals import Signal
 from lgdyn.core.types import ComplexArray, FloatArray, Value
 
-#: The contact kinematics the delay tires read (the hub's lateral position ``y_c``, its
-#: rate, the yaw and the yaw rate), and the loads they drive.
-DELAY_INPUTS = contact_inputs("contact", ("y", "vy", "yaw", "yaw_rate"))
+#: The contact kinematics the delay tires read (the hub's lateral position, its rate, the
+#: yaw and the yaw rate, and the wheel's straight rolling line), and the loads they drive.
+DELAY_INPUTS = contact_inputs("contact", ("y", "vy", "yaw", "yaw_rate", "rolling_line"))
 LATERAL_LOADS = contact_loads("contact", ("fy", "mz"))
+
+
+@kernel
+def lateral_displacement(u: Any) -> Any:
+    """``y_c``: the hub's lateral position from the wheel's straight rolling line [m] (the
+    ground positions a delay tire keeps are measured from it, so straight running is rest)."""
+    return u.contact_y - u.contact_rolling_line
 
 
 def pade_coefficients(order: int) -> tuple[FloatArray, FloatArray, float]:
@@ -202,7 +212,8 @@ def schlippe_rates(lead: Any, delay: Any, lateral: Any, yaw: Any, speed: Any,
 @kernel
 def schlippe_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """The leading point's ground position (eq 11) and the footprint delay's filter."""
-    return schlippe_rates(x.leading_point, x.delay, u.contact_y, u.contact_yaw, u.speed, p)
+    return schlippe_rates(x.leading_point, x.delay, lateral_displacement(u), u.contact_yaw,
+                          u.speed, p)
 
 
 @kernel
@@ -213,15 +224,16 @@ def schlippe_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     states' rates and second rates, which the (linear) state equations give from the
     states and the inputs' rates.
     """
-    lead_rate, delay_rate = schlippe_rates(x.leading_point, x.delay, u.contact_y,
-                                           u.contact_yaw, u.speed, p)
+    lateral = lateral_displacement(u)
+    lead_rate, delay_rate = schlippe_rates(x.leading_point, x.delay, lateral, u.contact_yaw,
+                                           u.speed, p)
     lead_second, delay_second = schlippe_rates(lead_rate, delay_rate, u.contact_vy,
                                                u.contact_yaw_rate, u.speed, p)
     c, d = p.delay_output, p.delay_feedthrough
     centre = delay_line_output(x.delay, x.leading_point, c, d)
     centre_rate = delay_line_output(delay_rate, lead_rate, c, d)
     centre_second = delay_line_output(delay_second, lead_second, c, d)
-    force = (p.lateral_stiffness * (centre - u.contact_y)
+    force = (p.lateral_stiffness * (centre - lateral)
              + p.lateral_damping * (centre_rate - u.contact_vy))
     twist = u.contact_yaw - centre_rate / u.speed
     twist_rate = u.contact_yaw_rate - centre_second / u.speed
