@@ -1,0 +1,423 @@
+"""Derive gear structures with ``sympy.physics.mechanics`` and generate their kernels.
+
+Each structure is written here once as bodies, frames and points: its kinetic
+and potential energy, its dampers and applied moments as forces on frames and
+points, and its ports (the wheel hub, the brake's stator) as points of frames.
+Lagrange's method (Kane & Levinson's frames and partial velocities, as
+``sympy.physics.mechanics.LagrangesMethod`` forms them) then gives
+
+* the mass matrix ``M(q)`` and the forcing ``Q(t, q, q')`` of ``M q'' = Q``
+  (springs, dampers, applied moments, and the velocity terms of Lagrange's
+  equations);
+* for each port, its position, heading, the Jacobians ``J_v = dv/dq'`` and
+  ``J_w = dw/dq'`` (the partial velocities and angular velocities) and the drift
+  velocity at ``q' = 0``;
+
+which this script prints as ``@kernel`` functions of lgdyn's structure
+interface (:mod:`lgdyn.components.mechanics`) into
+``src/lgdyn/components/structures/derived/``.  The generated modules are
+committed, so that lgdyn needs no sympy at run time;
+``tests/test_derived_structures.py`` re-derives them and checks that the
+committed code is current.
+
+The structure's reference (the strut's pivot, Sperling's link G, the axle's
+rest position) runs along the runway at the distance ``d(t)`` with ``d' = V``.
+Lagrange's equations then also hold the drive's acceleration ``V'``; the
+structure interface gives a structure no acceleration input, so the generated
+forces take ``V' = 0`` (a constant drive speed, as the hand-derived models
+do), and each generated module lists the terms that this drops.
+
+Run ``python tools/derive_structures.py`` to regenerate (sympy required).
+"""
+
+from __future__ import annotations
+
+import sys
+import textwrap
+from dataclasses import dataclass
+from pathlib import Path
+
+import sympy as sp
+from sympy.physics.mechanics import (
+    LagrangesMethod,
+    Lagrangian,
+    Particle,
+    Point,
+    ReferenceFrame,
+    RigidBody,
+    dynamicsymbols,
+    inertia,
+)
+from sympy.printing.numpy import NumPyPrinter
+
+ROOT = Path(__file__).resolve().parents[1]
+TARGET = ROOT / "src" / "lgdyn" / "components" / "structures" / "derived"
+TIME = dynamicsymbols._t
+
+
+@dataclass(frozen=True)
+class Port:
+    """A port's kinematics as sympy expressions in the ground frame."""
+
+    name: str
+    position: tuple[sp.Expr, sp.Expr, sp.Expr]
+    yaw: sp.Expr
+    camber: sp.Expr
+    heading: tuple[sp.Expr, sp.Expr]
+    translation: tuple[tuple[sp.Expr, ...], ...]
+    rotation: tuple[tuple[sp.Expr, ...], ...]
+    drift: tuple[sp.Expr, sp.Expr, sp.Expr]
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """A structure derived by Lagrange's method, ready to print.
+
+    ``names`` maps every sympy symbol and dynamic symbol of the equations to the
+    record field the kernel reads (``x.yaw``, ``p.caster``, ``u.speed``).
+    """
+
+    module: str
+    title: str
+    source: str
+    prefix: str
+    coordinates: tuple[sp.Function, ...]
+    mass_matrix: sp.Matrix
+    forces: sp.Matrix
+    dropped: sp.Matrix
+    ports: tuple[Port, ...]
+    names: dict[sp.Basic, str]
+
+
+def _drive() -> tuple[sp.Function, ReferenceFrame, Point]:
+    """The ground frame ``N``, its origin, and the distance ``d(t)`` run along ``N.x``."""
+    distance = dynamicsymbols("d")
+    ground = ReferenceFrame("N")
+    origin = Point("O")
+    origin.set_vel(ground, 0)
+    return distance, ground, origin
+
+
+def _lagrange(bodies: list[object], coordinates: list[sp.Function],
+              loads: list[tuple[object, object]], ground: ReferenceFrame,
+              distance: sp.Function) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    """``M``, ``Q`` at a constant drive speed, and the terms in ``V'`` that this drops."""
+    lagrangian = Lagrangian(ground, *bodies)
+    method = LagrangesMethod(lagrangian, coordinates, forcelist=loads, frame=ground)
+    method.form_lagranges_equations()
+    acceleration = distance.diff(TIME, 2)
+    forcing = sp.Matrix(method.forcing)
+    dropped = forcing.applyfunc(lambda e: sp.expand(e).coeff(acceleration) * acceleration)
+    kept = (forcing - dropped).applyfunc(sp.simplify)
+    return sp.Matrix(method.mass_matrix).applyfunc(sp.simplify), kept, dropped
+
+
+def _port(name: str, point: Point, frame: ReferenceFrame, ground: ReferenceFrame,
+          origin: Point, coordinates: list[sp.Function], large_yaw: sp.Expr,
+          camber: sp.Expr) -> Port:
+    """A port at ``point`` of ``frame``: position, heading, partial velocities, drift."""
+    rates = [q.diff(TIME) for q in coordinates]
+    axes = (ground.x, ground.y, ground.z)
+    position = point.pos_from(origin)
+    velocity = point.vel(ground)
+    spin = frame.ang_vel_in(ground)
+    translation = tuple(tuple(sp.simplify(velocity.diff(r, ground).dot(a)) for r in rates)
+                        for a in axes)
+    rotation = tuple(tuple(sp.simplify(spin.diff(r, ground).dot(a)) for r in rates)
+                     for a in axes)
+    at_rest = {r: 0 for r in rates}
+    drift = tuple(sp.simplify(velocity.dot(a).subs(at_rest)) for a in axes)
+    return Port(
+        name=name,
+        position=tuple(sp.simplify(position.dot(a)) for a in axes),  # type: ignore[arg-type]
+        yaw=large_yaw, camber=camber,
+        heading=(sp.simplify(frame.x.dot(ground.x)) if large_yaw != 0 else sp.Integer(1),
+                 sp.simplify(frame.x.dot(ground.y)) if large_yaw != 0 else sp.Integer(0)),
+        translation=translation, rotation=rotation, drift=drift)  # type: ignore[arg-type]
+
+
+def _state_names(coordinates: tuple[sp.Function, ...], fields: tuple[str, ...]
+                 ) -> dict[sp.Basic, str]:
+    names: dict[sp.Basic, str] = {}
+    for q, field in zip(coordinates, fields, strict=True):
+        names[q] = f"x.{field}"
+        names[q.diff(TIME)] = f"x.{field}_rate"
+    return names
+
+
+def torsion() -> Derivation:
+    """Somieski's fork: yaw ``psi`` about the strut axis, which runs at ``(d, 0)``."""
+    distance, ground, origin = _drive()
+    psi = dynamicsymbols("psi")
+    inertia_z, stiffness, damping, caster, steering = sp.symbols(
+        "I_z k_psi c_psi e M_s")
+    pivot = origin.locatenew("P", distance * ground.x)
+    pivot.set_vel(ground, distance.diff(TIME) * ground.x)
+    fork = ground.orientnew("F", "Axis", [psi, ground.z])
+    body = RigidBody("fork", pivot, fork, 0, (inertia(fork, 0, 0, inertia_z), pivot))
+    body.potential_energy = stiffness * psi**2 / 2
+    loads = [(fork, (-damping * psi.diff(TIME) + steering) * ground.z)]
+    mass, forces, dropped = _lagrange([body], [psi], loads, ground, distance)
+    hub = pivot.locatenew("H", -caster * fork.x)
+    hub.v2pt_theory(pivot, ground, fork)
+    port = _port("contact", hub, fork, ground, origin, [psi], psi, sp.Integer(0))
+    names = {**_state_names((psi,), ("yaw",)), inertia_z: "p.yaw_inertia",
+             stiffness: "p.torsional_stiffness", damping: "p.torsional_damping",
+             caster: "p.caster", steering: "u.steering_moment", distance: "u.distance",
+             distance.diff(TIME): "u.speed"}
+    return Derivation(
+        module="torsion", title="Somieski's torsion gear in large-angle kinematics",
+        source="G. Somieski, Aerospace Science and Technology 1(8), 1997; the fields of "
+               ":class:`lgdyn.components.structures.torsion.Torsion` (linear spring and "
+               "damper: the steering nonlinearities are applied moments of the hand model)",
+        prefix="torsion", coordinates=(psi,), mass_matrix=mass, forces=forces,
+        dropped=dropped, ports=(port,), names=names)
+
+
+def swivel() -> Derivation:
+    """Sperling's swivel: link G at ``(d, y)`` on a lateral spring, the bar yawing about G."""
+    distance, ground, origin = _drive()
+    lateral, psi = dynamicsymbols("y psi")
+    mass, gyration, cg, caster, c_y, c_psi, d_y, d_psi, steering = sp.symbols(
+        "m i_M a_M a_R c_y c_psi d_y d_psi M_s")
+    link = origin.locatenew("G", distance * ground.x + lateral * ground.y)
+    link.set_vel(ground, distance.diff(TIME) * ground.x + lateral.diff(TIME) * ground.y)
+    bar = ground.orientnew("B", "Axis", [psi, ground.z])
+    centre = link.locatenew("C", -cg * bar.x)
+    centre.v2pt_theory(link, ground, bar)
+    body = RigidBody("bar", centre, bar, mass,
+                     (inertia(bar, 0, 0, mass * gyration**2), centre))
+    body.potential_energy = c_y * lateral**2 / 2 + c_psi * psi**2 / 2
+    loads = [(link, -d_y * lateral.diff(TIME) * ground.y),
+             (bar, (-d_psi * psi.diff(TIME) + steering) * ground.z)]
+    mass_matrix, forces, dropped = _lagrange([body], [lateral, psi], loads, ground, distance)
+    hub = link.locatenew("H", -caster * bar.x)
+    hub.v2pt_theory(link, ground, bar)
+    port = _port("contact", hub, bar, ground, origin, [lateral, psi], psi, sp.Integer(0))
+    names = {**_state_names((lateral, psi), ("lateral", "yaw")), mass: "p.mass",
+             gyration: "p.radius_of_gyration", cg: "p.cg_offset", caster: "p.caster",
+             c_y: "p.lateral_stiffness", c_psi: "p.yaw_stiffness",
+             d_y: "p.lateral_damping", d_psi: "p.yaw_damping", steering: "u.steering_moment",
+             distance: "u.distance", distance.diff(TIME): "u.speed"}
+    return Derivation(
+        module="swivel", title="Sperling's swivelling wheel in large-angle kinematics",
+        source="Sperling, seed 003 sec. 2 (eqs 2.1-2.2, 3.1-3.2) with seed 002's dampers; "
+               "the fields of :class:`lgdyn.components.structures.swivel.Swivel`",
+        prefix="swivel", coordinates=(lateral, psi), mass_matrix=mass_matrix, forces=forces,
+        dropped=dropped, ports=(port,), names=names)
+
+
+def brake_strut() -> Derivation:
+    """Seed 000's strut and brake: the axle's fore-aft bending and the stator's wind-up.
+
+    The axle's rest position runs at ``(d, 0, 0)``.  The strut's bending moves
+    the axle forward by ``x`` and pitches it about the lateral axis by
+    ``kappa x`` (the bending mode's slope at the axle); the modal mass ``m``
+    moves with it.  The brake's non-rotating parts (inertia ``I_s`` about the
+    axle) turn by ``theta`` relative to the axle against the torque take-out
+    (spring ``k_theta``, damper ``c_theta``, acting between stator and axle),
+    so their absolute rotation is ``beta = kappa x + theta``.  The wheel spins
+    on frictionless bearings and is not part of this structure (its spin is its
+    own state, :mod:`lgdyn.components.brakes.wheel`).
+    """
+    distance, ground, origin = _drive()
+    deflection, wind_up = dynamicsymbols("x theta")
+    mass, k_x, c_x, kappa, i_s, k_t, c_t, arm = sp.symbols(
+        "m k_x c_x kappa I_s k_theta c_theta r_s")
+    axle = origin.locatenew("A", (distance + deflection) * ground.x)
+    axle.set_vel(ground, (distance.diff(TIME) + deflection.diff(TIME)) * ground.x)
+    axle_frame = ground.orientnew("Af", "Axis", [kappa * deflection, ground.y])
+    stator = axle_frame.orientnew("S", "Axis", [wind_up, axle_frame.y])
+    carrier = Particle("strut", axle, mass)
+    housing = RigidBody("stator", axle, stator, 0, (inertia(stator, 0, i_s, 0), axle))
+    carrier.potential_energy = k_x * deflection**2 / 2
+    housing.potential_energy = k_t * wind_up**2 / 2
+    take_out = c_t * wind_up.diff(TIME) * ground.y  # on the axle; minus it on the stator
+    loads = [(axle, -c_x * deflection.diff(TIME) * ground.x),
+             (stator, -take_out), (axle_frame, take_out)]
+    mass_matrix, forces, dropped = _lagrange([carrier, housing], [deflection, wind_up],
+                                             loads, ground, distance)
+    point = axle.locatenew("Ps", arm * stator.z)
+    point.v2pt_theory(axle, ground, stator)
+    ports = (_port("contact", axle, axle_frame, ground, origin, [deflection, wind_up],
+                   sp.Integer(0), sp.Integer(0)),
+             _port("stator", point, stator, ground, origin, [deflection, wind_up],
+                   sp.Integer(0), sp.Integer(0)))
+    names = {**_state_names((deflection, wind_up), ("deflection", "wind_up")),
+             mass: "p.mass", k_x: "p.bending_stiffness", c_x: "p.bending_damping",
+             kappa: "p.pitch_per_deflection", i_s: "p.stator_inertia",
+             k_t: "p.take_out_stiffness", c_t: "p.take_out_damping", arm: "p.stator_arm",
+             distance: "u.distance", distance.diff(TIME): "u.speed"}
+    return Derivation(
+        module="brake_strut", title="Seed 000's strut bending and brake wind-up",
+        source="seed 000, 'Brake chatter and squeal' (the 3-DOF model's structure); the "
+               "fields of :class:`lgdyn.components.structures.brake_strut.BrakeStrut`",
+        prefix="brake_strut", coordinates=(deflection, wind_up), mass_matrix=mass_matrix,
+        forces=forces, dropped=dropped, ports=ports, names=names)
+
+
+DERIVATIONS = (torsion, swivel, brake_strut)
+
+
+class _Printer(NumPyPrinter):
+    """NumPy code with ``np.``, and the record fields' names for symbols."""
+
+    def __init__(self, names: dict[sp.Basic, str]) -> None:
+        super().__init__({"fully_qualified_modules": True})
+        self.names = {str(k): v for k, v in names.items()}
+
+    def _print_Symbol(self, expr: sp.Symbol) -> str:  # noqa: N802  (sympy printer hook)
+        return self.names.get(expr.name, expr.name)
+
+
+def _plain(derivation: Derivation) -> tuple[dict[sp.Basic, sp.Symbol], dict[str, str]]:
+    """Dynamic symbols and parameters replaced by plain symbols named as their fields."""
+    rates = {k: v for k, v in derivation.names.items() if isinstance(k, sp.Derivative)}
+    others = {k: v for k, v in derivation.names.items() if not isinstance(k, sp.Derivative)}
+    substitution: dict[sp.Basic, sp.Symbol] = {}
+    names: dict[str, str] = {}
+    for index, (key, field) in enumerate([*rates.items(), *others.items()]):
+        symbol = sp.Symbol(f"_s{index}")
+        substitution[key] = symbol
+        names[symbol.name] = field
+    return substitution, names
+
+
+def _body(expressions: list[sp.Expr], derivation: Derivation, template: str,
+          shape: list[int | None]) -> list[str]:
+    """Lines computing ``expressions`` with common subexpressions, and the return."""
+    substitution, names = _plain(derivation)
+    plain = [sp.sympify(e).subs(substitution) for e in expressions]
+    common, reduced = sp.cse(plain, symbols=sp.numbered_symbols("c"), optimizations="basic")
+    printer = _Printer({sp.Symbol(k): v for k, v in names.items()})
+
+    def show(e: sp.Expr) -> str:
+        text = printer.doprint(e).replace("numpy.", "np.")
+        if e.is_number:
+            return repr(float(e))
+        return text
+
+    lines = [f"    {symbol} = {show(value)}" for symbol, value in common]
+    values = []
+    for index, e in enumerate(reduced):
+        text = show(e)
+        if len(text) > 24:
+            lines.append(f"    v{index} = {text}")
+            text = f"v{index}"
+        values.append(text)
+    lines.extend(("    return " + template.format(*_nest(values, shape))).splitlines())
+    return [line if len(line) <= 100 else f"{line}  # noqa: E501" for line in lines]
+
+
+def _tuple(items: list[str]) -> str:
+    return "(" + ", ".join(items) + ("," if len(items) == 1 else "") + ")"
+
+
+def _nest(values: list[str], shape: list[int | None]) -> list[str]:
+    """``values`` grouped into tuples of ``shape`` sizes (``None``: one value, bare)."""
+    out, start = [], 0
+    for size in shape:
+        if size is None:
+            out.append(values[start])
+            start += 1
+            continue
+        out.append(_tuple(values[start:start + size]))
+        start += size
+    return out
+
+
+def generate(derivation: Derivation) -> str:
+    """The module text of one derived structure."""
+    n = len(derivation.coordinates)
+    name = derivation.prefix
+    mass = [derivation.mass_matrix[i, j] for i in range(n) for j in range(n)]
+    lines = [
+        f'"""{derivation.title}.',
+        "",
+        "Generated by ``tools/derive_structures.py``; do not edit.",
+        "",
+        *textwrap.wrap(f"Source: {derivation.source}.", 88),
+        "",
+        "Derived by Lagrange's method (``sympy.physics.mechanics``) from the bodies, springs,",
+        "dampers and ports that the script lists; the kernels read the hand-derived block's",
+        "records (:mod:`lgdyn.components.mechanics`).  At a constant drive speed (``V' = 0``)",
+        "these forces are exact; Lagrange's equations also hold these terms in ``V'``",
+        "(``d2`` below), which the structure interface cannot receive:",
+        "",
+    ]
+    substitution, names = _plain(derivation)
+    printer = _Printer({sp.Symbol(k): v for k, v in names.items()})
+    acceleration = dynamicsymbols("d").diff(TIME, 2)
+    for index, term in enumerate(derivation.dropped):
+        if term == 0:
+            continue
+        shown = printer.doprint(sp.sympify(term).subs(acceleration, sp.Symbol("d2"))
+                                .subs(substitution)).replace("numpy.", "np.")
+        lines.append(f"    Q[{index}] += {shown}")
+    if not any(term != 0 for term in derivation.dropped):
+        lines.append("    (none)")
+    lines += [
+        "",
+        f"sympy {sp.__version__}.",
+        '"""',
+        "",
+        "from __future__ import annotations",
+        "",
+        "from typing import Any",
+        "",
+        "import numpy as np",
+        "",
+        "from lgdyn.components.mechanics import PortMotion",
+        "from lgdyn.core.kernel import kernel",
+        "",
+        "",
+        "@kernel",
+        f"def {name}_mass_matrix(x: Any, p: Any) -> tuple[tuple[Any, ...], ...]:",
+        '    """``M(q)`` [SI], rows in coordinate order."""',
+        *_body(mass, derivation, _tuple(["{}"] * n), [n] * n),
+        "",
+        "",
+        "@kernel",
+        f"def {name}_forces(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:",
+        '    """``Q(t, q, q\')``: springs, dampers, applied moments and the velocity terms."""',
+        *_body(list(derivation.forces), derivation, "{}", [n]),
+        "",
+        "",
+        "@kernel",
+        f"def {name}_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion, ...]:",
+        '    """Each port\'s motion: ' + ", ".join(f"``{p.name}``" for p in derivation.ports)
+        + '."""',
+    ]
+    expressions: list[sp.Expr] = []
+    shape: list[int | None] = []
+    pieces = []
+    for port in derivation.ports:
+        groups: list[tuple[list[sp.Expr], int | None]] = [
+            (list(port.position), 3), ([port.yaw], None), ([port.camber], None),
+            (list(port.heading), 2), *[(list(r), n) for r in port.translation],
+            *[(list(r), n) for r in port.rotation], (list(port.drift), 3)]
+        for group, size in groups:
+            expressions.extend(group)
+            shape.append(size)
+        pieces.append("PortMotion(\n        position={}, yaw={}, camber={}, heading={},\n"
+                      "        translation=({}, {}, {}),\n"
+                      "        rotation=({}, {}, {}),\n        drift={})")
+    template = "(" + ", ".join(pieces) + ("," if len(pieces) == 1 else "") + ")"
+    lines += _body(expressions, derivation, template, shape)
+    return "\n".join(lines) + "\n"
+
+
+def write_all(target: Path = TARGET) -> list[Path]:
+    """Generate every derived module into ``target``."""
+    paths = []
+    for derive in DERIVATIONS:
+        derivation = derive()
+        path = target / f"{derivation.module}.py"
+        path.write_text(generate(derivation))
+        paths.append(path)
+    return paths
+
+
+if __name__ == "__main__":
+    for written in write_all(Path(sys.argv[1]) if len(sys.argv) > 1 else TARGET):
+        print(written)
