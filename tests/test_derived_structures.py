@@ -172,7 +172,7 @@ def _derivation_script() -> ModuleType:
 
 def _load(text: str, name: str) -> ModuleType:
     module = ModuleType(name)
-    exec(compile(text, name, "exec"), module.__dict__)  # noqa: S102  (generated source)
+    exec(compile(text, name, "exec"), module.__dict__)  # the generated source
     return module
 
 
