@@ -3,8 +3,16 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import Phase, settings
 
 from lgdyn import GearModel, Relaxation, Rigid, Swivel, Torsion
+
+
+# Hypothesis traces every line it runs (sys.settrace before Python 3.12) to explain a
+# failure; that slows the property tests several times over.  A failure is still shrunk
+# and reported with its minimal example; only the line-level explanation is left out.
+settings.register_profile("lgdyn", phases=[p for p in Phase if p is not Phase.explain])
+settings.load_profile("lgdyn")
 
 
 def somieski(torsional_damping: float = 50.0) -> GearModel:

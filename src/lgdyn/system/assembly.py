@@ -30,6 +30,7 @@ from typing import Any, cast
 
 import numpy as np
 
+from lgdyn.components.motion import ConstantSpeed
 from lgdyn.components.base import Structure, StructureMatrices, Tire, TirePorts
 from lgdyn.components.elements import DualWheels, Fuselage, couple
 from lgdyn.components.parameters import Bound, ParameterSpec
@@ -278,6 +279,11 @@ class GearModel:
     kinematics: str = "small_angle"
     dual: DualWheels | None = None
     fuselage: Fuselage | None = None
+    # The evaluator of this gear's diagram and its parameter records, built once: a speed
+    # search linearises the same diagram at hundreds of speeds (``init=False``: a copy
+    # made by ``dataclasses.replace`` starts with an empty cache).
+    _evaluation_cache: dict[str, Any] = dataclasses.field(
+        default_factory=dict, init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         if self.kinematics not in KINEMATICS:
@@ -321,8 +327,22 @@ class GearModel:
         """
         checked = SPEED.require(speed)
         if expandable(self.gear, self.tire, self.dual, self.fuselage):
-            return Evaluator(self.diagram(checked)).linearise()
+            evaluator, parameters = self._evaluator_at(checked)
+            return evaluator.linearise(parameters=parameters)
         return assemble(self.gear, self.tire, checked, self.dual, self.fuselage)
+
+    def _evaluator_at(self, speed: Value) -> tuple[Evaluator, dict[str, Any]]:
+        """The (cached) evaluator of this gear's diagram, with its parameter records at
+        ``speed`` [m/s]: the diagram's structure does not depend on the speed, which is
+        the ``run`` block's one parameter."""
+        cache = self._evaluation_cache
+        if "evaluator" not in cache:
+            cache["evaluator"] = evaluator = Evaluator(self.diagram(1.0))
+            cache["parameters"] = evaluator.parameters()
+        evaluator = cache["evaluator"]
+        parameters = dict(cache["parameters"])
+        parameters["run"] = evaluator.parameters({"run": ConstantSpeed(speed=speed)})["run"]
+        return evaluator, parameters
 
     def diagram(self, speed: Value, excitation: Excitation | None = None) -> Diagram:
         """The block diagram of this gear at ``speed`` [m/s] (:mod:`lgdyn.system.templates`),
