@@ -291,3 +291,21 @@ def test_lu_solves_real_and_complex_systems() -> None:
                            rtol=1e-12, atol=1e-12)
     with pytest.raises(np.linalg.LinAlgError):
         lu_solve_dense(np.zeros((2, 2)), np.ones(2))
+
+
+def test_a_batch_on_threads_is_the_batch_run_serially() -> None:
+    # Slices of a batch run on threads write their own rows: 13 runs of unequal
+    # length (damping and scale differ) give bit-identical results on 1 and 3 threads.
+    times = np.linspace(0.0, 1.0, 21)
+    damping = np.linspace(0.5, 30.0, 13)
+    params = np.array([[0.0, 1.0, -400.0, -d] for d in damping])
+    x0 = np.column_stack([np.linspace(1.0, 3.0, 13), np.zeros(13)])
+    serial = solve(linear_rhs, x0, params, times, rtol=1e-9, atol=1e-12, threads=1)
+    threaded = solve(linear_rhs, x0, params, times, rtol=1e-9, atol=1e-12, threads=3)
+    assert np.array_equal(serial.states, threaded.states)
+    assert np.array_equal(serial.info, threaded.info)
+    steps = serial.info[:, 2]
+    assert steps.min() < steps.max()  # the runs are of unequal length
+    for k, d in enumerate(damping):
+        a = np.array([[0.0, 1.0], [-400.0, -d]])
+        assert np.allclose(serial.states[k, -1], expm(a) @ x0[k], rtol=0, atol=1e-6)

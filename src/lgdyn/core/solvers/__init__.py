@@ -9,7 +9,8 @@ Pieces (as in diffrax, each its own module):
   PI, predictive);
 * :mod:`.events`: crossings and extrema on a step's dense output;
 * :mod:`.driver`: the loop that joins them, compiled once for every model
-  and run over a batch in parallel; :func:`solve` is its Python face.
+  compiled once for every model; :func:`solve` is its Python face and runs
+  slices of a batch on threads (the loop holds no GIL).
 
 Model interface (C signatures in :mod:`.signatures`; ``n`` states, ``n_p``
 parameters; pointers to float64):

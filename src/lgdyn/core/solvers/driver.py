@@ -4,7 +4,8 @@ The loop is the one place where the pieces meet (:mod:`.dopri5` or
 :mod:`.radau5` for the step, :mod:`.control` for its size, :mod:`.events`
 for crossings and extrema); it is compiled once for every model (all
 callbacks are cfuncs of fixed signatures) and runs a batch of
-trajectories in parallel, one per thread slot.  Per accepted step:
+trajectories one after another, without the GIL, so that
+:func:`~lgdyn.core.solvers.solve` runs slices of a batch on threads.  Per accepted step:
 
 1. a trial step whose end has crossed an acting event (switch, reset,
    terminate) is first cut back to end just past the crossing, located on
@@ -382,14 +383,18 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
     return index
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)
 def run_batch(method, controller, rhs, jac, has_jacobian, event_function, directions, actions,
               reset, update, periods, outputs, output_count, watch_states, x0, params, times,
               rtol, atol, max_steps, limits, stop_after, subsamples, out, extreme_t, extreme_y,
               extreme_n, event_t, event_i, info, finfo):  # pragma: no cover - compiled
-    """:func:`run` over a batch, ``NaN`` in the outputs after each run ended."""
-    count = x0.shape[0]
-    for b in numba.prange(count):
+    """:func:`run` over a batch, ``NaN`` in the outputs after each run ended.
+
+    Serial and free of the GIL: :func:`~lgdyn.core.solvers.solve` runs slices of a
+    batch on threads.  (A ``prange`` kernel would compile the whole loop a second
+    time, for about as long again as the serial one, on every fresh install.)
+    """
+    for b in range(x0.shape[0]):
         reached = run(method, controller, rhs, jac, has_jacobian, event_function, directions,
                       actions, reset, update, periods[b], outputs, output_count, watch_states,
                       x0[b], params[b], times, rtol, atol, max_steps, limits[b], stop_after,

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
+import numba
 import numpy as np
 
 from lgdyn.core.solvers import driver
@@ -160,6 +162,7 @@ def solve(
     watch: Watch | None = None,
     event_capacity: int = 256,
     subsamples: int = 8,
+    threads: int | None = None,
 ) -> Solution:
     """Integrate a batch of trajectories of ``x' = rhs(t, x; p)`` from ``t = 0``.
 
@@ -189,6 +192,9 @@ def solve(
         Event times kept per run (all are counted).
     subsamples
         Points per step at which watched signals are sampled for turning points.
+    threads
+        Threads that share the batch (the compiled loop runs without the GIL);
+        default numba's thread count (``NUMBA_NUM_THREADS``), at most one per run.
     """
     x0 = np.ascontiguousarray(initial, dtype=float)
     p = np.ascontiguousarray(params, dtype=float)
@@ -209,6 +215,8 @@ def solve(
     if not (0.0 < rtol < 1.0 and atol > 0.0 and max_steps >= 1 and subsamples >= 2):
         raise ValueError("need 0 < rtol < 1, atol > 0, max_steps >= 1 and subsamples >= 2")
     count = x0.shape[0]
+    if threads is not None and threads < 1:
+        raise ValueError("threads must be >= 1")
     if events is not None and events.count:
         function = events.function
         actions = _codes(events.actions, tuple(range(len(ACTION_NAMES))), "actions")
@@ -250,10 +258,11 @@ def solve(
         event_i = np.full((count, events_kept), -1, dtype=np.int64)
         info = np.zeros((count, driver.INFO_SIZE), dtype=np.int64)
         finfo = np.zeros((count, driver.FINFO_SIZE))
-        driver.run_batch(*arguments, periods, outputs, output_count, states, x0, p, t,
-                         float(rtol), float(atol), int(max_steps), limits,
-                         int(watch.stop_after), int(subsamples), out, extreme_t, extreme_y,
-                         extreme_n, event_t, event_i, info, finfo)
+        _run_on_threads(arguments, periods, outputs, output_count, states, x0, p, t,
+                        (float(rtol), float(atol), int(max_steps)), limits,
+                        (int(watch.stop_after), int(subsamples)),
+                        (out, extreme_t, extreme_y, extreme_n, event_t, event_i, info, finfo),
+                        threads)
         needed = int(extreme_n.max(initial=0))
         if needed <= capacity:
             break
@@ -265,3 +274,38 @@ def solve(
                     extrema_counts=np.minimum(extreme_n[:, :signals], capacity),
                     event_times=event_t, event_indices=event_i,
                     event_counts=np.minimum(info[:, driver.INFO_EVENT_RECORDS], events_kept))
+
+
+def _run_on_threads(arguments: tuple[Any, ...], periods: FloatArray, outputs: Any,
+                    output_count: int, states: Any, x0: FloatArray, p: FloatArray,
+                    t: FloatArray, tolerances: tuple[float, float, int], limits: FloatArray,
+                    watching: tuple[int, int], results: tuple[Any, ...],
+                    threads: int | None) -> None:
+    """The compiled batch loop over slices of the batch, on ``threads`` threads.
+
+    Slices along the batch axis are views, so each thread writes its runs' rows of
+    the result arrays in place.  Slices are small (four per thread) so that runs
+    of unequal length balance.
+    """
+    count = x0.shape[0]
+    workers = min(count, threads if threads is not None else _default_threads())
+
+    def run(start: int, stop: int) -> None:
+        part = slice(start, stop)
+        driver.run_batch(*arguments, periods[part], outputs, output_count, states, x0[part],
+                         p[part], t, *tolerances, limits[part], *watching,
+                         *(array[part] for array in results))
+
+    if workers <= 1:
+        run(0, count)
+        return
+    size = max(1, count // (4 * workers))
+    bounds = [(start, min(start + size, count)) for start in range(0, count, size)]
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for future in [pool.submit(run, start, stop) for start, stop in bounds]:
+            future.result()
+
+
+def _default_threads() -> int:
+    """numba's configured thread count (``NUMBA_NUM_THREADS``, default the CPU count)."""
+    return int(numba.config.NUMBA_NUM_THREADS)
