@@ -36,6 +36,7 @@ Gear structures, whose equations are Lagrange's, are the subclass
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -71,12 +72,20 @@ class Equations:
 @dataclass(frozen=True)
 class Table:
     """A constant array parameter (the matrices of a realisation): the same at every point
-    of a batch, never swept, passed to the equations as an array."""
+    of a batch, never swept, passed to the equations as an array.
+
+    ``tangent``: its derivative with respect to a parameter that is a dual number
+    (:mod:`lgdyn.core.dual`), for exact parameter derivatives; ``None`` otherwise.
+    """
 
     values: np.ndarray
+    tangent: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "values", np.ascontiguousarray(self.values, dtype=float))
+        if self.tangent is not None:
+            object.__setattr__(self, "tangent",
+                               np.ascontiguousarray(self.tangent, dtype=float))
 
 
 class Block(Component):
@@ -152,7 +161,7 @@ def replaced(block: Block, changes: dict[str, Any], validate: bool = True) -> Bl
     (a complex step), bypassing the parameter checks."""
     if validate:
         return dataclasses.replace(block, **changes)  # type: ignore[type-var]
-    shifted = dataclasses.replace(block)  # type: ignore[type-var]
+    shifted = copy.copy(block)  # no __init__: the block's values may already be duals
     for name, value in changes.items():
         object.__setattr__(shifted, name, value)
     return shifted

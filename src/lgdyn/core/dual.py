@@ -251,9 +251,12 @@ def _moveaxis(x: Dual, source: Any, destination: Any) -> Dual:
 @_implements(np.tensordot)
 def _tensordot(a: Any, b: Any, axes: Any = 2) -> Dual:
     (x, dx), (y, dy) = _parts(a), _parts(b)
-    return Dual(np.tensordot(x, y, axes),
-                np.tensordot(dx, y, axes) + np.tensordot(x, dy, axes)
-                if np.ndim(dx) else np.tensordot(x, dy, axes))
+    tangent: Any = 0.0
+    if isinstance(a, Dual):  # a tangent may be stored unbroadcast (a scalar)
+        tangent = tangent + np.tensordot(np.broadcast_to(dx, np.shape(x)), y, axes)
+    if isinstance(b, Dual):
+        tangent = tangent + np.tensordot(x, np.broadcast_to(dy, np.shape(y)), axes)
+    return Dual(np.tensordot(x, y, axes), tangent)
 
 
 @_implements(np.result_type)

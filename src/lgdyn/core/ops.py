@@ -126,7 +126,9 @@ def matvec(matrix: Any, vector: Any) -> Any:
     and the real one is skipped where the real part is zero (a linearisation
     at rest): the same values, to rounding.
     """
-    m = np.asarray(matrix)
+    if not isinstance(matrix, np.ndarray):  # a dual number's matrix (lgdyn.core.dual)
+        return np.tensordot(matrix, vector, axes=(1, 0))
+    m = matrix
     if np.iscomplexobj(m) or not np.iscomplexobj(vector):
         return np.tensordot(m, vector, axes=(1, 0))
     v = np.asarray(vector)

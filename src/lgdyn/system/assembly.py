@@ -262,6 +262,13 @@ def _eliminate_constraints(
     return eliminate_constraints(a0, rows, b)
 
 
+#: Parameters that set the geometry of a mount (the gear's attachment to the fuselage),
+#: which the block diagram holds as constant arrays: their derivative is the complex
+#: step on the hand-derived assembly, whose matrix equals the block one to rounding
+#: (``tests/test_fuselage.py``).
+MOUNT_GEOMETRY = frozenset({"fuselage.attachment_height"})
+
+
 @dataclass(frozen=True, kw_only=True)
 class GearModel:
     """A gear structure on a tire model: the unit every analysis works on.
@@ -364,7 +371,8 @@ class GearModel:
         real; it multiplies a projector that annihilates every physical right
         eigenvector, so eigenvalue derivatives from this matrix are exact.
         """
-        if expandable(self.gear, self.tire, self.dual, self.fuselage):
+        if expandable(self.gear, self.tire, self.dual, self.fuselage) \
+                and path not in MOUNT_GEOMETRY:
             if path not in SPEED_PATHS:
                 self._split(path)  # an unknown path names itself
             targets = parameter_targets(path, self.dual)

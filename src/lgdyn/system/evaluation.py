@@ -496,6 +496,8 @@ def _directions(x0: Any, directions: int, batch: tuple[int, ...]) -> Any:
 
 def _array(value: Any) -> Any:
     if isinstance(value, Table):
+        if value.tangent is not None:
+            return ConstantDual(value.values, value.tangent)
         return Constant(value.values)
     if isinstance(value, np.ndarray | float | complex | dual.Dual):
         return value
@@ -509,9 +511,14 @@ class Constant(np.ndarray):
         return np.asarray(values).view(cls)
 
 
+class ConstantDual(dual.Dual):
+    """A :class:`~lgdyn.components.block.Table` with a tangent: excluded from the batch
+    shape like :class:`Constant`."""
+
+
 def _record_shapes(p: dict[str, Any]) -> list[tuple[int, ...]]:
     return [np.shape(value) for rec in p.values() for value in rec
-            if not isinstance(value, Constant)]
+            if not isinstance(value, Constant | ConstantDual)]
 
 
 def _expanded_names(diagram: Diagram) -> tuple[str, ...]:

@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from lgdyn.components.base import Component, StructureMatrices
-from lgdyn.components.block import Table
+from lgdyn.components.block import Table, replaced
 from lgdyn.components.mechanics import MechanicalEquations, PortMotion, Structure
 from lgdyn.components.parameters import Bound, parameter
 from lgdyn.core.errors import ParameterError
@@ -182,23 +182,47 @@ class Fuselage(Structure):
         local = np.linalg.inv(self.flexibility())
         masses = np.array([m.modal_mass for m in self.modes]).reshape(k)
         stiff = np.array([m.modal_stiffness for m in self.modes]).reshape(k)
-        mass = np.zeros((size, size))
-        mass[:3, :3] = self.gear_inertia()
+        inertia = self.gear_inertia()
+        kind = np.result_type(local, delta, masses, stiff, inertia, self.loss_factor)
+        mass = np.zeros((size, size), dtype=kind)
+        mass[:3, :3] = inertia
         mass[3:, 3:] = np.diag(masses)
-        stiffness = np.zeros((size, size))
+        stiffness = np.zeros((size, size), dtype=kind)
         stiffness[:3, :3] = local
         stiffness[:3, 3:] = -local @ delta.T
         stiffness[3:, :3] = -delta @ local
         stiffness[3:, 3:] = np.diag(stiff) + delta @ local @ delta.T
-        damping = np.zeros((size, size))
-        damping[3:, 3:] = np.diag(float(self.loss_factor) * np.sqrt(stiff * masses))
+        damping = np.zeros((size, size), dtype=kind)
+        damping[3:, 3:] = np.diag(self.loss_factor * np.sqrt(stiff * masses))
         return mass, stiffness, damping
 
     def parameter_values(self) -> dict[str, Any]:
-        """The linear matrices, as tables (the fuselage's values take no sweeps)."""
-        mass, stiffness, damping = self.linear_matrices()
-        return {"mass_matrix": Table(mass), "stiffness_matrix": Table(stiffness),
-                "damping_matrix": Table(damping)}
+        """The linear matrices, as tables (the fuselage's values take no sweeps).
+
+        Where parameters are dual numbers (an exact derivative,
+        :meth:`lgdyn.system.evaluation.Evaluator.matrix_derivative`), each table
+        carries its tangent: the matrices are analytic in the parameters (the
+        flexibility enters through its inverse), so each parameter's share is the
+        complex step ``Im M(theta + i h) / h``, exact to rounding.
+        """
+        duals = {name: value for name in self.parameter_specs()
+                 if hasattr(value := getattr(self, name), "tangent")}
+        if not duals:
+            mass, stiffness, damping = self.linear_matrices()
+            return {"mass_matrix": Table(mass), "stiffness_matrix": Table(stiffness),
+                    "damping_matrix": Table(damping)}
+        centre = {name: float(np.asarray(value.value)) for name, value in duals.items()}
+        matrices = replaced(self, centre, validate=False).linear_matrices()
+        tangents = [np.zeros_like(matrix) for matrix in matrices]
+        for name, value in duals.items():
+            step = 1e-20 * max(1.0, abs(centre[name]))
+            shifted = replaced(self, {**centre, name: centre[name] + 1j * step},
+                               validate=False).linear_matrices()
+            for tangent, matrix in zip(tangents, shifted, strict=True):
+                tangent += matrix.imag / step * float(np.asarray(value.tangent))
+        return {key: Table(matrix.real, tangent=tangent) for key, matrix, tangent in
+                zip(("mass_matrix", "stiffness_matrix", "damping_matrix"), matrices, tangents,
+                    strict=True)}
 
     @property
     def coordinate_units(self) -> tuple[str, ...]:
