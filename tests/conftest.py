@@ -7,7 +7,6 @@ from hypothesis import Phase, settings
 
 from lgdyn import GearModel, Relaxation, Rigid, Swivel, Torsion
 
-
 # Hypothesis traces every line it runs (sys.settrace before Python 3.12) to explain a
 # failure; that slows the property tests several times over.  A failure is still shrunk
 # and reported with its minimal example; only the line-level explanation is left out.

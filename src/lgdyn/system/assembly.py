@@ -30,9 +30,9 @@ from typing import Any, cast
 
 import numpy as np
 
-from lgdyn.components.motion import ConstantSpeed
 from lgdyn.components.base import Structure, StructureMatrices, Tire, TirePorts
 from lgdyn.components.elements import DualWheels, Fuselage, couple
+from lgdyn.components.motion import ConstantSpeed
 from lgdyn.components.parameters import Bound, ParameterSpec
 from lgdyn.core.assembly_kernel import assemble_free
 from lgdyn.core.batch import dtype_of, matmul

@@ -39,7 +39,7 @@ attachment by ``+H phi_a``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -212,12 +212,12 @@ class Fuselage(Structure):
             return {"mass_matrix": Table(mass), "stiffness_matrix": Table(stiffness),
                     "damping_matrix": Table(damping)}
         centre = {name: float(np.asarray(value.value)) for name, value in duals.items()}
-        matrices = replaced(self, centre, validate=False).linear_matrices()
+        matrices = cast(Fuselage, replaced(self, centre, validate=False)).linear_matrices()
         tangents = [np.zeros_like(matrix) for matrix in matrices]
         for name, value in duals.items():
             step = 1e-20 * max(1.0, abs(centre[name]))
-            shifted = replaced(self, {**centre, name: centre[name] + 1j * step},
-                               validate=False).linear_matrices()
+            shifted = cast(Fuselage, replaced(self, {**centre, name: centre[name] + 1j * step},
+                                              validate=False)).linear_matrices()
             for tangent, matrix in zip(tangents, shifted, strict=True):
                 tangent += matrix.imag / step * float(np.asarray(value.tangent))
         return {key: Table(matrix.real, tangent=tangent) for key, matrix, tangent in

@@ -292,9 +292,9 @@ def _run_on_threads(arguments: tuple[Any, ...], periods: FloatArray, outputs: An
 
     def run(start: int, stop: int) -> None:
         part = slice(start, stop)
-        driver.run_batch(*arguments, periods[part], outputs, output_count, states, x0[part],
-                         p[part], t, *tolerances, limits[part], *watching,
-                         *(array[part] for array in results))
+        loop: Any = driver.run_batch
+        loop(*arguments, periods[part], outputs, output_count, states, x0[part], p[part], t,
+             *tolerances, limits[part], *watching, *(array[part] for array in results))
 
     if workers <= 1:
         run(0, count)
@@ -307,5 +307,5 @@ def _run_on_threads(arguments: tuple[Any, ...], periods: FloatArray, outputs: An
 
 
 def _default_threads() -> int:
-    """numba's configured thread count (``NUMBA_NUM_THREADS``, default the CPU count)."""
-    return int(numba.config.NUMBA_NUM_THREADS)
+    """numba's thread count (``NUMBA_NUM_THREADS``, default the CPU count)."""
+    return int(numba.get_num_threads())
