@@ -194,16 +194,20 @@ def angles(text: str, option: str) -> list[float]:
 
 
 def theory_names(text: str, option: str = "--theories") -> tuple[str, ...]:
-    """``all`` or a comma-separated list of tire theories, each known and named once."""
-    from lgdyn.analysis.compare import THEORIES
+    """``all`` or a comma-separated list of tire theories, each known and named once.
+
+    ``all`` is the theories the string parameters feed; name ``beam`` (which
+    also needs a bending stiffness) explicitly, or let the command add it.
+    """
+    from lgdyn.analysis.compare import ALL_THEORIES, THEORIES
 
     if text.strip() == "all":
         return THEORIES
     names = tuple(items(text, option))
-    unknown = [name for name in names if name not in THEORIES]
+    unknown = [name for name in names if name not in ALL_THEORIES]
     if unknown:
         raise ParameterError(option, f"unknown theory {unknown[0]!r}; choose 'all' or from "
-                                     + ", ".join(THEORIES))
+                                     + ", ".join(ALL_THEORIES))
     return names
 
 
@@ -335,6 +339,13 @@ def netcdf_writer(dataset: Any, config: Config, args: argparse.Namespace,
     analysis = str(getattr(args, "command", None) or "result")
     return lambda path: write_netcdf(dataset, path, attrs, state_units=state_units,
                                      analysis=analysis)
+
+
+def case_label(args: argparse.Namespace, config: Config) -> str:
+    """The figure's case label: the configuration's title and the ``--set`` overrides."""
+    from lgdyn.plotting import format_case_label
+
+    return format_case_label(config.title, args.set or ())
 
 
 def figure_writer(axes: Any) -> Callable[[Path], object]:

@@ -33,7 +33,8 @@ def run(args: argparse.Namespace) -> None:
         if "--png" in outputs:
             from lgdyn.plotting import critical_speeds_plot
 
-            outputs.write("--png", arguments.figure_writer(critical_speeds_plot(result)))
+            outputs.write("--png", arguments.figure_writer(critical_speeds_plot(
+                result, case_label=arguments.case_label(args, config))))
         files = outputs.commit()
     lines = [f"critical speeds in {start:.6g}..{stop:.6g} m/s "
              f"({result.eigen_solves} eigen-solves):"]
@@ -43,8 +44,13 @@ def run(args: argparse.Namespace) -> None:
         lines += [f"  {c.speed:12.6g} {c.frequency_hz:15.6g}  {c.direction}"
                   for c in result.crossings]
     else:
-        lines.append("  none: the gear is " + ("stable" if result.stable_at_start
-                                              else "unstable") + " throughout")
+        lines.append(f"  none: the gear is {result.status_at_start} throughout")
+    if result.marginal_speeds:
+        lines.append("  a root touches the imaginary axis without crossing at "
+                     + ", ".join(f"{v:.6g}" for v in result.marginal_speeds) + " m/s")
+    if result.status_at_start != result.status_at_stop or result.crossings:
+        lines.append(f"  {result.status_at_start} at {start:.6g} m/s, "
+                     f"{result.status_at_stop} at {stop:.6g} m/s")
     if files:
         lines.append(arguments.written(files))
     arguments.emit(args, result.to_dict(), "\n".join(lines))
