@@ -7,8 +7,8 @@ and the strut with its brake (:mod:`lgdyn.components.structures.brake_strut`).
 """
 
 from lgdyn.components.brakes.lining import BrakeLining
-from lgdyn.components.brakes.wheel import Wheel
+from lgdyn.components.brakes.wheel import HeldSpin, Wheel
 from lgdyn.components.structures.brake_strut import BrakeStrut
 from lgdyn.components.tires.longitudinal import LongitudinalTire
 
-__all__ = ["BrakeLining", "BrakeStrut", "LongitudinalTire", "Wheel"]
+__all__ = ["BrakeLining", "BrakeStrut", "HeldSpin", "LongitudinalTire", "Wheel"]

@@ -70,3 +70,28 @@ class Wheel(Block):
     wheel_polar_inertia: Value = parameter(
         "kg*m**2", "polar moment of inertia of the wheel rim and the brake's rotors",
         symbol="I_w", default=0.0)
+
+
+@kernel
+def held_spin_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """The held spin rate."""
+    return (p.spin_rate + 0.0 * t,)
+
+
+@dataclass(frozen=True, kw_only=True)
+class HeldSpin(Block):
+    """A wheel held at a fixed spin rate: the limit of a wheel of infinite polar inertia.
+
+    It removes the spin's degree of freedom (and, with a fixed speed, the tire's
+    slip) from the brake chatter model, leaving the strut and the brake: the
+    closed-form limit of ``docs/brake_chatter.md``.
+    """
+
+    type_name = "held_spin"
+    output_declarations = (SPIN_RATE,)
+    feedthrough = False
+    equations = Equations(outputs=held_spin_outputs)
+    source = "the limit I_p -> infinity of the wheel's spin"
+
+    spin_rate: Value = parameter("rad/s", "spin rate of the wheel, rolling forward positive",
+                                 bound=Bound.SIGNED, symbol="Omega")
