@@ -114,4 +114,4 @@ class BrakeLining(Block):
     def negative_damping(self) -> Value:
         """``g = -n N r_b^2 mu'`` [N m s/rad] at the block's clamp force."""
         return -self.friction_faces * self.clamp_force * self.friction_radius**2 \
-            * self.friction_slope  # type: ignore[operator]
+            * self.friction_slope
