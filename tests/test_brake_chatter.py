@@ -32,6 +32,7 @@ import pytest
 from lgdyn.analysis.brake import brake_modes, tolerable_negative_damping
 from lgdyn.components.brakes import BrakeLining, BrakeStrut, HeldSpin
 from lgdyn.components.motion import ConstantSpeed
+from lgdyn.core.errors import ParameterError
 from lgdyn.system.diagram import interconnect
 from lgdyn.system.equilibrium import equilibrium
 from lgdyn.system.evaluation import Evaluator
@@ -304,3 +305,28 @@ def test_derived_strut_kernels_at_large_angles() -> None:
             np.testing.assert_allclose(np.broadcast_to(a, beta.shape), b, rtol=1e-12,
                                        atol=1e-14)
     assert stator.rotation[1] == (kappa, 1.0)
+
+
+def test_tolerable_damping_result_and_plot(example: Any, tmp_path: Any) -> None:
+    """The result's dataset and figure: a mode stable over a short scan is ``NaN`` with
+    status ``"stable"``; the figure names both modes and the model's slope."""
+    from lgdyn.plotting.brake import tolerable_negative_damping_plot
+    from lgdyn.plotting.figures import save_figure
+
+    model, _, _ = example
+    short = tolerable_negative_damping(model, np.array([30.0, 60.0]), slope_count=5,
+                                       lowest_slope=-0.008)
+    # At -0.008 s/m squeal is past its boundary at both speeds, chatter at neither.
+    assert short.status == (("stable", "found"), ("stable", "found"))
+    assert np.isnan(short.critical_slopes[:, 0]).all()
+    data = short.to_xarray()
+    assert data["status"].sel(mode="chatter").values.tolist() == ["stable", "stable"]
+    assert data["slope"].attrs["units"] == "s/m"
+    ax = tolerable_negative_damping_plot(short, case_label="brake example")
+    labels = ax.get_legend_handles_labels()[1]
+    assert any(label.startswith("squeal") for label in labels)
+    assert "chatter stable over the whole scan" in labels
+    assert any("model's lining slope" in label for label in labels)
+    assert save_figure(ax, tmp_path / "tolerable.png").stat().st_size > 0
+    with pytest.raises(ParameterError, match="lowest_slope"):
+        tolerable_negative_damping(model, np.array([30.0]), lowest_slope=0.01)
