@@ -46,7 +46,6 @@ from lgdyn.core.ops import nonzero, real, select
 from lgdyn.core.signals import Signal
 from lgdyn.core.types import Value
 
-
 #: The wheel's spin (:class:`~lgdyn.components.brakes.wheel.Wheel`'s output).  Not a
 #: ``contact.`` input: the tire's ``contact.`` inputs name the structure port that carries
 #: its mass, and a second driver among them would hide it.
