@@ -228,7 +228,7 @@ def test_force_amplitude_clearances_and_netcdf(tmp_path: Path,
                                                capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "f.nc"
     data = run_json(capsys, "force-amplitude", NONLINEAR, "--set", f"{DAMPER}=0", "--param",
-                    "gear.squared_damping", "--speeds", "15:30:2", "--stable-amplitudes",
+                    "gear.squared_damping", "--speeds", "12:15:2", "--stable-amplitudes",
                     "0.6 deg", "--clearances", "0,0.4 deg", "--initial", "3 deg",
                     "--out", str(out))
     force = np.array(data["side_force_amplitude"], dtype=float)

@@ -75,3 +75,24 @@ loaded_radius = "0.28 m"
     assert np.all(np.isfinite(result.eigenvalues))
     assert isinstance(model.tire, Relaxation)
 
+
+
+def test_axle_heave_root_is_its_closed_form() -> None:
+    # Issue 8, a surviving mutation: 2 k_z -> 1 k_z in the heave row moved this root
+    # from -50 +/- 147.2i to -50 +/- 108.0i and no test noticed.  At straight running
+    # the heave decouples: m_u z'' + (c_s + 2 c_z) z' + (k_s + 2 k_z) z = 0, both tires
+    # in parallel on the strut.
+    from lgdyn.io import load_config
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "dual_wheel_barrier.toml"
+    model = load_config(path).model
+    dual = model.dual
+    mass = dual.unsprung_mass
+    stiffness = dual.strut_stiffness + 2.0 * dual.vertical_stiffness
+    damping = dual.strut_damping + 2.0 * dual.vertical_damping
+    expected = np.roots([mass, damping, stiffness])
+    assert expected[0].real == pytest.approx(-50.0) and abs(expected[0].imag) == pytest.approx(
+        147.196, rel=1e-5)
+    roots = np.linalg.eigvals(model.linearise(20.0).matrix)
+    for root in expected:
+        assert np.min(np.abs(roots - root)) < 1e-10 * abs(root)

@@ -63,6 +63,9 @@ AMPLITUDE_DEFINITIONS = ("first_peak", "release_angle")
 #: Relative accuracy of the first peak found, and the iterations allowed.
 FIRST_PEAK_TOLERANCE = 1e-6
 FIRST_PEAK_ITERATIONS = 30
+#: The bracket search stops growing a coefficient that changed the measured ratio by
+#: less than this, relatively, over this many fourfold steps running (x 16 at least).
+STALL_CHANGE, STALL_STEPS = 0.01, 2
 SATURATED_SLOPE = 0.02
 #: Excitations made when no initial state is given (:func:`default_excitation`).
 EXCITATIONS = ("release", "kick")
@@ -366,8 +369,10 @@ def bisect_critical(
     where the excitation cannot produce the requested first peak: failed).
     Each speed passes at 0, or its upper bound grows fourfold from
     ``max(1, 1e-9 upper_limit)`` until it passes (or can no longer be
-    excited), then ``bisection_steps`` halvings narrow ``[lo, hi]``; a speed
-    whose bracket top never passed, only could not be excited, is failed.
+    excited, or no longer changes the ratio: under :data:`STALL_CHANGE` over
+    :data:`STALL_STEPS` increases running, when the speed is unreachable), then
+    ``bisection_steps`` halvings narrow ``[lo, hi]``; a speed whose bracket top
+    never passed, only could not be excited, is failed.
 
     Returns
     -------
@@ -384,10 +389,28 @@ def bisect_critical(
     verified = np.zeros(count, dtype=bool)  # hi passed (not merely unexcitable)
     total = bisection_steps + 40
     done = 0
+    previous = np.where(open_, zero, np.nan)
+    stalls = np.zeros(count, dtype=int)
+    unclear = np.zeros(count, dtype=int)
+    insensitive = np.zeros(count, dtype=bool)
     while np.any(open_) and done < 40:
         trial_ratio = ratio(np.where(open_, hi, 0.0))
+        # A coefficient that no longer moves the ratio (under STALL_CHANGE over
+        # STALL_STEPS fourfold increases running) cannot bring it to the criterion
+        # (a clearance's limit cycle that the damper does not reach): unreachable,
+        # found here instead of by runs at ever stiffer coefficients.
+        with np.errstate(invalid="ignore", divide="ignore"):
+            change = np.abs(trial_ratio / previous - 1.0)
+        stalls = np.where(open_ & np.isfinite(change) & (change < STALL_CHANGE), stalls + 1, 0)
+        # Runs that stay inconclusive as the coefficient grows (an overdamped creep
+        # with too few extrema) will not become conclusive at stiffer ones: failed.
+        unclear = np.where(open_ & np.isnan(trial_ratio), unclear + 1, 0)
+        gave_up = open_ & (unclear >= STALL_STEPS)
+        failed |= gave_up
+        open_ &= ~gave_up
+        previous = np.where(open_ & np.isfinite(trial_ratio), trial_ratio, previous)
         # An inconclusive run here (NaN: too few extrema, still deflected) does not
-        # pass; the search goes on to larger coefficients.  Where the excitation
+        # pass; the search goes on to larger coefficients, :data:`STALL_STEPS` times.  Where the excitation
         # cannot produce the first peak the growth stops: the bisection below looks
         # for the criterion within the coefficients it can still judge.
         capped = open_ & (trial_ratio == NO_EXCITATION)
@@ -395,16 +418,19 @@ def bisect_critical(
         verified |= met
         lo = np.where(open_ & ~met & ~capped, hi, lo)
         open_ &= ~met & ~capped
+        stalled = open_ & (stalls >= STALL_STEPS)
+        insensitive |= stalled
+        open_ &= ~stalled
         hi = np.where(open_, hi * 4.0, hi)
         open_ &= hi <= upper_limit
         done += 1
         if progress is not None:
             progress(done, total)
-    unreachable = ~passing & ~failed & (hi > upper_limit)
+    unreachable = ~passing & ~failed & ((hi > upper_limit) | insensitive)
     active = ~passing & ~unreachable & ~failed
     for step in range(bisection_steps):
         mid = 0.5 * (lo + hi)
-        trial_ratio = ratio(np.where(active, mid, hi))
+        trial_ratio = ratio(np.where(active, mid, 0.0))  # the others' runs are not read
         unexcitable = trial_ratio == NO_EXCITATION
         meets = (trial_ratio <= amplitude_ratio) & ~unexcitable
         failed |= active & np.isnan(trial_ratio)
