@@ -65,11 +65,16 @@ class Derivatives:
 
 def _scalar_parameters(model: GearModel) -> list[str]:
     paths = []
-    sections = [("gear", model.gear), ("tire", model.tire)]
-    if model.dual is not None:
-        sections.append(("dual_wheels", model.dual))
-    if model.fuselage is not None:
-        sections.append(("fuselage", model.fuselage))
+    blocks = getattr(model, "blocks", None)
+    if blocks is not None:  # the general form: every block but the one driving the speed
+        sections = [(name, block) for name, block in blocks.items()
+                    if name != model.speed_block]  # type: ignore[attr-defined]
+    else:
+        sections = [("gear", model.gear), ("tire", model.tire)]
+        if model.dual is not None:
+            sections.append(("dual_wheels", model.dual))
+        if model.fuselage is not None:
+            sections.append(("fuselage", model.fuselage))
     for section, component in sections:
         for name in component.parameter_specs():
             value = getattr(component, name)

@@ -28,6 +28,7 @@ from lgdyn.io.quantities import parse_count, parse_number, parse_option, parse_r
 if TYPE_CHECKING:
     from lgdyn.analysis.sweep import Sweep
     from lgdyn.io.config import Config
+    from lgdyn.system import GearModel
 
 #: File kinds an output option can take, with the suffixes each accepts.
 NETCDF = "NetCDF"
@@ -55,6 +56,24 @@ def load(args: argparse.Namespace) -> Config:
     from lgdyn.io.config import load_config
 
     return load_config(args.config, args.set or ())
+
+
+def model(config: Config) -> GearModel:
+    """The configuration's model, for an analysis that takes either form.
+
+    The analyses accept a :class:`~lgdyn.system.GearModel` or a
+    :class:`~lgdyn.system.model.BlockModel` (``require_model``): both give
+    ``linearise``, ``with_values``, ``spec``, ``value`` and ``matrix_derivative``.
+    Their signatures still say ``GearModel``; this is the one place that says so.
+    """
+    from typing import cast
+
+    return cast("GearModel", config.model)
+
+
+def template(config: Config, args: argparse.Namespace) -> GearModel:
+    """The template's model, for a command that reads its ``[gear]``/``[tire]`` slots."""
+    return config.template(f"lgdyn {args.command}")
 
 
 def add_speed(parser: argparse.ArgumentParser,

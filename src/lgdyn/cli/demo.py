@@ -108,7 +108,7 @@ def run_demo(out: Path,
     source = importlib.resources.files("lgdyn") / "data" / "nose_gear_demo.toml"
     with importlib.resources.as_file(source) as path:
         config = load_config(path)
-    model = config.model
+    model = config.template("lgdyn demo")
     case = format_case_label(config.title)
     attrs: dict[str, Any] = {"config": config.as_json(), "case": config.title,
                              "input_file": "lgdyn/data/nose_gear_demo.toml"}

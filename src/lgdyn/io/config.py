@@ -14,6 +14,10 @@ Layout::
     [run]
     speed = "80 m/s"          # optional default speed
 
+The general form (``[[block]]`` and ``[[connection]]`` tables) is read by
+:mod:`lgdyn.io.blocks` into a :class:`~lgdyn.system.model.BlockModel`; a
+file is in one form or the other.
+
 Every key is checked: unknown keys, missing parameters, wrong units and
 invalid values end in a :class:`~lgdyn.core.errors.ParameterError` that
 names the key.  Units are converted to SI once, here.
@@ -35,9 +39,11 @@ from lgdyn.components.parameters import required_of
 from lgdyn.components.registry import Registry
 from lgdyn.components.tires.data import TireData, tire_parameters
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.blocks import is_general, override_target, parse_general, refuse_mixed
 from lgdyn.io.quantities import NOT_DECIMAL as _NOT_DECIMAL
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system import SPEED, GearModel
+from lgdyn.system.model import BlockModel
 
 if TYPE_CHECKING:
     from lgdyn.analysis.model_check import CheckCase
@@ -53,7 +59,8 @@ class Config:
     Attributes
     ----------
     model
-        The gear and tire.
+        The gear and tire (the template form), or the blocks and their connections (the
+        general form).
     speed
         ``[run] speed`` [m/s], or ``None``.
     title
@@ -62,7 +69,7 @@ class Config:
         The configuration with every quantity in SI, JSON-ready.
     """
 
-    model: GearModel
+    model: GearModel | BlockModel
     speed: float | None
     title: str
     si: dict[str, Any]
@@ -71,6 +78,19 @@ class Config:
     def as_json(self) -> str:
         """The SI configuration as one ASCII JSON string (for file attributes)."""
         return json.dumps(self.si, sort_keys=True, ensure_ascii=True)
+
+    @property
+    def general(self) -> bool:
+        """Whether the configuration is in the general form (blocks and connections)."""
+        return isinstance(self.model, BlockModel)
+
+    def template(self, command: str) -> GearModel:
+        """The template's model, for a command that needs its slots (``[gear]``, ``[tire]``)."""
+        if not isinstance(self.model, GearModel):
+            raise ParameterError(command, "needs the [gear]/[tire] form of the "
+                                          "configuration (it reads the template's slots); "
+                                          "this one lists [[block]] tables")
+        return self.model
 
 
 def load_config(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Config:
@@ -105,7 +125,8 @@ def apply_override(data: dict[str, Any], item: str) -> None:
     section, dot, key = path.partition(".")
     if not dot or not key or "." in key:
         raise ParameterError(path, "an override path is SECTION.KEY, such as gear.caster")
-    if section not in _SECTIONS:
+    general = is_general(data)
+    if not general and section not in _SECTIONS:
         raise ParameterError(
             path, f"unknown section {section!r}; use one of {', '.join(_SECTIONS)}"
         )
@@ -118,7 +139,8 @@ def apply_override(data: dict[str, Any], item: str) -> None:
         value: Any = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw
-    table = data.setdefault(section, {})
+    table = (override_target(data, path, section, key) if general
+             else data.setdefault(section, {}))
     if not isinstance(table, dict):
         raise ParameterError(section, "must be a table")
     table[key] = value
@@ -126,14 +148,19 @@ def apply_override(data: dict[str, Any], item: str) -> None:
 
 def parse_config(data: dict[str, Any]) -> Config:
     """Build a :class:`Config` from parsed TOML data."""
-    for key in data:
-        if key not in (*_SECTIONS, "title", "check"):
-            raise ParameterError(
-                key, f"unknown top-level key; use {', '.join(_SECTIONS)} or title"
-            )
+    refuse_mixed(data)
     title = data.get("title", "")
     if not isinstance(title, str):
         raise ParameterError("title", "must be a string")
+    if is_general(data):
+        blocks, speed, si = parse_general(data)
+        return Config(model=blocks, speed=speed, title=title, si={"title": title, **si})
+    for key in data:
+        if key not in (*_SECTIONS, "title", "check"):
+            raise ParameterError(
+                key, f"unknown top-level key; use {', '.join(_SECTIONS)} or title "
+                "(or the general form's [[block]] and [[connection]] tables)"
+            )
     gear, gear_si = _component(data, "gear", STRUCTURES)
     tire_data, tire_data_si = _tire_data(data)
     tire, tire_si = _component(

@@ -46,7 +46,13 @@ def port_transfer(ports: TirePorts, s: ComplexArray) -> ComplexArray:
 
 
 def has_exact_transfer(model: GearModel, speed: float) -> bool:
-    """Whether a port component of ``model`` is only approximated by its ports."""
+    """Whether a port component of ``model`` is only approximated by its ports.
+
+    A model in the general form (:class:`~lgdyn.system.model.BlockModel`, no ``tire``
+    slot) is its blocks' realisation: no closed form is known to refine its roots.
+    """
+    if not isinstance(model, GearModel):
+        return False
     probe = np.zeros(1, dtype=complex)
     return any(component.exact_transfer(speed, probe) is not None
                for _, component in port_components(model.tire, model.dual)

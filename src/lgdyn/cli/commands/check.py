@@ -30,9 +30,10 @@ def run(args: argparse.Namespace) -> int:
     if not args.tolerance > 0.0:
         raise ParameterError("--tolerance", f"must be > 0 % (got {args.tolerance:g})")
     config = arguments.load(args)
+    gear_model = arguments.template(config, args)  # its slots
     if not config.checks:
         raise ParameterError("check", "the configuration has no [[check]] tables")
-    result = model_check(config.model, config.checks)
+    result = model_check(gear_model, config.checks)
     data = result.to_dict()
     data["tolerance_percent"] = args.tolerance
     for row in data["checks"]:

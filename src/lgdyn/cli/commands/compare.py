@@ -45,9 +45,10 @@ def run(args: argparse.Namespace) -> None:
     names = arguments.theory_names(args.theories)
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
+        gear_model = arguments.template(config, args)  # its slots
         start, stop = arguments.speed_range(args, NO_COUNT)
         yaw_speed = arguments.speed(args, config) if "--yaw-response" in outputs else None
-        inputs = string_inputs(config.model.tire)
+        inputs = string_inputs(gear_model.tire)
         bending = inputs.bending_stiffness
         if args.bending_stiffness is not None:
             bending = parse_option(args.bending_stiffness, "N*m**2", "--bending-stiffness")
@@ -57,7 +58,7 @@ def run(args: argparse.Namespace) -> None:
             names = theory_names(bending)
         c_b, length, h = (inputs.foundation_stiffness, inputs.relaxation_length,
                           inputs.half_contact_length)
-        result = compare_theories(config.model.gear, c_b, length, h, start, stop, names,
+        result = compare_theories(gear_model.gear, c_b, length, h, start, stop, names,
                                   bending_stiffness=bending)
         if "--png" in outputs:
             from lgdyn.plotting import theory_comparison_plot

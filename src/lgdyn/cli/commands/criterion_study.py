@@ -34,12 +34,13 @@ def run(args: argparse.Namespace) -> None:
 
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
+        gear_model = arguments.template(config, args)  # its slots
         speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
         amplitudes = arguments.angles(args.amplitudes, "--amplitudes")
         clearances = (arguments.angles(args.clearances, "--clearances") if args.clearances
                       else [0.0])
         with arguments.progress(args, "criterion study") as progress:
-            result = criterion_study(config.model, args.param, speeds, amplitudes,
+            result = criterion_study(gear_model, args.param, speeds, amplitudes,
                                      clearances=clearances,
                                      criterion=args.criterion.replace("-", "_"),
                                      progress=progress)

@@ -84,7 +84,7 @@ def run(args: argparse.Namespace) -> None:
     _check_criterion(args)
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
-        spec = config.model.spec(args.param)
+        spec = arguments.model(config).spec(args.param)
         speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
         upper = parse_option(args.upper, spec.unit, "--upper") if args.upper else 1e9
         initial = arguments.initial_state(args, config) or None
@@ -92,13 +92,13 @@ def run(args: argparse.Namespace) -> None:
         with arguments.progress(args, "critical damping") as progress:
             if args.method == "decay":
                 result = critical_damping_decay(
-                    config.model, args.param, speeds, initial=initial,
+                    arguments.model(config), args.param, speeds, initial=initial,
                     periods=int(args.periods), amplitude_ratio=args.amplitude_ratio,
                     t_end=t_end, criterion=args.criterion.replace("-", "_"), upper_limit=upper,
                     progress=progress, amplitude=args.amplitude.replace("-", "_"),
                     excitation=args.excitation)
             else:
-                result = critical_damping(config.model, args.param, speeds,
+                result = critical_damping(arguments.model(config), args.param, speeds,
                                           target_damping_ratio=_target(args),
                                           upper_limit=upper, progress=progress)
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))

@@ -28,7 +28,7 @@ def run(args: argparse.Namespace) -> None:
         config = arguments.load(args)
         start, stop = arguments.speed_range(args, NO_COUNT)
         with arguments.progress(args, "critical speeds") as progress:
-            result = critical_speeds(config.model, start, stop, samples=args.samples,
+            result = critical_speeds(arguments.model(config), start, stop, samples=args.samples,
                                      progress=progress)
         if "--png" in outputs:
             from lgdyn.plotting import critical_speeds_plot

@@ -40,8 +40,9 @@ def run(args: argparse.Namespace) -> None:
     orders = _orders(args.orders)
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
+        gear_model = arguments.template(config, args)  # its slots
         speed = arguments.speed(args, config)
-        result = delay_study(config.model, speed, orders)
+        result = delay_study(gear_model, speed, orders)
         if "--png" in outputs:
             from lgdyn.plotting import delay_study_plot
 

@@ -29,7 +29,7 @@ def run(args: argparse.Namespace) -> None:
 
     config = arguments.load(args)
     speed = arguments.speed(args, config)
-    result = eigen_analysis(config.model, speed)
+    result = eigen_analysis(arguments.model(config), speed)
     kind = " (exact roots)" if result.exact else ""
     lines = [f"eigenvalues at {speed:.6g} m/s ({speed / KNOT:.6g} kn){kind}, one of each "
              "conjugate pair, least stable first:", LEGEND,

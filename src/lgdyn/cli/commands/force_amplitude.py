@@ -40,6 +40,7 @@ def run(args: argparse.Namespace) -> None:
         raise ParameterError("--vertical-png", "vertical forces need --barrier")
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
+        gear_model = arguments.template(config, args)  # its slots
         speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
         amplitudes = arguments.angles(args.stable_amplitudes, "--stable-amplitudes")
         clearances = (arguments.angles(args.clearances, "--clearances") if args.clearances
@@ -48,7 +49,7 @@ def run(args: argparse.Namespace) -> None:
         barrier = None if args.barrier is None else Barrier(
             height_coefficient=parse_option(args.barrier, "1", "--barrier"))
         with arguments.progress(args, "force amplitudes") as progress:
-            result = force_amplitude_study(config.model, args.param, speeds, amplitudes,
+            result = force_amplitude_study(gear_model, args.param, speeds, amplitudes,
                                            clearances=clearances, initial_amplitude=initial,
                                            barrier=barrier, progress=progress)
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))

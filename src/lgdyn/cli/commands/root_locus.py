@@ -22,7 +22,7 @@ def run(args: argparse.Namespace) -> None:
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
         speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
-        result = root_locus(config.model, speeds)
+        result = root_locus(arguments.model(config), speeds)
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
         if "--png" in outputs:
             from lgdyn.plotting import root_locus_plot

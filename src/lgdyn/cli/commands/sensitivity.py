@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> None:
                                         "give --param")
     factors = _factors(args.factors)
     config = arguments.load(args)
-    model = config.model
+    model = arguments.model(config)
     lines: list[str] = []
     data: dict[str, Any] = {}
     if args.param is None:

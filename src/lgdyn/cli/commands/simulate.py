@@ -56,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
 
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
+        gear_model = arguments.template(config, args)  # its slots
         speed = arguments.speed(args, config)
         t_end = parse_option(args.t_end, "s", "--t-end")
         barrier = None
@@ -65,9 +66,9 @@ def run(args: argparse.Namespace) -> int:
         initial = arguments.initial_state(args, config)
         if not initial and barrier is None:
             initial = {"gear.yaw": float(np.deg2rad(3.0))}
-        result = simulate(config.model, speed, t_end, initial, samples=args.samples,
+        result = simulate(gear_model, speed, t_end, initial, samples=args.samples,
                           barrier=barrier, solver=args.solver, max_steps=args.max_steps)
-        units = config.model.state_units
+        units = gear_model.state_units
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args,
                                                        state_units=units))
         if "--png" in outputs:

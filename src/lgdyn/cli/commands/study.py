@@ -49,12 +49,13 @@ def run(args: argparse.Namespace) -> None:
                     else np.linspace(start, stop, count))
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
+        gear_model = arguments.template(config, args)  # its slots
         with arguments.progress(args, f"{study} study") as progress:
             if study == "kinematic":
-                result = kinematic_shimmy(config.model, axes[0], axes[1], names,
+                result = kinematic_shimmy(gear_model, axes[0], axes[1], names,
                                           progress=progress)
             else:
-                result = wheel_without_caster(config.model, axes[0], axes[1], names,
+                result = wheel_without_caster(gear_model, axes[0], axes[1], names,
                                               progress=progress)
         if "--png" in outputs:
             from lgdyn.plotting import theory_maps_plot

@@ -19,6 +19,7 @@ def run(args: argparse.Namespace) -> None:
     from lgdyn.components.tires.data import FROM_DATA, TireData, tire_parameters
 
     config = arguments.load(args)
+    arguments.template(config, args)  # the template's [tire_data]
     section = config.si.get("tire_data")
     if section is None:
         raise ParameterError("tire_data", "this configuration has no [tire_data] section")

@@ -1,0 +1,233 @@
+"""The general form of a configuration: [[block]] and [[connection]] tables into a BlockModel."""
+
+from __future__ import annotations
+
+import copy
+import json
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from lgdyn.cli.main import main
+from lgdyn.core.errors import ParameterError
+from lgdyn.io import load_config, parse_config
+from lgdyn.system import GearModel
+from lgdyn.system.model import BlockModel
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+BLOCKS = EXAMPLES / "somieski_blocks.toml"
+TEMPLATE = EXAMPLES / "somieski_nlg.toml"
+
+
+def general() -> dict[str, Any]:
+    return tomllib.loads(BLOCKS.read_text())
+
+
+def fails(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
+    """Run ``argv``: exit 2 and one line on standard error; return it."""
+    code = main(argv)
+    captured = capsys.readouterr()
+    assert code == 2, captured
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1, captured.err
+    return lines[0]
+
+
+def test_the_general_form_is_the_template_exactly() -> None:
+    """somieski_blocks.toml and somieski_nlg.toml are one gear: the same states, the same
+    matrices bit for bit over speeds, the same parameter derivative and the same default
+    speed."""
+    blocks, template = load_config(BLOCKS), load_config(TEMPLATE)
+    assert isinstance(blocks.model, BlockModel) and isinstance(template.model, GearModel)
+    assert blocks.general and not template.general
+    assert blocks.speed == template.speed == 80.0
+    assert blocks.model.state_names == template.model.state_names
+    assert blocks.model.state_units == template.model.state_units
+    speeds = np.array([5.0, 30.0, 80.0, 250.0])
+    assert np.array_equal(blocks.model.linearise(speeds).matrix,
+                          template.model.linearise(speeds).matrix)
+    assert np.array_equal(blocks.model.matrix_derivative("gear.caster", 80.0),
+                          template.model.matrix_derivative("gear.caster", 80.0))
+    assert blocks.model.value("tire.tread_width_moment") == 270.0
+    assert blocks.si["block"][0] == {
+        "name": "gear", "type": "torsion", "yaw_inertia": 1.0, "torsional_stiffness": 1e5,
+        "torsional_damping": 50.0, "caster": 0.1, "squared_damping": 0.0,
+        "friction_torque": 0.0, "friction_smoothing_rate": 0.001}
+    assert blocks.si["connection"] == [{"from": "gear.contact", "to": "tire.contact"}]
+
+
+def test_unique_signals_connect_automatically() -> None:
+    """Without the [[connection]], every hub signal and load has one source of its name
+    (gear.contact.vy, tire.contact.fy): the automatic connection is the same diagram."""
+    data = general()
+    data.pop("connection")
+    automatic = parse_config(data).model
+    assert isinstance(automatic, BlockModel)
+    wires = {str(w) for w in automatic.diagram().wires if w.automatic}
+    assert {"gear.contact.vy -> tire.contact.vy", "tire.contact.fy -> gear.contact.fy",
+            "run.speed -> tire.speed"} <= wires
+    assert np.array_equal(automatic.linearise(80.0).matrix,
+                          load_config(BLOCKS).model.linearise(80.0).matrix)
+
+
+def test_lgdyn_eig_gives_the_template_numbers(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["eig", str(BLOCKS), "--json"]) == 0
+    general_form = json.loads(capsys.readouterr().out)
+    assert main(["eig", str(TEMPLATE), "--json"]) == 0
+    template = json.loads(capsys.readouterr().out)
+    assert general_form["eigenvalues"] == template["eigenvalues"]
+    assert general_form["eigenvalues"][0][1] == pytest.approx(337.34333, rel=1e-7)
+    assert general_form["status"] == template["status"] == "stable"
+
+
+def test_overrides_reach_blocks_and_the_run(capsys: pytest.CaptureFixture[str]) -> None:
+    settings = ["gear.caster=12 cm", "run.speed=150 kn"]
+    blocks = load_config(BLOCKS, settings)
+    template = load_config(TEMPLATE, settings)
+    assert blocks.model.value("gear.caster") == pytest.approx(0.12, rel=1e-15)
+    assert blocks.speed == template.speed == pytest.approx(150 * 1852 / 3600, rel=1e-15)
+    assert np.array_equal(blocks.model.linearise(blocks.speed).matrix,
+                          template.model.linearise(template.speed).matrix)
+    line = fails(capsys, ["eig", str(BLOCKS), "--set", "strut.caster=1"])
+    assert line.startswith("lgdyn: error: strut.caster: no block 'strut'")
+    assert "blocks: gear, tire, run" in line
+    line = fails(capsys, ["eig", str(BLOCKS), "--set", "gear.mass=1"])
+    assert line.startswith("lgdyn: error: gear.mass: unknown key for block type 'torsion'")
+
+
+def edited(change: Any) -> dict[str, Any]:
+    data = general()
+    change(data)
+    return data
+
+
+@pytest.mark.parametrize("change, key, message", [
+    (lambda d: d["block"][1].update(type="tyre"), "tire.type", "unknown block type 'tyre'"),
+    (lambda d: d["block"][0].update(caster="1 kg"), "gear.caster", "cannot be converted"),
+    (lambda d: d["block"][0].pop("yaw_inertia"), "gear.yaw_inertia",
+     "missing; block type 'torsion' needs yaw_inertia [kg*m**2]"),
+    (lambda d: d["block"][0].update(torsional_stiffness=-1.0), "gear.torsional_stiffness",
+     "must be >= 0"),
+    (lambda d: d["block"][0].update(kinematics="large_angle"), "gear.kinematics",
+     "a setting of the whole run: write [run] kinematics"),
+    (lambda d: d["block"][1].update(side_force_law="quintic"), "tire.side_force_law",
+     "must be one of"),
+    (lambda d: d["block"][2].update(name="gear"), "block[3].name", "'gear' names two blocks"),
+    (lambda d: d["block"][2].pop("name"), "block[3].name", "missing or not an identifier"),
+    (lambda d: d["block"][2].update(speed=10.0), "run.speed", "give it once"),
+    (lambda d: d["connection"][0].update(to="tire.kontakt"), "gear.contact -> tire.kontakt",
+     "the two ports share no signal"),
+    (lambda d: d["connection"][0].update(to="wheel.contact"), "wheel.contact",
+     "no block 'wheel' for this connection"),
+    (lambda d: d["connection"][0].update(via="x"), "connection[1].via", "unknown key"),
+    (lambda d: d["connection"][0].pop("to"), "connection[1].to", "missing"),
+    (lambda d: (d["block"].pop(2), d.pop("run")), "gear.speed", "unconnected input [m/s]"),
+    (lambda d: d.update(tire={"type": "relaxation"}), "tire",
+     "mixes the two forms: [tire] belongs to the [gear]/[tire] template"),
+    (lambda d: d.update(gears=1), "gears", "unknown top-level key of the general form"),
+    (lambda d: d["run"].update(kinematics="big"), "run.kinematics", "must be one of"),
+    (lambda d: d.update(operating_point={"hold": ["gear.yaw"]}), "operating_point",
+     "this model's speed is a parameter"),
+    (lambda d: (d["block"].append({"name": "run2", "type": "constant_speed", "speed": 3.0}),
+                d.pop("run"), d["block"][2].update(speed=4.0)),
+     "gear.speed", "could be driven by run.speed, run2.speed; connect it explicitly"),
+])
+def test_bad_general_forms_name_the_key(change: Any, key: str, message: str) -> None:
+    with pytest.raises(ParameterError) as error:
+        parse_config(edited(change))
+    assert error.value.key == key
+    assert message in error.value.problem
+
+
+def test_a_bad_file_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str],
+                                           tmp_path: Path) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text(BLOCKS.read_text().replace('caster = "0.1 m"', 'caster = "0.1 kg"'))
+    line = fails(capsys, ["eig", str(path)])
+    assert line.startswith("lgdyn: error: gear.caster: ")
+    mixed = tmp_path / "mixed.toml"
+    mixed.write_text(BLOCKS.read_text() + '\n[gear]\ntype = "torsion"\n')
+    assert "mixes the two forms" in fails(capsys, ["eig", str(mixed)])
+
+
+def forward_motion(operating: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Somieski's gear pulled by an aircraft whose speed is a state."""
+    data = general()
+    data["block"][2] = {"name": "aircraft", "type": "forward_motion", "mass": "5000 kg"}
+    if operating is not None:
+        data["operating_point"] = operating
+    return data
+
+
+def test_an_operating_point_is_read_in_state_and_signal_units() -> None:
+    config = parse_config(forward_motion({
+        "hold": ["gear.yaw"], "guess": {"gear": {"yaw": "1 deg"}},
+        "adjust": ["gear.caster"], "targets": {"tire.contact.fy": "0.5 kN"}}))
+    model = config.model
+    assert isinstance(model, BlockModel) and model.speed_is_state
+    assert model.operating.hold == ("gear.yaw",)
+    assert model.operating.guess == {"gear.yaw": pytest.approx(np.pi / 180, rel=1e-15)}
+    assert model.operating.adjust == ("gear.caster",)
+    assert model.operating.targets == {"tire.contact.fy": 500.0}
+    assert config.si["operating_point"]["targets"] == {"tire.contact.fy": 500.0}
+    assert config.speed == 80.0
+
+
+@pytest.mark.parametrize("operating, key, message", [
+    ({"hold": ["gear.roll"]}, "operating_point.hold.gear.roll", "no such state"),
+    ({"hold": "gear.yaw"}, "operating_point.hold", "must be a list of names"),
+    ({"guess": {"gear.yaw": "1 m"}}, "operating_point.guess.gear.yaw", "cannot be converted"),
+    ({"adjust": ["gear.mass"]}, "operating_point.adjust.gear.mass", "no parameter 'mass'"),
+    ({"adjust": ["gear.caster"]}, "operating_point.adjust", "one adjusted parameter per target"),
+    ({"targets": {"tire.contact.vy": 1.0}, "adjust": ["gear.caster"]},
+     "operating_point.targets.tire.contact.vy", "is an input"),
+    ({"targets": {"tire.grip": 1.0}}, "operating_point.targets.tire.grip", "no such signal"),
+    ({"trim": 1}, "operating_point.trim", "unknown key"),
+])
+def test_bad_operating_points_name_the_key(operating: dict[str, Any], key: str,
+                                           message: str) -> None:
+    with pytest.raises(ParameterError) as error:
+        parse_config(forward_motion(copy.deepcopy(operating)))
+    assert error.value.key == key
+    assert message in error.value.problem
+
+
+@pytest.mark.parametrize("argv", [
+    ["critical-speed", "--speeds", "1:300"],
+    ["critical-damping", "--param", "gear.torsional_damping", "--speeds", "10:100:3"],
+    ["root-locus", "--speeds", "10:100:5"],
+    ["map", "--x", "speed=10:100:4", "--y", "gear.caster=0.05:0.2:3"],
+    ["sensitivity", "--param", "gear.torsional_damping", "--speeds", "10:100:2",
+     "--set", "gear.torsional_damping=5"],
+])
+def test_analyses_take_the_general_form(capsys: pytest.CaptureFixture[str],
+                                        argv: list[str]) -> None:
+    """Each analysis command gives the same JSON on either form of Somieski's gear."""
+    results = []
+    for path in (BLOCKS, TEMPLATE):
+        assert main([argv[0], str(path), *argv[1:], "--json"]) == 0
+        results.append(json.loads(capsys.readouterr().out))
+    assert results[0] == results[1]
+
+
+@pytest.mark.parametrize("argv", [
+    ["compare", "--speeds", "1:100"],
+    ["delay-study"],
+    ["tire-data"],
+    ["check"],
+    ["simulate", "--t-end", "0.1"],
+    ["study", "--kind", "kinematic"],
+    ["force-amplitude", "--param", "gear.torsional_damping", "--speeds", "1:2:2",
+     "--stable-amplitudes", "1"],
+    ["criterion-study", "--param", "gear.torsional_damping", "--speeds", "1:2:2",
+     "--amplitudes", "1"],
+])
+def test_template_commands_say_they_need_the_template(capsys: pytest.CaptureFixture[str],
+                                                      argv: list[str]) -> None:
+    line = fails(capsys, [argv[0], str(BLOCKS), *argv[1:]])
+    assert line == (f"lgdyn: error: lgdyn {argv[0]}: needs the [gear]/[tire] form of the "
+                    "configuration (it reads the template's slots); this one lists [[block]] "
+                    "tables")
