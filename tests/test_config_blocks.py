@@ -231,3 +231,52 @@ def test_template_commands_say_they_need_the_template(capsys: pytest.CaptureFixt
     assert line == (f"lgdyn: error: lgdyn {argv[0]}: needs the [gear]/[tire] form of the "
                     "configuration (it reads the template's slots); this one lists [[block]] "
                     "tables")
+
+
+def docs_block(marker: str) -> str:
+    """The TOML block of docs/configuration.md that contains ``marker``."""
+    import re
+
+    page = (Path(__file__).resolve().parents[1] / "docs" / "configuration.md").read_text()
+    blocks = [b for b in re.findall(r"```toml\n(.*?)```", page, flags=re.S) if marker in b]
+    assert len(blocks) == 1
+    return blocks[0]
+
+
+def test_eig_prints_and_stores_the_operating_point(capsys: pytest.CaptureFixture[str],
+                                                   tmp_path: Path) -> None:
+    """The fork held at 1 deg, the cornering stiffness solved for 1 kN of side force: in
+    steady rolling the deflection is sigma psi and the force C_y psi, so C_y = 1 kN / 1 deg.
+    The roots are the constant-speed gear's with that stiffness, and one zero (the speed)."""
+    path = tmp_path / "forward.toml"
+    path.write_text(docs_block('type = "forward_motion"'))
+    assert main(["eig", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    point = data["operating_point"]
+    yaw = np.pi / 180.0
+    stiffness = 1000.0 / yaw
+    assert point["parameters"]["tire.cornering_stiffness"] == pytest.approx(stiffness,
+                                                                            rel=1e-12)
+    assert point["states"]["tire.deflection"] == pytest.approx(0.3 * yaw, rel=1e-12)
+    assert point["states"]["gear.yaw"] == yaw and point["states"]["aircraft.speed"] == 80.0
+    assert point["signals"] == {"tire.contact.fy": pytest.approx(1000.0, rel=1e-12)}
+    assert point["residual"] < 1e-10
+    assert main(["eig", str(TEMPLATE), "--json", "--set",
+                 f"tire.cornering_stiffness={stiffness!r}"]) == 0
+    shimmy = json.loads(capsys.readouterr().out)["eigenvalues"]
+    roots = data["eigenvalues"]
+    assert np.allclose([r for r in roots if r != [0.0, 0.0]], shimmy, rtol=1e-9, atol=0.0)
+    assert roots.count([0.0, 0.0]) == 1
+    assert main(["eig", str(path)]) == 0
+    text = capsys.readouterr().out.splitlines()
+    assert text[0].startswith("operating point (Newton, ")
+    assert text[1].split() == ["gear.yaw", "0.0174533", "rad", "held", "(its", "rate", "0",
+                               "[SI])"]
+    assert "  adjusted tire.cornering_stiffness = 57295.8 N/rad" in text
+    assert "  target tire.contact.fy = 1000 N" in text
+
+
+def test_a_constant_speed_eig_has_no_operating_point(capsys: pytest.CaptureFixture[str]
+                                                     ) -> None:
+    assert main(["eig", str(BLOCKS), "--json"]) == 0
+    assert "operating_point" not in json.loads(capsys.readouterr().out)
