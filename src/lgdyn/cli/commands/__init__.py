@@ -33,6 +33,7 @@ MODULES = (
     "study",
     "tire_data",
     "root_locus",
+    "blocks",
     "nomenclature",
     "demo",
 )
