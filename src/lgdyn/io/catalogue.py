@@ -68,7 +68,7 @@ def describe(name: str) -> dict[str, Any]:
                         "parameter; they depend on the parameter values")
     else:
         signals_from = "the default instance"
-    fields = {f.name: f for f in dataclasses.fields(cls)}
+    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
     parameters = {}
     for key, spec in cls.parameter_specs().items():
         default = fields[key].default
