@@ -34,6 +34,7 @@ MODULES = (
     "tire_data",
     "root_locus",
     "blocks",
+    "graph",
     "nomenclature",
     "demo",
 )
