@@ -23,6 +23,8 @@ def test_every_block_type_is_listed(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["blocks"]) == 0
     text = capsys.readouterr().out
     assert text.count("  source: ") == len(block_types())
+    assert "seed 00" not in text.lower()  # the papers by name, not by file
+    assert "  source: Somieski (1997); steering laws Feng et al. (2014) eqs 8-10" in text
 
 
 def test_one_type_in_json(capsys: pytest.CaptureFixture[str]) -> None:

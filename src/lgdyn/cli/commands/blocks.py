@@ -17,16 +17,18 @@ def run(args: argparse.Namespace) -> None:
     import json
 
     from lgdyn.io.catalogue import describe, describe_all, describe_text
+    from lgdyn.io.papers import cite
 
+    # The sources and descriptions cite the papers by name (cite), in text and JSON alike.
     if args.type is not None:
         entry = describe(args.type)
-        print(json.dumps(entry) if args.json else describe_text(entry))
+        print(cite(json.dumps(entry) if args.json else describe_text(entry)))
         return
     entries = describe_all()
     if args.json:
-        print(json.dumps(entries))
+        print(cite(json.dumps(entries)))
         return
-    print("\n\n".join(describe_text(entry) for entry in entries.values()))
+    print(cite("\n\n".join(describe_text(entry) for entry in entries.values())))
 
 
 COMMAND = Command("blocks", "every block type (or one): states, inputs, outputs, parameters",
