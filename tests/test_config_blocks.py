@@ -224,6 +224,8 @@ def test_analyses_take_the_general_form(capsys: pytest.CaptureFixture[str],
      "--stable-amplitudes", "1"],
     ["criterion-study", "--param", "gear.torsional_damping", "--speeds", "1:2:2",
      "--amplitudes", "1"],
+    ["critical-damping", "--param", "gear.torsional_damping", "--speeds", "1:2:2",
+     "--method", "decay"],
 ])
 def test_template_commands_say_they_need_the_template(capsys: pytest.CaptureFixture[str],
                                                       argv: list[str]) -> None:
@@ -280,3 +282,35 @@ def test_a_constant_speed_eig_has_no_operating_point(capsys: pytest.CaptureFixtu
                                                      ) -> None:
     assert main(["eig", str(BLOCKS), "--json"]) == 0
     assert "operating_point" not in json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("argv", [
+    ["map", "--x", "speed=10:100:3", "--y", "gear.caster=0.05:0.2:3"],
+    ["critical-damping", "--param", "gear.torsional_damping", "--speeds", "10:100:2"],
+    ["sensitivity", "--param", "gear.torsional_damping", "--speeds", "10:100:2"],
+])
+def test_batched_analyses_refuse_a_speed_that_is_a_state(
+        capsys: pytest.CaptureFixture[str], tmp_path: Path, argv: list[str]) -> None:
+    path = tmp_path / "forward.toml"
+    path.write_text(docs_block('type = "forward_motion"'))
+    line = fails(capsys, [argv[0], str(path), *argv[1:]])
+    assert line == (f"lgdyn: error: lgdyn {argv[0]}: linearises batches of parameter values; "
+                    "a model whose speed is a state (forward_motion) has its operating point "
+                    "solved for scalar parameters only: use eig, critical-speed or root-locus")
+
+
+def test_root_locus_at_operating_points(capsys: pytest.CaptureFixture[str],
+                                        tmp_path: Path) -> None:
+    """Over speeds, each linearisation is about that speed's operating point: the speed's
+    neutral root, and the gear's roots with the solved cornering stiffness."""
+    path = tmp_path / "forward.toml"
+    path.write_text(docs_block('type = "forward_motion"'))
+    assert main(["root-locus", str(path), "--speeds", "10:100:3", "--json"]) == 0
+    locus = json.loads(capsys.readouterr().out)
+    stiffness = 1000.0 / (np.pi / 180.0)
+    assert main(["root-locus", str(TEMPLATE), "--speeds", "10:100:3", "--json", "--set",
+                 f"tire.cornering_stiffness={stiffness!r}"]) == 0
+    reference = json.loads(capsys.readouterr().out)
+    for roots, expected in zip(locus["eigenvalues"], reference["eigenvalues"], strict=True):
+        assert roots[0] == [0.0, 0.0]
+        assert np.allclose(roots[1:], expected, rtol=1e-9, atol=0.0)

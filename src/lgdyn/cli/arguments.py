@@ -71,6 +71,22 @@ def model(config: Config) -> GearModel:
     return cast("GearModel", config.model)
 
 
+def batch_model(config: Config, args: argparse.Namespace) -> GearModel:
+    """:func:`model`, for an analysis that linearises a batch of parameter values at once
+    (a map, a damping search): refused, naming the command, for a model whose speed is a
+    state, whose operating points are solved for scalar parameters only."""
+    from lgdyn.system.model import BlockModel
+
+    if isinstance(config.model, BlockModel) and config.model.speed_is_state:
+        raise ParameterError(f"lgdyn {args.command}", "linearises batches of parameter values; "
+                                                      "a model whose speed is a state "
+                                                      "(forward_motion) has its operating "
+                                                      "point solved for scalar parameters "
+                                                      "only: use eig, critical-speed or "
+                                                      "root-locus")
+    return model(config)
+
+
 def template(config: Config, args: argparse.Namespace) -> GearModel:
     """The template's model, for a command that reads its ``[gear]``/``[tire]`` slots."""
     return config.template(f"lgdyn {args.command}")

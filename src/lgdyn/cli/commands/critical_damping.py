@@ -84,7 +84,9 @@ def run(args: argparse.Namespace) -> None:
     _check_criterion(args)
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
-        spec = arguments.model(config).spec(args.param)
+        gear_model = (arguments.template(config, args) if args.method == "decay"  # simulates
+                      else arguments.batch_model(config, args))
+        spec = gear_model.spec(args.param)
         speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
         upper = parse_option(args.upper, spec.unit, "--upper") if args.upper else 1e9
         initial = arguments.initial_state(args, config) or None
@@ -92,13 +94,13 @@ def run(args: argparse.Namespace) -> None:
         with arguments.progress(args, "critical damping") as progress:
             if args.method == "decay":
                 result = critical_damping_decay(
-                    arguments.model(config), args.param, speeds, initial=initial,
+                    gear_model, args.param, speeds, initial=initial,
                     periods=int(args.periods), amplitude_ratio=args.amplitude_ratio,
                     t_end=t_end, criterion=args.criterion.replace("-", "_"), upper_limit=upper,
                     progress=progress, amplitude=args.amplitude.replace("-", "_"),
                     excitation=args.excitation)
             else:
-                result = critical_damping(arguments.model(config), args.param, speeds,
+                result = critical_damping(gear_model, args.param, speeds,
                                           target_damping_ratio=_target(args),
                                           upper_limit=upper, progress=progress)
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))

@@ -29,10 +29,11 @@ def run(args: argparse.Namespace) -> None:
 
     with arguments.outputs(args) as outputs:
         config = arguments.load(args)
+        gear_model = arguments.batch_model(config, args)
         x, y = arguments.sweep(args.x, config, "--x"), arguments.sweep(args.y, config, "--y")
         speed = None if (x.is_speed or y.is_speed) else arguments.speed(args, config)
         with arguments.progress(args, "stability map") as progress:
-            result = stability_map(arguments.model(config), x, y, speed=speed, progress=progress)
+            result = stability_map(gear_model, x, y, speed=speed, progress=progress)
         outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
         if "--png" in outputs:
             from lgdyn.plotting import stability_map_plot

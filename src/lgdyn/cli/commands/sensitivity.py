@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> None:
                                         "give --param")
     factors = _factors(args.factors)
     config = arguments.load(args)
-    model = arguments.model(config)
+    model = arguments.batch_model(config, args)
     lines: list[str] = []
     data: dict[str, Any] = {}
     if args.param is None:
