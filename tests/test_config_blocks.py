@@ -303,10 +303,23 @@ def test_root_locus_at_operating_points(capsys: pytest.CaptureFixture[str],
                                         tmp_path: Path) -> None:
     """Over speeds, each linearisation is about that speed's operating point: the speed's
     neutral root, and the gear's roots with the solved cornering stiffness."""
+    import xarray as xr
+
     path = tmp_path / "forward.toml"
     path.write_text(docs_block('type = "forward_motion"'))
-    assert main(["root-locus", str(path), "--speeds", "10:100:3", "--json"]) == 0
+    out = tmp_path / "locus.nc"
+    assert main(["root-locus", str(path), "--speeds", "10:100:3", "--json",
+                 "--out", str(out)]) == 0
     locus = json.loads(capsys.readouterr().out)
+    assert [p["states"]["aircraft.speed"] for p in locus["operating_points"]] == [10, 55, 100]
+    with xr.open_dataset(out, engine="scipy") as data:
+        assert data["operating_point.aircraft.speed"].values.tolist() == [10.0, 55.0, 100.0]
+        assert data["operating_point.tire.cornering_stiffness"].attrs["units"] == "N/rad"
+        assert np.allclose(data["operating_point.tire.cornering_stiffness"].values,
+                           1000.0 / (np.pi / 180.0), rtol=1e-12, atol=0.0)
+        assert data["operating_point.tire.contact.fy"].attrs["units"] == "N"
+        assert data["operating_point.gear.yaw"].attrs["units"] == "rad"
+        assert np.all(data["operating_point_residual"].values < 1e-10)
     stiffness = 1000.0 / (np.pi / 180.0)
     assert main(["root-locus", str(TEMPLATE), "--speeds", "10:100:3", "--json", "--set",
                  f"tire.cornering_stiffness={stiffness!r}"]) == 0

@@ -3,14 +3,9 @@
 from __future__ import annotations
 
 import argparse
-from typing import TYPE_CHECKING
 
-from lgdyn.cli import arguments
+from lgdyn.cli import arguments, operating
 from lgdyn.cli.commands import Command
-
-if TYPE_CHECKING:
-    from lgdyn.io.config import Config
-    from lgdyn.system.equilibrium import OperatingPoint
 
 KNOT = 1852.0 / 3600.0  # m/s
 
@@ -37,10 +32,10 @@ def run(args: argparse.Namespace) -> None:
     result = eigen_analysis(arguments.model(config), speed)
     data = result.to_dict()
     lines = []
-    point = operating_point(config, speed)
+    point = operating.point_at(config, speed)
     if point is not None:
         data["operating_point"] = point.to_dict()
-        lines += operating_point_lines(point, config)
+        lines += operating.describe(point, config)
     kind = " (exact roots)" if result.exact else ""
     lines += [f"eigenvalues at {speed:.6g} m/s ({speed / KNOT:.6g} kn){kind}, one of each "
               "conjugate pair, least stable first:", LEGEND,
@@ -63,40 +58,6 @@ def run(args: argparse.Namespace) -> None:
     else:
         lines.append("UNSTABLE: a root grows")
     arguments.emit(args, data, "\n".join(lines))
-
-
-def operating_point(config: Config, speed: float) -> OperatingPoint | None:
-    """The operating point the linearisation is about, for a model whose speed is a state."""
-    from lgdyn.system.model import BlockModel
-
-    model = config.model
-    if not isinstance(model, BlockModel) or not model.speed_is_state:
-        return None
-    return model.operating_point(speed)
-
-
-def operating_point_lines(point: OperatingPoint, config: Config) -> list[str]:
-    """The operating point as text: states, adjusted parameters, targeted signals, residual."""
-    from lgdyn.system.model import BlockModel
-
-    model = config.model
-    assert isinstance(model, BlockModel)  # operating_point gave the point
-    units = model.state_units
-    held = {f"{model.speed_block}.speed", *model.operating.hold}
-    diagram = model.diagram()
-    lines = [f"operating point (Newton, {point.iterations} iterations, scaled residual "
-             f"{point.residual:.1e}): held states kept, the others steady"]
-    width = max(len(name) for name in point.state_names)
-    for name, value, rate in zip(point.state_names, point.states, point.derivatives,
-                                 strict=True):
-        note = f"  held (its rate {rate:.6g} [SI])" if name in held else ""
-        lines.append(f"  {name:<{width}} {value:14.6g} {units[name]}{note}")
-    for path, value in point.parameters.items():
-        lines.append(f"  adjusted {path} = {value:.6g} {model.spec(path).unit}")
-    for path, value in point.signals.items():
-        block, _, signal = path.partition(".")
-        lines.append(f"  target {path} = {value:.6g} {diagram.signal(block, signal).unit}")
-    return lines
 
 
 COMMAND = Command("eig", "eigenvalues, frequencies, damping ratios and mode shapes",

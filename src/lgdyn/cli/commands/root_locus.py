@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from lgdyn.cli import arguments
+from lgdyn.cli import arguments, operating
 from lgdyn.cli.commands import Command
 
 DEFAULT_SPEEDS = 200
@@ -23,7 +23,11 @@ def run(args: argparse.Namespace) -> None:
         config = arguments.load(args)
         speeds = arguments.speed_grid(args, DEFAULT_SPEEDS)
         result = root_locus(arguments.model(config), speeds)
-        outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
+        points = operating.points_at(config, speeds)
+        dataset = result.to_xarray()
+        if points is not None:  # the speed a state: the operating point at each speed
+            dataset = dataset.assign(operating.dataset_variables(points, config))
+        outputs.write("--out", arguments.netcdf_writer(dataset, config, args))
         if "--png" in outputs:
             from lgdyn.plotting import root_locus_plot
 
@@ -32,6 +36,8 @@ def run(args: argparse.Namespace) -> None:
         files = outputs.commit()
     data = {"speeds": result.speeds.tolist(),
             "eigenvalues": [[[s.real, s.imag] for s in row] for row in result.eigenvalues]}
+    if points is not None:
+        data["operating_points"] = [point.to_dict() for point in points]
     arguments.emit(args, data, f"root locus at {speeds.size} speeds from "
                    f"{speeds[0]:.6g} to {speeds[-1]:.6g} m/s; {arguments.written(files)}")
 
