@@ -327,3 +327,74 @@ def test_root_locus_at_operating_points(capsys: pytest.CaptureFixture[str],
     for roots, expected in zip(locus["eigenvalues"], reference["eigenvalues"], strict=True):
         assert roots[0] == [0.0, 0.0]
         assert np.allclose(roots[1:], expected, rtol=1e-9, atol=0.0)
+
+
+def fuselage_as_blocks() -> dict[str, Any]:
+    """examples/dual_wheel_fuselage.toml rewritten in the general form: the template's
+    blocks (lgdyn.system.templates), in its order, with its connections, carriers and
+    mount."""
+    template = tomllib.loads((EXAMPLES / "dual_wheel_fuselage.toml").read_text())
+    fuselage = dict(template["fuselage"])
+    tire = {k: v for k, v in template["tire"].items() if k != "type"}
+    dual = template["dual_wheels"]
+    connections = [("gear.contact", "axle.contact"), ("axle.right", "tire_right.contact"),
+                   ("axle.left", "tire_left.contact"),
+                   ("dual_wheels.contact.fy", "gear.contact.fy"),
+                   ("dual_wheels.contact.mz", "gear.contact.mz")]
+    connections += [(f"tire_{side}.contact.{load}", f"dual_wheels.{side}.{load}")
+                    for side in ("right", "left") for load in ("fy", "mz")]
+    return {
+        "title": template["title"],
+        "block": [{"name": "gear", **template["gear"]},
+                  {"name": "fuselage", "type": "fuselage", **fuselage},
+                  {"name": "tire_right", "type": "relaxation", **tire},
+                  {"name": "tire_left", "type": "relaxation", **tire},
+                  {"name": "dual_wheels", "type": "dual_wheels", **dual},
+                  {"name": "axle", "type": "dual_axle",
+                   "wheel_separation": dual["wheel_separation"]},
+                  {"name": "run", "type": "constant_speed"}],
+        "connection": [{"from": a, "to": b} for a, b in connections],
+        "carrier": [{"port": f"tire_{side}.contact", "structure": "gear.contact"}
+                    for side in ("right", "left")],
+        "mount": [{"child": "gear", "parent": "fuselage"}],
+        "run": template["run"]}
+
+
+def test_dual_wheels_on_the_fuselage_in_the_general_form() -> None:
+    """Modes as [[block.modes]], the gear mounted on the fuselage, the tires' inertia carried
+    by the gear's port: the template's matrices bit for bit."""
+    general_form = parse_config(fuselage_as_blocks())
+    template = load_config(EXAMPLES / "dual_wheel_fuselage.toml")
+    assert general_form.speed == template.speed == 60.0
+    assert general_form.si["mount"] == [{"child": "gear", "parent": "fuselage"}]
+    assert general_form.si["block"][1]["modes"][1]["shape_roll"] == 0.5
+    for speed in (20.0, 60.0):
+        ours, theirs = general_form.model.linearise(speed), template.model.linearise(speed)
+        assert ours.state_names == theirs.state_names
+        assert np.array_equal(ours.matrix, theirs.matrix)
+    assert np.array_equal(general_form.model.matrix_derivative("gear.caster", 60.0),
+                          template.model.matrix_derivative("gear.caster", 60.0))
+
+
+@pytest.mark.parametrize("change, key, message", [
+    (lambda d: d["mount"][0].update(parent="axle"), "mount[1].parent",
+     "'axle' is a 'dual_axle' block; a structure is mounted on a fuselage"),
+    (lambda d: d["mount"][0].update(child="tire_left"), "mount[1].child",
+     "'tire_left' is a 'relaxation' block; a mount carries a structure"),
+    (lambda d: d["mount"][0].update(child="strut"), "mount[1].child", "no block 'strut'"),
+    (lambda d: d["block"][1]["modes"][0].update(modal_mass="1 m"),
+     "fuselage.modes[1].modal_mass", "cannot be converted"),
+    (lambda d: d["block"][1]["modes"][0].pop("modal_stiffness"),
+     "fuselage.modes[1].modal_stiffness", "missing; needs modal_stiffness [N/m]"),
+    (lambda d: d["block"][1]["modes"][0].update(shape_pitch=1.0),
+     "fuselage.modes[1].shape_pitch", "unknown key"),
+    (lambda d: d["carrier"].pop(), "tire_left.contact",
+     "carries inertia, but no one structure port drives it"),
+])
+def test_bad_mounts_and_modes_name_the_key(change: Any, key: str, message: str) -> None:
+    data = fuselage_as_blocks()
+    change(data)
+    with pytest.raises(ParameterError) as error:
+        parse_config(data)
+    assert error.value.key == key
+    assert message in error.value.problem

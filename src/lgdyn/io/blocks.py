@@ -26,6 +26,10 @@ Layout::
     port = "tire_left.contact"
     structure = "gear.contact"
 
+    [[mount]]                 # optional: a structure on a fuselage block's attachment
+    child = "gear"
+    parent = "fuselage"
+
     [operating_point]         # for a model whose speed is a state (forward_motion)
     hold = ["brake.pressure"] # states held at their guess (the speed always)
     adjust = ["brake.gain"]   # parameters solved for, one per target
@@ -38,6 +42,7 @@ Layout::
     speed = "80 m/s"          # the default speed (the operating point's, for a state)
     kinematics = "small_angle" # set on every block that has the setting
 
+A ``fuselage`` block lists its modes as ``[[block.modes]]`` tables under it.
 Inputs not connected by a ``[[connection]]`` are joined to the one output of
 the same name (:func:`~lgdyn.system.diagram.interconnect`).  Every key is
 checked and named in the error; units are converted to SI once, here.  A
@@ -46,24 +51,31 @@ configuration is data: nothing in it is executed.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
+from lgdyn.components.base import Component
 from lgdyn.components.block import Block
 from lgdyn.components.catalogue import block_types
+from lgdyn.components.elements.fuselage import Fuselage, FuselageMode
+from lgdyn.components.mechanics import Structure
 from lgdyn.components.motion import ConstantSpeed
 from lgdyn.components.parameters import required_of, settings_of
 from lgdyn.core.errors import ParameterError
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system.assembly import KINEMATICS
+from lgdyn.system.diagram import Mount
 from lgdyn.system.model import SPEED, BlockModel, Operating
-from lgdyn.system.templates import with_kinematics
+from lgdyn.system.templates import fuselage_mount, with_kinematics
 
 #: The top-level keys of the general form.
-SECTIONS = ("title", "block", "connection", "carrier", "operating_point", "run")
+SECTIONS = ("title", "block", "connection", "carrier", "mount", "operating_point", "run")
 #: The keys of the template form, which the general form may not mix in.
 TEMPLATE_SECTIONS = ("gear", "tire", "tire_data", "dual_wheels", "fuselage", "check")
 _RUN_KEYS = ("speed", "kinematics")
 _OPERATING_KEYS = ("hold", "guess", "adjust", "targets")
+#: Block fields that hold a list of components, written as ``[[block.<field>]]`` tables.
+NESTED: dict[type[Block], tuple[str, type[Component]]] = {Fuselage: ("modes", FuselageMode)}
 
 
 def is_general(data: dict[str, Any]) -> bool:
@@ -73,7 +85,8 @@ def is_general(data: dict[str, Any]) -> bool:
 
 def refuse_mixed(data: dict[str, Any]) -> None:
     """A configuration is in one form: blocks and connections, or the template's tables."""
-    general = [k for k in ("block", "connection", "carrier", "operating_point") if k in data]
+    general = [k for k in ("block", "connection", "carrier", "mount", "operating_point")
+               if k in data]
     template = [k for k in TEMPLATE_SECTIONS if k in data]
     if general and template:
         raise ParameterError(template[0], f"this configuration mixes the two forms: "
@@ -105,7 +118,10 @@ def parse_general(data: dict[str, Any]) -> tuple[BlockModel, float | None, dict[
                         for i, entry in enumerate(_entries(data, "connection"), start=1))
     carriers = tuple(_pair(entry, f"carrier[{i}]", ("port", "structure"))
                      for i, entry in enumerate(_entries(data, "carrier"), start=1))
-    model = BlockModel(blocks=blocks, connections=connections, carriers=carriers)
+    mounts = tuple(_mount(entry, f"mount[{i}]", blocks)
+                   for i, entry in enumerate(_entries(data, "mount"), start=1))
+    model = BlockModel(blocks=blocks, connections=connections, carriers=carriers,
+                       mounts=mounts)
     operating, operating_si = _operating(_table(data, "operating_point"), model)
     if operating != Operating():
         if not model.speed_is_state:
@@ -114,7 +130,7 @@ def parse_general(data: dict[str, Any]) -> tuple[BlockModel, float | None, dict[
                                  "linearised about rest; an operating point needs a "
                                  "forward_motion block")
         model = BlockModel(blocks=blocks, connections=connections, carriers=carriers,
-                           operating=operating)
+                           mounts=mounts, operating=operating)
     if speed is None and not model.speed_is_state:
         speed = float(model.value("speed"))
     run_si: dict[str, Any] = {} if speed is None else {"speed": speed}
@@ -125,6 +141,8 @@ def parse_general(data: dict[str, Any]) -> tuple[BlockModel, float | None, dict[
                           "run": run_si}
     if carriers:
         si["carrier"] = [{"port": a, "structure": b} for a, b in carriers]
+    if mounts:
+        si["mount"] = [{"child": m.child, "parent": m.parent} for m in mounts]
     if operating_si:
         si["operating_point"] = operating_si
     return model, speed, si
@@ -146,6 +164,28 @@ def override_target(data: dict[str, Any], path: str, name: str, key: str) -> dic
     names = [str(e.get("name")) for e in _entries(data, "block")]
     raise ParameterError(path, f"no block {name!r}; an override of the general form is "
                                f"BLOCK.PARAMETER or run.speed; blocks: {', '.join(names)}")
+
+
+def _mount(entry: dict[str, Any], key: str, blocks: dict[str, Block]) -> Mount:
+    """``[[mount]]``: a structure mounted on a fuselage block's attachment (seed 000 eqs
+    22-24), its coordinates relative to it (:func:`~lgdyn.system.templates.fuselage_mount`)."""
+    child, parent = _pair(entry, key, ("child", "parent"))
+    for role, name in (("child", child), ("parent", parent)):
+        if name not in blocks:
+            raise ParameterError(f"{key}.{role}", f"no block {name!r}; blocks: "
+                                                  f"{', '.join(blocks)}")
+    gear, fuselage = blocks[child], blocks[parent]
+    if not isinstance(fuselage, Fuselage):
+        raise ParameterError(f"{key}.parent", f"{parent!r} is a {type(fuselage).type_name!r} "
+                                              "block; a structure is mounted on a fuselage")
+    if not isinstance(gear, Structure):
+        raise ParameterError(f"{key}.child", f"{child!r} is a {type(gear).type_name!r} block; "
+                                             "a mount carries a structure")
+    try:
+        mount = fuselage_mount(gear, fuselage)
+    except ParameterError as error:
+        raise ParameterError(f"{key}.child", error.problem) from None
+    return dataclasses.replace(mount, child=child, parent=parent)
 
 
 def _checked(spec: Any, number: float, section: str) -> float:
@@ -207,10 +247,15 @@ def _blocks(entries: list[dict[str, Any]], speed: float | None
         block = _block(name, cls, {k: v for k, v in entry.items() if k not in ("name", "type")},
                        speed)
         blocks[name] = block
-        si.append({"name": name, "type": kind,
-                   **{k: getattr(block, k)
-                      for k in [*cls.parameter_specs(), *cls.option_specs()]
-                      if getattr(block, k) is not None}})
+        entry_si = {"name": name, "type": kind,
+                    **{k: getattr(block, k)
+                       for k in [*cls.parameter_specs(), *cls.option_specs()]
+                       if getattr(block, k) is not None}}
+        if cls in NESTED:
+            field_name, nested_cls = NESTED[cls]
+            entry_si[field_name] = [{k: getattr(item, k) for k in nested_cls.parameter_specs()}
+                                    for item in getattr(block, field_name)]
+        si.append(entry_si)
     return blocks, si
 
 
@@ -218,9 +263,12 @@ def _block(name: str, cls: type[Block], table: dict[str, Any], speed: float | No
     """One block from its table of quantities and options."""
     specs, options, settings = cls.parameter_specs(), cls.option_specs(), settings_of(cls)
     values: dict[str, Any] = {}
+    nested_field, nested_cls = NESTED.get(cls, ("", Component))
     for key, raw in table.items():
         path = f"{name}.{key}"
-        if key in options:
+        if key == nested_field:
+            values[key] = _nested(raw, path, nested_cls)
+        elif key in options:
             try:
                 values[key] = options[key].check(raw)
             except ParameterError as error:
@@ -230,7 +278,7 @@ def _block(name: str, cls: type[Block], table: dict[str, Any], speed: float | No
         elif key in specs:
             values[key] = parse_quantity(raw, specs[key].unit, path)
         else:
-            valid = ", ".join([*specs, *options]) or "none"
+            valid = ", ".join([*specs, *options, *([nested_field] if nested_field else [])])
             raise ParameterError(path, f"unknown key for block type {cls.type_name!r}; "
                                        f"valid: {valid}")
     if issubclass(cls, ConstantSpeed):
@@ -250,6 +298,31 @@ def _block(name: str, cls: type[Block], table: dict[str, Any], speed: float | No
         return cls(**values)
     except ParameterError as error:
         raise error.within(name) from None
+
+
+def _nested(entries: Any, path: str, cls: type[Component]) -> tuple[Component, ...]:
+    """``[[block.<field>]]`` tables: each a component of ``cls`` (a fuselage's modes)."""
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        raise ParameterError(path, f"write each as a [[block.{path.rpartition('.')[2]}]] "
+                                   "table under its block")
+    specs = cls.parameter_specs()
+    out = []
+    for number, entry in enumerate(entries, start=1):
+        key = f"{path}[{number}]"
+        values = {}
+        for name, raw in entry.items():
+            if name not in specs:
+                raise ParameterError(f"{key}.{name}", f"unknown key; valid: {', '.join(specs)}")
+            values[name] = parse_quantity(raw, specs[name].unit, f"{key}.{name}")
+        missing = [m for m in required_of(cls) if m not in values]
+        if missing:
+            raise ParameterError(f"{key}.{missing[0]}", "missing; needs " + ", ".join(
+                f"{m} [{specs[m].unit}]" for m in missing))
+        try:
+            out.append(cls(**values))
+        except ParameterError as error:
+            raise error.within(key) from None
+    return tuple(out)
 
 
 def _operating(table: dict[str, Any], model: BlockModel
