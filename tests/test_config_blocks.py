@@ -14,6 +14,7 @@ import pytest
 from lgdyn.cli.main import main
 from lgdyn.core.errors import ParameterError
 from lgdyn.io import load_config, parse_config
+from lgdyn.io.config import apply_override
 from lgdyn.system import GearModel
 from lgdyn.system.model import BlockModel
 
@@ -91,6 +92,17 @@ def test_overrides_reach_blocks_and_the_run(capsys: pytest.CaptureFixture[str]) 
     assert blocks.speed == template.speed == pytest.approx(150 * 1852 / 3600, rel=1e-15)
     assert np.array_equal(blocks.model.linearise(blocks.speed).matrix,
                           template.model.linearise(template.speed).matrix)
+    large = load_config(BLOCKS, ["run.kinematics=large_angle"]).model
+    assert isinstance(large, BlockModel)
+    assert {b.kinematics for b in large.blocks.values()  # type: ignore[attr-defined]
+            if hasattr(b, "kinematics")} == {"large_angle"}
+    data = general()
+    data["block"][2]["speed"] = 30.0
+    data.pop("run")
+    assert parse_config(data).speed == 30.0
+    apply_override(data, "run.speed=50")  # the block gives the speed: the block's is set
+    assert data["block"][2]["speed"] == 50 and "run" not in data
+    assert parse_config(data).speed == 50.0
     line = fails(capsys, ["eig", str(BLOCKS), "--set", "strut.caster=1"])
     assert line.startswith("lgdyn: error: strut.caster: no block 'strut'")
     assert "blocks: gear, tire, run" in line

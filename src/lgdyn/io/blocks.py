@@ -150,20 +150,20 @@ def parse_general(data: dict[str, Any]) -> tuple[BlockModel, float | None, dict[
 
 def override_target(data: dict[str, Any], path: str, name: str, key: str) -> dict[str, Any]:
     """The table that ``--set name.key=VALUE`` sets in the general form: the block called
-    ``name``, or ``[run]``."""
-    run = data.get("run")
-    if name == "run" and isinstance(run, dict) and key in run:
+    ``name``, or ``[run]`` for ``run.speed`` and ``run.kinematics`` (unless a block called
+    ``run`` itself gives that key)."""
+    entries = _entries(data, "block")
+    block = next((entry for entry in entries if entry.get("name") == name), None)
+    if name == "run" and key in _RUN_KEYS and (block is None or key not in block):
+        run = data.setdefault("run", {})
+        if not isinstance(run, dict):
+            raise ParameterError("run", "must be a table [run]")
         return run
-    for entry in _entries(data, "block"):
-        if entry.get("name") == name:
-            return entry
-    if name == "run":
-        if key not in _RUN_KEYS:
-            raise ParameterError(path, f"unknown key; valid: {', '.join(_RUN_KEYS)}")
-        return data.setdefault("run", {})
-    names = [str(e.get("name")) for e in _entries(data, "block")]
-    raise ParameterError(path, f"no block {name!r}; an override of the general form is "
-                               f"BLOCK.PARAMETER or run.speed; blocks: {', '.join(names)}")
+    if block is None:
+        names = [str(entry.get("name")) for entry in entries]
+        raise ParameterError(path, f"no block {name!r}; an override of the general form is "
+                                   f"BLOCK.PARAMETER or run.speed; blocks: {', '.join(names)}")
+    return block
 
 
 def _mount(entry: dict[str, Any], key: str, blocks: dict[str, Block]) -> Mount:
