@@ -410,3 +410,23 @@ def test_bad_mounts_and_modes_name_the_key(change: Any, key: str, message: str) 
         parse_config(data)
     assert error.value.key == key
     assert message in error.value.problem
+
+
+def test_a_realised_closed_form_is_refused_in_the_general_form(
+        capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """The exact string's ports only realise it; the template refines the roots against
+    the closed form and drops the realisation's extra ones. The general form does not:
+    one line, exit 2, never the realisation's roots as the answer."""
+    template = tomllib.loads((EXAMPLES / "string_exact.toml").read_text())
+    data = general()
+    data["block"][1] = {"name": "tire", **template["tire"]}
+    path = tmp_path / "string.toml"
+    lines = ['title = "exact string"']
+    for block in data["block"]:  # each value a TOML string or number (JSON writes both)
+        lines.append("[[block]]")
+        lines += [f"{k} = {json.dumps(v)}" for k, v in block.items()]
+    lines += ["[run]", 'speed = "80 m/s"']
+    path.write_text("\n".join(lines) + "\n")
+    line = fails(capsys, ["eig", str(path)])
+    assert line.startswith("lgdyn: error: tire: its state space only realises its "
+                           "closed-form transfer")

@@ -49,11 +49,21 @@ def has_exact_transfer(model: GearModel, speed: float) -> bool:
     """Whether a port component of ``model`` is only approximated by its ports.
 
     A model in the general form (:class:`~lgdyn.system.model.BlockModel`, no ``tire``
-    slot) is its blocks' realisation: no closed form is known to refine its roots.
+    slot) is its blocks' realisation: its roots are not refined, and a block whose
+    ports only realise a closed form (``delay = "exact"``, the exact string) is refused
+    rather than answered by the realisation, whose extra roots the refinement drops.
     """
-    if not isinstance(model, GearModel):
-        return False
     probe = np.zeros(1, dtype=complex)
+    if not isinstance(model, GearModel):
+        for name, block in getattr(model, "blocks", {}).items():
+            if (hasattr(block, "exact_transfer")
+                    and block.exact_transfer(speed, probe) is not None):
+                raise ParameterError(name, "its state space only realises its closed-form "
+                                           "transfer (an exact delay, the exact string), "
+                                           "against which the roots are refined in the "
+                                           "[gear]/[tire] form only; use that form (or "
+                                           "delay = 'pade', where the block has it)")
+        return False
     return any(component.exact_transfer(speed, probe) is not None
                for _, component in port_components(model.tire, model.dual)
                if hasattr(component, "exact_transfer"))
