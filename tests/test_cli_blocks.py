@@ -66,3 +66,12 @@ def test_an_unknown_type_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[st
     assert len(err) == 1
     assert err[0].startswith("lgdyn: error: TYPE: unknown block type 'tyre'; choose one of "
                              "constant_speed, ")
+
+
+def test_a_fuselage_lists_its_mode_tables(capsys: pytest.CaptureFixture[str]) -> None:
+    fuselage = run_json(capsys, "fuselage")
+    modes = fuselage["nested"]["modes"]
+    assert modes["type"] == "fuselage_mode"
+    assert modes["parameters"]["modal_mass"]["unit"] == "kg"
+    assert modes["parameters"]["shape_yaw"]["default"] == 0.0
+    assert run_json(capsys, "torsion")["nested"] == {}

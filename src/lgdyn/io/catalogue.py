@@ -15,11 +15,13 @@ import dataclasses
 import inspect
 from typing import Any
 
+from lgdyn.components.base import Component
 from lgdyn.components.block import Block
 from lgdyn.components.catalogue import block_types
 from lgdyn.components.parameters import required_of, settings_of
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.signals import Signal
+from lgdyn.io.blocks import NESTED
 
 
 def block_type(name: str) -> type[Block]:
@@ -68,15 +70,12 @@ def describe(name: str) -> dict[str, Any]:
                         "parameter; they depend on the parameter values")
     else:
         signals_from = "the default instance"
-    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
-    parameters = {}
-    for key, spec in cls.parameter_specs().items():
-        default = fields[key].default
-        parameters[key] = {
-            "unit": spec.unit, "bound": spec.bound.value, "description": spec.description,
-            "symbol": spec.symbol, "optional": spec.optional,
-            "default": None if default is dataclasses.MISSING else default,
-            "required": key in required_of(cls)}
+    parameters = _parameters(cls)
+    nested = {}
+    if cls in NESTED:
+        field_name, nested_cls = NESTED[cls]
+        nested[field_name] = {"type": nested_cls.type_name,
+                              "parameters": _parameters(nested_cls)}
     options = {key: {"choices": list(o.choices), "default": o.choices[0],
                      "description": o.description} for key, o in cls.option_specs().items()}
     settings = {key: {"choices": list(o.choices), "default": o.choices[0],
@@ -91,7 +90,21 @@ def describe(name: str) -> dict[str, Any]:
             "outputs": [_signal(s, "output") for s in outputs],
             "multiplier_outputs": list(cls.multiplier_outputs),
             "feedthrough": cls.feedthrough,
-            "parameters": parameters, "options": options, "settings": settings}
+            "parameters": parameters, "nested": nested, "options": options,
+            "settings": settings}
+
+
+def _parameters(cls: type[Component]) -> dict[str, dict[str, Any]]:
+    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+    out = {}
+    for key, spec in cls.parameter_specs().items():
+        default = fields[key].default
+        out[key] = {
+            "unit": spec.unit, "bound": spec.bound.value, "description": spec.description,
+            "symbol": spec.symbol, "optional": spec.optional,
+            "default": None if default is dataclasses.MISSING else default,
+            "required": key in required_of(cls)}
+    return out
 
 
 def describe_all() -> dict[str, dict[str, Any]]:
@@ -101,6 +114,17 @@ def describe_all() -> dict[str, dict[str, Any]]:
 
 def _number(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float | int) else str(value)
+
+
+def _parameter_lines(parameters: dict[str, dict[str, Any]], indent: str) -> list[str]:
+    lines = []
+    for key, p in parameters.items():
+        status = ("required" if p["required"] else "optional" if p["optional"]
+                  else f"default {_number(p['default'])}")
+        symbol = f" ({p['symbol']})" if p["symbol"] else ""
+        lines.append(f"{indent}{key} [{p['unit']}] {p['bound']}, {status}: "
+                     f"{p['description']}{symbol}")
+    return lines
 
 
 def describe_text(entry: dict[str, Any]) -> str:
@@ -126,12 +150,10 @@ def describe_text(entry: dict[str, Any]) -> str:
                 extra = " (a constraint multiplier)"
             lines.append(f"    {s['name']} [{s['unit']}]{extra}: {s['description']}")
     lines.append("  parameters:" if entry["parameters"] else "  parameters: none")
-    for key, p in entry["parameters"].items():
-        status = ("required" if p["required"] else "optional" if p["optional"]
-                  else f"default {_number(p['default'])}")
-        symbol = f" ({p['symbol']})" if p["symbol"] else ""
-        lines.append(f"    {key} [{p['unit']}] {p['bound']}, {status}: "
-                     f"{p['description']}{symbol}")
+    lines += _parameter_lines(entry["parameters"], "    ")
+    for key, table in entry["nested"].items():
+        lines.append(f"  [[block.{key}]] tables, each a {table['type']}:")
+        lines += _parameter_lines(table["parameters"], "    ")
     for title, kind in (("options", "options"), ("settings ([run])", "settings")):
         if entry[kind]:
             lines.append(f"  {title}:")
