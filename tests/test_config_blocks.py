@@ -430,3 +430,28 @@ def test_a_realised_closed_form_is_refused_in_the_general_form(
     line = fails(capsys, ["eig", str(path)])
     assert line.startswith("lgdyn: error: tire: its state space only realises its "
                            "closed-form transfer")
+
+
+def test_the_brake_example_loads_as_the_brake_tests_build_it(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """examples/brake_chatter.toml (the brake helper's): the loader gives the model that
+    tests/brake_example.py builds by hand, the same operating point and matrix, and eig
+    prints the chatter (9.03 Hz) and squeal (250 Hz) modes of docs/brake_chatter.md."""
+    from tests.brake_example import EXAMPLE, load_example
+
+    config = load_config(EXAMPLE)
+    reference, speed, title = load_example()
+    assert isinstance(config.model, BlockModel)
+    assert config.speed == speed == 50.0 and config.title == title
+    assert config.model.state_names == reference.state_names
+    ours, theirs = config.model.operating_point(speed), reference.operating_point(speed)
+    assert ours.parameters == theirs.parameters
+    assert np.array_equal(ours.states, theirs.states)
+    assert np.array_equal(config.model.linearise(speed).matrix,
+                          reference.linearise(speed).matrix)
+    assert main(["eig", str(EXAMPLE), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    frequencies = sorted(m["frequency_hz"] for m in data["modes"] if m["frequency_hz"] > 0)
+    assert frequencies == [pytest.approx(9.03126, rel=1e-5), pytest.approx(250.474, rel=1e-5)]
+    assert data["operating_point"]["parameters"]["brake.clamp_force"] == pytest.approx(
+        59875.9, rel=1e-6)
