@@ -64,8 +64,8 @@ def test_an_unknown_type_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[st
     assert main(["blocks", "tyre"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
-    assert err[0].startswith("lgdyn: error: TYPE: unknown block type 'tyre'; choose one of "
-                             "constant_speed, ")
+    assert err[0] == ("lgdyn: error: TYPE: unknown block type 'tyre'; choose one of "
+                      + ", ".join(block_types()))
 
 
 def test_a_fuselage_lists_its_mode_tables(capsys: pytest.CaptureFixture[str]) -> None:
