@@ -15,7 +15,7 @@ from __future__ import annotations
 import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -145,6 +145,29 @@ def _broadcasts(arrows: Sequence[Arrow]) -> dict[str, list[Arrow]]:
             if len({a.target for a in found}) >= BROADCAST}
 
 
+#: Where along its arrow a label may sit (fractions of the way), in order of preference.
+LABEL_PLACES = (0.5, 0.38, 0.62, 0.28, 0.72, 0.2, 0.8)
+
+
+def _place(label: Any, start: tuple[float, float], end: tuple[float, float], rad: float,
+           occupied: list[Any], renderer: Any) -> Any:
+    """Put ``label`` on its arrow where it overlaps no box or other label, if it can; return
+    its extent.  The arrow is arc3's quadratic Bezier, with the control point at
+    ``mid + rad (dy, -dx)`` (matplotlib's construction)."""
+    (x0, y0), (x1, y1) = start, end
+    cx, cy = (x0 + x1) / 2 + rad * (y1 - y0), (y0 + y1) / 2 - rad * (x1 - x0)
+    extent = None
+    for t in LABEL_PLACES:
+        a, b, c = (1 - t) ** 2, 2 * t * (1 - t), t**2
+        label.set_position((a * x0 + b * cx + c * x1, a * y0 + b * cy + c * y1))
+        extent = label.get_window_extent(renderer)
+        if not any(extent.overlaps(other) for other in occupied):
+            return extent
+    label.set_position(((x0 + x1) / 2 + 0.5 * rad * (y1 - y0),
+                        (y0 + y1) / 2 - 0.5 * rad * (x1 - x0)))
+    return label.get_window_extent(renderer)
+
+
 def block_diagram_plot(diagram: Diagram, ax: Axes | None = None, *,
                        case_label: str | None = None) -> Axes:
     """Draw ``diagram``: see the module docstring."""
@@ -178,6 +201,13 @@ def block_diagram_plot(diagram: Diagram, ax: Axes | None = None, *,
                 zorder=4)
         ax.text(x, y - 0.25, detail, ha="center", va="center", fontsize=8, color="0.25",
                 zorder=4)
+    xs = [x for x, _ in positions.values()]
+    ys = [y for _, y in positions.values()]
+    ax.set_xlim(min(xs) - BOX_WIDTH, max(xs) + BOX_WIDTH)
+    ax.set_ylim(min(ys) - ROW_STEP * 0.75, max(ys) + ROW_STEP * 0.75)
+    ax.set_aspect("equal")
+    renderer = ax.figure.canvas.get_renderer()  # type: ignore[attr-defined]
+    occupied = [patch.get_window_extent(renderer) for patch in patches.values()]
     for mount in diagram.mounts:
         (x0, y0), (x1, y1) = positions[mount.child], positions[mount.parent]
         ax.plot([x0, x1], [y0, y1], color=MOUNT_COLOUR, linewidth=6, alpha=0.5, zorder=1,
@@ -191,12 +221,11 @@ def block_diagram_plot(diagram: Diagram, ax: Axes | None = None, *,
                                 "connectionstyle": f"arc3,rad={rad}",
                                 "patchA": patches[arrow.source], "patchB": patches[arrow.target],
                                 "shrinkA": 2, "shrinkB": 2, "mutation_scale": 14})
-        # The midpoint of the quadratic Bezier of arc3 (matplotlib's construction).
-        dx, dy = x1 - x0, y1 - y0
-        mx, my = (x0 + x1) / 2 + 0.5 * rad * dy, (y0 + y1) / 2 - 0.5 * rad * dx
-        ax.text(mx, my, arrow.label, ha="center", va="center", fontsize=7, color=colour,
-                zorder=5, bbox={"boxstyle": "round,pad=0.15", "facecolor": "white",
-                                "edgecolor": "none", "alpha": 0.85})
+        label = ax.text(x0, y0, arrow.label, ha="center", va="center", fontsize=7,
+                        color=colour, zorder=5,
+                        bbox={"boxstyle": "round,pad=0.15", "facecolor": "white",
+                              "edgecolor": "none", "alpha": 0.85})
+        occupied.append(_place(label, (x0, y0), (x1, y1), rad, occupied, renderer))
     for source, found in broadcasts.items():
         x, y = positions[source]
         signals = list(dict.fromkeys(into for a in found for _, into in a.signals))
@@ -204,11 +233,6 @@ def block_diagram_plot(diagram: Diagram, ax: Axes | None = None, *,
         note = textwrap.fill(f"{', '.join(signals)} \u2192 {targets}", LABEL_WIDTH)
         ax.text(x, y - BOX_HEIGHT / 2 - 0.25, f"{note}\n(automatic)", ha="center", va="top",
                 fontsize=7, color=POTENTIAL_COLOUR, zorder=5, style="italic")
-    xs = [x for x, _ in positions.values()]
-    ys = [y for _, y in positions.values()]
-    ax.set_xlim(min(xs) - BOX_WIDTH, max(xs) + BOX_WIDTH)
-    ax.set_ylim(min(ys) - ROW_STEP * 0.75, max(ys) + ROW_STEP * 0.75)
-    ax.set_aspect("equal")
     ax.axis("off")
     handles = [Line2D([], [], color=POTENTIAL_COLOUR, label="potential input (kinematics, "
                                                              "speed)"),

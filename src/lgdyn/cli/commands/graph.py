@@ -23,9 +23,11 @@ def run(args: argparse.Namespace) -> None:
         arrows = diagram_arrows(diagram)
         columns = diagram_columns(diagram)
         if "--png" in outputs:
+            from lgdyn.io.papers import cite
             from lgdyn.plotting.graph import block_diagram_plot
 
-            axes = block_diagram_plot(diagram, case_label=arguments.case_label(args, config))
+            axes = block_diagram_plot(diagram,
+                                      case_label=cite(arguments.case_label(args, config)))
             outputs.write("--png", arguments.figure_writer(axes))
         paths = outputs.commit()
     data = {"blocks": {name: {"type": type(block).type_name, "column": columns[name],
