@@ -33,6 +33,8 @@ MODULES = (
     "study",
     "tire_data",
     "root_locus",
+    "blocks",
+    "graph",
     "nomenclature",
     "demo",
 )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from lgdyn.cli import arguments
+from lgdyn.cli import arguments, operating
 from lgdyn.cli.commands import Command
 
 KNOT = 1852.0 / 3600.0  # m/s
@@ -29,10 +29,16 @@ def run(args: argparse.Namespace) -> None:
 
     config = arguments.load(args)
     speed = arguments.speed(args, config)
-    result = eigen_analysis(config.model, speed)
+    result = eigen_analysis(arguments.model(config), speed)
+    data = result.to_dict()
+    lines = []
+    point = operating.point_at(config, speed)
+    if point is not None:
+        data["operating_point"] = point.to_dict()
+        lines += operating.describe(point, config)
     kind = " (exact roots)" if result.exact else ""
-    lines = [f"eigenvalues at {speed:.6g} m/s ({speed / KNOT:.6g} kn){kind}, one of each "
-             "conjugate pair, least stable first:", LEGEND,
+    lines += [f"eigenvalues at {speed:.6g} m/s ({speed / KNOT:.6g} kn){kind}, one of each "
+              "conjugate pair, least stable first:", LEGEND,
              f"{'growth rate [1/s]':>18} {'frequency [Hz]':>15} {'damping ratio [-]':>18}"]
     for mode in result.modes:
         lines.append(f"{mode.growth_rate:18.6g} {mode.frequency_hz:15.6g} "
@@ -51,7 +57,7 @@ def run(args: argparse.Namespace) -> None:
                   f"states {', '.join(mode.states)}" for mode in result.neutral_modes]
     else:
         lines.append("UNSTABLE: a root grows")
-    arguments.emit(args, result.to_dict(), "\n".join(lines))
+    arguments.emit(args, data, "\n".join(lines))
 
 
 COMMAND = Command("eig", "eigenvalues, frequencies, damping ratios and mode shapes",
