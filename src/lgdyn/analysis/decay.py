@@ -410,9 +410,10 @@ def bisect_critical(
         open_ &= ~gave_up
         previous = np.where(open_ & np.isfinite(trial_ratio), trial_ratio, previous)
         # An inconclusive run here (NaN: too few extrema, still deflected) does not
-        # pass; the search goes on to larger coefficients, :data:`STALL_STEPS` times.  Where the excitation
-        # cannot produce the first peak the growth stops: the bisection below looks
-        # for the criterion within the coefficients it can still judge.
+        # pass; the search goes on to larger coefficients, :data:`STALL_STEPS` times.
+        # Where the excitation cannot produce the first peak the growth stops: the
+        # bisection below looks for the criterion within the coefficients it can
+        # still judge.
         capped = open_ & (trial_ratio == NO_EXCITATION)
         met = open_ & ~capped & (trial_ratio <= amplitude_ratio)
         verified |= met
