@@ -429,7 +429,7 @@ def bisect_critical(
             progress(done, total)
     unreachable = ~passing & ~failed & ((hi > upper_limit) | insensitive)
     active = ~passing & ~unreachable & ~failed
-    for step in range(bisection_steps):
+    for step in range(bisection_steps if active.any() else 0):
         mid = 0.5 * (lo + hi)
         trial_ratio = ratio(np.where(active, mid, 0.0))  # the others' runs are not read
         unexcitable = trial_ratio == NO_EXCITATION
