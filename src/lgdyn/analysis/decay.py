@@ -370,7 +370,9 @@ def bisect_critical(
     Each speed passes at 0, or its upper bound grows fourfold from
     ``max(1, 1e-9 upper_limit)`` until it passes (or can no longer be
     excited, or no longer changes the ratio: under :data:`STALL_CHANGE` over
-    :data:`STALL_STEPS` increases running, when the speed is unreachable), then
+    :data:`STALL_STEPS` increases running, or gives inconclusive runs that many
+    times after a conclusive ratio above the criterion: then the speed is
+    unreachable within the coefficients its runs can judge), then
     ``bisection_steps`` halvings narrow ``[lo, hi]``; a speed whose bracket top
     never passed, only could not be excited, is failed.
 
@@ -402,11 +404,14 @@ def bisect_critical(
         with np.errstate(invalid="ignore", divide="ignore"):
             change = np.abs(trial_ratio / previous - 1.0)
         stalls = np.where(open_ & np.isfinite(change) & (change < STALL_CHANGE), stalls + 1, 0)
-        # Runs that stay inconclusive as the coefficient grows (an overdamped creep
-        # with too few extrema) will not become conclusive at stiffer ones: failed.
+        # Runs that stay inconclusive as the coefficient grows (a creep with too few
+        # extrema to judge) will not become conclusive at stiffer ones.  After a
+        # conclusive ratio above the criterion, no coefficient up to there passed:
+        # unreachable within the range the runs can judge; with none, failed.
         unclear = np.where(open_ & np.isnan(trial_ratio), unclear + 1, 0)
         gave_up = open_ & (unclear >= STALL_STEPS)
-        failed |= gave_up
+        insensitive |= gave_up & np.isfinite(previous)
+        failed |= gave_up & ~np.isfinite(previous)
         open_ &= ~gave_up
         previous = np.where(open_ & np.isfinite(trial_ratio), trial_ratio, previous)
         # An inconclusive run here (NaN: too few extrema, still deflected) does not
