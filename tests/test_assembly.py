@@ -90,3 +90,16 @@ def test_zero_stiffness_and_damping_is_a_valid_free_castor() -> None:
 def test_speed_must_be_positive(speed: float) -> None:
     with pytest.raises(ParameterError, match="speed"):
         somieski().linearise(speed)
+
+
+def test_a_model_pickles_after_use() -> None:
+    # A model travels to worker processes: its evaluation cache is not pickled.
+    import pickle
+
+    from tests.conftest import somieski
+
+    model = somieski()
+    before = model.linearise(30.0).matrix
+    copy = pickle.loads(pickle.dumps(model))
+    assert copy == model
+    np.testing.assert_array_equal(copy.linearise(30.0).matrix, before)

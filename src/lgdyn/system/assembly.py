@@ -292,6 +292,11 @@ class GearModel:
     _evaluation_cache: dict[str, Any] = dataclasses.field(
         default_factory=dict, init=False, repr=False, compare=False, hash=False)
 
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled without the evaluation cache (rebuilt on first use), so that a model
+        travels to another process."""
+        return {**self.__dict__, "_evaluation_cache": {}}
+
     def __post_init__(self) -> None:
         if self.kinematics not in KINEMATICS:
             raise ParameterError(
