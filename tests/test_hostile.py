@@ -127,13 +127,15 @@ def random_model(draw) -> GearModel:
         raise
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+# Example counts sized for CI: a random gear with a free castor (stiffnesses near
+# 1e-243) costs the branch tracker seconds, as its zero root wanders about the axis.
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(model=random_model(), speed=st.floats(0.1, 400.0))
 def test_random_valid_gears_give_finite_answers(model: GearModel, speed: float) -> None:
     check_answers(model, speed)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(model=random_model(), speed=st.floats(1.0, 200.0))
 def test_maps_and_critical_damping_are_finite(model: GearModel, speed: float) -> None:
     damper = next(f"gear.{n}" for n, s in model.gear.parameter_specs().items()
