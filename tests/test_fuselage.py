@@ -153,3 +153,11 @@ def test_attachment_height_derivative_is_exact() -> None:
     assert np.abs(exact).max() > 0.0
     np.testing.assert_allclose(exact, (up - down) / 2e-6, rtol=1e-5,
                                atol=1e-7 * np.abs(exact).max())
+
+
+def test_state_names_are_the_matrix_order() -> None:
+    # The model's state names label the rows of its matrix (with a fuselage the gear's
+    # rates come before the fuselage's coordinates in the block diagram).
+    model = load_config(EXAMPLE).model
+    assert model.state_names == model.linearise(60.0).state_names
+    assert set(model.state_units) == set(model.state_names)

@@ -306,7 +306,10 @@ class GearModel:
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        """Names of the states, ``component.state``."""
+        """Names of the states, ``component.state``, in the order of :meth:`linearise`'s
+        matrix (for a block gear, the diagram's)."""
+        if expandable(self.gear, self.tire, self.dual, self.fuselage):
+            return self._evaluator_at(1.0)[0].state_names
         return state_names(self.gear, self.tire, self.dual, self.fuselage)
 
     def structure_matrices(self) -> StructureMatrices:
@@ -329,7 +332,8 @@ class GearModel:
         rates = tuple(f"{u}/s" for u in units)
         ports = tuple(u for _, component in port_components(self.tire, self.dual)
                       for u in component.state_units)
-        return dict(zip(self.state_names, units + rates + ports, strict=True))
+        names = state_names(self.gear, self.tire, self.dual, self.fuselage)
+        return dict(zip(names, units + rates + ports, strict=True))
 
     def linearise(self, speed: Value) -> LinearSystem:
         """Linear system about straight running at ``speed`` [m/s] (scalar or array).
