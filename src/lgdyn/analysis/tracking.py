@@ -193,10 +193,10 @@ class _Cache:
 
     def __call__(self, parameters: FloatArray, seeds: Sequence[ComplexArray]) -> list[RootSet]:
         keys = [float(p) for p in parameters]
-        todo = [i for i, k in enumerate(keys) if k not in self._sets]
-        if todo:
-            found = self._solve(np.array([keys[i] for i in todo]), [seeds[i] for i in todo])
-            for i, roots in zip(todo, found, strict=True):
+        unsolved = [i for i, k in enumerate(keys) if k not in self._sets]
+        if unsolved:
+            found = self._solve(np.array([keys[i] for i in unsolved]), [seeds[i] for i in unsolved])
+            for i, roots in zip(unsolved, found, strict=True):
                 self._sets[keys[i]] = roots
         return [self._sets[k] for k in keys]
 
