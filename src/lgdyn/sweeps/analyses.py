@@ -21,8 +21,7 @@ task), the one to take for very large linear sweeps; ``critical-speed`` and
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -40,144 +39,50 @@ from lgdyn.analysis.stability_map import summary
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.io.quantities import parse_option, parse_range
+from lgdyn.sweeps.brake import BRAKE
+from lgdyn.sweeps.drop import DROP
+from lgdyn.sweeps.records import (
+    FAILED,
+    RUN_CODES,
+    STABILITY_FLAGS,
+    Field,
+    Prepared,
+    SweepAnalysis,
+    check_options,
+    count_option,
+    empty_records,
+    failed_field,
+    model_and_speed,
+    option_text,
+    point_values,
+    speed_option,
+)
 from lgdyn.sweeps.spec import Design
 from lgdyn.sweeps.target import Target
 
-#: ``stability`` of a point whose parameters the model refused.
-FAILED = -1
-STABILITY_FLAGS = {"failed": FAILED, **STATUS_CODES}
+__all__ = ["ANALYSES", "FAILED", "RUN_CODES", "STABILITY_FLAGS", "Field", "Prepared",
+           "SweepAnalysis"]
+
 #: ``crossing_direction`` codes.
 DIRECTION_CODES = {"none": 0, "destabilising": 1, "stabilising": -1}
 #: ``critical_status`` codes (:class:`lgdyn.analysis.critical_damping.CriticalPoint`).
-#: The state a ``simulate`` sweep watches and releases by default, and its release.
-DEFAULT_WATCHED, DEFAULT_RELEASE = "gear.yaw", "3 deg"
 CRITICAL_CODES = {"failed": FAILED, "found": 0, "not_needed": 1, "unreachable": 2,
                   "unresolved": 3}
-
-
-@dataclass(frozen=True)
-class Field:
-    """One array of a record: its name, unit, meaning, type and extra dimension.
-
-    ``dim``/``size``: the record's extra dimension (``mode``, ``crossing``) and
-    its length, fixed for the sweep; ``dim`` ``None`` for one value a point.
-    ``flags``: the meanings of an integer code (CF ``flag_values``/``flag_meanings``).
-    """
-
-    name: str
-    units: str
-    long_name: str
-    dtype: str = "float64"
-    dim: str | None = None
-    size: int = 0
-    flags: Mapping[str, int] = field(default_factory=dict)
-
-    @property
-    def fill(self) -> Any:
-        """The value of a point not computed, or failed."""
-        return np.nan if self.dtype.startswith("float") else FAILED
-
-    def empty(self, points: int) -> np.ndarray:
-        """This field's array for ``points`` points, every value :attr:`fill`."""
-        shape = (points,) if self.dim is None else (points, self.size)
-        return np.full(shape, self.fill, dtype=self.dtype)
-
-
-@dataclass(frozen=True)
-class Prepared:
-    """An analysis with its options read: what a worker needs besides the points."""
-
-    analysis: str
-    options: Mapping[str, Any]
-    fields: tuple[Field, ...]
-
-
-@dataclass(frozen=True)
-class SweepAnalysis:
-    """An analysis a sweep can run: its name (the command's), its default task size,
-    its option reader and its evaluation of a task's points."""
-
-    name: str
-    description: str
-    points_per_task: int
-    prepare: Callable[[Mapping[str, Any], Target, Design], Prepared]
-    evaluate: Callable[[Prepared, Target, tuple[str, ...], FloatArray],
-                       dict[str, np.ndarray]]
-
-
-def _check_options(options: Mapping[str, Any], valid: tuple[str, ...], analysis: str) -> None:
-    for key in options:
-        if key not in valid:
-            raise ParameterError(f"options.{key}", f"unknown option of {analysis}; valid: "
-                                                   f"{', '.join(valid) or 'none'}")
-
-
-def _text(options: Mapping[str, Any], key: str) -> str | None:
-    value = options.get(key)
-    if value is None:
-        return None
-    if isinstance(value, bool):
-        raise ParameterError(f"options.{key}", f"expected a number or a quantity (got {value!r})")
-    return value if isinstance(value, str) else repr(float(value))
-
-
-def _speed_option(options: Mapping[str, Any], target: Target, design: Design) -> float | None:
-    """``options.speed`` [m/s], or the configuration's ``[run] speed``; ``None`` where the
-    design sweeps the speed."""
-    swept = [p for p in design.paths if target.is_speed(p)]
-    text = _text(options, "speed")
-    if swept:
-        if text is not None:
-            raise ParameterError("options.speed", f"the design sweeps the speed ({swept[0]}): "
-                                                  "leave options.speed out")
-        return None
-    if text is not None:
-        value = parse_option(text, "m/s", "options.speed")
-    elif target.config.speed is not None:
-        value = target.config.speed
-    else:
-        raise ParameterError("options.speed", "give options.speed, set [run] speed in the "
-                                              "configuration, or sweep \"speed\"")
-    if not value > 0.0:
-        raise ParameterError("options.speed", f"must be > 0 m/s (got {value:g})")
-    return float(value)
-
-
-def _count(options: Mapping[str, Any], key: str, default: int, low: int, high: int) -> int:
-    value = options.get(key, default)
-    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-        raise ParameterError(f"options.{key}", f"a whole number from {low} to {high} "
-                                               f"(got {value!r})")
-    return int(value)
-
-
-def _point(paths: tuple[str, ...], row: FloatArray) -> dict[str, float]:
-    return {path: float(value) for path, value in zip(paths, row, strict=True)}
-
-
-def _model_and_speed(target: Target, options: Mapping[str, Any], point: dict[str, float]
-                     ) -> tuple[Any, float]:
-    speeds = [v for p, v in point.items() if target.is_speed(p)]
-    speed = speeds[0] if speeds else options["speed"]
-    return target.model(point), float(speed)
-
-
-def _failed_field() -> Field:
-    return Field("failed", "1", "whether the model refused this point's parameters",
-                 dtype="int8", flags={"computed": 0, "failed": 1})
+#: The state a ``simulate`` sweep watches and releases by default, and its release.
+DEFAULT_WATCHED, DEFAULT_RELEASE = "gear.yaw", "3 deg"
 
 
 # --- eig ------------------------------------------------------------------------------------
 
 def _eig_prepare(options: Mapping[str, Any], target: Target, design: Design) -> Prepared:
-    _check_options(options, ("speed",), "eig")
-    speed = _speed_option(options, target, design)
+    check_options(options, ("speed",), "eig")
+    speed = speed_option(options, target, design)
     nominal_speed = speed if speed is not None else float(
         design.values[0, [target.is_speed(p) for p in design.paths].index(True)])
     system = target.config.model.linearise(nominal_speed)
     size = int(system.matrix.shape[-1])  # physical roots <= states, exact ones included
     fields = (
-        _failed_field(),
+        failed_field(),
         Field("stability", "1", "stability class", dtype="int8", flags=STABILITY_FLAGS),
         Field("max_growth_rate", "1/s", "largest real part of the eigenvalues"),
         Field("min_damping_ratio", "1", "smallest damping ratio of the modes"),
@@ -190,17 +95,14 @@ def _eig_prepare(options: Mapping[str, Any], target: Target, design: Design) -> 
     return Prepared("eig", {"speed": speed}, fields)
 
 
-def _records(prepared: Prepared, points: int) -> dict[str, np.ndarray]:
-    return {f.name: f.empty(points) for f in prepared.fields}
-
 
 def _eig_evaluate(prepared: Prepared, target: Target, paths: tuple[str, ...],
                   values: FloatArray) -> dict[str, np.ndarray]:
-    out = _records(prepared, values.shape[0])
+    out = empty_records(prepared, values.shape[0])
     size = out["eigenvalue_real"].shape[1]
     for i, row in enumerate(values):
         try:
-            model, speed = _model_and_speed(target, prepared.options, _point(paths, row))
+            model, speed = model_and_speed(target, prepared.options, point_values(paths, row))
             result = eigen_analysis(model, speed)
         except ParameterError:
             out["failed"][i] = 1
@@ -222,8 +124,8 @@ def _eig_evaluate(prepared: Prepared, target: Target, paths: tuple[str, ...],
 # --- map (batched) --------------------------------------------------------------------------
 
 def _map_prepare(options: Mapping[str, Any], target: Target, design: Design) -> Prepared:
-    _check_options(options, ("speed",), "map")
-    speed = _speed_option(options, target, design)
+    check_options(options, ("speed",), "map")
+    speed = speed_option(options, target, design)
     for path in design.paths:
         if target.is_data_key(path):
             raise ParameterError(path, "map linearises a batch of points at once; a "
@@ -232,7 +134,7 @@ def _map_prepare(options: Mapping[str, Any], target: Target, design: Design) -> 
         raise ParameterError("analysis", "map linearises batches of parameter values; a model "
                                          "whose speed is a state (forward_motion): use eig")
     fields = (
-        _failed_field(),
+        failed_field(),
         Field("stability", "1", "stability class", dtype="int8", flags=STABILITY_FLAGS),
         Field("max_growth_rate", "1/s", "largest real part of the eigenvalues, neutral roots "
               "at 0"),
@@ -264,11 +166,11 @@ def _map_batch(target: Target, options: Mapping[str, Any], paths: tuple[str, ...
 
 def _map_evaluate(prepared: Prepared, target: Target, paths: tuple[str, ...],
                   values: FloatArray) -> dict[str, np.ndarray]:
-    out = _records(prepared, values.shape[0])
+    out = empty_records(prepared, values.shape[0])
     try:
         _map_batch(target, prepared.options, paths, values, out, slice(None))
     except ParameterError:  # some point is refused: find which, one by one
-        out = _records(prepared, values.shape[0])
+        out = empty_records(prepared, values.shape[0])
         for i in range(values.shape[0]):
             try:
                 _map_batch(target, prepared.options, paths, values, out, slice(i, i + 1))
@@ -281,22 +183,22 @@ def _map_evaluate(prepared: Prepared, target: Target, paths: tuple[str, ...],
 
 def _critical_speed_prepare(options: Mapping[str, Any], target: Target, design: Design
                             ) -> Prepared:
-    _check_options(options, ("speeds", "samples", "crossings"), "critical-speed")
+    check_options(options, ("speeds", "samples", "crossings"), "critical-speed")
     for path in design.paths:
         if target.is_speed(path):
             raise ParameterError(path, "critical-speed searches the speed itself: sweep "
                                        "other keys, and give options.speeds = \"START:STOP\"")
-    text = _text(options, "speeds")
+    text = option_text(options, "speeds")
     if text is None:
         raise ParameterError("options.speeds", "missing: the searched range \"START:STOP\"")
     start, stop, _ = parse_range(text, "m/s", "options.speeds", with_count=False,
                                  no_count_reason="the search places its own speeds")
     if not start > 0.0:
         raise ParameterError("options.speeds", "speeds must be > 0 m/s")
-    samples = _count(options, "samples", 41, 3, 100_000)
-    crossings = _count(options, "crossings", 4, 1, 64)
+    samples = count_option(options, "samples", 41, 3, 100_000)
+    crossings = count_option(options, "crossings", 4, 1, 64)
     fields = (
-        _failed_field(),
+        failed_field(),
         Field("crossing_count", "1", "number of crossings found in the range (values are "
               "kept for the first `crossing` of them)", dtype="int32"),
         Field("first_destabilising_speed", "m/s", "lowest speed where a root enters the "
@@ -320,13 +222,13 @@ def _critical_speed_prepare(options: Mapping[str, Any], target: Target, design: 
 
 def _critical_speed_evaluate(prepared: Prepared, target: Target, paths: tuple[str, ...],
                              values: FloatArray) -> dict[str, np.ndarray]:
-    out = _records(prepared, values.shape[0])
+    out = empty_records(prepared, values.shape[0])
     capacity = out["critical_speed"].shape[1]
     options = prepared.options
     out["crossing_direction"][:] = DIRECTION_CODES["none"]
     for i, row in enumerate(values):
         try:
-            model = target.model(_point(paths, row))
+            model = target.model(point_values(paths, row))
             result = critical_speeds(model, options["start"], options["stop"],
                                      samples=options["samples"])
         except ParameterError:
@@ -353,7 +255,7 @@ def _critical_speed_evaluate(prepared: Prepared, target: Target, paths: tuple[st
 
 def _critical_damping_prepare(options: Mapping[str, Any], target: Target, design: Design
                               ) -> Prepared:
-    _check_options(options, ("param", "speeds", "target_damping_ratio", "upper_limit"),
+    check_options(options, ("param", "speeds", "target_damping_ratio", "upper_limit"),
                    "critical-damping")
     parameter = options.get("param")
     if not isinstance(parameter, str):
@@ -364,7 +266,7 @@ def _critical_damping_prepare(options: Mapping[str, Any], target: Target, design
         if target.is_speed(path) or path == parameter:
             raise ParameterError(path, f"critical-damping searches {parameter} over "
                                        "options.speeds: sweep other keys")
-    text = _text(options, "speeds")
+    text = option_text(options, "speeds")
     if text is None:
         raise ParameterError("options.speeds", "missing: the speeds \"START:STOP:N\"")
     start, stop, count = parse_range(text, "m/s", "options.speeds", with_count=True,
@@ -374,11 +276,11 @@ def _critical_damping_prepare(options: Mapping[str, Any], target: Target, design
     ratio = options.get("target_damping_ratio")
     if ratio is not None and (isinstance(ratio, bool) or not isinstance(ratio, int | float)):
         raise ParameterError("options.target_damping_ratio", f"a number (got {ratio!r})")
-    limit_text = _text(options, "upper_limit")
+    limit_text = option_text(options, "upper_limit")
     upper = 1.0e9 if limit_text is None else parse_option(limit_text, unit,
                                                           "options.upper_limit")
     fields = (
-        _failed_field(),
+        failed_field(),
         Field("critical_value", unit, f"smallest {parameter} that meets the target damping "
               "ratio at each speed (NaN: none up to upper_limit, or failed)",
               dim="speed", size=count),
@@ -393,11 +295,11 @@ def _critical_damping_prepare(options: Mapping[str, Any], target: Target, design
 
 def _critical_damping_evaluate(prepared: Prepared, target: Target, paths: tuple[str, ...],
                                values: FloatArray) -> dict[str, np.ndarray]:
-    out = _records(prepared, values.shape[0])
+    out = empty_records(prepared, values.shape[0])
     options = prepared.options
     for i, row in enumerate(values):
         try:
-            model = target.model(_point(paths, row))
+            model = target.model(point_values(paths, row))
             result = critical_damping(model, options["param"], np.array(options["speeds"]),
                                       target_damping_ratio=options["target_damping_ratio"],
                                       upper_limit=options["upper_limit"])
@@ -412,8 +314,6 @@ def _critical_damping_evaluate(prepared: Prepared, target: Target, paths: tuple[
 
 # --- simulate (the decay criterion) ---------------------------------------------------------
 
-#: ``run_status`` codes: the solver's outcome of each point's run.
-RUN_CODES = {"failed_point": FAILED, "ok": 0, "diverged": 1, "failed": 2, "stopped": 3}
 #: ``decay_verdict`` codes: seed 001's criterion at the point.
 VERDICT_CODES = {"failed": FAILED, "passes": 0, "fails": 1, "undetermined": 2}
 
@@ -421,10 +321,10 @@ VERDICT_CODES = {"failed": FAILED, "passes": 0, "fails": 1, "undetermined": 2}
 def _simulate_prepare(options: Mapping[str, Any], target: Target, design: Design) -> Prepared:
     from lgdyn.simulation.simulate import SOLVERS
 
-    _check_options(options, ("speed", "t_end", "initial", "state", "periods", "ratio",
+    check_options(options, ("speed", "t_end", "initial", "state", "periods", "ratio",
                              "solver"), "simulate")
-    speed = _speed_option(options, target, design)
-    text = _text(options, "t_end")
+    speed = speed_option(options, target, design)
+    text = option_text(options, "t_end")
     if text is None:
         raise ParameterError("options.t_end", "missing: the run's duration, e.g. \"2 s\" "
                                               "(long enough for 2 x periods extrema)")
@@ -447,7 +347,7 @@ def _simulate_prepare(options: Mapping[str, Any], target: Target, design: Design
                                  + ", ".join(units))
         initial[name] = (parse_option(raw, units[name], f"options.initial.{name}")
                          if isinstance(raw, str) else float(raw))
-    periods = _count(options, "periods", 3, 1, 100)
+    periods = count_option(options, "periods", 3, 1, 100)
     ratio = options.get("ratio", 0.25)
     if isinstance(ratio, bool) or not isinstance(ratio, int | float) or not 0.0 < ratio < 1.0:
         raise ParameterError("options.ratio", f"a number in (0, 1) (got {ratio!r})")
@@ -455,7 +355,7 @@ def _simulate_prepare(options: Mapping[str, Any], target: Target, design: Design
     if solver not in SOLVERS:
         raise ParameterError("options.solver", f"one of {', '.join(SOLVERS)} (got {solver!r})")
     fields = (
-        _failed_field(),
+        failed_field(),
         Field("run_status", "1", "the solver's outcome of the run", dtype="int8",
               flags=RUN_CODES),
         Field("decay_ratio", "1", f"|{state}| {periods} periods after its first extremum over "
@@ -474,12 +374,12 @@ def _simulate_evaluate(prepared: Prepared, target: Target, paths: tuple[str, ...
     from lgdyn.analysis.decay import decay_ratios
     from lgdyn.simulation import simulate
 
-    out = _records(prepared, values.shape[0])
+    out = empty_records(prepared, values.shape[0])
     options = prepared.options
     state = options["state"]
     for i, row in enumerate(values):
         try:
-            model, speed = _model_and_speed(target, options, _point(paths, row))
+            model, speed = model_and_speed(target, options, point_values(paths, row))
             history = simulate(model, speed, options["t_end"], options["initial"],
                                solver=options["solver"], watch=(state,), forces=False)
         except ParameterError:
@@ -514,4 +414,6 @@ ANALYSES: dict[str, SweepAnalysis] = {a.name: a for a in (
     SweepAnalysis("simulate", "a time history from options.initial and seed 001's decay "
                   "criterion on it (lgdyn simulate)", 4, _simulate_prepare,
                   _simulate_evaluate),
+    BRAKE,
+    DROP,
 )}

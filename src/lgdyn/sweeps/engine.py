@@ -39,7 +39,7 @@ from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.sweeps.analyses import ANALYSES, Prepared
 from lgdyn.sweeps.store import ResultStore
-from lgdyn.sweeps.target import Target
+from lgdyn.sweeps.target import SweepTarget
 
 #: Tasks in flight per worker thread: enough to keep every thread busy between results.
 IN_FLIGHT_PER_THREAD = 4
@@ -52,7 +52,7 @@ class Job:
     """What every task of a sweep shares: sent to each worker once."""
 
     prepared: Prepared
-    target: Target
+    target: SweepTarget
     paths: tuple[str, ...]
     numba_threads: int = 1
 

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from lgdyn.analysis.sobol import sobol_indices
+from lgdyn.analysis.spectrum import STATUS_CODES
 from lgdyn.core.errors import ParameterError
 from lgdyn.sweeps.spec import SOBOL_INDICES
 from lgdyn.sweeps.store import ResultStore, array
@@ -21,7 +22,7 @@ def check_figure(design_kind: str, fields: tuple[str, ...], key: str = "--plot")
     """Refuse, before any work, a figure the sweep cannot have."""
     if design_kind == MONTE_CARLO and "stability" not in fields:
         raise ParameterError(key, "the convergence plot needs an analysis that classifies "
-                                  "stability (eig, map)")
+                                  "stability (eig, map, brake)")
     if design_kind not in (MONTE_CARLO, SOBOL_INDICES):
         raise ParameterError(key, "a sweep's figure is the probability's convergence "
                                   "([monte_carlo]) or the Sobol indices ([sobol]); this "
@@ -29,14 +30,15 @@ def check_figure(design_kind: str, fields: tuple[str, ...], key: str = "--plot")
 
 
 def outcomes(store: ResultStore) -> np.ndarray:
-    """The shimmy indicator of each point in the order drawn: 1 unstable, 0 stable or
-    marginal, NaN refused or not yet computed."""
+    """The shimmy (or gear-walk) indicator of each point in the order drawn: 1 unstable,
+    0 stable or marginal, NaN refused, undetermined or not yet computed."""
     import zarr
 
     group = zarr.open_group(store=str(store.path), mode="r", use_consolidated=False)
     stability = np.asarray(array(group, "stability")[:]).astype(float)
-    indicator = (stability == 2).astype(float)
-    indicator[stability < 0] = np.nan
+    indicator = (stability == STATUS_CODES["unstable"]).astype(float)
+    # refused, not computed, or no verdict (brake: the walk not resolved): no draw
+    indicator[~np.isin(stability, tuple(STATUS_CODES.values()))] = np.nan
     return indicator
 
 

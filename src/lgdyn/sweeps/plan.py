@@ -20,12 +20,19 @@ import numpy as np
 
 from lgdyn._version import __version__
 from lgdyn.analysis.provenance import provenance
+from lgdyn.analysis.spectrum import STATUS_CODES
 from lgdyn.core.errors import ParameterError
 from lgdyn.sweeps.analyses import ANALYSES, FAILED, Prepared
 from lgdyn.sweeps.engine import Job
 from lgdyn.sweeps.probability import proportion
 from lgdyn.sweeps.sensitivity import sweep_sensitivity
-from lgdyn.sweeps.spec import SOBOL_INDICES, SweepSpec, parse_spec, read_spec_text
+from lgdyn.sweeps.spec import (
+    SOBOL_INDICES,
+    SweepSpec,
+    parse_spec,
+    read_spec_text,
+    spec_analysis,
+)
 from lgdyn.sweeps.store import (
     Layout,
     ResultStore,
@@ -34,7 +41,7 @@ from lgdyn.sweeps.store import (
     create_store,
     open_store,
 )
-from lgdyn.sweeps.target import Target
+from lgdyn.sweeps.target import SweepTarget
 
 
 @dataclass(frozen=True)
@@ -42,7 +49,7 @@ class Plan:
     """A checked sweep: its configuration, spec, prepared analysis, layout and output."""
 
     config_path: Path
-    target: Target
+    target: SweepTarget
     spec: SweepSpec
     prepared: Prepared
     layout: Layout
@@ -74,9 +81,11 @@ def plan_sweep(config_path: str | Path, overrides: tuple[str, ...], spec_path: s
         reason = getattr(error, "strerror", None) or str(error)
         raise ParameterError(str(config_path), f"cannot read the configuration: "
                                                f"{reason}") from None
-    target = Target(text=text, overrides=tuple(overrides))
+    spec_text = read_spec_text(spec_path)
+    # the analysis says what kind of file the configuration is (a model, a drop file)
+    target = ANALYSES[spec_analysis(spec_text, tuple(ANALYSES))].target(text, tuple(overrides))
     target.config  # noqa: B018 -- read now: a bad configuration is named before the spec
-    spec = parse_spec(read_spec_text(spec_path), target, tuple(ANALYSES))
+    spec = parse_spec(spec_text, target, tuple(ANALYSES))
     analysis = ANALYSES[spec.analysis]
     prepared = analysis.prepare(spec.options, target, spec.design)
     per_task = spec.points_per_task or analysis.points_per_task
@@ -145,13 +154,18 @@ def summarise(store: ResultStore) -> dict[str, Any]:
                             "points_failed": int(np.sum(failed & written))}
     if "stability" in group:
         stability = np.asarray(array(group, "stability")[:])[written]
-        computed = max(1, int(np.sum(stability != FAILED)))
-        for name, code in (("stable", 0), ("marginal", 1), ("unstable", 2)):
+        # a verdict the analysis could not reach (brake: walk not resolved) is no draw
+        classified = np.isin(stability, tuple(STATUS_CODES.values()))
+        computed = max(1, int(np.sum(classified)))
+        for name, code in STATUS_CODES.items():
             data[f"{name}_fraction"] = float(np.sum(stability == code) / computed)
-        if group.attrs.get("design") == "monte_carlo" and np.any(stability != FAILED):
-            unstable = int(np.sum(stability == 2))
+        undetermined = int(np.sum((stability != FAILED) & ~classified))
+        if undetermined:
+            data["points_undetermined"] = undetermined
+        if group.attrs.get("design") == "monte_carlo" and np.any(classified):
+            unstable = int(np.sum(stability == STATUS_CODES["unstable"]))
             data["probability_unstable"] = proportion(unstable, int(np.sum(
-                stability != FAILED))).to_dict()
+                classified))).to_dict()
     if group.attrs.get("design") == SOBOL_INDICES and written.all():
         records = {f.name: np.asarray(array(group, f.name)[:]) for f in layout.fields}
         data["sobol_indices"] = sweep_sensitivity(SOBOL_INDICES, layout.paths,

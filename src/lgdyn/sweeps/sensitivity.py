@@ -32,7 +32,8 @@ def outputs(fields: tuple[Field, ...], records: dict[str, np.ndarray]) -> dict[s
     if "stability" in records:
         stability = np.asarray(records["stability"])
         indicator = (stability == STATUS_CODES["unstable"]).astype(float)
-        indicator[stability < 0] = np.nan  # failed: no value
+        # failed, or no verdict (brake: the walk not resolved): no value
+        indicator[~np.isin(stability, tuple(STATUS_CODES.values()))] = np.nan
         found[UNSTABLE] = indicator
     for f in fields:
         if f.dim is None and f.dtype.startswith("float"):

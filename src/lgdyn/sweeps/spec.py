@@ -36,7 +36,7 @@ from lgdyn.analysis.sobol import saltelli_matrices
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.io.quantities import parse_option, parse_quantity, parse_range
-from lgdyn.sweeps.target import Target
+from lgdyn.sweeps.target import SweepTarget
 
 #: Most points of one sweep (the design's values are held in memory: 8 bytes a value).
 MAX_POINTS = 10_000_000
@@ -95,8 +95,7 @@ def read_spec_text(path: str | Path, key: str = "--spec") -> str:
         raise ParameterError(key, f"cannot read {str(path)!r}: {reason}") from None
 
 
-def parse_spec(text: str, target: Target, analyses: tuple[str, ...]) -> SweepSpec:
-    """Read a spec's text against its configuration; ``analyses`` are the known names."""
+def _read_text(text: str, analyses: tuple[str, ...]) -> tuple[dict[str, Any], str]:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
@@ -112,6 +111,17 @@ def parse_spec(text: str, target: Target, analyses: tuple[str, ...]) -> SweepSpe
     if analysis not in analyses:
         raise ParameterError("analysis", f"unknown analysis {analysis!r}; choose one of "
                                          + ", ".join(analyses))
+    return data, analysis
+
+
+def spec_analysis(text: str, analyses: tuple[str, ...]) -> str:
+    """The analysis a spec's text names (checked against the known ``analyses``)."""
+    return _read_text(text, analyses)[1]
+
+
+def parse_spec(text: str, target: SweepTarget, analyses: tuple[str, ...]) -> SweepSpec:
+    """Read a spec's text against its configuration; ``analyses`` are the known names."""
+    data, analysis = _read_text(text, analyses)
     options = _table(data, "options")
     per_task = data.get("points_per_task")
     if per_task is not None and (isinstance(per_task, bool) or not isinstance(per_task, int)
@@ -145,7 +155,7 @@ def _seed(table: dict[str, Any], key: str) -> int:
     return _whole(table.get("seed", 0), f"{key}.seed", 0, 2**63 - 1)
 
 
-def _paths(table: dict[str, Any], key: str, target: Target) -> list[tuple[str, str, Any]]:
+def _paths(table: dict[str, Any], key: str, target: SweepTarget) -> list[tuple[str, str, Any]]:
     """``(path, unit, entry)`` of each key of a table of swept keys, each checked."""
     if not table:
         raise ParameterError(key, "lists no parameter: give at least one \"PATH\" = ...")
@@ -158,7 +168,7 @@ def _paths(table: dict[str, Any], key: str, target: Target) -> list[tuple[str, s
     return entries
 
 
-def read_grid(table: dict[str, Any], target: Target) -> Design:
+def read_grid(table: dict[str, Any], target: SweepTarget) -> Design:
     """``[grid]``: ``"PATH" = "START:STOP:N"`` axes, their full product."""
     axes, paths, units = [], [], []
     for path, unit, entry in _paths(table, "grid", target):
@@ -177,7 +187,7 @@ def read_grid(table: dict[str, Any], target: Target) -> Design:
                   axes=tuple(axes))
 
 
-def read_design(table: dict[str, Any], target: Target) -> Design:
+def read_design(table: dict[str, Any], target: SweepTarget) -> Design:
     """``[design]``: a Latin hypercube or a scrambled Sobol sequence over ``[design.ranges]``."""
     from scipy.stats import qmc
 
@@ -273,7 +283,7 @@ DISTRIBUTIONS = {d.name: d for d in (
 )}
 
 
-def _uncertain_keys(parameters: Any, table_key: str, target: Target
+def _uncertain_keys(parameters: Any, table_key: str, target: SweepTarget
                     ) -> list[tuple[str, str, Distribution, float, float]]:
     """``(path, unit, distribution, nominal, scale)`` of each declared uncertain key."""
     if not isinstance(parameters, dict):
@@ -318,7 +328,7 @@ def _described(distribution: Distribution, nominal: float, scale: float) -> dict
             "meaning": distribution.meaning}
 
 
-def read_monte_carlo(table: dict[str, Any], target: Target) -> Design:
+def read_monte_carlo(table: dict[str, Any], target: SweepTarget) -> Design:
     """``[monte_carlo]``: independent draws of each declared uncertain key."""
     for key in table:
         if key not in ("samples", "seed", "parameters"):
@@ -339,7 +349,7 @@ def read_monte_carlo(table: dict[str, Any], target: Target) -> Design:
                   description={"seed": seed, "parameters": described})
 
 
-def read_sobol_indices(table: dict[str, Any], target: Target) -> Design:
+def read_sobol_indices(table: dict[str, Any], target: SweepTarget) -> Design:
     """``[sobol]``: the Saltelli sample of the declared uncertain keys, for their Sobol
     indices (:mod:`lgdyn.analysis.sobol`): ``samples`` (``N``, a power of 2) rows of a
     scrambled ``2d``-dimensional Sobol sequence split into ``A`` and ``B``, mapped onto each
@@ -378,7 +388,7 @@ def _quantity(value: Any, unit: str, key: str) -> float:
 
 
 #: The readers of the three kinds of design, by their table.
-READERS: dict[str, Callable[[dict[str, Any], Target], Design]] = {
+READERS: dict[str, Callable[[dict[str, Any], SweepTarget], Design]] = {
     "grid": read_grid, "design": read_design, "monte_carlo": read_monte_carlo,
     "sobol": read_sobol_indices,
 }

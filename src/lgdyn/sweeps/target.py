@@ -20,7 +20,7 @@ import functools
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 from lgdyn.components.tires.data import TireData
 from lgdyn.core.errors import ParameterError
@@ -47,6 +47,35 @@ def _data(text: str, overrides: tuple[str, ...]) -> dict[str, Any]:
     for item in overrides:
         apply_override(data, item)
     return data
+
+
+class SweepTarget(Protocol):
+    """What a sweep's spec and store read of the file it sweeps: a model configuration
+    (:class:`Target`) or a drop-test file (:class:`lgdyn.sweeps.drop.DropTarget`)."""
+
+    @property
+    def text(self) -> str:
+        """The file's text."""
+
+    @property
+    def overrides(self) -> tuple[str, ...]:
+        """Its ``--set`` overrides."""
+
+    @property
+    def config(self) -> Any:
+        """The loaded file: ``title`` and ``as_json()`` (the store's provenance)."""
+
+    def is_speed(self, path: str) -> bool:
+        """Whether ``path`` is the forward speed."""
+
+    def is_data_key(self, path: str) -> bool:
+        """Whether ``path`` is set in the file's text (read again at each point)."""
+
+    def unit(self, path: str) -> str:
+        """The SI unit of key ``path``, or a ParameterError naming it."""
+
+    def nominal(self, path: str) -> float:
+        """The file's value of ``path`` [SI]."""
 
 
 @dataclass(frozen=True)
