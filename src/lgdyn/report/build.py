@@ -16,7 +16,7 @@ import numpy as np
 from lgdyn._version import __version__
 from lgdyn.core.errors import ParameterError
 from lgdyn.io.config import Config, apply_override, parse_config
-from lgdyn.report.evidence import Credibility, Evidence, credibility, model_evidence
+from lgdyn.report.evidence import Credibility, Evidence, block_evidence, credibility
 from lgdyn.report.pedigree import Row, components, estimates, pedigree
 
 #: The parameter whose critical value the report tabulates, where the model has it.
@@ -180,8 +180,9 @@ def build_report(config_path: str | Path, *, overrides: tuple[str, ...] = (),
             report.missing.append(f"critical damping: the model has no {DAMPING_PARAMETER}")
     report.pedigree = pedigree(config, raw)
     report.estimates = estimates(config)
-    types = sorted({type(block).type_name for block in components(config).values()})
-    report.evidence = {name: model_evidence(name) for name in types}
+    types = {type(block).type_name: type(block).__name__
+             for block in components(config).values()}
+    report.evidence = {name: block_evidence(name, types[name]) for name in sorted(types)}
     report.credibility = credibility()
     if sweep is not None:
         _sweep(report, sweep, label)

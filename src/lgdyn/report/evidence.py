@@ -1,11 +1,28 @@
 """The verification evidence per model and the credibility factors, read from
 ``evidence.toml`` and from the files it names (each test's docstring, each document's
-heading)."""
+heading), and found in the tests and documents themselves for every block type.
+
+Found evidence (:func:`found_evidence`) is what the repository shows of a block type by
+its name, never a guess:
+
+* a test file that builds the type: its class in the code (imported, called or
+  subclassed: the module's syntax tree, not its prose), ``type = "NAME"`` in a
+  configuration it writes, or an example configuration it reads (``examples/X.toml``
+  named in it) that lists the type;
+* a document section whose heading names the type in backquotes, or whose table has a
+  row for it (``| `NAME` |``).
+
+The curated entries of ``evidence.toml`` come first; found items that repeat them are
+left out.
+"""
 
 from __future__ import annotations
 
+import ast
 import functools
+import re
 import tomllib
+from collections.abc import Iterable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -45,8 +62,6 @@ def _data() -> dict[str, Any]:
 
 def test_summary(path: Path) -> str:
     """The first paragraph of a test module's docstring (``""`` where it has none)."""
-    import ast
-
     docstring = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""
     return " ".join(docstring.split("\n\n")[0].split())
 
@@ -81,6 +96,116 @@ def model_evidence(type_name: str, root: Path = ROOT) -> tuple[Evidence, ...]:
         else:
             found.append(Evidence("document", file, _first_heading(path)))
     return tuple(found)
+
+
+#: ``type = "NAME"`` in a configuration (TOML text, or a dict's ``"type": "NAME"``).
+_TYPE = re.compile(r"""["']?type["']?\s*[=:]\s*\\?["']([a-z0-9_]+)\\?["']""")
+#: An example configuration a test reads.
+_EXAMPLE = re.compile(r"""([A-Za-z0-9_]+)\.toml""")
+#: A table row or a heading that names a block type in backquotes.
+_NAMED = re.compile(r"`([a-z0-9_]+)`")
+
+
+@dataclass(frozen=True)
+class _TestFile:
+    path: str
+    summary: str
+    names: frozenset[str]      # identifiers its code uses (classes imported, called)
+    types: frozenset[str]      # block types in the configurations it writes
+    examples: frozenset[str]   # example configurations it names (stems)
+
+
+def _identifiers(tree: ast.AST) -> set[str]:
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Name):
+            names.add(node.id)
+        elif isinstance(node, ast.Attribute):
+            names.add(node.attr)
+        elif isinstance(node, ast.alias):
+            names.add(node.asname or node.name.rpartition(".")[2])
+    return names
+
+
+@functools.cache
+def _test_files(root: Path) -> tuple[_TestFile, ...]:
+    found = []
+    for path in sorted((root / "tests").glob("test_*.py")):
+        text = path.read_text(encoding="utf-8")
+        try:
+            tree = ast.parse(text)
+        except SyntaxError:
+            continue
+        docstring = ast.get_docstring(tree) or ""
+        found.append(_TestFile(path=f"tests/{path.name}",
+                               summary=" ".join(docstring.split("\n\n")[0].split()),
+                               names=frozenset(_identifiers(tree)),
+                               types=frozenset(_TYPE.findall(text)),
+                               examples=frozenset(_EXAMPLE.findall(text))))
+    return tuple(found)
+
+
+@functools.cache
+def _example_types(root: Path) -> dict[str, frozenset[str]]:
+    return {path.stem: frozenset(_TYPE.findall(path.read_text(encoding="utf-8")))
+            for path in sorted((root / "examples").glob("*.toml"))}
+
+
+@functools.cache
+def _doc_sections(root: Path) -> tuple[tuple[str, str, frozenset[str]], ...]:
+    """``(file, heading, types named in the heading or in its table rows)`` of each
+    section of ``docs/*.md``."""
+    sections = []
+    for path in sorted((root / "docs").glob("*.md")):
+        heading, named = "", set()
+        for line in [*path.read_text(encoding="utf-8").splitlines(), "# end"]:
+            if line.startswith("#"):
+                if heading and named:
+                    sections.append((f"docs/{path.name}", heading, frozenset(named)))
+                heading = line.lstrip("#").strip()
+                named = set(_NAMED.findall(heading))
+            elif line.lstrip().startswith("|"):
+                first = line.strip().strip("|").split("|")[0].strip()
+                match = _NAMED.match(first)  # the row's first cell opens with the name
+                if match:
+                    named.add(match.group(1))
+    return tuple(sections)
+
+
+def found_evidence(type_name: str, class_name: str, root: Path = ROOT
+                   ) -> tuple[Evidence, ...]:
+    """The tests and document sections that name block type ``type_name`` (class
+    ``class_name``); see the module's description."""
+    examples = _example_types(root) if (root / "examples").is_dir() else {}
+    found = []
+    if (root / "tests").is_dir():
+        for test in _test_files(root):
+            via = [stem for stem in sorted(test.examples) if type_name in examples.get(stem, ())]
+            if class_name in test.names or type_name in test.types:
+                found.append(Evidence("test", test.path, test.summary))
+            elif via:
+                found.append(Evidence("test", test.path, f"{test.summary} (through "
+                                      f"examples/{via[0]}.toml)"))
+    if (root / "docs").is_dir():
+        for file, heading, named in _doc_sections(root):
+            if type_name in named:
+                found.append(Evidence("document", file, heading))
+    return tuple(found)
+
+
+def block_evidence(type_name: str, class_name: str, root: Path = ROOT
+                   ) -> tuple[Evidence, ...]:
+    """The curated evidence of ``type_name`` (``evidence.toml``), then what the tests and
+    documents show of it (:func:`found_evidence`), each file or section once."""
+    curated = model_evidence(type_name, root)
+    return curated + _new(curated, found_evidence(type_name, class_name, root))
+
+
+def _new(known: Iterable[Evidence], found: Iterable[Evidence]) -> tuple[Evidence, ...]:
+    seen = {(e.location, e.summary) for e in known} | {e.location for e in known
+                                                       if e.kind == "test"}
+    return tuple(e for e in found if e.location not in seen
+                 and (e.location, e.summary) not in seen)
 
 
 def recorded_types() -> tuple[str, ...]:

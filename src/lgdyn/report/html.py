@@ -84,7 +84,7 @@ def render(report: Report) -> str:
         "parameter", "value", "unit", "meaning", "model", "model's source", "origin"),
         tuple((r.path, r.value, r.unit, r.description, r.model, r.source, r.origin)
               for r in report.pedigree))
-    pedigree_parts = [_table(pedigree, ["estimated" if r.from_tire_data else ""
+    pedigree_parts = [_table(pedigree, ["estimated" if r.estimated else ""
                                         for r in report.pedigree])]
     if report.estimates:
         pedigree_parts.append(_table(Table(

@@ -57,12 +57,18 @@ class Job:
     numba_threads: int = 1
 
 
-def run_task(job: Job, values: FloatArray) -> dict[str, np.ndarray]:
-    """One task: the records of ``values[point, key]`` (runs on a worker)."""
+def pin_threads(count: int) -> int:
+    """Pin numba's thread count in the calling thread to ``count`` (at most its pool's
+    size); return the count now in force."""
     import numba
 
-    numba.set_num_threads(max(1, min(job.numba_threads,
-                                     numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
+    numba.set_num_threads(max(1, min(count, numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
+    return int(numba.get_num_threads())
+
+
+def run_task(job: Job, values: FloatArray) -> dict[str, np.ndarray]:
+    """One task: the records of ``values[point, key]`` (runs on a worker)."""
+    pin_threads(job.numba_threads)
     analysis = ANALYSES[job.prepared.analysis]
     return analysis.evaluate(job.prepared, job.target, job.paths, values)
 
