@@ -157,7 +157,7 @@ def _doc_sections(root: Path) -> tuple[tuple[str, str, frozenset[str]], ...]:
     section of ``docs/*.md``."""
     sections = []
     for path in sorted((root / "docs").glob("*.md")):
-        heading, named = "", set()
+        heading, named = "", set[str]()
         for line in [*path.read_text(encoding="utf-8").splitlines(), "# end"]:
             if line.startswith("#"):
                 if heading and named:
