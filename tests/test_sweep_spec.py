@@ -15,7 +15,7 @@ import pytest
 from lgdyn.cli.main import main
 from lgdyn.core.errors import ParameterError
 from lgdyn.sweeps.analyses import ANALYSES
-from lgdyn.sweeps.spec import parse_spec
+from lgdyn.sweeps.spec import parse_spec, spec_analysis
 from lgdyn.sweeps.target import Target
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -181,7 +181,7 @@ def sweep_blocks() -> list[str]:
 
 
 def test_docs_have_sweep_examples() -> None:
-    assert len(sweep_blocks()) == 3
+    assert len(sweep_blocks()) == 5
 
 
 @pytest.mark.parametrize("block", sweep_blocks())
@@ -189,7 +189,9 @@ def test_sweep_examples_in_docs_are_read(block: str) -> None:
     block = "\n".join(line.strip() for line in block.splitlines())
     config = re.match(r"# config: (\S+)", block)
     assert config is not None
-    target = Target((ROOT / config.group(1)).read_text())
+    # the analysis says what kind of file the configuration is (a drop file for drop)
+    target = ANALYSES[spec_analysis(block, tuple(ANALYSES))].target(
+        (ROOT / config.group(1)).read_text(), ())
     result = parse_spec(block, target, tuple(ANALYSES))
     ANALYSES[result.analysis].prepare(result.options, target, result.design)
     assert result.design.points >= 2

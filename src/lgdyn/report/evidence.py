@@ -6,9 +6,9 @@ Found evidence (:func:`found_evidence`) is what the repository shows of a block 
 its name, never a guess:
 
 * a test file that builds the type: its class in the code (imported, called or
-  subclassed: the module's syntax tree, not its prose), ``type = "NAME"`` in a
-  configuration it writes, or an example configuration it reads (``examples/X.toml``
-  named in it) that lists the type;
+  subclassed: the module's syntax tree, not its prose) or ``type = "NAME"`` in a
+  configuration it writes; where no test does, a test that reads an example
+  configuration (``examples/X.toml`` named in it) that lists the type;
 * a document section whose heading names the type in backquotes, or whose table has a
   row for it (``| `NAME` |``).
 
@@ -177,15 +177,18 @@ def found_evidence(type_name: str, class_name: str, root: Path = ROOT
     """The tests and document sections that name block type ``type_name`` (class
     ``class_name``); see the module's description."""
     examples = _example_types(root) if (root / "examples").is_dir() else {}
-    found = []
+    found, through = [], []
     if (root / "tests").is_dir():
         for test in _test_files(root):
             via = [stem for stem in sorted(test.examples) if type_name in examples.get(stem, ())]
             if class_name in test.names or type_name in test.types:
                 found.append(Evidence("test", test.path, test.summary))
             elif via:
-                found.append(Evidence("test", test.path, f"{test.summary} (through "
-                                      f"examples/{via[0]}.toml)"))
+                through.append(Evidence("test", test.path, f"{test.summary} (through "
+                                        f"examples/{via[0]}.toml)"))
+    # a test that only runs an example holding the type is evidence where no test builds it
+    if not found:
+        found = through
     if (root / "docs").is_dir():
         for file, heading, named in _doc_sections(root):
             if type_name in named:
