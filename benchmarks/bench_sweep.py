@@ -125,6 +125,7 @@ def scaling(folder: Path, points: int) -> None:
     damping = max(1, points // speeds)
     times, threads = {}, {}
     before = _load()
+    loads = os.getloadavg()
     for workers in (1, 2):
         with cluster(None, workers) as (client, _):
             _distributed(client, _plan(folder, f"warm_s{workers}", _grid_spec("eig", 1,
@@ -138,8 +139,11 @@ def scaling(folder: Path, points: int) -> None:
     for workers, seconds in times.items():
         print(f"   {workers} worker(s)          {seconds:8.3f} s  "
               f"({count / seconds:9.1f} points/s); in a task: {threads[workers]}")
-    print(f"   speed-up 1 -> 2 workers: {times[1] / times[2]:.2f}x (issue 13's goal: 1.7x; "
-          "valid only where the load average stayed below the core count)")
+    busy = max(os.getloadavg()[0], loads[0]) > (os.cpu_count() or 1)
+    print(f"   speed-up 1 -> 2 workers: {times[1] / times[2]:.2f}x (issue 13's goal: 1.7x); "
+          + ("NOT A MEASURE OF THE ENGINE: the load average exceeded the core count, other "
+             "processes shared the cores" if busy else
+             "the load average stayed below the core count"))
 
 
 def large(folder: Path, points: int) -> None:
