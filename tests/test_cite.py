@@ -82,3 +82,12 @@ def test_cite_a_configuration_with_its_sweep(tmp_path: Path, capsys) -> None:
 @pytest.mark.parametrize("source", ["seed 004 sec. 2.4", "Somieski (1997)", "a constant source"])
 def test_sources_find_their_works(source: str) -> None:
     assert keys_for_source(source)
+
+
+def test_every_method_a_study_may_name_has_its_works() -> None:
+    from lgdyn.cli.commands.cite import METHODS
+    from lgdyn.sweeps.analyses import ANALYSES
+
+    assert {name for name in ANALYSES} <= set(METHODS)  # a sweep's analysis is cited
+    assert all(keys_for_method(method) for method in METHODS)
+    assert keys_for_method("brake") == ["seed004", "hairer1996"]

@@ -7,8 +7,8 @@ import argparse
 from lgdyn.cli.commands import Command
 
 #: The analyses whose methods a study may name.
-METHODS = ("eig", "critical-speed", "critical-damping", "map", "simulate", "sobol",
-           "monte_carlo", "report")
+METHODS = ("eig", "critical-speed", "critical-damping", "map", "simulate", "brake", "drop",
+           "sobol", "monte_carlo", "report")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
