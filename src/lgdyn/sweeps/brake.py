@@ -4,7 +4,9 @@ braking point's linear gear-walk root, at each point.
 ``options.method`` picks what a point computes:
 
 * ``"run"`` (the default): :func:`lgdyn.analysis.braking.braking_run` from touchdown at
-  ``options.speed`` to ``options.t_end`` (4 s), the compiled Radau IIA of ``lgdyn brake``;
+  ``options.speed`` to ``options.t_end`` (4 s), the compiled Radau IIA of ``lgdyn brake``,
+  with seed 004's disturbance at 2.5 s where the model has none, as ``lgdyn brake`` adds
+  it (:func:`~lgdyn.analysis.braking.with_disturbance`);
   its gear walk (growth rate, frequency, peak-to-peak swing, verdict), the mean
   deceleration, the stopping distance, the slip.  ``stability`` is the run's verdict:
   stable where the walk decays with a damping ratio above 1 %, unstable where it does not
@@ -163,7 +165,7 @@ def _number(value: float | None) -> float:
 
 def _evaluate_run(prepared: Prepared, target: Target, paths: tuple[str, ...],
                   values: FloatArray) -> dict[str, np.ndarray]:
-    from lgdyn.analysis.braking import BrakingRoles, braking_run
+    from lgdyn.analysis.braking import BrakingRoles, braking_run, with_disturbance
 
     out = empty_records(prepared, values.shape[0])
     options = prepared.options
@@ -171,7 +173,9 @@ def _evaluate_run(prepared: Prepared, target: Target, paths: tuple[str, ...],
     for i, row in enumerate(values):
         try:
             model, speed = model_and_speed(target, options, point_values(paths, row))
-            run = braking_run(model, roles, speed=speed, t_end=options["t_end"])
+            # as lgdyn brake: seed 004's disturbance on the axle where the model has none
+            run = braking_run(with_disturbance(model, roles), roles, speed=speed,
+                              t_end=options["t_end"])
         except ParameterError:
             out["failed"][i] = 1
             out["run_status"][i] = FAILED
