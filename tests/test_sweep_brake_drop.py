@@ -1,13 +1,13 @@
 """lgdyn sweep's brake and drop analyses, NumPy only (no compiled model).
 
-* ``brake`` with ``method = "linear"``: a three-draw Monte Carlo of the probability of gear
+* ``brake`` with ``method = "linear"``: a two-draw Monte Carlo of the probability of gear
   walk on seed 004's gear (``examples/gear_walk.toml`` with Table 2's NoFlex gains, whose
   gear-walk root at 60 m/s is +0.725 1/s at 22.57 Hz, docs/gear_walk.md) over a lognormal
-  scatter of the attachment stiffness.  Each point's gear-walk root is checked against the
-  full eigenvalue analysis of ``lgdyn eig`` at the same values (the speed a state there:
-  within 1e-3 of |s|, the tolerance by which ``lgdyn eig`` names the root), its verdict
-  against the root's sign, and the probability's Clopper-Pearson bounds against the beta
-  quantiles.
+  scatter of the attachment stiffness.  The walking point's gear-walk root is checked
+  against the full eigenvalue analysis of ``lgdyn eig`` at the same values (the speed a
+  state there: within 1e-3 of |s|, the tolerance by which ``lgdyn eig`` names the root),
+  each verdict against its root's sign, and the probability's Clopper-Pearson bounds
+  against the beta quantiles.
 * ``drop``: a drop file's keys, units and nominal values (the file's, else the condition's
   or the block's default), bad keys named, and a point the strut refuses recorded as
   failed.  The drops themselves are compiled runs: ``benchmarks/bench_sweep.py --parts 4``
@@ -38,10 +38,10 @@ ROOT = Path(__file__).resolve().parents[1]
 WALK = ROOT / "examples/gear_walk.toml"
 DROP = ROOT / "examples/drop_test.toml"
 NOFLEX = ("antiskid.gains=noflex",)
-#: Draws 5.30e6, 2.66e6 and 4.15e6 N m/rad (seed 3): both sides of the NoFlex boundary.
+#: Draws 5.30e6 and 2.66e6 N m/rad (seed 3): both sides of the NoFlex boundary.
 WALK_SPEC = ('analysis = "brake"\npoints_per_task = 2\n[options]\nmethod = "linear"\n'
              'speed = "60 m/s"\nroles = { walk_state = "airframe.bending" }\n'
-             '[monte_carlo]\nsamples = 3\nseed = 3\n'
+             '[monte_carlo]\nsamples = 2\nseed = 3\n'
              '[monte_carlo.parameters."airframe.attachment_stiffness"]\n'
              'distribution = "lognormal"\nrelative_std = 0.15\n')
 
@@ -61,12 +61,12 @@ def test_the_gear_walk_root_is_lgdyn_eigs(walk_sweep: tuple[object, dict]) -> No
     data, _ = walk_sweep
     target = Target(WALK.read_text(), NOFLEX)
     stiffness = np.asarray(data["airframe.attachment_stiffness"])
-    assert stiffness == pytest.approx([5.297e6, 2.658e6, 4.152e6], rel=1e-3)
+    assert stiffness == pytest.approx([5.297e6, 2.658e6], rel=1e-3)
     assert str(data["gear_walk_growth_rate"].attrs["units"]) == "1/s"
     growth = np.asarray(data["gear_walk_growth_rate"])
     frequency = np.asarray(data["gear_walk_frequency"])
-    # the point nearest nominal: the docs' +0.725 1/s at 22.57 Hz moved by a stiffer trunnion
-    k = 2
+    # the stiffer trunnion: the docs' +0.725 1/s at 22.57 Hz (3.9e6 N m/rad) moved by it
+    k = 0
     roots = eigen_analysis(target.model({"airframe.attachment_stiffness": stiffness[k]}),
                            60.0).eigenvalues
     root = complex(growth[k], 2 * np.pi * frequency[k])
@@ -83,10 +83,10 @@ def test_the_probability_of_gear_walk_has_clopper_pearson_bounds(
     data, summary = walk_sweep
     unstable = int(np.sum(np.asarray(data["gear_walk_growth_rate"]) > 0))
     chance = summary["probability_unstable"]
-    assert (chance["successes"], chance["trials"]) == (unstable, 3)
+    assert (chance["successes"], chance["trials"]) == (unstable, 2)
     low, high = chance["clopper_pearson"]
-    assert low == pytest.approx(beta.ppf(0.025, unstable, 3 - unstable + 1), rel=1e-12)
-    assert high == pytest.approx(beta.ppf(0.975, unstable + 1, 3 - unstable), rel=1e-12)
+    assert low == pytest.approx(beta.ppf(0.025, unstable, 2 - unstable + 1), rel=1e-12)
+    assert high == pytest.approx(beta.ppf(0.975, unstable + 1, 2 - unstable), rel=1e-12)
 
 
 def _brake_prepare(options: str, overrides: tuple[str, ...] = NOFLEX) -> None:

@@ -6,7 +6,7 @@ Found evidence (:func:`found_evidence`) is what the repository shows of a block 
 its name, never a guess:
 
 * a test file that builds the type: its class in the code (imported, called or
-  subclassed: the module's syntax tree, not its prose) or ``type = "NAME"`` in a
+  subclassed: the names its compiled code uses, not its prose) or ``type = "NAME"`` in a
   configuration it writes; where no test does, a test that reads an example
   configuration (``examples/X.toml`` named in it) that lists the type;
 * a document section whose heading names the type in backquotes, or whose table has a
@@ -26,6 +26,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from types import CodeType
 from typing import Any
 
 #: The repository's root, where tests/ and docs/ are (a source checkout).
@@ -110,20 +111,18 @@ _NAMED = re.compile(r"`([a-z0-9_]+)`")
 class _TestFile:
     path: str
     summary: str
-    names: frozenset[str]      # identifiers its code uses (classes imported, called)
+    names: frozenset[str]      # names its code uses (classes imported, called)
     types: frozenset[str]      # block types in the configurations it writes
     examples: frozenset[str]   # example configurations it names (stems)
 
 
-def _identifiers(tree: ast.AST) -> set[str]:
-    names: set[str] = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Name):
-            names.add(node.id)
-        elif isinstance(node, ast.Attribute):
-            names.add(node.attr)
-        elif isinstance(node, ast.alias):
-            names.add(node.asname or node.name.rpartition(".")[2])
+def _identifiers(code: CodeType) -> set[str]:
+    """The names a module's code uses (globals, attributes, imports: ``co_names`` of it and
+    of every function and class in it), never its strings or docstrings."""
+    names = set(code.co_names) | set(code.co_varnames)
+    for constant in code.co_consts:
+        if isinstance(constant, CodeType):
+            names |= _identifiers(constant)
     return names
 
 
@@ -133,13 +132,11 @@ def _test_files(root: Path) -> tuple[_TestFile, ...]:
     for path in sorted((root / "tests").glob("test_*.py")):
         text = path.read_text(encoding="utf-8")
         try:
-            tree = ast.parse(text)
+            code = compile(text, str(path), "exec", dont_inherit=True)
         except SyntaxError:
             continue
-        docstring = ast.get_docstring(tree) or ""
-        found.append(_TestFile(path=f"tests/{path.name}",
-                               summary=" ".join(docstring.split("\n\n")[0].split()),
-                               names=frozenset(_identifiers(tree)),
+        found.append(_TestFile(path=f"tests/{path.name}", summary=test_summary(path),
+                               names=frozenset(_identifiers(code)),
                                types=frozenset(_TYPE.findall(text)),
                                examples=frozenset(_EXAMPLE.findall(text))))
     return tuple(found)
