@@ -21,6 +21,9 @@ from lgdyn.plotting.style import UNSTABLE_COLOUR, knots, new_axes, set_title
 
 STABLE_COLOUR = "tab:blue"
 PERIODIC_COLOUR = "tab:green"
+CYCLE_FOLD_COLOUR = "tab:orange"
+#: Grid of the hysteretic region's hatching, per side of the box.
+HATCH_GRID = 300
 MARKERS = {"hopf": ("o", "H"), "fold": ("s", "LP"), "cycle_fold": ("D", "CF"),
            "period_doubling": ("^", "PD"), "torus": ("v", "NS")}
 
@@ -28,8 +31,8 @@ MARKERS = {"hopf": ("o", "H"), "fold": ("s", "LP"), "cycle_fold": ("D", "CF"),
 def bifurcation_diagram(result: ContinuationResult, state: str | None = None,
                         units: Sequence[str] = ("",), ax: Axes | None = None,
                         case_label: str | None = None,
-                        marker_amplitudes: Mapping[int, Mapping[str, float]] | None = None
-                        ) -> Axes:
+                        marker_amplitudes: Mapping[int, Mapping[str, float]] | None = None,
+                        state_units: Mapping[str, str] | None = None) -> Axes:
     """Amplitude of ``state`` (default: the first) against the parameter: equilibria and
     the branches of cycles (their largest ``|x|``) on the same axes.
 
@@ -70,7 +73,9 @@ def bifurcation_diagram(result: ContinuationResult, state: str | None = None,
     parameter = result.branches[0].parameter_names[0]
     unit = units[0] if units else ""
     ax.set_xlabel(f"{parameter} [{unit}]" if unit else parameter)
-    ax.set_ylabel(f"|{name}| (cycles: max over the cycle)")
+    state_unit = (state_units or {}).get(name, "")
+    ax.set_ylabel(f"|{name}| [{state_unit}] (cycles: max over the cycle)" if state_unit
+                  else f"|{name}| (cycles: max over the cycle)")
     ax.grid(True, alpha=0.3)
     set_title(ax, "bifurcation diagram", case_label)
     if parameter in ("speed", "run.speed"):
@@ -83,13 +88,25 @@ def two_parameter_diagram(result: ContinuationResult,
                           units: Sequence[str] = ("", ""), ax: Axes | None = None,
                           case_label: str | None = None) -> Axes:
     """The Hopf curves in the parameter plane ``box`` (the two ranges), the stable and
-    unstable regions shaded where one curve runs from face to face."""
+    unstable regions shaded where one curve runs from face to face; the cycle-fold
+    curves dashed, and the hysteretic region (straight running stable beside a cycle:
+    the stable side of the Hopf curve on the cycles' side of the cycle-fold curve)
+    hatched."""
     ax = new_axes(ax)
     curves = [b for b in result.branches if b.kind == "hopf_curve"]
     names = curves[0].parameter_names if curves else ("", "")
     joined = _joined(curves)
+    stable_region = None
     if joined is not None and len(joined) >= 2:
-        _shade(ax, joined, result, box)
+        stable_region = _shade(ax, joined, result, box)
+    cycle_folds = [b for b in result.branches if b.kind == "cycle_fold_curve"]
+    for number, curve in enumerate(cycle_folds):
+        values = curve.parameters
+        ax.plot(values[:, 0], values[:, 1], color=CYCLE_FOLD_COLOUR, ls="--", lw=2.2,
+                label="cycle-fold curve" if number == 0 else None)
+    folds_joined = _joined(cycle_folds)
+    if stable_region is not None and folds_joined is not None and len(folds_joined) >= 2:
+        _shade_hysteresis(ax, stable_region, folds_joined, result, box)
     for number, curve in enumerate(curves):
         values = curve.parameters
         stable = curve.stable
@@ -118,8 +135,12 @@ def two_parameter_diagram(result: ContinuationResult,
     ax.set_ylabel(f"{names[1]} [{units[1]}]" if units[1] else names[1])
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize="small")
-    set_title(ax, "Hopf and fold curves in two parameters" if folds else
-              "Hopf curve in two parameters", case_label)
+    title = "Hopf curve in two parameters"
+    if folds:
+        title = "Hopf and fold curves in two parameters"
+    if cycle_folds:
+        title = "Hopf and cycle-fold curves in two parameters"
+    set_title(ax, title, case_label)
     if names[0] in ("speed", "run.speed"):
         knots(ax, "x")
     return ax
@@ -183,22 +204,23 @@ def _joined(curves: list[Branch]) -> np.ndarray | None:
 
 
 def _shade(ax: Axes, curve: np.ndarray, result: ContinuationResult,
-           box: tuple[tuple[float, float], tuple[float, float]]) -> None:
-    """Shade the two regions the curve cuts the box into, where it runs face to face."""
+           box: tuple[tuple[float, float], tuple[float, float]]) -> np.ndarray | None:
+    """Shade the two regions the curve cuts the box into, where it runs face to face;
+    the stable region's polygon (``None``: not shaded)."""
     lower = np.array([min(box[0]), min(box[1])], dtype=float)
     upper = np.array([max(box[0]), max(box[1])], dtype=float)
     branch = result.branches[0]
     held = float(np.ravel(result.bifurcations[0].parameter)[1]) if result.bifurcations else None
     if held is None:
-        return
+        return None
     stable_points = [(float(np.ravel(p.parameter)[0]), held) for p in branch.points
                      if p.stable]
     if not stable_points:
-        return
+        return None
     side = _side_polygon(curve, lower, upper)
     other = _side_polygon(curve[::-1], lower, upper)
     if side is None or other is None:
-        return
+        return None
     # a stable point of the branch, moved a little into the box (it may lie on a face)
     probe = np.array(stable_points[len(stable_points) // 2])
     probe = probe + 1e-3 * ((lower + upper) / 2 - probe)
@@ -208,6 +230,40 @@ def _shade(ax: Axes, curve: np.ndarray, result: ContinuationResult,
             label="stable")
     ax.fill(unstable_side[:, 0], unstable_side[:, 1], color=UNSTABLE_COLOUR, alpha=0.15,
             label="unstable")
+    return np.asarray(stable_side)
+
+
+def _shade_hysteresis(ax: Axes, stable_region: np.ndarray, folds: np.ndarray,
+                      result: ContinuationResult,
+                      box: tuple[tuple[float, float], tuple[float, float]]) -> None:
+    """Hatch where straight running is stable and cycles exist: inside the stable region
+    and on the side of the cycle-fold curve that holds the one-parameter branch of cycles
+    (its middle point, at the second parameter's start value)."""
+    lower = np.array([min(box[0]), min(box[1])], dtype=float)
+    upper = np.array([max(box[0]), max(box[1])], dtype=float)
+    periodic = [b for b in result.branches if b.kind == "periodic" and b.points]
+    held = next((float(np.ravel(b.parameter)[1]) for b in result.bifurcations
+                 if np.size(b.parameter) == 2), None)
+    side = _side_polygon(folds, lower, upper)
+    other = _side_polygon(folds[::-1], lower, upper)
+    if not periodic or held is None or side is None or other is None:
+        return
+    values = periodic[0].parameters
+    probe = np.array([float(values[len(values) // 2]), held])
+    probe = probe + 1e-3 * ((lower + upper) / 2 - probe)  # it lies on a face
+    cycles_side = side if Polygon(side).contains_point((float(probe[0]), float(probe[1]))) \
+        else other
+    xs = np.linspace(lower[0], upper[0], HATCH_GRID)
+    ys = np.linspace(lower[1], upper[1], HATCH_GRID)
+    grid = np.column_stack([g.ravel() for g in np.meshgrid(xs, ys)])
+    inside = (Polygon(stable_region).contains_points(grid)
+              & Polygon(cycles_side).contains_points(grid)).reshape(len(ys), len(xs))
+    if not inside.any():
+        return
+    ax.contourf(xs, ys, inside.astype(float), levels=[0.5, 1.5], colors=[CYCLE_FOLD_COLOUR],
+                alpha=0.25, hatches=["//"])
+    ax.fill([], [], facecolor=CYCLE_FOLD_COLOUR, alpha=0.25, hatch="//",
+            label="hysteretic: stable straight running beside a stable cycle")
 
 
 def _perimeter(point: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> float | None:

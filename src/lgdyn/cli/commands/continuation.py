@@ -151,10 +151,10 @@ def run(args: argparse.Namespace) -> None:
         else:
             result = hopf_curves(field, (start, stop), (second[1], second[2]),
                                  options=options)
-        runs: list[CycleRun] = []
-        marks: dict[int, dict[str, float]] = {}
-        if second is None:
-            result, runs, marks = _with_cycles(field, result, start, stop, args)
+        result, runs, marks, folds = _with_cycles(field, result, start, stop, args)
+        if second is not None:
+            result = _with_cycle_fold_curves(field, result, folds, (start, stop),
+                                             (second[1], second[2]))
         if args.state is not None and args.state not in result.state_names:
             raise ParameterError("--state", f"no state {args.state!r}; states: "
                                             f"{', '.join(result.state_names)}")
@@ -165,25 +165,28 @@ def run(args: argparse.Namespace) -> None:
             label = arguments.case_label(args, config)
             if second is None:
                 axes = bifurcation_diagram(result, args.state, (spec.unit,), case_label=label,
-                                           marker_amplitudes=marks)
+                                           marker_amplitudes=marks,
+                                           state_units=model.state_units)
             else:
                 axes = two_parameter_diagram(result, ((start, stop), (second[1], second[2])),
                                              (spec.unit, model.spec(second[0]).unit),
                                              case_label=label)
             outputs.write("--png", arguments.figure_writer(axes))
         files = outputs.commit()
-    cycles: Any = [run.to_dict() for run in runs] if second is None else \
-        "not computed: limit cycles are followed in one parameter only"
+    cycles = [run.to_dict() for run in runs]
     arguments.emit(args, {**result.to_dict(), "cycles": cycles},
-                   _text(result, args, spec.unit, files, runs, second is None))
+                   _text(result, args, spec.unit, files, runs))
 
 
 def _with_cycles(field: Any, result: Any, start: float, stop: float,
                  args: argparse.Namespace) -> tuple[Any, list[CycleRun],
-                                                    dict[int, dict[str, float]]]:
+                                                    dict[int, dict[str, float]], list[Any]]:
     """``result`` with the branch of cycles from each of its Hopf points appended (their
-    bifurcations too), what became of each, and the located cycle bifurcations'
-    amplitudes by their index in the result (the diagram marks them there)."""
+    bifurcations too), what became of each, the located cycle bifurcations'
+    amplitudes by their index in the result (the diagram marks them there), and the
+    located cycle folds' orbits.  With two parameters the cycles are followed in the
+    first, the second held at the Hopf point's value (its start), and their
+    bifurcations carry both values."""
     from lgdyn.analysis.continuation.branch import BIFURCATION_TYPES, ContinuationResult
     from lgdyn.analysis.continuation.periodic import REACHED_END, CycleOptions, continue_cycles
 
@@ -194,11 +197,13 @@ def _with_cycles(field: Any, result: Any, start: float, stop: float,
     notes = list(result.notes)
     runs: list[CycleRun] = []
     marks: dict[int, dict[str, float]] = {}
+    folds: list[Any] = []
     low, high = sorted((start, stop))
     for hopf in result.bifurcations:
         if hopf.type != "hopf":
             continue
-        value = float(hopf.parameter)
+        value = float(np.ravel(hopf.parameter)[0])
+        held = np.ravel(hopf.parameter)[1:]
         try:
             _require_nonlinear(field, hopf)
             to = _cycle_direction(field, hopf, start, stop, options)
@@ -227,7 +232,12 @@ def _with_cycles(field: Any, result: Any, start: float, stop: float,
             if low <= bifurcation.parameter <= high:  # type: ignore[operator]
                 marks[len(bifurcations)] = dict(zip(
                     cycles.state_names, map(float, located.point.orbit.amplitude), strict=True))
+                if held.size:
+                    bifurcation = replace(bifurcation, parameter=(
+                        float(bifurcation.parameter), float(held[0])))  # type: ignore[arg-type]
                 bifurcations.append(bifurcation)
+                if located.type == "cycle_fold":
+                    folds.append(located.point.orbit)
         notes += [f"cycles from {value:.10g}: a real Floquet multiplier through +1 (a branch "
                   f"point) at {b.parameter:.10g}, not followed"
                   for b in cycles.bifurcations if b.type not in BIFURCATION_TYPES]
@@ -236,7 +246,30 @@ def _with_cycles(field: Any, result: Any, start: float, stop: float,
         runs.append(CycleRun(value, index, end))
     extended = ContinuationResult(tuple(branches), tuple(bifurcations), result.state_names,
                                   tuple(notes))
-    return extended, runs, marks
+    return extended, runs, marks, folds
+
+
+def _with_cycle_fold_curves(field: Any, result: Any, folds: list[Any],
+                            first: tuple[float, float], second: tuple[float, float]) -> Any:
+    """``result`` with the cycle-fold curve through each located cycle fold appended, both
+    ways from it (:func:`lgdyn.analysis.continuation.cycle_fold.cycle_fold_curve`); a
+    curve that ends before the box's faces says why in a note."""
+    from lgdyn.analysis.continuation.branch import ContinuationResult
+    from lgdyn.analysis.continuation.cycle_fold import REACHED_END, cycle_fold_curve
+
+    branches, notes = list(result.branches), list(result.notes)
+    for orbit in folds:
+        for sign in (1.0, -1.0):
+            curve = cycle_fold_curve(field, orbit, first, second, direction=sign)
+            if len(curve.points) <= 2 and curve.end == REACHED_END:
+                continue  # started on the box's face, heading out of it
+            if curve.points:
+                branches.append(curve)
+            if curve.end != REACHED_END:
+                notes.append(f"the cycle-fold curve from {float(orbit.parameters[0]):.6g} "
+                             f"ended early: {curve.end}")
+    return ContinuationResult(tuple(branches), result.bifurcations, result.state_names,
+                              tuple(notes))
 
 
 def _require_nonlinear(field: Any, hopf: Any) -> None:
@@ -267,21 +300,28 @@ def _require_nonlinear(field: Any, hopf: Any) -> None:
 
 
 def _cycle_direction(field: Any, hopf: Any, start: float, stop: float, options: Any) -> float:
-    """The end of the range on the side where the cycles from ``hopf`` exist: the first
-    cycle (one step from the Hopf point) lies there (above a supercritical Hopf point's
-    parameter when the equilibrium loses stability upwards, below a subcritical one's)."""
+    """The end of the range the cycles from ``hopf`` are followed toward: the side of the
+    first cycle (one step from the Hopf point) when it is stable (a supercritical Hopf
+    point: the cycles grow where the equilibrium is unstable), the other side when it is
+    unstable (a subcritical one: the cycles grow where the equilibrium is stable, and
+    reach the other side only after a cycle fold, which is where the hysteresis ends).
+    A subcritical branch that never folds back is followed until ``max_points``, and its
+    points beyond the range are dropped."""
     from lgdyn.analysis.continuation.periodic import continue_cycles
 
-    value = float(hopf.parameter)
+    value = float(np.ravel(hopf.parameter)[0])
     probe = continue_cycles(field, hopf, stop, replace(options, max_points=1))
     if not probe.points:
         return stop
     side = probe.points[0].parameter - value
-    return start if side * (stop - value) < 0 else stop
+    toward_start = side * (stop - value) < 0
+    if not probe.points[0].stable:
+        toward_start = not toward_start
+    return start if toward_start else stop
 
 
 def _text(result: Any, args: argparse.Namespace, unit: str, files: list[str],
-          runs: list[CycleRun], one_parameter: bool) -> str:
+          runs: list[CycleRun]) -> str:
     lines = [f"continuation in {args.param} [{unit}]:"]
     for number, branch in enumerate(result.branches):
         values = branch.parameters
@@ -299,8 +339,6 @@ def _text(result: Any, args: argparse.Namespace, unit: str, files: list[str],
         where = "not computed" if run.branch is None else f"branch {run.branch}"
         lines.append(f"  cycles from the Hopf point at {run.hopf:.10g}: {where}; {run.end}")
     lines += [f"  note: {note}" for note in result.notes]
-    if not one_parameter:
-        lines.append("  periodic branches: not computed (limit cycles in one parameter only)")
     if files:
         lines.append(arguments.written(files))
     return "\n".join(lines)
