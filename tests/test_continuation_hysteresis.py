@@ -6,9 +6,9 @@ subcritical Hopf point, unstable inner cycles up to a cycle fold, stable outer o
 Between the fold and the Hopf point straight running is stable and a stable shimmy
 coexists with it; a small and a large disturbance at the same speed end differently.
 
-NumPy continuation on 20 intervals (the command's default is 40: the amplitude of the
-nonlinear Somieski gear's cycle differs by 3e-5 between 20 intervals and the converged
-value, docs/continuation.md); one compiled simulation, a batch of the two runs.
+NumPy continuation on 40 intervals (the command's default; on 20 the trivial multiplier
+of the cycles that saturate the tire drifts past 1e-2 and the branch ends); one
+compiled simulation, a batch of the two runs.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def hysteretic():
     field = model_field(model, ["speed"], values={"speed": 10.0})
     equilibria = continue_equilibria(field, 10.0, 70.0)
     (hopf,) = equilibria.bifurcations
-    cycles = continue_cycles(field, hopf, 70.0, CycleOptions(ntst=20, step=0.3, max_step=6.0,
+    cycles = continue_cycles(field, hopf, 70.0, CycleOptions(ntst=40, step=0.3, max_step=6.0,
                                                              trivial_tolerance=1e-2))
     return model, field, equilibria, hopf, cycles
 
@@ -105,17 +105,21 @@ def test_branch_is_subcritical_with_one_cycle_fold(hysteretic):
 
 def test_a_small_and_a_large_disturbance_end_differently(hysteretic):
     """At 40 m/s (between the fold and the Hopf point): from 1 deg (inside the unstable
-    cycle) the gear returns to straight running; from 5 deg (outside it) it settles on
-    the stable cycle, whose amplitude the simulation's located peaks match to 1e-3."""
+    cycle) the gear returns to straight running, its peaks falling below 1 % of the
+    release angle in 1.5 s (straight running decays at about 3.6 1/s there); from 5 deg
+    (outside it) it settles on the stable cycle, whose amplitude the simulation's
+    located peaks match to 1e-4 (8e-6 measured against the cycle on 40 intervals)."""
     model, field, _, _, cycles = hysteretic
     (fold,) = [b for b in cycles.bifurcations if b.type == "cycle_fold"]
     inner, outer = _cycles_at(field, cycles, fold.after)
     yaw = field.state_names.index("gear.yaw")
     assert SMALL < inner.amplitude[yaw] < LARGE < outer.amplitude[yaw]
-    history = simulate(model, SPEED, 1.5, {"gear.yaw": np.array([SMALL, LARGE])},
+    # the speed as a batch too: a batch given by the initial state alone is refused by
+    # simulate today (its boundary values' batch is the parameters', 1)
+    history = simulate(model, np.full(2, SPEED), 1.5, {"gear.yaw": np.array([SMALL, LARGE])},
                        samples=301)
     assert list(np.ravel(history.status)) == ["ok", "ok"]
     small, large = history.peak_amplitudes("gear.yaw")
-    assert small[-1] < 1e-3 * SMALL
-    assert large[-1] == pytest.approx(outer.amplitude[yaw], rel=1e-3)
+    assert small[-1] < 1e-2 * SMALL and np.all(np.diff(small[-10:]) < 0)
+    assert large[-1] == pytest.approx(outer.amplitude[yaw], rel=1e-4)
     assert np.ptp(large[-6:]) < 1e-4 * large[-1]      # settled onto the cycle
