@@ -61,3 +61,39 @@ def test_cycle_options_are_checked_before_the_work(capsys, argv, key):
                  *argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and key in err[0]
+
+
+def test_second_parameter_follows_the_cycle_fold_of_a_hysteretic_gear(capsys, tmp_path):
+    """examples/subcritical_nlg.toml in (speed, viscous damping): the Hopf curve and the
+    cycle-fold curve bound the hysteretic band (a coarse mesh, 10 intervals, for the
+    test's time: its fold at 18 N m s/rad, 29.1316 m/s, is 1.1e-3 m/s from 40 intervals')."""
+    png = tmp_path / "hysteresis.png"
+    assert main(["continue", str(EXAMPLES / "subcritical_nlg.toml"), "--param", "speed",
+                 "--from", "27", "--to", "55", "--second", "gear.torsional_damping=18:22",
+                 "--max-step", "0.5", "--intervals", "10", "--trivial-tolerance", "0.5",
+                 "--json", "--png", str(png)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    kinds = [b["kind"] for b in data["branches"]]
+    assert kinds == ["equilibrium", "hopf_curve", "periodic", "cycle_fold_curve"]
+    hopf, fold = data["bifurcations"]
+    assert hopf["type"] == "hopf" and fold["type"] == "cycle_fold"
+    assert fold["param"][1] == hopf["param"][1] == 18.0
+    assert fold["param"][0] == pytest.approx(29.13, abs=0.05)
+    (run,) = data["cycles"]
+    assert run["branch"] == 2 and run["end"].startswith("reached_end")
+    hopf_curve, curve = data["branches"][1], data["branches"][3]
+    assert curve["end"] == "reached the end of the range"
+    speeds = [p["param"][0] for p in curve["points"]]
+    dampings = [p["param"][1] for p in curve["points"]]
+    # from the located fold (refined by Newton on the fold system) to the box's top face
+    assert speeds[0] == pytest.approx(fold["param"][0], rel=1e-6) and dampings[0] == 18.0
+    assert dampings[-1] == pytest.approx(22.0, abs=1e-12)
+    assert all(b > a for a, b in zip(dampings, dampings[1:]))
+    assert all(b > a for a, b in zip(speeds, speeds[1:]))   # more damping: later folds
+    hopf_speeds = sorted((p["param"][1], p["param"][0]) for p in hopf_curve["points"])
+    for speed, damping in zip(speeds, dampings):      # the band lies below the Hopf curve
+        # (which leaves the box at 55 m/s near 21.2 N m s/rad: beyond, the box's face)
+        above = next((s for d, s in hopf_speeds if d >= damping - 1e-9), 55.0)
+        assert speed < above - 10.0
+    assert all(p["stable"] for p in curve["points"])  # a stable cycle meets an unstable one
+    assert png.stat().st_size > 10_000

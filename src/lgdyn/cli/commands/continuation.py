@@ -53,6 +53,9 @@ MIN_INTERVALS, MAX_INTERVALS = 4, 2000
 #: for linearity before its cycles are followed.
 LINEARITY_SCALES = np.logspace(-2, 3, 11)
 TRIVIAL_TOLERANCE = 1e-2
+#: The cycle-fold curves' least largest step, as a fraction of the box (they are smooth;
+#: --max-step raises it).
+CYCLE_FOLD_STEP = 0.05
 #: The cycles' first arclength step (SI norm of the states, period and parameter: it sets
 #: the first cycle's size); their largest is --max-step times the range.
 CYCLE_FIRST_STEP = 0.3
@@ -154,7 +157,7 @@ def run(args: argparse.Namespace) -> None:
         result, runs, marks, folds = _with_cycles(field, result, start, stop, args)
         if second is not None:
             result = _with_cycle_fold_curves(field, result, folds, (start, stop),
-                                             (second[1], second[2]))
+                                             (second[1], second[2]), args.max_step)
         if args.state is not None and args.state not in result.state_names:
             raise ParameterError("--state", f"no state {args.state!r}; states: "
                                             f"{', '.join(result.state_names)}")
@@ -250,17 +253,26 @@ def _with_cycles(field: Any, result: Any, start: float, stop: float,
 
 
 def _with_cycle_fold_curves(field: Any, result: Any, folds: list[Any],
-                            first: tuple[float, float], second: tuple[float, float]) -> Any:
+                            first: tuple[float, float], second: tuple[float, float],
+                            max_step: float) -> Any:
     """``result`` with the cycle-fold curve through each located cycle fold appended, both
-    ways from it (:func:`lgdyn.analysis.continuation.cycle_fold.cycle_fold_curve`); a
-    curve that ends before the box's faces says why in a note."""
+    ways from it (:func:`lgdyn.analysis.continuation.cycle_fold.cycle_fold_curve`, its
+    largest step ``max_step`` of the box but at least :data:`CYCLE_FOLD_STEP`); a curve
+    that ends before the box's faces says why in a note."""
     from lgdyn.analysis.continuation.branch import ContinuationResult
-    from lgdyn.analysis.continuation.cycle_fold import REACHED_END, cycle_fold_curve
+    from lgdyn.analysis.continuation.cycle_fold import (
+        REACHED_END,
+        CycleFoldOptions,
+        cycle_fold_curve,
+    )
 
+    options = CycleFoldOptions(step=min(CYCLE_FOLD_STEP, max_step) / 2,
+                               max_step=max(CYCLE_FOLD_STEP, max_step))
     branches, notes = list(result.branches), list(result.notes)
     for orbit in folds:
         for sign in (1.0, -1.0):
-            curve = cycle_fold_curve(field, orbit, first, second, direction=sign)
+            curve = cycle_fold_curve(field, orbit, first, second, direction=sign,
+                                     options=options)
             if len(curve.points) <= 2 and curve.end == REACHED_END:
                 continue  # started on the box's face, heading out of it
             if curve.points:
