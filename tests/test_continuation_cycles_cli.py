@@ -3,6 +3,7 @@ nonlinear Somieski gear, in the command's JSON, against a long simulation (NumPy
 
 from __future__ import annotations
 
+import itertools
 import json
 from pathlib import Path
 
@@ -88,10 +89,10 @@ def test_second_parameter_follows_the_cycle_fold_of_a_hysteretic_gear(capsys, tm
     # from the located fold (refined by Newton on the fold system) to the box's top face
     assert speeds[0] == pytest.approx(fold["param"][0], rel=1e-6) and dampings[0] == 18.0
     assert dampings[-1] == pytest.approx(22.0, abs=1e-12)
-    assert all(b > a for a, b in zip(dampings, dampings[1:]))
-    assert all(b > a for a, b in zip(speeds, speeds[1:]))   # more damping: later folds
+    assert all(b > a for a, b in itertools.pairwise(dampings))
+    assert all(b > a for a, b in itertools.pairwise(speeds))   # more damping: later folds
     hopf_speeds = sorted((p["param"][1], p["param"][0]) for p in hopf_curve["points"])
-    for speed, damping in zip(speeds, dampings):      # the band lies below the Hopf curve
+    for speed, damping in zip(speeds, dampings, strict=True):  # the band lies below the Hopf curve
         # (which leaves the box at 55 m/s near 21.2 N m s/rad: beyond, the box's face)
         above = next((s for d, s in hopf_speeds if d >= damping - 1e-9), 55.0)
         assert speed < above - 10.0

@@ -4,11 +4,11 @@ tends to Coulomb friction ``-T sign(psi')`` as ``w_s -> 0`` (``T`` held).
 
 The inner (unstable) cycle at 40 m/s keeps the tire inside its linear range (0.03 rad
 of yaw against the 5 deg saturation), so the friction is its only non-smooth law: its
-amplitude converges at second order in ``w_s`` (tools/continuation_smoothing.py:
-the differences fall by 4.4 to 4.7 per halving).  The trivial multiplier measures how
-well the mesh resolves the narrowing switch in time (about ``w_s / |psi''|``): on the
-tool's 40 intervals it is 1e-12 to 1e-6 off 1, on this test's 20 it reaches 4.1e-4 at
-``w_s = 0.156 rad/s`` (held below 1e-3).
+amplitude converges at second order in ``w_s`` (tools/continuation_smoothing.py: from
+1.25 to 0.156 rad/s the differences fall by 4.3 to 4.9 per halving).  The trivial
+multiplier measures how well the mesh resolves the narrowing switch in time (about
+``w_s / |psi''|``): on the tool's 40 intervals it is 1e-12 to 1e-6 off 1, on this
+test's 20 it reaches 4.1e-4 at ``w_s = 0.156 rad/s`` (held below 1e-3).
 """
 
 from __future__ import annotations

@@ -17,7 +17,7 @@ from matplotlib.lines import Line2D
 from matplotlib.path import Path as Polygon
 
 from lgdyn.analysis.continuation.branch import Branch, ContinuationResult
-from lgdyn.plotting.style import UNSTABLE_COLOUR, knots, new_axes, set_title
+from lgdyn.plotting.style import UNSTABLE_COLOUR, knots, legend_below, new_axes, set_title
 
 STABLE_COLOUR = "tab:blue"
 PERIODIC_COLOUR = "tab:green"
@@ -134,7 +134,10 @@ def two_parameter_diagram(result: ContinuationResult,
     ax.set_xlabel(f"{names[0]} [{units[0]}]" if units[0] else names[0])
     ax.set_ylabel(f"{names[1]} [{units[1]}]" if units[1] else names[1])
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
+    if cycle_folds:  # the band and both curves fill the box: the legend goes below it
+        legend_below(ax, columns=2)
+    else:
+        ax.legend(loc="best", fontsize="small")
     title = "Hopf curve in two parameters"
     if folds:
         title = "Hopf and fold curves in two parameters"
