@@ -17,7 +17,7 @@ from matplotlib.lines import Line2D
 from matplotlib.path import Path as Polygon
 
 from lgdyn.analysis.continuation.branch import Branch, ContinuationResult
-from lgdyn.plotting.style import UNSTABLE_COLOUR, knots, legend_below, new_axes, set_title
+from lgdyn.plotting.style import UNSTABLE_COLOUR, knots, new_axes, set_title
 
 STABLE_COLOUR = "tab:blue"
 PERIODIC_COLOUR = "tab:green"
@@ -135,7 +135,8 @@ def two_parameter_diagram(result: ContinuationResult,
     ax.set_ylabel(f"{names[1]} [{units[1]}]" if units[1] else names[1])
     ax.grid(True, alpha=0.3)
     if cycle_folds:  # the band and both curves fill the box: the legend goes below it
-        legend_below(ax, columns=2)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncols=2,
+                  fontsize="small", frameon=False)
     else:
         ax.legend(loc="best", fontsize="small")
     title = "Hopf curve in two parameters"
