@@ -101,3 +101,43 @@ def test_cycle_fold_curve_needs_two_parameters(fold_start):
 
     with pytest.raises(ParameterError, match="two parameters"):
         cycle_fold_curve(OneParameter(1.5), fold.point.orbit, (-0.5, 0.2), (0.4, 1.2))
+
+
+def _point(parameter, stable):
+    from lgdyn.analysis.continuation.branch import BranchPoint
+
+    return BranchPoint(parameter, np.zeros(1), {"a": 0.0}, None, stable, np.zeros(1))
+
+
+def test_two_parameter_diagram_hatches_the_hysteretic_band():
+    """Hopf curve at speed = 0.6 + 0.2 d, cycle-fold curve at 0.2 + 0.2 d over the unit
+    box, the cycles (at d = 0) between them: the band between the curves is hatched, the
+    stable region left of the fold and the unstable one right of the Hopf curve are not."""
+    from matplotlib.contour import ContourSet
+
+    from lgdyn.analysis.continuation.branch import Bifurcation, Branch, ContinuationResult
+    from lgdyn.plotting.continuation import two_parameter_diagram
+
+    d = np.linspace(0.0, 1.0, 6)
+    equilibrium = Branch("equilibrium", ("speed",),
+                         tuple(_point(v, v < 0.6) for v in np.linspace(0, 1, 11)))
+    hopf = Branch("hopf_curve", ("speed", "d"), tuple(_point((0.6 + 0.2 * x, x), True)
+                                                      for x in d))
+    cycles = Branch("periodic", ("speed",), tuple(_point(v, v > 0.3)
+                                                  for v in np.linspace(0.58, 0.25, 5)))
+    folds = Branch("cycle_fold_curve", ("speed", "d"), tuple(_point((0.2 + 0.2 * x, x), True)
+                                                             for x in d))
+    result = ContinuationResult(
+        (equilibrium, hopf, cycles, folds),
+        (Bifurcation("hopf", (0.6, 0.0), 0, 1.0, np.zeros(1)),
+         Bifurcation("cycle_fold", (0.2, 0.0), 2)), ("a",))
+    ax = two_parameter_diagram(result, ((0.0, 1.0), (0.0, 1.0)))
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(label.startswith("hysteretic") for label in labels)
+    assert "cycle-fold curve" in labels
+    (band,) = [c for c in ax.collections if isinstance(c, ContourSet)]
+    paths = band.get_paths()
+    inside = any(p.contains_point((0.5, 0.5)) for p in paths)       # between the curves
+    left = any(p.contains_point((0.1, 0.5)) for p in paths)         # straight running only
+    right = any(p.contains_point((0.95, 0.3)) for p in paths)       # unstable
+    assert inside and not left and not right
