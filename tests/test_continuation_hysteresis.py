@@ -37,6 +37,7 @@ def hysteretic():
     field = model_field(model, ["speed"], values={"speed": 10.0})
     equilibria = continue_equilibria(field, 10.0, 70.0)
     (hopf,) = equilibria.bifurcations
+    # toward 70 m/s (the branch passes any nearer speed above the fold on its way down)
     cycles = continue_cycles(field, hopf, 70.0, CycleOptions(ntst=40, step=0.3, max_step=6.0,
                                                              trivial_tolerance=1e-2))
     return model, field, equilibria, hopf, cycles
