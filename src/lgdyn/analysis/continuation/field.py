@@ -35,7 +35,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -80,6 +80,26 @@ class VectorField(Protocol):
     def parameter_jacobian(self, x: FloatArray, lam: FloatArray) -> FloatArray:
         """``df_i/dlam_j`` ``(n, k, m)``."""
         ...
+
+
+@runtime_checkable
+class LinearisedField(VectorField, Protocol):
+    """A :class:`VectorField` that gives ``f`` and both Jacobians from one evaluation."""
+
+    def linearised(self, x: FloatArray, lam: FloatArray
+                   ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(rhs, jacobian, parameter_jacobian)`` at the same columns."""
+        ...
+
+
+def linearised(field: VectorField, x: FloatArray, lam: FloatArray
+               ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``f`` ``(n, m)``, ``df/dx`` ``(n, n, m)`` and ``df/dlam`` ``(n, k, m)`` of ``field``:
+    in one evaluation where the field offers it (:class:`LinearisedField`), else by its
+    three methods."""
+    if isinstance(field, LinearisedField):
+        return field.linearised(x, lam)
+    return field.rhs(x, lam), field.jacobian(x, lam), field.parameter_jacobian(x, lam)
 
 
 @dataclass(frozen=True, eq=False)
@@ -158,6 +178,30 @@ class ModelField:
         states = np.broadcast_to(x[:, None, :], (n, k, m))
         f = np.broadcast_to(self._derivatives(states, stepped), (n, k, m))
         return np.ascontiguousarray(np.imag(f) / STEP)
+
+    def linearised(self, x: FloatArray, lam: FloatArray
+                   ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``f``, ``df/dx`` and ``df/dlam`` from ONE evaluation of the diagram: the ``n + k``
+        complex-step directions of all ``m`` columns side by side in a flat batch of
+        ``(n + k) m`` columns.  The real part of a complex-step evaluation is ``f`` to
+        rounding (its error is ``O(h^2) = 1e-40`` relative), so ``f`` comes free.  The
+        Python walk over the blocks, most of an evaluation's cost on a few hundred
+        columns, is paid once rather than three times."""
+        x, lam = self._checked(x, lam)
+        n, m = x.shape
+        k = lam.shape[0]
+        directions = n + k
+        stepped_x = np.repeat(x[:, None, :], directions, axis=1).astype(complex)
+        stepped_x[np.arange(n), np.arange(n)] += 1j * STEP
+        stepped_lam = np.repeat(lam[:, None, :], directions, axis=1).astype(complex)
+        stepped_lam[np.arange(k), n + np.arange(k)] += 1j * STEP
+        f = self._derivatives(stepped_x.reshape(n, directions * m),
+                              stepped_lam.reshape(k, directions * m))
+        f = np.broadcast_to(f, (n, directions * m)).reshape(n, directions, m)
+        derivatives = np.imag(f) / STEP
+        return (np.ascontiguousarray(np.real(f[:, 0, :])),
+                np.ascontiguousarray(derivatives[:, :n, :]),
+                np.ascontiguousarray(derivatives[:, n:, :]))
 
     def _checked(self, x: FloatArray, lam: FloatArray) -> tuple[FloatArray, FloatArray]:
         x = np.asarray(x, dtype=float)

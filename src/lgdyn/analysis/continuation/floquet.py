@@ -97,12 +97,12 @@ class Floquet:
 
 
 def monodromy(collocation: Collocation, orbit: Orbit) -> FloatArray:
-    """The monodromy matrix ``(n, n)`` from the condensed collocation blocks."""
-    blocks, _, _ = collocation.interval_blocks(orbit)
+    """The monodromy matrix ``(n, n)`` from the condensed collocation blocks (the same
+    condensation as Newton's solves, :meth:`~.collocation.Collocation.transfers`)."""
+    transfer = collocation.transfers(orbit)
     n = orbit.nodes.shape[0]
-    start = blocks[:, :, :n]                     # (ntst, ncol n, n)
-    rest = blocks[:, :, n:]                      # (ntst, ncol n, ncol n): interior and end
-    transfer = -np.linalg.solve(rest, start)[:, -n:, :]
+    if transfer is None:
+        return np.full((n, n), np.nan)
     out = np.eye(n)
     for step in transfer:
         out = step @ out

@@ -20,7 +20,7 @@ share of its integral, so that every interval carries about the same error.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, cached_property
 from math import factorial
 
 import numpy as np
@@ -59,10 +59,10 @@ class Mesh:
         """Number of intervals."""
         return int(self.points.size - 1)
 
-    @property
+    @cached_property
     def widths(self) -> FloatArray:
-        """Interval widths ``h_j`` (scaled time), ``(ntst,)``."""
-        return np.diff(self.points)
+        """Interval widths ``h_j`` (scaled time), ``(ntst,)`` (computed once, read-only)."""
+        return _read_only(np.diff(self.points))
 
     @property
     def node_count(self) -> int:
@@ -76,10 +76,17 @@ class Mesh:
         inner = self.points[:-1, None] + self.widths[:, None] * local[None, :]
         return np.append(inner.ravel(), 1.0)
 
-    @property
+    @cached_property
     def interval_nodes(self) -> np.ndarray:
-        """Node index of each interval's ``ncol + 1`` nodes, ``(ntst, ncol + 1)``."""
-        return np.arange(self.ntst)[:, None] * self.ncol + np.arange(self.ncol + 1)[None, :]
+        """Node index of each interval's ``ncol + 1`` nodes, ``(ntst, ncol + 1)`` (computed
+        once, read-only)."""
+        return _read_only(np.arange(self.ntst)[:, None] * self.ncol
+                          + np.arange(self.ncol + 1)[None, :])
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
 
 
 @cache
