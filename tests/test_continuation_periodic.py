@@ -329,3 +329,48 @@ def test_somieski_cycle_amplitude_against_a_long_simulation():
     yaw = last.orbit.amplitude[field.state_names.index("gear.yaw")]
     assert abs(yaw - SOMIESKI_YAW_AT_40) < 5e-5 * SOMIESKI_YAW_AT_40
     assert not branch.bifurcations
+
+
+def test_condensed_newton_solve_is_the_sparse_lu_of_the_whole_matrix(van_der_pol_branch):
+    """The condensation (each interval's interior and end nodes eliminated, then the
+    mesh-point system) is Gaussian elimination in another order: the same solution as
+    scipy's splu of the assembled matrix, to rounding, on a Van der Pol cycle at mu ~ 5
+    (fast jumps: the blocks differ much between intervals) on its adapted mesh, for the
+    Newton matrix and the tangent's; and Floquet's transfers are the end-node rows of
+    the same condensation."""
+    from lgdyn.analysis.continuation.collocation import Collocation, Direction
+
+    point = van_der_pol_branch.points[-1]
+    orbit = point.orbit
+    collocation = Collocation(VanDerPol(), orbit.mesh)
+    rng = np.random.default_rng(5)
+    tangent = Direction(rng.normal(size=orbit.nodes.shape), 0.3, -0.7)
+    borders = collocation.borders(orbit.nodes, tangent)
+    for rhs in (rng.normal(size=orbit.nodes.size + 2), np.eye(orbit.nodes.size + 2)[-1]):
+        condensed = collocation.solve(orbit, borders, rhs)
+        sparse = collocation._sparse_solve(orbit, borders, rhs)
+        assert np.max(np.abs(condensed - sparse)) < 1e-9 * np.max(np.abs(sparse))
+    blocks, _, _ = collocation.interval_blocks(orbit)
+    n = orbit.nodes.shape[0]
+    transfers = -np.linalg.solve(blocks[:, :, n:], blocks[:, :, :n])[:, -n:, :]
+    np.testing.assert_allclose(collocation.transfers(orbit), transfers, rtol=1e-10,
+                               atol=1e-12 * np.max(np.abs(transfers)))
+
+
+def test_one_evaluation_gives_the_field_and_both_jacobians():
+    """``ModelField.linearised`` (all complex-step directions in one walk over the
+    diagram) against its three separate methods, on the nonlinear Somieski gear at
+    states well inside the saturated laws."""
+    from lgdyn.analysis.continuation.field import linearised, model_field
+    from lgdyn.io.config import load_config
+
+    config = load_config("examples/somieski_nlg_nonlinear.toml", [SOMIESKI_DAMPING])
+    field = model_field(config.model, ["run.speed"], speed=40.0, values={"run.speed": 40.0})
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=(3, 7)) * np.array([[0.3], [30.0], [0.05]])
+    lam = rng.uniform(20.0, 150.0, size=(1, 7))
+    f, jac, pjac = linearised(field, x, lam)
+    np.testing.assert_allclose(f, field.rhs(x, lam), rtol=1e-13, atol=1e-13 * np.abs(f).max())
+    np.testing.assert_allclose(jac, field.jacobian(x, lam), rtol=1e-13, atol=1e-300)
+    np.testing.assert_allclose(pjac, field.parameter_jacobian(x, lam), rtol=1e-13,
+                               atol=1e-300)
