@@ -86,16 +86,22 @@ def main() -> None:
           f"{args.t_end:g} s in {simulation_time:.2f} s (status {set(history.status.ravel())})")
 
     yaw = field.state_names.index("gear.yaw")
-    worst, unsettled = 0.0, 0.0
+    worst, worst_speed, unsettled = 0.0, 0.0, 0.0
     for i, speed in enumerate(speeds):
         _, peaks = history.turning_points("gear.yaw")[i]
         size = np.abs(peaks)
         steady = float(size[-1])
         unsettled = max(unsettled, float(np.ptp(size[-10:]) / steady))
         point = next(p for p in branch.points if p.parameter == speed)
-        worst = max(worst, abs(point.orbit.amplitude[yaw] - steady) / steady)
+        difference = abs(point.orbit.amplitude[yaw] - steady) / steady
+        if difference > worst:
+            worst, worst_speed = difference, float(speed)
     print(f"yaw amplitude: continuation vs simulation, largest relative difference {worst:.2g} "
-          f"(simulations settled to {unsettled:.2g} over their last 10 peaks)")
+          f"at {worst_speed:.4g} m/s (simulations settled to {unsettled:.2g} over their last "
+          f"10 peaks)")
+    print(f"per speed: continuation {continuation_time / len(branch.points):.3f} s a cycle "
+          f"({len(branch.points)} cycles), simulation {simulation_time / speeds.size:.3f} s "
+          f"a speed")
     print(f"ratio continuation / simulation: {continuation_time / simulation_time:.3f} "
           f"(goal < 0.1; with the Hopf search and field: "
           f"{(continuation_time + hopf_time + field_time) / simulation_time:.3f})")

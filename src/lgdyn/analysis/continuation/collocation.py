@@ -34,6 +34,7 @@ converges as ``h^(2 NCOL)`` (superconvergence; de Boor & Swartz 1973).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from functools import cache
@@ -441,10 +442,11 @@ class Collocation:
                                                   [borders.period, borders.parameter]]) \
             - np.einsum("rja,jab->rb", interior, border[:, :interior_rows, :])
         right[size - 2:] = rhs[-2:] - np.einsum("rja,ja->r", interior, c[:, :interior_rows])
-        try:
-            v = scipy_linalg.solve(reduced, right, check_finite=False)
-        except (np.linalg.LinAlgError, ValueError):
-            return np.full(rhs.shape, np.nan)
+        with warnings.catch_warnings():
+            # an exactly singular matrix gives non-finite values, which the callers report
+            warnings.simplefilter("ignore", scipy_linalg.LinAlgWarning)
+            factors = scipy_linalg.lu_factor(reduced, check_finite=False)
+            v = scipy_linalg.lu_solve(factors, right, check_finite=False)
         z = v[:size - 2].reshape(ntst + 1, n)
         w = v[size - 2:]
         y = c - np.einsum("jab,jb->ja", transfer, z[:-1]) - border @ w   # (ntst, ncol n)

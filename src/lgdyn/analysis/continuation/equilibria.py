@@ -31,6 +31,7 @@ converge, or converges outside the step it was found in, is reported in
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -49,6 +50,14 @@ from lgdyn.core.types import ComplexArray, FloatArray
 
 #: Slack [scaled parameter] by which a located point may lie outside its step.
 _SLACK = 1e-9
+
+
+@runtime_checkable
+class StartingPoint(Protocol):
+    """A field that says where its equilibrium search starts (``None``: the origin)."""
+
+    @property
+    def start_state(self) -> FloatArray | None: ...
 
 
 @dataclass(frozen=True)
@@ -75,7 +84,9 @@ def continue_equilibria(field: VectorField, start: float, stop: float,
                         x0: FloatArray | None = None,
                         options: ArclengthOptions | None = None) -> ContinuationResult:
     """The equilibrium branch of a one-parameter field from ``start`` to ``stop`` [SI],
-    with its Hopf points and folds located (module docstring).
+    with its Hopf points and folds located (module docstring).  Newton starts from
+    ``x0``, else from the field's ``start_state`` where it has one (a braking model's
+    operating point: :class:`StartingPoint`), else from the origin.
 
     Raises
     ------
@@ -93,7 +104,12 @@ def continue_equilibria(field: VectorField, start: float, stop: float,
     n = len(field.state_names)
     scaling = Scaling(origin=np.array([float(start)]), scale=np.array([float(stop - start)]))
     system = EquilibriumSystem(field, scaling)
-    guess = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
+    if x0 is not None:
+        guess = np.asarray(x0, dtype=float)
+    elif isinstance(field, StartingPoint) and field.start_state is not None:
+        guess = np.asarray(field.start_state, dtype=float)      # a braking operating point
+    else:
+        guess = np.zeros(n)
     first = _equilibrium_at(system, guess, options)
     direction = np.zeros(n + 1)
     direction[-1] = 1.0

@@ -15,8 +15,11 @@ What it refuses, with the reason:
   linear here (:mod:`lgdyn.system.linear`, about one point); for a nonlinear field
   the reduced right-hand side needs the constraint Jacobian at every state, and its
   Jacobian second derivatives that the complex step cannot give.  Use an elastic tire;
-* a forward speed that is a state (:class:`~lgdyn.components.motion.ForwardMotion`):
-  the aircraft decelerates, so the model has no equilibrium to continue;
+* the forward speed as the continued parameter of a model where it is a state
+  (:class:`~lgdyn.components.motion.ForwardMotion`: the aircraft decelerates).  Such a
+  model (the braking loop, gear walk) is continued in its other parameters at its steady
+  braking point, the speed frozen at the ``speed`` given and the ``[operating_point]``'s
+  held states at the point's values, as :mod:`lgdyn.analysis.loop` linearises it;
 * a right-hand side that reads the time (a runway profile, a pulse, any
   excitation over the distance run): it is not autonomous.  Found by comparing the
   rates at t = 0 with those at fixed instants up to 97 s and at every time event the
@@ -116,17 +119,46 @@ class ModelField:
         For each parameter, the ``(block, field)`` pairs it sets.
     values
         The parameters' values in the model as given [SI] (a starting point).
+    frozen
+        The diagram's states held at fixed values (a braking model's speed and its
+        operating point's held states), by name, with their values [SI]; the field's
+        states are the others.
+    start_state
+        Where an equilibrium search starts, over :attr:`state_names` [SI]: rest, or a
+        braking model's operating point.
     """
 
     evaluator: Evaluator
     parameter_names: tuple[str, ...]
     targets: tuple[tuple[tuple[str, str], ...], ...]
     values: tuple[float, ...]
+    frozen: tuple[tuple[str, float], ...] = ()
+    start_state: FloatArray | None = None
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        """``block.state`` of each row of ``x``."""
-        return self.evaluator.state_names
+        """``block.state`` of each row of ``x`` (the frozen states left out)."""
+        held = {name for name, _ in self.frozen}
+        return tuple(name for name in self.evaluator.state_names if name not in held)
+
+    def _full(self, x: Any) -> Any:
+        """The diagram's state ``(N, *batch)``: ``x`` with the frozen states inserted."""
+        if not self.frozen:
+            return x
+        names = self.evaluator.state_names
+        full = np.empty((len(names), *np.shape(x)[1:]), dtype=np.result_type(x, float))
+        kept = [i for i, name in enumerate(names) if name not in dict(self.frozen)]
+        full[kept] = x
+        for name, value in self.frozen:
+            full[names.index(name)] = value
+        return full
+
+    def _kept(self, derivatives: Any) -> Any:
+        if not self.frozen:
+            return derivatives
+        held = dict(self.frozen)
+        rows = [i for i, name in enumerate(self.evaluator.state_names) if name not in held]
+        return np.asarray(derivatives)[rows]
 
     @property
     def diagram(self) -> Diagram:
@@ -151,7 +183,9 @@ class ModelField:
         return records
 
     def _derivatives(self, x: Any, lam: Any) -> Any:
-        return self.evaluator.evaluate(0.0, x, self._records(lam)).derivatives
+        full = self._full(x)
+        derivatives = self.evaluator.evaluate(0.0, full, self._records(lam)).derivatives
+        return self._kept(np.broadcast_to(derivatives, np.shape(full)))
 
     def rhs(self, x: FloatArray, lam: FloatArray) -> FloatArray:
         """``f(x; lam)`` ``(n, m)``."""
@@ -260,11 +294,9 @@ def model_field(model: GearModel | BlockModel, parameters: Sequence[str],
         targets = tuple(tuple(_template_targets(model, name)) for name in names)
         diagram = model.diagram(1.0 if speed is None else float(speed))
         start = [speed if name in SPEED_PATHS else model.value(name) for name in names]
+    elif isinstance(model, BlockModel) and model.speed_is_state:
+        return _braking_field(model, names, speed, values)
     elif isinstance(model, BlockModel):
-        if model.speed_is_state:
-            raise ParameterError(model.speed_block, "the forward speed is a state of this "
-                                 "model (forward_motion: the aircraft decelerates), so it has "
-                                 "no equilibrium to continue; use constant_speed")
         targets = tuple(tuple(model.targets(name)) for name in names)
         diagram = model.diagram()
         start = [model.value(name) for name in names]
@@ -281,16 +313,72 @@ def model_field(model: GearModel | BlockModel, parameters: Sequence[str],
             raise ParameterError(name, "needs one scalar starting value")
         model.spec(name).require(float(value))
     evaluator = Evaluator(diagram)
+    _require_unconstrained(evaluator)
+    field = ModelField(evaluator=evaluator, parameter_names=names, targets=targets,
+                       values=tuple(float(v) for v in start))  # type: ignore[arg-type]
+    _require_autonomous(field)
+    return field
+
+
+def _braking_field(model: BlockModel, names: tuple[str, ...], speed: float | None,
+                   values: Mapping[str, float] | None) -> ModelField:
+    """The field of a model whose forward speed is a state (``forward_motion``), at its
+    steady braking point: the speed frozen at ``speed`` and every state its
+    ``[operating_point]`` holds frozen at the point's value, as the loop analysis
+    linearises it (:func:`lgdyn.analysis.loop.braking_linearisation`: the aircraft
+    decelerates by a few per cent over the seconds a gear-walk cycle needs, and that
+    deceleration still loads the structure through the frame acceleration).  The
+    equilibrium search starts from the operating point."""
+    from lgdyn.analysis.loop import held_states
+
+    if any(name in SPEED_PATHS for name in names):
+        raise ParameterError(model.speed_block, "the forward speed is a state of this model "
+                             "(forward_motion: the aircraft decelerates): it is frozen at the "
+                             "braking point given by speed, not continued; continue another "
+                             "parameter, or use constant_speed")
+    if speed is None:
+        raise ParameterError("speed", "the forward speed is a state of this model "
+                             "(forward_motion): give the speed of the braking point at which "
+                             "it is frozen ([run] speed)")
+    start = [model.value(name) for name in names]
+    given = dict(values or {})
+    for index, name in enumerate(names):
+        if name in given:
+            start[index] = given.pop(name)
+    if given:
+        raise ParameterError(next(iter(given)), "is not one of the continued parameters")
+    for name, value in zip(names, start, strict=True):
+        if value is None or np.ndim(value) != 0:
+            raise ParameterError(name, "needs one scalar starting value")
+        model.spec(name).require(float(value))
+    at_start = model.with_values(dict(zip(names, start, strict=True)))
+    point = at_start.operating_point(float(speed))
+    if point.parameters:
+        raise ParameterError("operating_point.adjust", "adjusts parameters at the braking "
+                             "point; a continued field needs the model's own values")
+    state_names = point.state_names
+    frozen = tuple((name, float(point.states[state_names.index(name)]))
+                   for name in held_states(model))
+    evaluator = Evaluator(at_start.diagram())
+    _require_unconstrained(evaluator)
+    held = dict(frozen)
+    kept = np.array([value for name, value in zip(state_names, point.states, strict=True)
+                     if name not in held])
+    field = ModelField(evaluator=evaluator, parameter_names=names,
+                       targets=tuple(tuple(model.targets(name)) for name in names),
+                       values=tuple(float(v) for v in start), frozen=frozen,
+                       start_state=kept)
+    _require_autonomous(field)
+    return field
+
+
+def _require_unconstrained(evaluator: Evaluator) -> None:
     if evaluator.constraint_count:
         blocks = sorted({block for block, _ in evaluator.multipliers})
         raise ParameterError(", ".join(blocks), "has a rolling constraint (a rigid wheel): "
                              "its multipliers are eliminated only about a point "
                              "(lgdyn.system.linear), not along a nonlinear branch; use an "
                              "elastic tire for continuation")
-    field = ModelField(evaluator=evaluator, parameter_names=names, targets=targets,
-                       values=tuple(float(v) for v in start))  # type: ignore[arg-type]
-    _require_autonomous(field)
-    return field
 
 
 def _canonical(path: str) -> str:
@@ -324,7 +412,8 @@ def _declared_times(field: ModelField, records: dict[str, Any]) -> list[float]:
 def _require_autonomous(field: ModelField) -> None:
     """Refuse a right-hand side that changes with time (an excitation over the distance)."""
     n = len(field.state_names)
-    x = np.full((n, 1), _PROBE)
+    start = np.zeros(n) if field.start_state is None else field.start_state
+    x = field._full(start[:, None] + _PROBE)
     lam = np.array(field.values, dtype=float)[:, None]
     records = field._records(lam)
     at_zero = np.asarray(field.evaluator.evaluate(0.0, x, records).derivatives)
@@ -333,7 +422,7 @@ def _require_autonomous(field: ModelField) -> None:
         if np.allclose(at_zero, later, rtol=1e-12, atol=0.0, equal_nan=True):
             continue
         rows = np.flatnonzero(np.any(at_zero != later, axis=-1))
-        which = ", ".join(field.state_names[i] for i in rows)
+        which = ", ".join(field.evaluator.state_names[i] for i in rows)
         raise ParameterError("model", f"its right-hand side reads the time (the rates of "
                                       f"{which} change with t = {time:g} s: an excitation or "
                                       "a runway profile); continuation needs an autonomous model")
