@@ -18,6 +18,8 @@ Reported:
   ``gear.yaw = 0.3`` for ``t_end`` seconds, at the speeds of the branch's points, all in
   one batched call (one thread), its steady amplitude the last located yaw peak; the
   one-time compile measured as a first short run's time less a second's;
+* each side timed ``--repeats`` times (default 2), the fastest kept: on a shared machine
+  a load spike during one side's run would otherwise decide the ratio;
 * accuracy: the largest relative difference of the yaw amplitude between the two, and
   how settled each simulation was (the change over its last 10 peaks).
 """
@@ -46,6 +48,9 @@ def main() -> None:
     parser.add_argument("--damping", type=float, default=20.0, help="N m s/rad")
     parser.add_argument("--t-end", type=float, default=4.0, help="simulated seconds")
     parser.add_argument("--ntst", type=int, default=40)
+    parser.add_argument("--repeats", type=int, default=2,
+                        help="each side timed this many times, the fastest kept (a loaded "
+                             "machine's spikes left out of both)")
     args = parser.parse_args()
     config = load_config(CONFIG, [f"gear.torsional_damping={args.damping} N*m*s/rad"])
 
@@ -62,14 +67,18 @@ def main() -> None:
     started = time.perf_counter()
     hopf = brentq(growth, 5.0, 150.0, xtol=1e-10)
     hopf_time = time.perf_counter() - started
-    started = time.perf_counter()
-    branch = continue_cycles(field, Bifurcation("hopf", hopf, 0, None, np.zeros(n)), 150.0,
-                             CycleOptions(ntst=args.ntst, step=0.3, max_step=20.0,
-                                          trivial_tolerance=1e-2))
-    continuation_time = time.perf_counter() - started
+    continuation_times = []
+    for _ in range(args.repeats):
+        started = time.perf_counter()
+        branch = continue_cycles(field, Bifurcation("hopf", hopf, 0, None, np.zeros(n)), 150.0,
+                                 CycleOptions(ntst=args.ntst, step=0.3, max_step=20.0,
+                                              trivial_tolerance=1e-2))
+        continuation_times.append(time.perf_counter() - started)
+    continuation_time = min(continuation_times)
     print(f"field {field_time:.3f} s, Hopf at {hopf:.6f} m/s in {hopf_time:.3f} s")
     print(f"continuation: {len(branch.points)} cycles to {branch.points[-1].parameter:.3f} m/s "
-          f"in {continuation_time:.2f} s ({branch.end_reason}: {branch.message}); "
+          f"in {continuation_time:.2f} s (fastest of {[round(t, 2) for t in continuation_times]}; "
+          f"{branch.end_reason}: {branch.message}); "
           f"largest |mu_trivial - 1| {max(p.floquet.trivial_error for p in branch.points):.2g}")
 
     speeds = np.array([p.parameter for p in branch.points if p.parameter > hopf + 1.0])
@@ -79,11 +88,15 @@ def main() -> None:
     started = time.perf_counter()
     simulate(config.model, 100.0, 0.01, {"gear.yaw": 0.3}, samples=11)
     second = time.perf_counter() - started
-    started = time.perf_counter()
-    history = simulate(config.model, speeds, args.t_end, {"gear.yaw": 0.3}, samples=11)
-    simulation_time = time.perf_counter() - started
+    simulation_times = []
+    for _ in range(args.repeats):
+        started = time.perf_counter()
+        history = simulate(config.model, speeds, args.t_end, {"gear.yaw": 0.3}, samples=11)
+        simulation_times.append(time.perf_counter() - started)
+    simulation_time = min(simulation_times)
     print(f"simulation: compile/first call {first - second:.2f} s; {speeds.size} speeds x "
-          f"{args.t_end:g} s in {simulation_time:.2f} s (status {set(history.status.ravel())})")
+          f"{args.t_end:g} s in {simulation_time:.2f} s (fastest of "
+          f"{[round(t, 2) for t in simulation_times]}; status {set(history.status.ravel())})")
 
     yaw = field.state_names.index("gear.yaw")
     worst, worst_speed, unsettled = 0.0, 0.0, 0.0

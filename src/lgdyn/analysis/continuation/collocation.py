@@ -219,6 +219,8 @@ class Collocation:
     _condensed_of: tuple[Orbit, _Condensed | None] | None = dataclass_field(
         default=None, init=False, repr=False)
     _layout: _ReducedLayout | None = dataclass_field(default=None, init=False, repr=False)
+    _stand_in: tuple[Orbit, Orbit] | None = dataclass_field(default=None, init=False,
+                                                            repr=False)
 
     def __post_init__(self) -> None:
         values, slopes = collocation_matrices(self.mesh.ncol)
@@ -315,7 +317,9 @@ class Collocation:
         """Each interval's transfer of the variational equation from its start node to its
         end node, ``z_(j+1) = M_j z_j`` ``(ntst, n, n)``, from the condensed blocks (those of
         the orbit's last solve where there was one; ``None`` where a block is singular)."""
-        if self._condensed_of is not None and self._condensed_of[0] is orbit:
+        stand_in = self._stand_in[1] if self._stand_in is not None \
+            and self._stand_in[0] is orbit else orbit
+        if self._condensed_of is not None and self._condensed_of[0] is stand_in:
             condensed = self._condensed_of[1]
         else:
             condensed = self._condensed(orbit, None)
@@ -326,7 +330,14 @@ class Collocation:
 
     def _condensed(self, orbit: Orbit, intervals: FloatArray | None) -> _Condensed | None:
         """The condensation of ``orbit``'s blocks for the collocation rows' right-hand side
-        ``intervals`` ``(ntst, ncol n)`` (zero: ``None``), by one batched LU solve."""
+        ``intervals`` ``(ntst, ncol n)`` (zero: ``None``), by one batched LU solve.
+
+        For an orbit that Newton accepted after an update below its tolerance, the blocks
+        are those of the iterate before it (:meth:`correct`): within the tolerance of the
+        accepted orbit, as AUTO takes its tangent and multipliers from its last Newton
+        matrix, and one evaluation of the field cheaper."""
+        if self._stand_in is not None and self._stand_in[0] is orbit:
+            orbit = self._stand_in[1]
         lin = self.linearisation(orbit)
         n = orbit.nodes.shape[0]
         ntst, rows, _ = lin.blocks.shape
@@ -487,12 +498,16 @@ class Collocation:
             if not np.all(np.isfinite(du)):
                 return Correction(orbit, False, iteration, "singular Newton matrix")
             u = u + du
-            orbit = orbit.unpacked(u, self.active)
+            iterate, orbit = orbit, orbit.unpacked(u, self.active)
             size = float(np.max(np.abs(du)))
             allowed = tolerance * (1.0 + float(np.max(np.abs(u))))
             theta = size / last_size      # 0 on the first iteration: no contraction seen
-            if size <= allowed or (0.0 < theta < 1.0
-                                   and theta / (1.0 - theta) * size <= allowed):
+            if size <= allowed:
+                # the last Newton matrix lies within the tolerance of the orbit: its tangent
+                # and multipliers read that one (:meth:`_condensed`)
+                self._stand_in = (orbit, iterate)
+                return Correction(orbit, True, iteration, "")
+            if 0.0 < theta < 1.0 and theta / (1.0 - theta) * size <= allowed:
                 return Correction(orbit, True, iteration, "")
             last_size = size
         return Correction(orbit, False, max_iterations, "Newton did not converge")
