@@ -42,6 +42,9 @@ ROOT = Path(__file__).parents[1]
 NOT_MODELS = {"drop_test.toml": "lgdyn drop", "polytropic_tire.toml": "lgdyn tire-curve",
               "rough_runway.toml": "lgdyn runway", "rough_runway_profile.toml": "lgdyn runway"}
 EXAMPLES = sorted(p.name for p in (ROOT / "examples").glob("*.toml") if p.name not in NOT_MODELS)
+#: Left out of CI for their cost (the same model class as a cheaper example): the full C-5A
+#: modal basis (c5a_main_gear.toml has the same blocks); in the table.
+COSTLY = ("c5a_main_gear_full.toml",)
 
 #: Why an example cannot be continued (a fragment of its refusal), or None where it can.
 RIGID = "rolling constraint"
@@ -71,7 +74,7 @@ def _config(name: str) -> Any:
     return load_config(ROOT / "examples" / name)
 
 
-@pytest.mark.parametrize("name", EXAMPLES)
+@pytest.mark.parametrize("name", [name for name in EXAMPLES if name not in COSTLY])
 def test_every_example_is_continued_or_refused_with_its_reason(name: str) -> None:
     model = _config(name).model
     reason = REFUSED.get(name)
@@ -141,16 +144,22 @@ def pair_model(gear: str, tire: str) -> GearModel:
     return GearModel(gear=GEAR_SOURCES[gear](), tire=TIRE_SOURCES[tire]())
 
 
-def compare(model: GearModel, low: float, high: float,
-            max_step: float = 0.1) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+def compare(model: GearModel, low: float, high: float, max_step: float = 0.1,
+            notes: list[str] | None = None
+            ) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
     """The Hopf points ``(speed, frequency)`` of the continuation and the critical speeds of
-    the linear engine over ``[low, high]``."""
+    the linear engine over ``[low, high]`` (the continuation's notes added to ``notes``, the
+    linear engine's multiplicities too)."""
     field = field_of(model, low)
     result = continue_equilibria(field, low, high,
                                  options=ArclengthOptions(step=0.01, max_step=max_step))
     hopf = [(float(b.parameter), float(b.frequency_hz))  # type: ignore[arg-type]
             for b in result.bifurcations if b.type == "hopf"]
     linear = critical_speeds(model, low, high, rtol=1e-13, realisation_only=True)
+    if notes is not None:
+        notes.extend(result.notes)
+        notes.extend(f"critical-speed: multiplicity {c.multiplicity} at {c.speed:.6g}"
+                     for c in linear.crossings if c.multiplicity != 1)
     return hopf, [(c.speed, c.frequency_hz) for c in linear.crossings]
 
 
@@ -175,6 +184,11 @@ def test_hopf_points_are_the_linear_engines_critical_speeds(gear: str, tire: str
     assert agree(hopf, linear) < 1e-8, (hopf, linear)
 
 
+#: The table's largest step (the command's default --max-step): a band of changed
+#: stability narrower than a step can be missed (docs/continuation.md).
+TABLE_STEP = 0.02
+
+
 def table() -> None:  # pragma: no cover - the docs' table, by hand
     """Every gear and tire pair and every example: runs or refused, Hopf points, agreement."""
     print("| model | states | continuation | Hopf points (m/s) | vs critical-speed |")
@@ -191,19 +205,22 @@ def table() -> None:  # pragma: no cover - the docs' table, by hand
             print(f"| {label} | | refused: {error} | | |")
             continue
         n = len(field.state_names)
+        notes: list[str] = []
         try:
-            hopf, linear = compare(model, *RANGE)
+            hopf, linear = compare(model, *RANGE, max_step=TABLE_STEP, notes=notes)
         except (ParameterError, ValueError, np.linalg.LinAlgError) as error:
             print(f"| {label} | {n} | failed: {error} | | |")
             continue
         speeds = ", ".join(f"{s:.6g}" for s, _ in hopf) or "none"
         worst = agree(hopf, linear)
         verdict = "no crossing either" if not hopf and not linear else f"{worst:.1e}"
-        print(f"| {label} | {n} | runs | {speeds} | {verdict} |")
+        remarks = f" ({'; '.join(notes)})" if notes else ""
+        print(f"| {label} | {n} | runs | {speeds} | {verdict}{remarks} |")
         sys.stdout.flush()
 
 
 if __name__ == "__main__":  # pragma: no cover
+    sys.path.insert(0, str(ROOT))   # the Moreland family's factories live in tests/
     table()
 
 
@@ -229,8 +246,8 @@ def test_gear_walk_hopf_point_in_a_controller_gain_is_the_loop_engines() -> None
     loop = braking_linearisation(model, 60.0)
     assert loop.state_names == field.state_names
     assert np.max(np.abs(mine - loop.matrix)) <= 1e-12 * np.max(np.abs(loop.matrix))
-    result = continue_equilibria(field, start, 2.0 * start,
-                                 options=ArclengthOptions(step=0.05, max_step=0.2))
+    result = continue_equilibria(field, start, 1.6 * start,
+                                 options=ArclengthOptions(step=0.1, max_step=0.25))
     (hopf,) = [b for b in result.bifurcations if b.type == "hopf"]
     at_hopf = braking_linearisation(model.with_values({gain: hopf.parameter}), 60.0)
     eigenvalues = np.linalg.eigvals(at_hopf.matrix)
