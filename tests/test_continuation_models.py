@@ -148,8 +148,7 @@ def compare(model: GearModel, low: float, high: float, max_step: float = 0.1,
             notes: list[str] | None = None
             ) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
     """The Hopf points ``(speed, frequency)`` of the continuation and the critical speeds of
-    the linear engine over ``[low, high]`` (the continuation's notes added to ``notes``, the
-    linear engine's multiplicities too)."""
+    the linear engine over ``[low, high]`` (the continuation's notes added to ``notes``)."""
     field = field_of(model, low)
     result = continue_equilibria(field, low, high,
                                  options=ArclengthOptions(step=0.01, max_step=max_step))
@@ -158,8 +157,6 @@ def compare(model: GearModel, low: float, high: float, max_step: float = 0.1,
     linear = critical_speeds(model, low, high, rtol=1e-13, realisation_only=True)
     if notes is not None:
         notes.extend(result.notes)
-        notes.extend(f"critical-speed: multiplicity {c.multiplicity} at {c.speed:.6g}"
-                     for c in linear.crossings if c.multiplicity != 1)
     return hopf, [(c.speed, c.frequency_hz) for c in linear.crossings]
 
 
@@ -196,7 +193,11 @@ def table() -> None:  # pragma: no cover - the docs' table, by hand
     rows: list[tuple[str, Callable[[], Any]]] = [
         (f"{gear} + {tire}", (lambda g=gear, t=tire: pair_model(g, t)))
         for gear in GEAR_SOURCES for tire in TIRE_SOURCES]
-    rows += [(f"examples/{name}", (lambda n=name: _config(n).model)) for name in EXAMPLES]
+    only = sys.argv[1:]    # example names to tabulate (default: every pair and example)
+    if only:
+        rows = []
+    rows += [(f"examples/{name}", (lambda n=name: _config(n).model)) for name in EXAMPLES
+             if not only or name in only]
     for label, build in rows:
         try:
             model = build()
