@@ -228,11 +228,11 @@ if __name__ == "__main__":  # pragma: no cover
 # ------------------------------------------------------------------ the braking loop
 def test_gear_walk_hopf_point_in_a_controller_gain_is_the_loop_engines() -> None:
     """The braking loop (examples/gear_walk.toml, seed 004's aircraft) at its steady braking
-    point at 60 m/s, the speed and the latch frozen: the field's Jacobian at the operating
-    point is the loop engine's (lgdyn.analysis.loop.braking_linearisation), and the Hopf
-    point in the anti-skid's proportional gain (gear walk sets in) is where the loop
-    engine's own operating point and linearisation, solved afresh at that gain, have a
-    pair on the imaginary axis at the same frequency (to 1e-8)."""
+    point at 60 m/s, the speed and the latch frozen: the Hopf point in the anti-skid's
+    proportional gain (gear walk sets in) is where the loop engine's own operating point
+    and linearisation (lgdyn.analysis.loop.braking_linearisation), solved afresh at that
+    gain, have a pair on the imaginary axis at the same frequency (to 1e-8); its state is
+    the loop engine's point, and the field's Jacobian there the loop engine's matrix."""
     from lgdyn.analysis.loop import braking_linearisation
 
     model = _config("gear_walk.toml").model
@@ -242,18 +242,20 @@ def test_gear_walk_hopf_point_in_a_controller_gain_is_the_loop_engines() -> None
     field = model_field(model, [gain], speed=60.0)
     assert dict(field.frozen).keys() == {"aircraft.speed", "antiskid.engaged"}
     start = field.values[0]
-    x0 = field.start_state
-    mine = field.jacobian(x0[:, None], np.array([[start]]))[:, :, 0]
-    loop = braking_linearisation(model, 60.0)
-    assert loop.state_names == field.state_names
-    assert np.max(np.abs(mine - loop.matrix)) <= 1e-12 * np.max(np.abs(loop.matrix))
     result = continue_equilibria(field, start, 1.6 * start,
                                  options=ArclengthOptions(step=0.1, max_step=0.25))
     (hopf,) = [b for b in result.bifurcations if b.type == "hopf"]
     at_hopf = braking_linearisation(model.with_values({gain: hopf.parameter}), 60.0)
+    assert at_hopf.state_names == field.state_names
+    kept = list(at_hopf.kept)
+    scale = np.max(np.abs(hopf.state))
+    assert np.allclose(hopf.state, at_hopf.point.states[kept], rtol=1e-8, atol=1e-8 * scale)
+    # the same matrix at the loop engine's point (the frozen-state reduction itself)
+    mine = field.jacobian(at_hopf.point.states[kept][:, None],
+                          np.array([[hopf.parameter]]))[:, :, 0]
+    assert np.max(np.abs(mine - at_hopf.matrix)) <= 1e-12 * np.max(np.abs(at_hopf.matrix))
     eigenvalues = np.linalg.eigvals(at_hopf.matrix)
     critical = eigenvalues[np.argmin(np.abs(eigenvalues - 2j * np.pi * hopf.frequency_hz))]
     assert abs(critical.real) < 1e-8 * abs(critical)
     assert critical.imag / (2 * np.pi) == pytest.approx(hopf.frequency_hz, rel=1e-8)
-    assert np.allclose(hopf.state, at_hopf.point.states[list(loop.kept)], rtol=1e-8,
-                       atol=1e-8 * np.max(np.abs(hopf.state)))
+    assert start < hopf.parameter     # the example's own ("flex") gain is stable
