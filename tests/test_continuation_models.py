@@ -42,9 +42,11 @@ ROOT = Path(__file__).parents[1]
 NOT_MODELS = {"drop_test.toml": "lgdyn drop", "polytropic_tire.toml": "lgdyn tire-curve",
               "rough_runway.toml": "lgdyn runway", "rough_runway_profile.toml": "lgdyn runway"}
 EXAMPLES = sorted(p.name for p in (ROOT / "examples").glob("*.toml") if p.name not in NOT_MODELS)
-#: Left out of CI for their cost (the same model class as a cheaper example): the full C-5A
-#: modal basis (c5a_main_gear.toml has the same blocks); in the table.
-COSTLY = ("c5a_main_gear_full.toml",)
+#: Left out of CI for their cost (the same case as a cheaper example): the full C-5A modal
+#: basis (c5a_main_gear.toml has the same blocks), and the bogie (its derived structure
+#: takes seconds to load; brake_chatter.toml and four more are refused for the same
+#: reason); both in the table.
+COSTLY = ("c5a_main_gear_full.toml", "bogie_chatter.toml")
 
 #: Why an example cannot be continued (a fragment of its refusal), or None where it can.
 RIGID = "rolling constraint"
