@@ -508,7 +508,7 @@ class Collocation:
                 self._stand_in = (orbit, iterate)
                 return Correction(orbit, True, iteration, "")
             if 0.0 < theta < 1.0 and theta / (1.0 - theta) * size <= allowed:
-                return Correction(orbit, True, iteration, "")
+                return Correction(orbit, True, iteration, "", saved=1)
             last_size = size
         return Correction(orbit, False, max_iterations, "Newton did not converge")
 
@@ -527,9 +527,20 @@ class Collocation:
 
 @dataclass(frozen=True)
 class Correction:
-    """Newton's outcome: the orbit, whether it converged, iterations, and why not."""
+    """Newton's outcome: the orbit, whether it converged, iterations, and why not.
+
+    ``saved`` is 1 where the contraction estimate accepted the orbit one confirming
+    iteration before the update itself fell below the tolerance: ``effort``
+    (``iterations + saved``) is the count the step control reads, so that the branch
+    steps as it did when every correction ran that iteration."""
 
     orbit: Orbit
     converged: bool
     iterations: int
     reason: str
+    saved: int = 0
+
+    @property
+    def effort(self) -> int:
+        """The iterations the plain criterion (update below the tolerance) would take."""
+        return self.iterations + self.saved

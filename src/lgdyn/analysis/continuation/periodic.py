@@ -517,9 +517,9 @@ def continue_cycles(field: VectorField, start: HopfStart | SimulatedCycle, to: f
             return ended(points, found, REACHED_END, f"{name} reached {to:g}")
         points.append(point)
         tangent = new_tangent
-        if correction.iterations <= 3:
+        if correction.effort <= 3:
             ds = min(ds * 1.5, opts.max_step)
-        elif correction.iterations >= 7:
+        elif correction.effort >= 7:
             ds *= 0.7
         if opts.adapt_every and len(points) % opts.adapt_every == 0:
             orbit, tangent = stepper.remesh(point.orbit, tangent)
