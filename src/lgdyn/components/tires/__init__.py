@@ -2,6 +2,7 @@
 
 from lgdyn.components.tires.beam import Beam, beam_transfer
 from lgdyn.components.tires.exact_string import ExactString, string_transfer
+from lgdyn.components.tires.load_relaxation import LoadRelaxation
 from lgdyn.components.tires.moreland import Moreland
 from lgdyn.components.tires.moreland_braking import MorelandBrakingTire
 from lgdyn.components.tires.moreland_family import (
@@ -30,6 +31,7 @@ __all__ = [
     "ExactString",
     "ImprovedMoreland",
     "Kalker",
+    "LoadRelaxation",
     "ModifiedMoreland",
     "Moreland",
     "MorelandBrakingTire",
