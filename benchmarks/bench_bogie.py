@@ -16,11 +16,18 @@ timed in this run, on one thread:
   relative difference of the least-damped chatter root between the two, and each
   against lgdyn's NumPy path (``BlockModel.linearise``, operating point by Newton with
   the exact Jacobian) at five speeds;
-* **the 10 mph stop**: 4.47 m/s to 0.45 m/s at the braking point's clamp forces, after
-  the compile: lgdyn's ``simulate`` (compiled Dormand-Prince 5(4), rtol 1e-8) against
-  real time, and scipy's ``solve_ivp`` (``DOP853`` and ``RK45``) on the same compiled
-  right-hand side at the rtols bracketing lgdyn's accuracy (the largest error of the
-  pivot's fore-aft deflection, against lgdyn at rtol 1e-11).
+* **the 10 mph stop**: seed 000's Fig 11 run (docs/bogie_chatter.md: the structural
+  damping halved, both linings at mu' = -0.007 s/m, the clamp forces of the 4 % slip
+  point at 10 mph held, a 3 kN m brake-torque pulse at the stop's midpoint), 4.47 m/s
+  to 0.45 m/s (the slip ratio is singular at rest), after the compile: lgdyn's
+  ``simulate`` (compiled Dormand-Prince 5(4), and compiled Radau IIA with the exact
+  compiled Jacobian) against real time, and scipy's ``solve_ivp`` (``Radau`` with the
+  same compiled exact Jacobian, ``DOP853``, ``RK45``) on the same compiled right-hand
+  side at the rtols bracketing lgdyn's accuracy (the largest error of the pivot's
+  fore-aft deflection, against lgdyn's Dormand-Prince at rtol 1e-11).
+
+The sweep's model and the stop's are one compiled kernel: both carry the pulse blocks
+(the sweep's pulse of zero moment), so the compile is paid once.
 """
 
 from __future__ import annotations
@@ -35,27 +42,18 @@ import scipy.linalg
 import scipy.optimize
 from scipy.integrate import solve_ivp
 
+from lgdyn.analysis.bogie import fixed_clamp, halved_damping, with_torque_pulse
 from lgdyn.analysis.braking import CompiledModel
 from lgdyn.io.blocks import parse_general
 from lgdyn.simulation.simulate import simulate
-from lgdyn.system.model import BlockModel, Operating
 
 ROOT = Path(__file__).parents[1]
 EXAMPLE = ROOT / "examples" / "bogie_chatter.toml"
 SPEEDS = np.linspace(2.0, 80.0, 200)
 STOP_SPEED = 4.4704  # 10 mph
 STOP_END = 0.45      # m/s: the slip ratio is singular at rest
-
-
-def fixed_clamp(model: BlockModel, speed: float) -> BlockModel:
-    """The model with the clamp forces of its braking point at ``speed`` fixed."""
-    point = model.operating_point(speed)
-    fixed = model.with_values(point.parameters)
-    # Started from the braking point's states: from rest Newton finds the locked-wheel
-    # skid, the other steady state at these clamp forces.
-    guess = dict(zip(point.state_names, (float(v) for v in point.states), strict=True))
-    return BlockModel(blocks=fixed.blocks, connections=fixed.connections,
-                      operating=Operating(guess=guess))
+HIGH_SLOPE = -0.007  # s/m: the Fig 11 run's lining slope (docs/bogie_chatter.md)
+PULSE = (3.0e3, 0.02)  # N m on each axle's brakes (5 % of its brake torque), s
 
 
 def chatter_root(values: np.ndarray) -> complex:
@@ -125,9 +123,10 @@ def timed(function: Any, *args: Any) -> tuple[float, Any]:
 def main() -> None:
     model, speed, _ = parse_general(tomllib.loads(EXAMPLE.read_text()))
     assert speed is not None
-    sweep_model = fixed_clamp(model, speed)
+    sweep_model = with_torque_pulse(fixed_clamp(model, speed), 0.0, 1.0, PULSE[1])
     first, compiled = timed(CompiledModel, sweep_model, speed)
     second, compiled = timed(CompiledModel, sweep_model, speed)
+    compiled.jacobian(0.0, compiled.start)  # the Jacobian's kernel, compiled on first use
     print(f"compile (first build {first:.2f} s less second {second:.2f} s): "
           f"{first - second:.2f} s")
     speed_index = compiled.names.index("aircraft.speed")
@@ -146,32 +145,42 @@ def main() -> None:
     print(f"  chatter root, lgdyn vs scipy: {gap:.1e}; against BlockModel.linearise at 5 "
           f"speeds: lgdyn {max(c[0] for c in checks):.1e}, scipy {max(c[1] for c in checks):.1e}")
 
-    stop_model = fixed_clamp(model, STOP_SPEED)
+    fixed = fixed_clamp(halved_damping(model, HIGH_SLOPE), STOP_SPEED)
+    stop = CompiledModel(fixed, STOP_SPEED)
+    deceleration = abs(stop.rhs(0.0, stop.start)[speed_index])
+    t_end = (STOP_SPEED - STOP_END) / deceleration
+    stop_model = with_torque_pulse(fixed, PULSE[0], 0.5 * STOP_SPEED / deceleration, PULSE[1])
     stop = CompiledModel(stop_model, STOP_SPEED)
-    t_end = (STOP_SPEED - STOP_END) / abs(stop.rhs(0.0, stop.start)[speed_index])
     samples = np.linspace(0.0, t_end, 401)
     column = stop.names.index("gear.fore_aft")
-    reference = simulate(stop_model, STOP_SPEED, t_end, {}, samples=401, rtol=1e-11,
-                         atol=1e-14, events=False)
-    simulate(stop_model, STOP_SPEED, t_end, {}, samples=401, rtol=1e-8, atol=1e-11,
-             events=False)  # compile and warm
-    ours_time, run = timed(lambda: simulate(stop_model, STOP_SPEED, t_end, {}, samples=401,
-                                            rtol=1e-8, atol=1e-11, events=False))
+
+    def run(solver: str, rtol: float, atol: float) -> Any:
+        return simulate(stop_model, STOP_SPEED, t_end, {}, samples=401, rtol=rtol, atol=atol,
+                        events=False, solver=solver)
+
+    reference = run("dopri5", 1e-11, 1e-14)
     truth = np.asarray(reference.signal("gear.fore_aft")).reshape(-1)
-    scale = np.max(np.abs(truth))
-    ours_error = float(np.max(np.abs(np.asarray(run.signal("gear.fore_aft")).reshape(-1)
-                                     - truth)) / scale)
-    print(f"10 mph stop, {t_end:.3f} s simulated: lgdyn simulate {ours_time:.3f} s "
-          f"({t_end / ours_time:.1f}x faster than real time), error {ours_error:.1e}")
-    for method in ("DOP853", "RK45"):
-        for rtol in (1e-6, 1e-8, 1e-10):
-            spent, solution = timed(lambda m=method, r=rtol: solve_ivp(
+    scale = np.max(np.abs(truth - truth[0]))
+    print(f"10 mph stop, {t_end:.3f} s simulated (reference: lgdyn dopri5 rtol 1e-11, "
+          f"{reference.status}); errors: max |x - x_ref| / max |x_ref - x_ref(0)|")
+    for solver in ("dopri5", "radau5"):
+        run(solver, 1e-8, 1e-11)  # compile and warm
+        ours_time, history = timed(run, solver, 1e-8, 1e-11)
+        ours_error = float(np.max(np.abs(np.asarray(history.signal("gear.fore_aft"))
+                                         .reshape(-1) - truth)) / scale)
+        print(f"  lgdyn simulate {solver} rtol 1e-8: {ours_time:.3f} s "
+              f"({t_end / ours_time:.1f}x faster than real time), error {ours_error:.1e}")
+    # scipy's solvers meet the pulse's discontinuities as they come (no breakpoints)
+    for method in ("Radau", "DOP853", "RK45"):
+        for rtol in (1e-6, 1e-8):
+            options = {"jac": stop.jacobian} if method == "Radau" else {}
+            spent, solution = timed(lambda m=method, r=rtol, o=options: solve_ivp(
                 stop.rhs, (0.0, t_end), stop.start, method=m, rtol=r, atol=1e-11 * r / 1e-8,
-                t_eval=samples))
+                t_eval=samples, **o))
             error = float(np.max(np.abs(solution.y[column] - truth)) / scale) \
                 if solution.success else float("inf")
             print(f"  scipy {method} rtol {rtol:.0e}: {spent:.3f} s, error {error:.1e} "
-                  f"({spent / ours_time:.1f}x lgdyn's time)")
+                  f"({t_end / spent:.2f}x real time)")
 
 
 if __name__ == "__main__":

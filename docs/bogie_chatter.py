@@ -10,6 +10,7 @@ run compiles the model's equations, several minutes more).
 
 from __future__ import annotations
 
+import sys
 import tomllib
 from pathlib import Path
 
@@ -22,21 +23,25 @@ import numpy as np
 from lgdyn.analysis.bogie import (
     CHATTER_BAND,
     SQUEAL_BAND,
+    BogieMode,
+    bogie_modes,
+    fixed_clamp,
+    halved_damping,
     modes_at,
     tolerable_negative_damping,
+    with_torque_pulse,
 )
-from lgdyn.components import block_types
 from lgdyn.io.blocks import parse_general
+from lgdyn.simulation.history import TimeHistory
 from lgdyn.simulation.simulate import simulate
-from lgdyn.system.model import BlockModel, Operating
+from lgdyn.system.evaluation import Evaluator
+from lgdyn.system.model import BlockModel
 
 HERE = Path(__file__).resolve().parent
 EXAMPLE = HERE.parent / "examples" / "bogie_chatter.toml"
-DAMPERS = ("fore_aft_damping", "end_bending_damping", "lateral_damping", "roll_damping",
-           "yaw_damping", "take_out_damping")
 STOP_SPEED = 4.4704       # 10 mph [m/s]
 HIGH_SLOPE = -0.007       # s/m: "negative damping ... relatively high" (the text)
-PULSE = (3.0e4, 0.02)     # N m on each axle's brakes, s
+PULSE = (3.0e3, 0.02)     # N m on each axle's brakes (5 % of its brake torque), s
 
 
 def load() -> tuple[BlockModel, float]:
@@ -45,18 +50,10 @@ def load() -> tuple[BlockModel, float]:
     return model, speed
 
 
-def halved(model: BlockModel) -> BlockModel:
-    """Every structural damper of the gear at half its value (the seed's "system damping
-    ... at about one half the expected value") and both linings at :data:`HIGH_SLOPE`."""
-    values = {f"gear.{k}": 0.5 * float(model.value(f"gear.{k}")) for k in DAMPERS}
-    values |= {"forward_brake.friction_slope": HIGH_SLOPE,
-               "aft_brake.friction_slope": HIGH_SLOPE}
-    return model.with_values(values)
-
-
-def print_modes(model: BlockModel, speed: float) -> None:
-    print(f"modes at {speed} m/s:")
-    for mode in modes_at(model, speed):
+def print_modes(model: BlockModel, speed: float,
+                modes: tuple[BogieMode, ...] | None = None) -> None:
+    print(f"modes at {speed:.4g} m/s:")
+    for mode in modes_at(model, speed) if modes is None else modes:
         shape = ", ".join(f"{k} {abs(v):.3g}/{np.degrees(np.angle(v)):.0f}deg"
                           for k, v in mode.shape.items() if abs(v) > 1e-3)
         print(f"  {mode.frequency_hz:8.3f} Hz  zeta {mode.damping_ratio:.4f}  "
@@ -101,84 +98,155 @@ def margins(model: BlockModel) -> None:
     figure.savefig(HERE / "bogie_margins.png", dpi=110)
 
 
-def pulse_model(model: BlockModel, start: float) -> BlockModel:
-    """The model at fixed clamp forces with a brake-torque pulse on both axles: ``+M`` on
-    each brake's stators, ``-M`` on its wheel (the lining's torque, raised)."""
-    pulse = block_types()["torque_pulse"]
-    blocks = dict(model.blocks)
-    connections = list(model.connections)
-    for axle in ("forward", "aft"):
-        blocks[f"{axle}_pulse_stator"] = pulse(moment=PULSE[0], start=start,
-                                               duration=PULSE[1])
-        blocks[f"{axle}_pulse_rotor"] = pulse(moment=-PULSE[0], start=start,
-                                              duration=PULSE[1])
-        connections += [(f"{axle}_pulse_stator.moment", f"gear.{axle}_stator.my"),
-                        (f"{axle}_pulse_rotor.moment", f"{axle}_wheel.spin_moment")]
-    return BlockModel(blocks=blocks, connections=tuple(connections),
-                      operating=model.operating)
+def principal_axes(model: BlockModel) -> tuple[float, float, float]:
+    """The strut's principal bending stiffnesses ``k_1 >= k_2`` [N/m] and the angle ``g``
+    [rad] of the first from x, from the example's ``k_x``, ``k_y``, ``k_xy``."""
+    k_x, k_y, k_xy = (float(model.value(f"gear.{k}")) for k in
+                      ("fore_aft_stiffness", "lateral_stiffness", "bending_coupling"))
+    mean, half, radius = 0.5 * (k_x + k_y), 0.5 * (k_x - k_y), np.hypot(0.5 * (k_x - k_y), k_xy)
+    return mean + radius, mean - radius, 0.5 * np.arctan2(k_xy, half)
+
+
+def turned(model: BlockModel, angle: float) -> BlockModel:
+    """The strut's principal bending axes turned by ``angle`` [rad] from x, the principal
+    stiffnesses kept: ``K = R diag(k_1, k_2) R^T``."""
+    k_1, k_2, _ = principal_axes(model)
+    c, s = np.cos(angle), np.sin(angle)
+    return model.with_values({"gear.fore_aft_stiffness": k_1 * c**2 + k_2 * s**2,
+                              "gear.lateral_stiffness": k_1 * s**2 + k_2 * c**2,
+                              "gear.bending_coupling": (k_1 - k_2) * s * c})
+
+
+def coupling(model: BlockModel) -> None:
+    """The fore-aft chatter mode's lateral, roll and yaw content against the angle of the
+    strut's principal bending axes (the one coupling of the two planes the model has)."""
+    k_1, k_2, angle = principal_axes(model)
+    print(f"principal bending stiffnesses {k_1:.4g}, {k_2:.4g} N/m, axes at "
+          f"{np.degrees(angle):.2f} deg")
+    for speed in (STOP_SPEED, 50.0):
+        for degrees in (0.0, 15.0, np.degrees(angle), 30.0, 45.0, 60.0):
+            varied = turned(halved_damping(model, HIGH_SLOPE), np.radians(degrees))
+            modes = [m for m in modes_at(varied, speed) if 5.0 < m.frequency_hz < 10.0
+                     and m.name == "fore-aft"]
+            for mode in modes:
+                x = mode.shape["fore_aft"]
+                print(f"  {speed:5.2f} m/s  axes {degrees:5.1f} deg  {mode.frequency_hz:6.3f} Hz "
+                      f"zeta {mode.damping_ratio:.4f}  |y/x| {abs(mode.shape['lateral'] / x):.4f}"
+                      f"  |phi/x| {abs(mode.shape['roll'] / x):.4f} rad/m"
+                      f"  |psi/x| {abs(mode.shape['yaw'] / x):.4f} rad/m")
+
+
+def trajectory_modes(model: BlockModel, history: TimeHistory, time: float
+                     ) -> tuple[float, tuple[BogieMode, ...]]:
+    """The speed and the modes of the linearisation about the run's own state at ``time``
+    (frozen: the slow deceleration's drift left aside).  The stop's fixed-clamp operating
+    point solved at a lower speed is not used: from the braking point's states Newton's
+    method lands on spurious branches below 4 m/s (a wheel spinning at 1053 rad/s)."""
+    evaluator = Evaluator(model.diagram())
+    k = int(np.argmin(np.abs(history.times - time)))
+    state = np.array([float(np.asarray(history.signal(n)).reshape(-1)[k])
+                      for n in evaluator.state_names])
+    system = evaluator.linearise(state, t=float(history.times[k]))
+    return float(state[evaluator.state_names.index("aircraft.speed")]), bogie_modes(system,
+                                                                                   model)
+
+
+def _envelope(t: np.ndarray, values: np.ndarray, after: float) -> tuple[float, int]:
+    """The growth rate [1/s] of the peaks of ``|values|`` after ``after`` (a least-squares
+    line through their logarithms) and how many peaks it used."""
+    late = np.flatnonzero(t > after)[1:-1]
+    size = np.abs(values)
+    peaks = [k for k in late if size[k] > size[k - 1] and size[k] >= size[k + 1]]
+    if len(peaks) < 3:
+        return float("nan"), len(peaks)
+    return float(np.polyfit(t[peaks], np.log(size[peaks]), 1)[0]), len(peaks)
 
 
 def stop(model: BlockModel) -> None:
-    varied = halved(model)
-    point = varied.operating_point(STOP_SPEED)
-    fixed = varied.with_values(point.parameters)
-    # Started from the braking point's states: from rest Newton finds the locked-wheel
-    # skid, the other steady state at these clamp forces.
-    guess = dict(zip(point.state_names, (float(v) for v in point.states), strict=True))
-    fixed = BlockModel(blocks=fixed.blocks, connections=fixed.connections,
-                       operating=Operating(guess=guess))
+    """The Fig 11 run, and the same run without the pulse (the same compiled kernel): their
+    difference is the pulse's response."""
+    fixed = fixed_clamp(halved_damping(model, HIGH_SLOPE), STOP_SPEED)
+    point = fixed.operating_point(STOP_SPEED)
     deceleration = -point.derivatives[point.state_names.index("aircraft.speed")]
     duration = STOP_SPEED / deceleration
     start = 0.5 * duration
     t_end = 0.9 * duration
     print(f"10 mph stop: deceleration {deceleration:.3f} m/s^2, stop in {duration:.3f} s; "
           f"pulse {PULSE[0]:.0f} N m for {PULSE[1]} s at {start:.3f} s; run to {t_end:.3f} s")
-    for speed in (STOP_SPEED, STOP_SPEED / 2):
-        print_modes(fixed, speed)
-    history = simulate(pulse_model(fixed, start), STOP_SPEED, t_end, {}, samples=4001,
-                       rtol=1e-9, atol=1e-12)
-    print(f"  run: {history.status}")
+    print_modes(fixed, STOP_SPEED)
+    runs = {}
+    for label, moment in (("pulsed", PULSE[0]), ("unpulsed", 0.0)):
+        pulsed = with_torque_pulse(fixed, moment, start, PULSE[1])
+        runs[label] = simulate(pulsed, STOP_SPEED, t_end, {}, samples=8001, rtol=1e-9,
+                               atol=1e-12)
+        print(f"  {label} run: {runs[label].status}, {int(np.sum(runs[label].steps))} steps")
+    history, quiet = runs["pulsed"], runs["unpulsed"]
+    for time in (0.5 * start, 0.99 * start, start + 0.1, start + 0.3, 0.99 * t_end):
+        speed, modes = trajectory_modes(pulsed, history, time)
+        print(f"linearised about the run at {time:.3f} s:")
+        print_modes(pulsed, speed, tuple(m for m in modes if m.frequency_hz < 60.0))
     t = history.times
-    names = ("gear.fore_aft", "gear.lateral", "gear.roll", "gear.yaw")
-    series = {n: history.signal(n) - history.signal(n)[0] for n in names}
+
+    def signal(run: TimeHistory, name: str) -> np.ndarray:
+        return np.asarray(run.signal(name)).reshape(-1)
+
+    names = ("gear.fore_aft", "gear.lateral", "gear.roll", "gear.yaw", "gear.end_bending")
+    response = {n: signal(history, n) - signal(quiet, n) for n in names}
+    drift = {n: signal(quiet, n) - signal(quiet, n)[0] for n in names}
     before = t < start
-    after = t > start + PULSE[1]
-    for n, values in series.items():
-        print(f"  {n}: max |change| before the pulse {np.max(np.abs(values[before])):.3e}, "
-              f"after {np.max(np.abs(values[after])):.3e}")
-    x = series["gear.fore_aft"]
-    late = after & (t > start + 0.05)
-    peaks = [k for k in np.flatnonzero(late)[1:-1] if x[k] > x[k - 1] and x[k] >= x[k + 1]]
-    if len(peaks) >= 3:
-        growth = np.polyfit(t[peaks], np.log(np.abs(x[peaks] - np.mean(x[late]))), 1)[0]
-        print(f"  fore-aft envelope after the pulse: {growth:.3f} 1/s over {len(peaks)} peaks")
-    figure, axes = plt.subplots(5, 1, figsize=(9, 10), sharex=True)
-    axes[0].plot(t, history.signal("aircraft.speed"), color="k")
+    early = (t > start + 0.05) & (t < start + 0.2)
+    late = t > t_end - 0.15
+    reference = 0.5 * np.ptp(response["gear.fore_aft"][early])
+    for n in names:
+        growth, count = _envelope(t, response[n], start + 0.1)
+        first, last = 0.5 * np.ptp(response[n][early]), 0.5 * np.ptp(response[n][late])
+        print(f"  {n}: the unpulsed run's change before the pulse {np.ptp(drift[n][before]):.3e}"
+              f", over the stop {np.ptp(drift[n]):.3e}; the pulse response: before it "
+              f"{np.max(np.abs(response[n][before])):.0e}, half peak-to-peak"
+              f" {first:.3e} just after it ({first / reference:.4f} of the fore-aft's), "
+              f"{last:.3e} at the end; |peaks| envelope {growth:.3f} 1/s ({count} peaks)")
+    figure, axes = plt.subplots(5, 1, figsize=(9, 11), sharex=True)
+    axes[0].plot(t, signal(history, "aircraft.speed"), color="k")
     axes[0].set_ylabel("speed [m/s]")
-    labels = {"gear.fore_aft": ("pivot fore-aft change [mm]", 1e3),
-              "gear.lateral": ("pivot lateral change [mm]", 1e3),
-              "gear.roll": ("truck roll change [mrad]", 1e3),
-              "gear.yaw": ("truck yaw change [mrad]", 1e3)}
+    labels = {"gear.fore_aft": ("pivot fore-aft [mm]", 1e3),
+              "gear.lateral": ("pivot lateral [mm]", 1e3),
+              "gear.roll": ("truck roll [mrad]", 1e3),
+              "gear.yaw": ("truck yaw [mrad]", 1e3)}
     for axis, (n, (label, scale)) in zip(axes[1:], labels.items(), strict=True):
-        axis.plot(t, scale * series[n])
+        axis.plot(t, scale * drift[n], color="0.6", lw=1.0,
+                  label="no pulse: change from the start (the stop's slow drift)")
+        axis.plot(t, scale * response[n], color="tab:blue", lw=0.8,
+                  label="pulse response: pulsed run minus unpulsed run")
         axis.set_ylabel(label)
+    axes[1].legend(loc="lower left", fontsize=8)
     for axis in axes:
-        axis.axvspan(start, start + PULSE[1], color="tab:orange", alpha=0.3)
-    axes[0].text(start, axes[0].get_ylim()[1], " torque pulse", va="top", color="tab:orange")
+        axis.axvspan(start, start + PULSE[1], color="tab:orange", alpha=0.4)
+    axes[0].text(start + 0.03, axes[0].get_ylim()[1] * 0.9,
+                 f"torque pulse {PULSE[0] / 1e3:.0f} kN m, {PULSE[1] * 1e3:.0f} ms",
+                 va="top", color="tab:orange")
     axes[-1].set_xlabel("time [s]")
-    figure.suptitle("Fig 11 experiment: pulse halfway through a 10 mph stop "
-                    f"(mu' = {HIGH_SLOPE} s/m, structural damping halved)")
+    figure.suptitle("Fig 11 experiment: a brake-torque pulse halfway through a 10 mph stop\n"
+                    f"(both linings mu' = {HIGH_SLOPE} s/m, the gear's structural damping "
+                    "halved)")
     figure.tight_layout()
     figure.savefig(HERE / "bogie_stop.png", dpi=110)
 
 
-def main() -> None:
+def main(parts: list[str]) -> None:
+    """``python docs/bogie_chatter.py [modes] [margins] [coupling] [stop]`` (all by
+    default)."""
     model, speed = load()
-    print_modes(model, speed)
-    print("tolerable negative damping:")
-    margins(model)
-    stop(model)
+    chosen = set(parts) or {"modes", "margins", "coupling", "stop"}
+    if "modes" in chosen:
+        print_modes(model, speed)
+    if "margins" in chosen:
+        print("tolerable negative damping:")
+        margins(model)
+    if "coupling" in chosen:
+        coupling(model)
+    if "stop" in chosen:
+        stop(model)
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

@@ -35,10 +35,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lgdyn.components import block_types
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.roots import bracketed_root
 from lgdyn.system.linear import LinearSystem
-from lgdyn.system.model import BlockModel
+from lgdyn.system.model import BlockModel, Operating
 
 #: The truck gear's coordinates, in the structure's order.
 COORDINATES = ("fore_aft", "lateral", "roll", "end_bending", "yaw", "forward_wind_up",
@@ -286,3 +287,63 @@ def name_modes(model: BlockModel, speed: float, eigenvalues: list[complex]
         if abs(nearest.eigenvalue - target) <= 1e-6 * abs(target):
             names[k] = nearest.name
     return names
+
+
+def fixed_clamp(model: BlockModel, speed: float) -> BlockModel:
+    """The model with the clamp forces of its braking point at ``speed`` [m/s] held (a
+    stop at constant brake pressure), started from that point's states: from rest
+    Newton's method finds the locked-wheel skid, the other steady state at these clamp
+    forces (docs/bogie_chatter.md)."""
+    point = model.operating_point(speed)
+    fixed = model.with_values(point.parameters)
+    guess = dict(zip(point.state_names, (float(v) for v in point.states), strict=True))
+    return BlockModel(blocks=fixed.blocks, connections=fixed.connections,
+                      operating=Operating(guess=guess))
+
+
+def with_torque_pulse(model: BlockModel, moment: float, start: float, duration: float,
+                      parts: BogieParts = BogieParts()) -> BlockModel:
+    """The model with a brake-torque pulse on both axles (seed 000's Fig 11 excitation):
+    ``+moment`` [N m] on each brake's stators, ``-moment`` on its wheel (the lining's
+    torque raised), from ``start`` for ``duration`` [s].  ``moment = 0`` gives the same
+    compiled kernel with no excitation."""
+    pulse = block_types()["torque_pulse"]
+    blocks = dict(model.blocks)
+    connections = list(model.connections)
+    wheels = {"forward": _wheel_of(model, parts.forward_tire),
+              "aft": _wheel_of(model, parts.aft_tire)}
+    for axle, wheel in wheels.items():
+        blocks[f"{axle}_pulse_stator"] = pulse(moment=moment, start=start, duration=duration)
+        blocks[f"{axle}_pulse_rotor"] = pulse(moment=-moment, start=start, duration=duration)
+        connections += [(f"{axle}_pulse_stator.moment", f"{parts.gear}.{axle}_stator.my"),
+                        (f"{axle}_pulse_rotor.moment", f"{wheel}.spin_moment")]
+    return BlockModel(blocks=blocks, connections=tuple(connections),
+                      operating=model.operating)
+
+
+def _wheel_of(model: BlockModel, tire: str) -> str:
+    """The wheel block whose spin rate the tire ``tire`` reads."""
+    for source, target in model.connections:
+        if target == f"{tire}.spin_rate" and source.endswith(".spin_rate"):
+            return source.partition(".")[0]
+    raise ParameterError(tire, "no wheel drives this tire's spin_rate")
+
+
+#: The gear's structural dampers (the brake rods' take-out damping is the brake's own).
+STRUCTURAL_DAMPERS = ("fore_aft_damping", "end_bending_damping", "lateral_damping",
+                      "roll_damping", "yaw_damping")
+
+
+def halved_damping(model: BlockModel, slope: float, parts: BogieParts = BogieParts()
+                   ) -> BlockModel:
+    """Seed 000's Fig 11 conditions: every structural damper of the gear at half its value
+    ("the system damping ... at about one half the expected value") and both linings'
+    friction slope at ``slope`` [s/m] ("the negative damping from the brake lining ...
+    set relatively high").  The take-out damping is kept: halved too, the anti-phase
+    squeal's boundary ``g* = c_s`` falls below the lining's negative damping and that
+    mode is unstable before any pulse (docs/bogie_chatter.md)."""
+    values = {f"{parts.gear}.{k}": 0.5 * _value(model, f"{parts.gear}.{k}")
+              for k in STRUCTURAL_DAMPERS}
+    values |= {f"{parts.forward_lining}.friction_slope": slope,
+               f"{parts.aft_lining}.friction_slope": slope}
+    return model.with_values(values)
