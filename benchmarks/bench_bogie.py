@@ -6,16 +6,19 @@ timed in this run, on one thread:
 
 * the one-time compile of the model's equations (``system.codegen``; a numba cache hit
   where ``LGDYN_CACHE_DIR`` holds them already): the first build's time less the second's;
-* **the sweep**: 200 speeds from 2 to 80 m/s at the example's braking point's clamp
-  forces (a stop at constant brake pressure).  lgdyn: at each speed Newton's method on
-  the quasi-steady states (the speed held) with the compiled exact Jacobian (complex
-  step), warm-started from the previous speed, then ``numpy.linalg.eigvals`` of that
-  Jacobian.  Baseline: ``scipy.optimize.root`` (``hybr``, its own finite-difference
-  Jacobian) on the same compiled right-hand side, warm-started alike, a forward
-  finite-difference Jacobian, and ``scipy.linalg.eigvals``.  Accuracy: the largest
-  relative difference of the least-damped chatter root between the two, and each
-  against lgdyn's NumPy path (``BlockModel.linearise``, operating point by Newton with
-  the exact Jacobian) at five speeds;
+* **the sweep**: 200 speeds from 2 to 80 m/s at the clamp forces of the example's 4 %
+  slip point at 10 mph (a stop at constant brake pressure; the stop below keeps rolling
+  at them down to 0.45 m/s).  lgdyn: at each speed Newton's method on the quasi-steady
+  states (the speed held) with the compiled exact Jacobian (complex step), warm-started
+  from the previous speed (from 4.47 m/s up, then from 4.47 m/s down), then
+  ``numpy.linalg.eigvals`` of that Jacobian.  Baseline: ``scipy.optimize.root``
+  (``hybr``, its own finite-difference Jacobian) on the same compiled right-hand side,
+  warm-started alike, a forward finite-difference Jacobian, and ``scipy.linalg.eigvals``.
+  Accuracy: the largest relative difference of the least-damped chatter root between
+  the two, and each against lgdyn's NumPy path (``BlockModel.linearise``, its operating
+  point continued in speed by Newton with the exact Jacobian) at five speeds from 5.9 m/s
+  (below about 4 m/s that continuation from the braking point lands on spurious
+  branches, docs/bogie_chatter.md);
 * **the 10 mph stop**: seed 000's Fig 11 run (docs/bogie_chatter.md: the structural
   damping halved, both linings at mu' = -0.007 s/m, the clamp forces of the 4 % slip
   point at 10 mph held, a 3 kN m brake-torque pulse at the stop's midpoint), 4.47 m/s
@@ -70,47 +73,62 @@ def steady_states(compiled: CompiledModel, x: np.ndarray, speed_index: int) -> l
     return [k for k in candidates if np.any(jacobian[k, candidates] != 0.0)]
 
 
+def passes(start_speed: float) -> list[list[int]]:
+    """The sweep's order: from the start speed up to 80 m/s, and from it down to 2 m/s,
+    each pass warm-started from the braking point's states."""
+    up = [int(k) for k in np.flatnonzero(start_speed <= SPEEDS)]
+    down = [int(k) for k in np.flatnonzero(start_speed > SPEEDS)[::-1]]
+    return [up, down]
+
+
 def lgdyn_sweep(compiled: CompiledModel, start: np.ndarray, speed_index: int
                 ) -> list[complex]:
-    x = start.copy()
-    others = steady_states(compiled, x, speed_index)
-    roots = []
-    for speed in SPEEDS:
-        x[speed_index] = speed
-        for _ in range(20):
-            residual = compiled.rhs(0.0, x)[others]
-            jacobian = compiled.jacobian(0.0, x)
-            step = np.linalg.solve(jacobian[np.ix_(others, others)], residual)
-            x[others] -= step
-            if np.max(np.abs(step) / (1.0 + np.abs(x[others]))) < 1e-13:
-                break
-        roots.append(chatter_root(np.linalg.eigvals(compiled.jacobian(0.0, x))))
+    others = steady_states(compiled, start, speed_index)
+    roots: list[complex] = [0j] * SPEEDS.size
+    for order in passes(float(start[speed_index])):
+        x = start.copy()
+        for k in order:
+            x[speed_index] = SPEEDS[k]
+            for _ in range(30):
+                residual = compiled.rhs(0.0, x)[others]
+                jacobian = compiled.jacobian(0.0, x)
+                step = np.linalg.solve(jacobian[np.ix_(others, others)], residual)
+                x[others] -= step
+                if np.max(np.abs(step) / (1.0 + np.abs(x[others]))) < 1e-13:
+                    break
+            else:
+                raise RuntimeError(f"Newton did not converge at {SPEEDS[k]:.3f} m/s")
+            roots[k] = chatter_root(np.linalg.eigvals(compiled.jacobian(0.0, x)))
     return roots
 
 
 def scipy_sweep(compiled: CompiledModel, start: np.ndarray, speed_index: int) -> list[complex]:
-    x = start.copy()
-    others = steady_states(compiled, x, speed_index)
-    roots = []
+    others = steady_states(compiled, start, speed_index)
+    roots: list[complex] = [0j] * SPEEDS.size
+    for order in passes(float(start[speed_index])):
+        x = start.copy()
 
-    def full(z: np.ndarray) -> np.ndarray:
-        state = x.copy()
-        state[others] = z
-        return state
+        def full(z: np.ndarray, x: np.ndarray = x) -> np.ndarray:
+            state = x.copy()
+            state[others] = z
+            return state
 
-    for speed in SPEEDS:
-        x[speed_index] = speed
-        solution = scipy.optimize.root(lambda z: compiled.rhs(0.0, full(z))[others],
-                                       x[others], method="hybr", tol=1e-13)
-        x[others] = solution.x
-        f0 = compiled.rhs(0.0, x)
-        jacobian = np.empty((x.size, x.size))
-        for k in range(x.size):
-            h = 1e-7 * max(1.0, abs(x[k]))
-            shifted = x.copy()
-            shifted[k] += h
-            jacobian[:, k] = (compiled.rhs(0.0, shifted) - f0) / h
-        roots.append(chatter_root(scipy.linalg.eigvals(jacobian)))
+        for k in order:
+            x[speed_index] = SPEEDS[k]
+            solution = scipy.optimize.root(lambda z: compiled.rhs(0.0, full(z))[others],
+                                           x[others], method="hybr", tol=1e-13)
+            if not solution.success:
+                raise RuntimeError(f"scipy root failed at {SPEEDS[k]:.3f} m/s: "
+                                   f"{solution.message}")
+            x[others] = solution.x
+            f0 = compiled.rhs(0.0, x)
+            jacobian = np.empty((x.size, x.size))
+            for j in range(x.size):
+                h = 1e-7 * max(1.0, abs(x[j]))
+                shifted = x.copy()
+                shifted[j] += h
+                jacobian[:, j] = (compiled.rhs(0.0, shifted) - f0) / h
+            roots[k] = chatter_root(scipy.linalg.eigvals(jacobian))
     return roots
 
 
@@ -123,19 +141,22 @@ def timed(function: Any, *args: Any) -> tuple[float, Any]:
 def main() -> None:
     model, speed, _ = parse_general(tomllib.loads(EXAMPLE.read_text()))
     assert speed is not None
-    sweep_model = with_torque_pulse(fixed_clamp(model, speed), 0.0, 1.0, PULSE[1])
-    first, compiled = timed(CompiledModel, sweep_model, speed)
-    second, compiled = timed(CompiledModel, sweep_model, speed)
-    compiled.jacobian(0.0, compiled.start)  # the Jacobian's kernel, compiled on first use
+    sweep_model = with_torque_pulse(fixed_clamp(model, STOP_SPEED), 0.0, 1.0, PULSE[1])
+    first, compiled = timed(CompiledModel, sweep_model, STOP_SPEED)
+    second, compiled = timed(CompiledModel, sweep_model, STOP_SPEED)
     print(f"compile (first build {first:.2f} s less second {second:.2f} s): "
           f"{first - second:.2f} s")
+    jacobian_first, _ = timed(compiled.jacobian, 0.0, compiled.start)
+    jacobian_second, _ = timed(compiled.jacobian, 0.0, compiled.start)
+    print(f"  the Jacobian's kernel, first call less second: "
+          f"{jacobian_first - jacobian_second:.2f} s")
     speed_index = compiled.names.index("aircraft.speed")
     lgdyn_sweep(compiled, compiled.start, speed_index)  # warm the callables
     ours_time, ours = timed(lgdyn_sweep, compiled, compiled.start, speed_index)
     theirs_time, theirs = timed(scipy_sweep, compiled, compiled.start, speed_index)
     gap = max(abs(a - b) / abs(a) for a, b in zip(ours, theirs, strict=True))
     checks = []
-    for k in (0, 50, 100, 150, 199):
+    for k in (10, 50, 100, 150, 199):  # from 5.9 m/s (the docstring)
         values = np.linalg.eigvals(sweep_model.linearise(float(SPEEDS[k])).matrix)
         reference = chatter_root(values)
         checks.append((abs(ours[k] - reference) / abs(reference),

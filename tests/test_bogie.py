@@ -317,3 +317,39 @@ def test_eig_names_the_truck_modes(symmetric: Any) -> None:
     for value, name in zip(values, names, strict=True):
         assert (name is None) == (value.imag == 0.0), (value, name)
     assert {"fore-aft", "squeal in phase", "squeal anti-phase"} <= set(names)
+
+
+def test_the_fig_11_helpers_halve_the_dampers_and_add_the_pulse() -> None:
+    """``halved_damping`` halves the five structural dampers and keeps the take-out
+    damping; ``with_torque_pulse`` changes, inside the pulse only, the wheel's spin
+    acceleration by ``-M / (I_pt + I_w)`` (the rotor's share) and nothing else, evaluated
+    at one state by the NumPy evaluator (exact: the pulse is additive)."""
+    from lgdyn.analysis.bogie import STRUCTURAL_DAMPERS, halved_damping, with_torque_pulse
+    from lgdyn.system.evaluation import Evaluator
+
+    model, _, _ = parse_general(tomllib.loads(EXAMPLE.read_text()))
+    halved = halved_damping(model, -0.007)
+    for name in STRUCTURAL_DAMPERS:
+        assert float(halved.value(f"gear.{name}")) == 0.5 * float(model.value(f"gear.{name}"))
+    assert float(halved.value("gear.take_out_damping")) == float(
+        model.value("gear.take_out_damping"))
+    assert float(halved.value("aft_brake.friction_slope")) == -0.007
+    moment, start, duration = 3000.0, 0.5, 0.02
+    evaluator = Evaluator(with_torque_pulse(model, moment, start, duration).diagram())
+    names = evaluator.state_names
+    rng = np.random.default_rng(3)
+    x = rng.normal(scale=1e-3, size=len(names))
+    x[names.index("aircraft.speed")] = 20.0
+    for wheel in ("forward_wheel", "aft_wheel"):
+        x[names.index(f"{wheel}.spin_rate")] = 20.0 / 0.59
+    inside = np.asarray(evaluator.evaluate(start + 0.5 * duration, x).derivatives)
+    outside = np.asarray(evaluator.evaluate(start + 2.0 * duration, x).derivatives)
+    change = inside - outside
+    inertia = float(model.value("forward_wheel.tire_polar_inertia")) + float(
+        model.value("forward_wheel.wheel_polar_inertia"))
+    for wheel in ("forward_wheel", "aft_wheel"):
+        k = names.index(f"{wheel}.spin_rate")
+        assert change[k] == pytest.approx(-moment / inertia, rel=1e-12)
+    moved = {names[k] for k in np.flatnonzero(np.abs(change) > 0.0)}
+    assert {"forward_wheel.spin_rate", "aft_wheel.spin_rate"} <= moved
+    assert all(n.startswith(("gear.", "forward_wheel.", "aft_wheel.")) for n in moved)

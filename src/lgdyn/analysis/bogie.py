@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lgdyn.components import block_types
+from lgdyn.components.excitation import TorquePulse
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.roots import bracketed_root
 from lgdyn.system.linear import LinearSystem
@@ -307,14 +307,13 @@ def with_torque_pulse(model: BlockModel, moment: float, start: float, duration: 
     ``+moment`` [N m] on each brake's stators, ``-moment`` on its wheel (the lining's
     torque raised), from ``start`` for ``duration`` [s].  ``moment = 0`` gives the same
     compiled kernel with no excitation."""
-    pulse = block_types()["torque_pulse"]
     blocks = dict(model.blocks)
     connections = list(model.connections)
     wheels = {"forward": _wheel_of(model, parts.forward_tire),
               "aft": _wheel_of(model, parts.aft_tire)}
     for axle, wheel in wheels.items():
-        blocks[f"{axle}_pulse_stator"] = pulse(moment=moment, start=start, duration=duration)
-        blocks[f"{axle}_pulse_rotor"] = pulse(moment=-moment, start=start, duration=duration)
+        blocks[f"{axle}_pulse_stator"] = TorquePulse(moment=moment, start=start, duration=duration)
+        blocks[f"{axle}_pulse_rotor"] = TorquePulse(moment=-moment, start=start, duration=duration)
         connections += [(f"{axle}_pulse_stator.moment", f"{parts.gear}.{axle}_stator.my"),
                         (f"{axle}_pulse_rotor.moment", f"{wheel}.spin_moment")]
     return BlockModel(blocks=blocks, connections=tuple(connections),
