@@ -49,6 +49,7 @@ from lgdyn.analysis.bogie import fixed_clamp, halved_damping, with_torque_pulse
 from lgdyn.analysis.braking import CompiledModel
 from lgdyn.io.blocks import parse_general
 from lgdyn.simulation.simulate import simulate
+from lgdyn.system.evaluation import Evaluator
 
 ROOT = Path(__file__).parents[1]
 EXAMPLE = ROOT / "examples" / "bogie_chatter.toml"
@@ -81,6 +82,15 @@ def passes(start_speed: float) -> list[list[int]]:
     return [up, down]
 
 
+def predict(compiled: CompiledModel, x: np.ndarray, speed_index: int, speed: float) -> None:
+    """Move ``x`` to ``speed`` in place, the wheels' spins scaled with it (the slip ratios
+    kept): a step of the speed alone would leave the wheels spinning for the old speed,
+    a slip far off the solution at low speeds, where Newton's method then diverges."""
+    spins = [k for k, n in enumerate(compiled.names) if n.endswith(".spin_rate")]
+    x[spins] *= speed / x[speed_index]
+    x[speed_index] = speed
+
+
 def lgdyn_sweep(compiled: CompiledModel, start: np.ndarray, speed_index: int
                 ) -> list[complex]:
     others = steady_states(compiled, start, speed_index)
@@ -88,7 +98,7 @@ def lgdyn_sweep(compiled: CompiledModel, start: np.ndarray, speed_index: int
     for order in passes(float(start[speed_index])):
         x = start.copy()
         for k in order:
-            x[speed_index] = SPEEDS[k]
+            predict(compiled, x, speed_index, float(SPEEDS[k]))
             for _ in range(30):
                 residual = compiled.rhs(0.0, x)[others]
                 jacobian = compiled.jacobian(0.0, x)
@@ -99,7 +109,12 @@ def lgdyn_sweep(compiled: CompiledModel, start: np.ndarray, speed_index: int
             else:
                 raise RuntimeError(f"Newton did not converge at {SPEEDS[k]:.3f} m/s")
             roots[k] = chatter_root(np.linalg.eigvals(compiled.jacobian(0.0, x)))
+            STATES[k] = x.copy()
     return roots
+
+
+#: The lgdyn sweep's steady states by speed index (for the NumPy check).
+STATES: dict[int, np.ndarray] = {}
 
 
 def scipy_sweep(compiled: CompiledModel, start: np.ndarray, speed_index: int) -> list[complex]:
@@ -114,7 +129,7 @@ def scipy_sweep(compiled: CompiledModel, start: np.ndarray, speed_index: int) ->
             return state
 
         for k in order:
-            x[speed_index] = SPEEDS[k]
+            predict(compiled, x, speed_index, float(SPEEDS[k]))
             solution = scipy.optimize.root(lambda z: compiled.rhs(0.0, full(z))[others],
                                            x[others], method="hybr", tol=1e-13)
             if not solution.success:
@@ -133,9 +148,16 @@ def scipy_sweep(compiled: CompiledModel, start: np.ndarray, speed_index: int) ->
 
 
 def timed(function: Any, *args: Any) -> tuple[float, Any]:
-    begin = time.perf_counter()
+    """Wall time [s] and the result; the CPU time of the call in :data:`CPU` (on a shared,
+    loaded machine the wall time is several times the CPU time)."""
+    begin, cpu = time.perf_counter(), time.process_time()
     result = function(*args)
+    CPU[0] = time.process_time() - cpu
     return time.perf_counter() - begin, result
+
+
+#: The process CPU time of the last :func:`timed` call [s].
+CPU = [0.0]
 
 
 def main() -> None:
@@ -143,28 +165,46 @@ def main() -> None:
     assert speed is not None
     sweep_model = with_torque_pulse(fixed_clamp(model, STOP_SPEED), 0.0, 1.0, PULSE[1])
     first, compiled = timed(CompiledModel, sweep_model, STOP_SPEED)
+    first_cpu = CPU[0]
     second, compiled = timed(CompiledModel, sweep_model, STOP_SPEED)
     print(f"compile (first build {first:.2f} s less second {second:.2f} s): "
-          f"{first - second:.2f} s")
+          f"{first - second:.2f} s wall, {first_cpu - CPU[0]:.2f} s CPU")
+    rhs_first, _ = timed(compiled.rhs, 0.0, compiled.start)
+    rhs_cpu = CPU[0]
+    rhs_second, _ = timed(compiled.rhs, 0.0, compiled.start)
+    print(f"  the right-hand side's kernel (numba compiles it on its first call, or loads it "
+          f"from its cache), first call less second: {rhs_first - rhs_second:.2f} s wall, "
+          f"{rhs_cpu - CPU[0]:.2f} s CPU")
     jacobian_first, _ = timed(compiled.jacobian, 0.0, compiled.start)
+    jacobian_cpu = CPU[0]
     jacobian_second, _ = timed(compiled.jacobian, 0.0, compiled.start)
     print(f"  the Jacobian's kernel, first call less second: "
-          f"{jacobian_first - jacobian_second:.2f} s")
+          f"{jacobian_first - jacobian_second:.2f} s wall, {jacobian_cpu - CPU[0]:.2f} s CPU")
     speed_index = compiled.names.index("aircraft.speed")
     lgdyn_sweep(compiled, compiled.start, speed_index)  # warm the callables
     ours_time, ours = timed(lgdyn_sweep, compiled, compiled.start, speed_index)
+    ours_cpu = CPU[0]
     theirs_time, theirs = timed(scipy_sweep, compiled, compiled.start, speed_index)
+    theirs_cpu = CPU[0]
     gap = max(abs(a - b) / abs(a) for a, b in zip(ours, theirs, strict=True))
+    # The NumPy path's own Jacobian (Evaluator, complex step) at the sweep's states.
+    # BlockModel.linearise's operating-point continuation is not used: from the 4.47 m/s
+    # guess it lands on a spurious branch (a wheel at -1858 rad/s) from 21.6 m/s up.
+    evaluator = Evaluator(sweep_model.diagram())
+    order = [evaluator.state_names.index(n) for n in compiled.names]
     checks = []
-    for k in (10, 50, 100, 150, 199):  # from 5.9 m/s (the docstring)
-        values = np.linalg.eigvals(sweep_model.linearise(float(SPEEDS[k])).matrix)
-        reference = chatter_root(values)
+    for k in (0, 50, 100, 150, 199):
+        state = np.empty(len(order))
+        state[order] = STATES[k]
+        reference = chatter_root(np.linalg.eigvals(evaluator.linearise(state).matrix))
         checks.append((abs(ours[k] - reference) / abs(reference),
                        abs(theirs[k] - reference) / abs(reference)))
-    print(f"sweep of {SPEEDS.size} speeds: lgdyn {ours_time:.3f} s, scipy root + "
-          f"finite differences + eigvals {theirs_time:.3f} s ({theirs_time / ours_time:.1f}x)")
-    print(f"  chatter root, lgdyn vs scipy: {gap:.1e}; against BlockModel.linearise at 5 "
-          f"speeds: lgdyn {max(c[0] for c in checks):.1e}, scipy {max(c[1] for c in checks):.1e}")
+    print(f"sweep of {SPEEDS.size} speeds: lgdyn {ours_time:.3f} s wall ({ours_cpu:.3f} s "
+          f"CPU), scipy root + finite differences + eigvals {theirs_time:.3f} s wall "
+          f"({theirs_cpu:.3f} s CPU): {theirs_cpu / ours_cpu:.1f}x on CPU time")
+    print(f"  chatter root, lgdyn vs scipy: {gap:.1e}; against the NumPy Evaluator's "
+          f"Jacobian at the sweep's states, 5 speeds: lgdyn {max(c[0] for c in checks):.1e}, "
+          f"scipy {max(c[1] for c in checks):.1e}")
 
     fixed = fixed_clamp(halved_damping(model, HIGH_SLOPE), STOP_SPEED)
     stop = CompiledModel(fixed, STOP_SPEED)
@@ -185,12 +225,16 @@ def main() -> None:
     print(f"10 mph stop, {t_end:.3f} s simulated (reference: lgdyn dopri5 rtol 1e-11, "
           f"{reference.status}); errors: max |x - x_ref| / max |x_ref - x_ref(0)|")
     for solver in ("dopri5", "radau5"):
-        run(solver, 1e-8, 1e-11)  # compile and warm
+        warm_time, _ = timed(run, solver, 1e-8, 1e-11)  # compile and warm
+        print(f"  lgdyn simulate {solver}: first run {warm_time:.2f} s wall, {CPU[0]:.2f} s "
+              "CPU (with any compile of its solver's callbacks)")
         ours_time, history = timed(run, solver, 1e-8, 1e-11)
+        ours_cpu = CPU[0]
         ours_error = float(np.max(np.abs(np.asarray(history.signal("gear.fore_aft"))
                                          .reshape(-1) - truth)) / scale)
-        print(f"  lgdyn simulate {solver} rtol 1e-8: {ours_time:.3f} s "
-              f"({t_end / ours_time:.1f}x faster than real time), error {ours_error:.1e}")
+        print(f"  lgdyn simulate {solver} rtol 1e-8: {ours_time:.3f} s wall, {ours_cpu:.3f} s "
+              f"CPU ({t_end / ours_cpu:.2f}x real time on CPU), {int(np.sum(history.steps))} "
+              f"steps, error {ours_error:.1e}")
     # scipy's solvers meet the pulse's discontinuities as they come (no breakpoints)
     for method in ("Radau", "DOP853", "RK45"):
         for rtol in (1e-6, 1e-8):
@@ -200,8 +244,8 @@ def main() -> None:
                 t_eval=samples, **o))
             error = float(np.max(np.abs(solution.y[column] - truth)) / scale) \
                 if solution.success else float("inf")
-            print(f"  scipy {method} rtol {rtol:.0e}: {spent:.3f} s, error {error:.1e} "
-                  f"({t_end / spent:.2f}x real time)")
+            print(f"  scipy {method} rtol {rtol:.0e}: {spent:.3f} s wall, {CPU[0]:.3f} s CPU "
+                  f"({t_end / CPU[0]:.2f}x real time on CPU), error {error:.1e}")
 
 
 if __name__ == "__main__":
