@@ -96,6 +96,7 @@ def transient() -> None:
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     marks = time[::40]
     worst = 0.0
+    rates: list[str] = []
     for k, c1 in enumerate(YAW_TIME_CONSTANTS):
         colour, line = styles[c1]
         system = c5a_model(gear, c1, speed=SPEED).linearise(SPEED)
@@ -111,6 +112,12 @@ def transient() -> None:
         bottom.plot(time, np.degrees(yaw[k]), color=colour, linestyle=line)
         bottom.plot(marks, np.degrees(exact[:, rows[1]]), "o", color=colour, markersize=3,
                     fillstyle="none")
+        rate, root = growth_rate(time, lateral[k]), _dominant(system.matrix)
+        rates.append(f"c_1 = {c1:.2f} s: simulated growth {rate:+.3f} 1/s, eigenvalue "
+                     f"{root.real:+.3f} 1/s at {abs(root.imag) / (2 * np.pi):.2f} Hz")
+        print(rates[-1])
+    top.text(0.99, 0.02, "\n".join(rates), transform=top.transAxes, ha="right",
+             va="bottom", fontsize=7)
     top.set_ylabel("forward axle lateral [mm]")
     bottom.set_ylabel("forward axle yaw [deg]")
     bottom.set_xlabel("time [s]")
@@ -120,6 +127,25 @@ def transient() -> None:
     fig.savefig(ROOT / "docs" / "main_gear_c1_transient.png", dpi=120)
     plt.close(fig)
     print("statuses:", history.status, f"simulate - expm: {worst:.2e} m at most")
+
+
+def growth_rate(time: np.ndarray, signal: np.ndarray, after: float = 0.5,
+                floor: float = 1e-6) -> float:
+    """The slope of ``log`` of the successive peaks of ``|signal|`` after ``after`` [s]
+    and above ``floor`` times the largest (least squares) [1/s]: the growth rate the
+    transient shows, the integrator's tolerance floor left out."""
+    magnitude = np.abs(signal)
+    inner = (magnitude[1:-1] > magnitude[:-2]) & (magnitude[1:-1] >= magnitude[2:])
+    peaks = np.flatnonzero(inner) + 1
+    peaks = peaks[(time[peaks] > after) & (magnitude[peaks] > floor * magnitude.max())]
+    return float(np.polyfit(time[peaks], np.log(magnitude[peaks]), 1)[0])
+
+
+def _dominant(matrix: np.ndarray) -> complex:
+    """The eigenvalue of largest real part (of the oscillating ones)."""
+    values = np.linalg.eigvals(matrix)
+    values = values[np.abs(values.imag) > 1.0]
+    return complex(values[np.argmax(values.real)])
 
 
 def linear_transient() -> None:

@@ -15,6 +15,8 @@ small Python module whose functions numba compiles:
   (its block's reset; the other states kept); :meth:`CompiledSystem.events`
   gives them to the solver with their directions and actions;
 * ``watched(t, x, p, y)``: sums of output signals that a run watches;
+  ``watched_history(t (T,), x (B, T, N), p (B, P), y (B, T, m))`` the same along
+  histories (NaN where a state is not finite: a run that stopped);
 * ``times(t, x, p, g)``: the blocks' time events (``Equations.time_events``),
   the times of their discontinuities in time, from the parameters;
 * ``pointer(name)``: the right-hand side, switches, watched outputs and the
@@ -40,6 +42,9 @@ import inspect
 import os
 import sys
 import tempfile
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
@@ -61,6 +66,11 @@ from lgdyn.system.signature import diagram_signature
 
 #: Bumped when the generated code's form changes.
 GENERATOR_VERSION = 2
+#: How long a process waits for another that compiles the same module [s]
+#: (:func:`build_lock`), then compiles it itself; ``$LGDYN_LOCK_SECONDS`` overrides it.
+LOCK_SECONDS = 1800.0
+LOCK_VARIABLE = "LGDYN_LOCK_SECONDS"
+LOCK_POLL_SECONDS = 0.1
 _LOADED: dict[str, ModuleType] = {}
 
 
@@ -433,23 +443,8 @@ class _Writer:
                 add(f"T0 = ({load['mx']}) * c - ({load['my']}) * s")
                 add(f"T1 = ({load['mx']}) * s + ({load['my']}) * c")
                 add(f"T2 = {load['mz']}")
-                width = len(translation[0])
-                for i in range(width):
-                    add(f"Q[{i}] += " + " + ".join(
-                        [f"{translation[r][i]} * F{r}" for r in range(3)]
-                        + [f"{rotation[r][i]} * T{r}" for r in range(3)]))
-                for carrier, local in carried.get(port, ()):
-                    inertia = _name("inertia", carrier, local)
-                    function = self.source.function(_carried_inertia(self.diagram, carrier,
-                                                                     local))
-                    add(f"{inertia} = {function}({_name('p', carrier)})")
-                    for i in range(width):
-                        for j in range(width):
-                            add(f"M[{i}, {j}] += " + " + ".join(
-                                [f"{inertia}[0] * {translation[r][i]} * {translation[r][j]}"
-                                 for r in range(3)]
-                                + [f"{inertia}[{r + 1}] * {rotation[r][i]} * {rotation[r][j]}"
-                                   for r in range(3)]))
+                self._port_loads(_name("J", member, port), translation + rotation,
+                                 carried.get(port, ()))
         start = 0
         for member, n in zip(members, sizes, strict=True):
             owner = self.diagram.blocks[member]
@@ -468,6 +463,44 @@ class _Writer:
                 add(f"dx[{offset + i}] = x[{offset + n + i}]")
                 add(f"dx[{offset + n + i}] = Q[{start + i}]")
             start += n
+
+    def _port_loads(self, jacobian: str, rows: list[list[str]],
+                    carriers: tuple[tuple[str, str], ...]) -> None:
+        """A port's generalised loads and carried inertia, as loops over its Jacobian.
+
+        ``rows`` are the six rows (translation x, y, z, rotation x, y, z) of the
+        port's Jacobian over the group's coordinates, as expressions.  They are
+        written once into the array ``jacobian``; the loads ``F0..T2`` (already
+        written) enter ``Q_i += sum_r J_ri L_r`` and each carrier's inertia
+        ``w`` (mass thrice, then the three moments) ``M_ij += sum_r w_r J_ri J_rj``,
+        summed in the order ``r = 0..5``, as the unrolled terms were: the same
+        values to the last bit, in code whose size grows with the width rather
+        than its square (a six-port modal gear's module was 683 KB).
+        """
+        add = self.source.add
+        width = len(rows[0])
+        add(f"{jacobian} = np.empty((6, {width}), dtype=x.dtype)")
+        for r, row in enumerate(rows):
+            for i, entry in enumerate(row):
+                add(f"{jacobian}[{r}, {i}] = {entry}")
+        add("L = (F0, F1, F2, T0, T1, T2)")
+        add(f"for i in range({width}):")
+        add(f"acc = {jacobian}[0, i] * L[0]", indent=2)
+        for r in range(1, 6):
+            add(f"acc += {jacobian}[{r}, i] * L[{r}]", indent=2)
+        add("Q[i] += acc", indent=2)
+        for carrier, local in carriers:
+            inertia = _name("inertia", carrier, local)
+            function = self.source.function(_carried_inertia(self.diagram, carrier, local))
+            add(f"{inertia} = {function}({_name('p', carrier)})")
+            weights = [f"{inertia}[0]"] * 3 + [f"{inertia}[{r}]" for r in (1, 2, 3)]
+            add(f"for i in range({width}):")
+            add(f"for j in range({width}):", indent=2)
+            add(f"acc = {weights[0]} * {jacobian}[0, i] * {jacobian}[0, j]", indent=3)
+            for r in range(1, 6):
+                add(f"acc += {weights[r]} * {jacobian}[{r}, i] * {jacobian}[{r}, j]",
+                    indent=3)
+            add("M[i, j] += acc", indent=3)
 
     def updates(self) -> int:
         """Every sampled-data block's new states into ``x_new``; returns how many blocks."""
@@ -692,6 +725,21 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         *watched_lines,
         "",
         "",
+        "@numba.njit(cache=True, error_model='numpy')",
+        "def watched_history(t, x, p, y):",
+        "    for b in range(x.shape[0]):",
+        "        for k in range(t.size):",
+        "            finite = True",
+        "            for i in range(x.shape[2]):",
+        "                if not np.isfinite(x[b, k, i]):",
+        "                    finite = False",
+        "            if finite:",
+        "                watched(t[k], x[b, k], p[b], y[b, k])",
+        "            else:",
+        "                for r in range(y.shape[2]):",
+        "                    y[b, k, r] = np.nan",
+        "",
+        "",
         "def _rhs_entry(t, x_ptr, p_ptr, dx_ptr, n, n_p):",
         "    evaluate(t, numba.carray(x_ptr, (n,)), numba.carray(p_ptr, (n_p,)),",
         "             numba.carray(dx_ptr, (n,)))",
@@ -883,6 +931,22 @@ class CompiledSystem:
         """The watched output signals as the solver's C callback."""
         return _pointer(self.module, "watched")
 
+    def watched_history(self, times: Any, states: Any, parameters: Any) -> Any:
+        """The watched sums along histories ``states`` ``(B, T, N)`` at ``times`` ``(T,)``
+        with parameter vectors ``(B, P)``: ``(B, T, m)``, compiled (NaN where a state is
+        not finite)."""
+        count, samples, _ = states.shape
+        out = np.empty((count, samples, self.watched_count))
+        if self.watched_count:
+            function = self.module.watched_history
+            # its first call compiles it (or loads it from the cache): under the lock
+            fresh = not getattr(function, "signatures", [None])
+            with build_lock(self.module) if fresh else nullcontext():
+                function(np.ascontiguousarray(times, dtype=float),
+                         np.ascontiguousarray(states, dtype=float),
+                         np.ascontiguousarray(parameters, dtype=float), out)
+        return out
+
     @property
     def update(self) -> Any:
         """The sampled-data blocks' update at a sampling instant, as the solver's C callback."""
@@ -904,11 +968,62 @@ _DIRECTION_CODES = {RISING: solver_codes.RISING, FALLING: solver_codes.FALLING,
 
 
 def _pointer(module: ModuleType, name: str) -> Any:
-    """A module's C callback ``name``, compiled once per process."""
+    """A module's C callback ``name``, compiled once per process, and once per machine
+    however many processes ask at once (:func:`build_lock`)."""
     cache = module.__dict__.setdefault("_pointers", {})
     if name not in cache:
-        cache[name] = module.pointer(name)
+        with build_lock(module):
+            cache[name] = module.pointer(name)
     return cache[name]
+
+
+@contextmanager
+def build_lock(module: ModuleType, timeout: float | None = None) -> Iterator[bool]:
+    """Hold an exclusive lock (``fcntl.flock``) on ``<module file>.lock`` in the cache
+    directory while a generated module's code is compiled or loaded from numba's cache.
+
+    Processes that build the same kernel at once (pytest's xdist workers, a sweep's
+    workers) then compile it once: the first compiles and caches it, the others wait
+    and load it from the cache.  Yields whether the lock is held: ``False`` (compile
+    regardless, as without the lock) where ``fcntl`` is missing (Windows), the lock
+    file cannot be opened, or another process has held it longer than ``timeout``
+    [s] (default :data:`LOCK_SECONDS`, ``$LGDYN_LOCK_SECONDS``).
+    """
+    limit = float(os.environ.get(LOCK_VARIABLE, LOCK_SECONDS)) if timeout is None \
+        else timeout
+    source = getattr(module, "__file__", None)
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        yield False
+        return
+    if source is None:
+        yield False
+        return
+    try:
+        handle = os.open(f"{source}.lock", os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError:
+        yield False
+        return
+    try:
+        deadline = time.monotonic() + limit
+        held = False
+        while True:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                held = True
+                break
+            except BlockingIOError:
+                if time.monotonic() >= deadline:
+                    break
+                time.sleep(LOCK_POLL_SECONDS)
+        try:
+            yield held
+        finally:
+            if held:
+                fcntl.flock(handle, fcntl.LOCK_UN)
+    finally:
+        os.close(handle)
 
 
 def structure_key(diagram: Diagram, layout: ParameterLayout,

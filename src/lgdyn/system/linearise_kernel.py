@@ -46,6 +46,7 @@ fast there.  ``LGDYN_LINEARISE=numpy`` or ``compiled`` overrides the rule.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib.util
 import os
@@ -206,7 +207,11 @@ class LinearKernel:
                                f"states and {module.MULTIPLIERS} multipliers, not {n} and {k}")
         jac = np.empty((count, n, n + k))
         rows = np.empty((count, k, n))
-        module.linearise(float(t), x0, lam0, p, jac, rows)
+        from lgdyn.system.codegen import build_lock
+
+        # the first call compiles it (or loads it from numba's cache): once per machine
+        with build_lock(module) if self.fresh else contextlib.nullcontext():
+            module.linearise(float(t), x0, lam0, p, jac, rows)
         return jac, rows
 
 

@@ -8,7 +8,7 @@ parameter vectors of a batch.
 The watched signals (the loads on the structure, the tires' vertical
 loads) are compiled for the solver, which finds their extrema on its dense
 solution; their histories on the output times are evaluated afterwards by
-the same block equations in NumPy, at every output time at once.
+the same compiled kernel (:meth:`TimeDomainModel.outputs`).
 """
 
 from __future__ import annotations
@@ -55,15 +55,20 @@ class TimeDomainModel:
                 for name in names}
 
     def outputs(self, times: FloatArray, states: FloatArray) -> FloatArray:
-        """The watched sums (:func:`watched_loads`) along histories, ``(*batch, T, m)``."""
-        terms = self.watched
-        wanted = tuple(dict.fromkeys(term for group in terms for term in group))
-        values = self.signals(times, states, wanted)
-        out = np.zeros((*states.shape[:-1], len(terms)))
-        for column, group in enumerate(terms):
-            for term in group:
-                out[..., column] += values[term]
-        return out
+        """The watched sums (:func:`watched_loads`) along histories ``states``
+        ``(*batch, T, N)``, ``(*batch, T, m)``.
+
+        By the compiled ``watched`` kernel that the solver calls (the same block
+        equations, already compiled for the run), at every output time; NaN where a
+        run stopped.  NumPy's evaluation of the whole diagram on 4001 times took a
+        quarter of a 1 s fuselage run.
+        """
+        batch, (samples, size) = states.shape[:-2], states.shape[-2:]
+        vectors = np.broadcast_to(self.parameters, (*batch, self.parameters.shape[-1]))
+        out = self.compiled.watched_history(
+            np.asarray(times, dtype=float), states.reshape(-1, samples, size),
+            vectors.reshape(-1, self.parameters.shape[-1]))
+        return out.reshape(*batch, samples, len(self.watched))
 
 
 def _along_time(parameters: dict[str, Any]) -> dict[str, Any]:
