@@ -2,8 +2,8 @@
 
 :func:`lgdyn.system.codegen.build_lock` holds ``fcntl.flock`` on a lock file beside
 the generated module while its C callback is compiled, so a second process waits
-and loads the first one's code from numba's cache.  Here two processes start at
-the same instant and ask for the same callback of one small module; its
+and loads the first one's code from numba's cache.  Here two processes, once both
+are ready, ask at the same instant for the same callback of one small module; its
 ``pointer`` waits a second before compiling, so that without the lock both would
 be compiling at once and both would miss the cache (measured: with the lock's
 wait set to 0 s, ``LGDYN_LOCK_SECONDS=0``, both report 0 cache hits).
@@ -46,13 +46,15 @@ def pointer(name):
 WORKER = '''
 import importlib.util, json, sys, time
 from lgdyn.system.codegen import _pointer
-path, start = sys.argv[1], float(sys.argv[2])
+from pathlib import Path
+path, me, other = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
 spec = importlib.util.spec_from_file_location("lgdyn_lock_probe", path)
 module = importlib.util.module_from_spec(spec)
 sys.modules[spec.name] = module  # numba's cache finds the module by name
 spec.loader.exec_module(module)
-while time.time() < start:
-    time.sleep(0.005)
+me.touch()
+while not other.exists():  # both imported: ask at once
+    time.sleep(0.002)
 function = _pointer(module, "rhs")
 print(json.dumps({"cache_hits": function.cache_hits}))
 '''
@@ -64,10 +66,10 @@ def _race(directory: Path, lock_seconds: str = "1800") -> list[int]:
     path = directory / "lgdyn_lock_probe.py"
     path.write_text(MODULE)
     env = {**os.environ, "LGDYN_LOCK_SECONDS": lock_seconds}
-    start = time.time() + 6.0  # both imported by then
-    workers = [subprocess.Popen([sys.executable, "-c", WORKER, str(path), str(start)],
-                                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                text=True) for _ in range(2)]
+    ready = [directory / "first.ready", directory / "second.ready"]
+    workers = [subprocess.Popen([sys.executable, "-c", WORKER, str(path), str(ready[k]),
+                                 str(ready[1 - k])], env=env, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True) for k in range(2)]
     hits = []
     for worker in workers:
         out, err = worker.communicate(timeout=300)
