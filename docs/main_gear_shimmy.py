@@ -116,8 +116,8 @@ def transient() -> None:
         rates.append(f"c_1 = {c1:.2f} s: simulated growth {rate:+.3f} 1/s, eigenvalue "
                      f"{root.real:+.3f} 1/s at {abs(root.imag) / (2 * np.pi):.2f} Hz")
         print(rates[-1])
-    top.text(0.99, 0.02, "\n".join(rates), transform=top.transAxes, ha="right",
-             va="bottom", fontsize=7)
+    bottom.text(0.01, 0.97, "\n".join(rates), transform=bottom.transAxes, ha="left",
+                va="top", fontsize=8, bbox={"facecolor": "white", "edgecolor": "0.7"})
     top.set_ylabel("forward axle lateral [mm]")
     bottom.set_ylabel("forward axle yaw [deg]")
     bottom.set_xlabel("time [s]")
