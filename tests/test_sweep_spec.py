@@ -15,7 +15,7 @@ import pytest
 from lgdyn.cli.main import main
 from lgdyn.core.errors import ParameterError
 from lgdyn.sweeps.analyses import ANALYSES
-from lgdyn.sweeps.spec import parse_spec
+from lgdyn.sweeps.spec import parse_spec, spec_analysis
 from lgdyn.sweeps.target import Target
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -181,7 +181,7 @@ def sweep_blocks() -> list[str]:
 
 
 def test_docs_have_sweep_examples() -> None:
-    assert len(sweep_blocks()) == 3
+    assert len(sweep_blocks()) == 5
 
 
 @pytest.mark.parametrize("block", sweep_blocks())
@@ -189,7 +189,28 @@ def test_sweep_examples_in_docs_are_read(block: str) -> None:
     block = "\n".join(line.strip() for line in block.splitlines())
     config = re.match(r"# config: (\S+)", block)
     assert config is not None
-    target = Target((ROOT / config.group(1)).read_text())
+    # the analysis says what kind of file the configuration is (a drop file for drop)
+    target = ANALYSES[spec_analysis(block, tuple(ANALYSES))].target(
+        (ROOT / config.group(1)).read_text(), ())
     result = parse_spec(block, target, tuple(ANALYSES))
     ANALYSES[result.analysis].prepare(result.options, target, result.design)
+    assert result.design.points >= 2
+
+
+def example_specs() -> list[Path]:
+    return sorted([*ROOT.glob("examples/*sweep*.toml"), *ROOT.glob("examples/*monte_carlo*.toml")])
+
+
+@pytest.mark.parametrize("path", example_specs(), ids=lambda p: p.name)
+def test_example_specs_are_read_against_the_configuration_they_name(path: Path) -> None:
+    """Each example spec's header gives its command; the spec is read and its analysis
+    prepared against that configuration, with that command's --set overrides."""
+    text = path.read_text()
+    command = re.search(r"lgdyn sweep (\S+) --spec (\S+)(.*?)--out", text, flags=re.S)
+    assert command is not None and command.group(2) == f"examples/{path.name}"
+    overrides = tuple(re.findall(r"--set (\S+)", command.group(3)))
+    name = spec_analysis(text, tuple(ANALYSES))
+    target = ANALYSES[name].target((ROOT / command.group(1)).read_text(), overrides)
+    result = parse_spec(text, target, tuple(ANALYSES))
+    ANALYSES[name].prepare(result.options, target, result.design)
     assert result.design.points >= 2

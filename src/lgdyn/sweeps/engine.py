@@ -39,7 +39,7 @@ from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
 from lgdyn.sweeps.analyses import ANALYSES, Prepared
 from lgdyn.sweeps.store import ResultStore
-from lgdyn.sweeps.target import Target
+from lgdyn.sweeps.target import SweepTarget
 
 #: Tasks in flight per worker thread: enough to keep every thread busy between results.
 IN_FLIGHT_PER_THREAD = 4
@@ -52,17 +52,23 @@ class Job:
     """What every task of a sweep shares: sent to each worker once."""
 
     prepared: Prepared
-    target: Target
+    target: SweepTarget
     paths: tuple[str, ...]
     numba_threads: int = 1
 
 
-def run_task(job: Job, values: FloatArray) -> dict[str, np.ndarray]:
-    """One task: the records of ``values[point, key]`` (runs on a worker)."""
+def pin_threads(count: int) -> int:
+    """Pin numba's thread count in the calling thread to ``count`` (at most its pool's
+    size); return the count now in force."""
     import numba
 
-    numba.set_num_threads(max(1, min(job.numba_threads,
-                                     numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
+    numba.set_num_threads(max(1, min(count, numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
+    return int(numba.get_num_threads())
+
+
+def run_task(job: Job, values: FloatArray) -> dict[str, np.ndarray]:
+    """One task: the records of ``values[point, key]`` (runs on a worker)."""
+    pin_threads(job.numba_threads)
     analysis = ANALYSES[job.prepared.analysis]
     return analysis.evaluate(job.prepared, job.target, job.paths, values)
 
