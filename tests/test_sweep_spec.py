@@ -198,7 +198,7 @@ def test_sweep_examples_in_docs_are_read(block: str) -> None:
 
 
 def example_specs() -> list[Path]:
-    return sorted([*ROOT.glob("examples/*sweep*.toml"), *ROOT.glob("examples/*monte_carlo*.toml")])
+    return sorted(ROOT.glob("examples/sweeps/*.toml"))
 
 
 @pytest.mark.parametrize("path", example_specs(), ids=lambda p: p.name)
@@ -207,7 +207,7 @@ def test_example_specs_are_read_against_the_configuration_they_name(path: Path) 
     prepared against that configuration, with that command's --set overrides."""
     text = path.read_text()
     command = re.search(r"lgdyn sweep (\S+) --spec (\S+)(.*?)--out", text, flags=re.S)
-    assert command is not None and command.group(2) == f"examples/{path.name}"
+    assert command is not None and command.group(2) == f"examples/sweeps/{path.name}"
     overrides = tuple(re.findall(r"--set (\S+)", command.group(3)))
     name = spec_analysis(text, tuple(ANALYSES))
     target = ANALYSES[name].target((ROOT / command.group(1)).read_text(), overrides)

@@ -143,9 +143,10 @@ def run(args: argparse.Namespace) -> None:
             values[second[0]] = second[1]
         speed = None
         if not any(name in SPEED_PATHS for name in names):
-            speed = arguments.speed(args, config) if not isinstance(model, BlockModel) \
-                else None
-            if args.speed is not None and isinstance(model, BlockModel):
+            if not isinstance(model, BlockModel) or model.speed_is_state:
+                # a template, or a braking model frozen at its braking point at this speed
+                speed = arguments.speed(args, config)
+            elif args.speed is not None:
                 raise ParameterError("--speed", "a model in the general form has its speed "
                                                 "in its constant_speed block; use --set")
         field = model_field(model, names, speed=speed, values=values)
