@@ -90,6 +90,11 @@ class TimeHistory:
     event_times, event_indices
         ``(*batch, E)``: when each run met a declared event [s] and which (an index
         into ``event_names``), in order; NaN and -1 beyond the events it met.
+    statistics
+        The solver's work per run, each of shape ``batch``: ``accepted`` and
+        ``rejected`` steps, right-hand-side evaluations (``rhs``), ``jacobians``,
+        LU ``factorisations`` (Radau IIA; each a real and a complex one) and
+        ``events`` located (:data:`STATISTICS`).
     """
 
     #: Names of the two force outputs, by their index in ``forces``.
@@ -118,6 +123,7 @@ class TimeHistory:
     event_names: tuple[str, ...] = ()
     event_times: FloatArray | None = field(default=None, repr=False)
     event_indices: np.ndarray | None = field(default=None, repr=False)
+    statistics: dict[str, np.ndarray] | None = field(default=None, repr=False)
 
     def occurred(self) -> list[list[tuple[str, float]]]:
         """The declared events each run met, ``(name, time [s])`` in order, one list per run."""

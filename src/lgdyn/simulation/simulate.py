@@ -38,6 +38,7 @@ from lgdyn.core.solvers import (
     Watch,
     solve,
 )
+from lgdyn.core.solvers import driver
 from lgdyn.core.solvers.signatures import REASON_BLOW_UP, REASON_TERMINAL_EVENT
 from lgdyn.core.types import FloatArray, Value
 from lgdyn.simulation import outputs as output_functions
@@ -50,6 +51,11 @@ from lgdyn.system.templates import Excitation, expandable
 from lgdyn.system.time_domain import TimeDomainModel, time_domain
 
 SOLVERS = ("dopri5", "radau5")
+#: The solver's work per run (:attr:`TimeHistory.statistics`), by its column of the
+#: driver's statistics.
+STATISTICS = {"accepted": driver.INFO_ACCEPTED, "rejected": driver.INFO_REJECTED,
+              "rhs": driver.INFO_RHS, "jacobians": driver.INFO_JACOBIANS,
+              "factorisations": driver.INFO_FACTORISATIONS, "events": driver.INFO_EVENTS}
 #: DOPRI5 is stable for ``|h lambda| <= 3.3`` (its stability region's reach on the
 #: real and imaginary axes, Hairer, Norsett & Wanner I, Fig. IV.2.1 of vol. II).
 EXPLICIT_STABILITY_LIMIT = 3.3
@@ -349,7 +355,9 @@ def simulate(
         boundary_values=boundary[:, keep].reshape(*batch, len(keep), 3), atol=float(atol),
         event_names=event_names,
         event_times=event_times.reshape(*batch, event_times.shape[-1]),
-        event_indices=event_indices.reshape(*batch, event_indices.shape[-1]))
+        event_indices=event_indices.reshape(*batch, event_indices.shape[-1]),
+        statistics={name: solution.info[:, column].reshape(batch).copy()
+                    for name, column in STATISTICS.items()})
 
 
 def _sampled(domain: TimeDomainModel, batch: tuple[int, ...]) -> SampledData | None:

@@ -60,6 +60,14 @@ Gauss-Legendre points.  Across the width ``y = w sin(phi)`` (both integrands are
 even in ``y``) with :data:`WIDTH_ORDER` points.  Accuracy against an independent
 adaptive 2-D quadrature: ``tests/test_runway_ground.py``.
 
+A braked wheel on the profile.  The block also gives the ``rolling_radius``
+(``R - d_0 / 3``, seed 000, as the polytropic tire does) and the ``loaded_radius`` (the
+hub's height above the ground under it, ``R - d_0``), so that it can stand in for the
+polytropic tire under a :class:`~lgdyn.components.tires.wheel_plane.WheelPlaneTire`:
+the slip forces then come from that block, the profile's drag and vertical load from
+this one, both on the structure's port and into the aircraft's forward motion
+(``docs/rough_runway.md``, "A braked stop over an obstacle").
+
 Limits.  Contact beyond the window (ground more than ``2 r`` above the torus's
 lowest point) is outside the model: the tire has bottomed on its rim.  The
 profile's heights are uniform across the width.  The tread's own dynamics and the
@@ -89,6 +97,7 @@ from lgdyn.components.block import Block, Equations, Table
 from lgdyn.components.contact import contact_inputs, contact_loads
 from lgdyn.components.parameters import Bound, parameter
 from lgdyn.components.strut.table import checked_table, interpolate
+from lgdyn.components.tires.polytropic import LOADED_RADIUS, ROLLING_RADIUS
 from lgdyn.components.tires.torus import footprint_area, penetrated_volume
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.kernel import kernel
@@ -229,10 +238,13 @@ def rough_tire_forces(x_axle: Any, z_axle: Any, vx: Any, vz: Any, p: Any
 
 @kernel
 def rough_tire_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
-    """``(F_x, F_z, F_z, F_x, d_0, A, V, p, h_0)``."""
+    """``(F_x, F_z, F_z, F_x, d_0, A, V, p, h_0, R_r, R_l)``: the loaded radius is the
+    hub's height above the ground under it, ``z_a - h(x_a) = R - d_0``; the rolling
+    radius ``R - d_0 / 3`` (seed 000, as the polytropic tire's)."""
     vertical, drag, volume, area, deflection, height, pressure = rough_tire_forces(
         u.contact_x, u.contact_z, u.contact_vx, u.contact_vz, p)
-    return (drag, vertical, vertical, drag, deflection, area, volume, pressure, height)
+    return (drag, vertical, vertical, drag, deflection, area, volume, pressure, height,
+            p.outer_radius - deflection / 3.0, p.outer_radius - deflection)
 
 
 @kernel
@@ -259,6 +271,8 @@ class RoughGroundTire(Block):
         Signal("penetrated_volume", "m**3", "volume of torus below the ground"),
         Signal("pressure", "Pa", "the gas pressure p0 (V0/(V0 - V))^gamma"),
         Signal("ground_height", "m", "the profile's height under the axle"),
+        ROLLING_RADIUS,
+        LOADED_RADIUS,
     )
     equations = Equations(outputs=rough_tire_outputs, switches=rough_tire_switches,
                           switch_count=3)
