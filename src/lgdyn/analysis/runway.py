@@ -445,3 +445,152 @@ def _finite(value: Any) -> Any:
     if isinstance(value, float | np.floating) and not np.isfinite(value):
         return None
     return value
+
+
+# --- a braked gear over the profile (the loads fed back) -----------------------------------
+
+#: Histories of a braked roll and their units.
+BRAKED_UNITS = {"distance": "m", "ground_height": "m", "vertical_load": "N",
+                "drag_load": "N", "slip_force": "N", "slip_ratio": "1",
+                "tire_deflection": "m", "speed": "m/s", "stroke": "m"}
+
+
+@dataclass(frozen=True)
+class BrakedRoll:
+    """A braked gear's roll over the profile (:func:`braked_roll`); SI throughout.
+
+    ``vertical_load`` and ``drag_load`` are the rough tire's (the torus on the profile),
+    ``slip_force`` the braked tire's slip force (both forward positive); their located
+    peaks (the solver's dense solution) after the start.
+    """
+
+    status: str
+    message: str
+    rough_tire: str
+    slip_tire: str
+    static_vertical_load: float
+    peak_vertical_load: float
+    peak_vertical_distance: float
+    least_vertical_load: float
+    peak_drag_load: float       # the profile's largest rearward drag, positive
+    peak_forward_load: float    # its largest forward push, positive
+    steps: int
+    state_names: tuple[str, ...]
+    times: FloatArray = field(repr=False)
+    states: FloatArray = field(repr=False)
+    histories: dict[str, FloatArray] = field(repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The figures of merit (no histories)."""
+        return _finite_values({
+            "status": self.status, "message": self.message, "rough_tire": self.rough_tire,
+            "slip_tire": self.slip_tire, "static_vertical_load": self.static_vertical_load,
+            "peak_vertical_load": self.peak_vertical_load,
+            "peak_vertical_distance": self.peak_vertical_distance,
+            "least_vertical_load": self.least_vertical_load,
+            "peak_drag_load": self.peak_drag_load,
+            "peak_forward_load": self.peak_forward_load, "steps": self.steps})
+
+
+def _only(model: Any, cls: type, what: str) -> str:
+    found = [name for name, block in model.blocks.items() if isinstance(block, cls)]
+    if len(found) != 1:
+        raise ParameterError("block", f"a braked roll needs exactly one {what} "
+                                      f"({cls.__name__}); found {len(found)}")
+    return found[0]
+
+
+def braked_roll(model: Any, *, speed: float, t_end: float, samples: int = 3001,
+                rtol: float = 1e-7, atol: float = 1e-9,
+                max_steps: int = 2_000_000) -> BrakedRoll:
+    """A general-form braking model (a ``forward_motion`` aircraft, a ``runway_position``
+    for the distance, a ``rough_polytropic`` tire under a braked tire:
+    ``examples/rough_runway_braking.toml``) from its operating point at ``speed`` over the
+    profile for ``t_end`` seconds: lgdyn's Radau IIA with the exact Jacobian, the blocks'
+    switches and events located.  The rough tire's vertical and drag loads are watched, so
+    their peaks come from the solver's dense solution.
+    """
+    from lgdyn.components.runway import RunwayPosition
+    from lgdyn.components.tires.wheel_plane import WheelPlaneTire
+
+    if not (np.isfinite(t_end) and t_end > 0.0):
+        raise ParameterError("t_end", f"must be a duration > 0 s (got {t_end!r})")
+    if not 2 <= samples <= 1_000_000:
+        raise ParameterError("samples", f"must lie in [2, 1e6] (got {samples})")
+    rough = _only(model, RoughGroundTire, "rough-ground tire")
+    slip = _only(model, WheelPlaneTire, "braked tire")
+    _only(model, RunwayPosition, "runway position")
+    integrated, start = model.starting_point(speed)
+    diagram = integrated.diagram(speed, None)
+    watched = (((rough, "contact.fz"),), ((rough, "contact.fx"),))
+    compiled = compile_diagram(diagram, watched)
+    params = compiled.layout.vectors(diagram.blocks)[None, :]
+    x0 = np.asarray(start, dtype=float).reshape(1, -1)
+    times = np.linspace(0.0, float(t_end), int(samples))
+    solution = solve(compiled.rhs, x0, params, times, method="radau5",
+                     jacobian=compiled.jacobian_rows, rtol=rtol, atol=atol,
+                     max_steps=max_steps, divergence_norm=1e6 * float(np.linalg.norm(x0)),
+                     events=compiled.events(switches=True),
+                     time_events=compiled.time_events(),
+                     watch=Watch(outputs=compiled.watched, output_count=len(watched),
+                                 capacity=4096))
+    status = STATUS_NAMES[int(solution.status[0])]
+    message = "" if status == "ok" else (
+        f"{status} at t = {float(solution.stop_time[0]):.6g} s: "
+        f"{REASON_NAMES[int(solution.reason[0])]}")
+    states = solution.states[0]
+    evaluator = Evaluator(diagram)
+    result = evaluator.evaluate(times, states.T)
+
+    def signal(block: str, name: str) -> FloatArray:
+        return np.broadcast_to(np.real(result.signals[(block, name)]), times.shape).copy()
+
+    histories = {"distance": signal(_position(diagram), "distance"),
+                 "ground_height": signal(rough, "ground_height"),
+                 "vertical_load": signal(rough, "vertical_load"),
+                 "drag_load": signal(rough, "drag_load"),
+                 "slip_force": signal(slip, "longitudinal_force"),
+                 "slip_ratio": signal(slip, "slip_ratio"),
+                 "tire_deflection": signal(rough, "deflection"),
+                 "speed": signal(_aircraft(diagram), "speed")}
+    struts = [name for name, block in diagram.blocks.items() if isinstance(block, OleoStrut)]
+    if len(struts) == 1:
+        histories["stroke"] = signal(struts[0], "stroke")
+
+    def extreme(index: int, sign: float) -> tuple[float, float]:
+        located_t, values = solution.extrema(0, index)
+        candidates = [(sign * float(v), float(t)) for t, v in zip(located_t, values,
+                                                                   strict=True)]
+        name = ("vertical_load", "drag_load")[index]
+        finite = np.isfinite(histories[name])
+        if np.any(finite):  # the run's ends, where a peak may lie
+            ends = np.flatnonzero(finite)[[0, -1]]
+            candidates += [(sign * float(histories[name][k]), float(times[k])) for k in ends]
+        return max(candidates) if candidates else (float("nan"), float("nan"))
+
+    peak, peak_time = extreme(0, 1.0)
+    least, _ = extreme(0, -1.0)
+    drag, _ = extreme(1, -1.0)
+    push, _ = extreme(1, 1.0)
+    return BrakedRoll(
+        status=status, message=message, rough_tire=rough, slip_tire=slip,
+        static_vertical_load=float(histories["vertical_load"][0]),
+        peak_vertical_load=peak,
+        peak_vertical_distance=float(np.interp(peak_time, times, histories["distance"])),
+        least_vertical_load=-least, peak_drag_load=max(drag, 0.0),
+        peak_forward_load=max(push, 0.0), steps=int(solution.steps[0]),
+        state_names=evaluator.state_names, times=times, states=states, histories=histories)
+
+
+def _position(diagram: Diagram) -> str:
+    from lgdyn.components.runway import RunwayPosition
+
+    return next(name for name, block in diagram.blocks.items()
+                if isinstance(block, RunwayPosition))
+
+
+def _aircraft(diagram: Diagram) -> str:
+    from lgdyn.components.motion import ForwardMotion
+
+    return next(name for name, block in diagram.blocks.items()
+                if isinstance(block, ForwardMotion))

@@ -95,6 +95,9 @@ class TimeHistory:
         ``rejected`` steps, right-hand-side evaluations (``rhs``), ``jacobians``,
         LU ``factorisations`` (Radau IIA; each a real and a complex one) and
         ``events`` located (:data:`STATISTICS`).
+    solve_seconds
+        Wall time [s] of the compiled integration of the whole batch (the solver's
+        loop alone: no operating point, compilation or output evaluation).
     """
 
     #: Names of the two force outputs, by their index in ``forces``.
@@ -124,6 +127,7 @@ class TimeHistory:
     event_times: FloatArray | None = field(default=None, repr=False)
     event_indices: np.ndarray | None = field(default=None, repr=False)
     statistics: dict[str, np.ndarray] | None = field(default=None, repr=False)
+    solve_seconds: float | None = field(default=None, repr=False)
 
     def occurred(self) -> list[list[tuple[str, float]]]:
         """The declared events each run met, ``(name, time [s])`` in order, one list per run."""

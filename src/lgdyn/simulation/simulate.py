@@ -21,6 +21,7 @@ in time (a brake's onset; ``breakpoints``) are stepped to exactly.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -36,9 +37,9 @@ from lgdyn.core.solvers import (
     Solution,
     TimeEvents,
     Watch,
+    driver,
     solve,
 )
-from lgdyn.core.solvers import driver
 from lgdyn.core.solvers.signatures import REASON_BLOW_UP, REASON_TERMINAL_EVENT
 from lgdyn.core.types import FloatArray, Value
 from lgdyn.simulation import outputs as output_functions
@@ -309,6 +310,7 @@ def simulate(
     tail = 0.9 * float(t_end)
     times = np.union1d(grid, [tail])
     on_grid = np.isin(times, grid)
+    started = time.perf_counter()
     solution = solve(rhs, flat, params, times, method=solver, jacobian=jacobian, rtol=rtol,
                      atol=atol, max_steps=max_steps, divergence_norm=limits,
                      events=events_given, sampled=sampled, time_events=timed,
@@ -320,6 +322,7 @@ def simulate(
                                  stop_after=int(stop_after_extrema)),
                      event_capacity=_event_capacity(event_names, system.matrix, float(t_end),
                                                     runs))
+    solve_seconds = time.perf_counter() - started
     states = solution.states
     picks = [0, int(np.searchsorted(times, tail)), times.size - 1]
     boundary = np.swapaxes(states[:, picks][..., state_watch], 1, 2)
@@ -357,7 +360,8 @@ def simulate(
         event_times=event_times.reshape(*batch, event_times.shape[-1]),
         event_indices=event_indices.reshape(*batch, event_indices.shape[-1]),
         statistics={name: solution.info[:, column].reshape(batch).copy()
-                    for name, column in STATISTICS.items()})
+                    for name, column in STATISTICS.items()},
+        solve_seconds=solve_seconds)
 
 
 def _sampled(domain: TimeDomainModel, batch: tuple[int, ...]) -> SampledData | None:

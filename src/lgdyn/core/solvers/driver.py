@@ -284,7 +284,8 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
     vectors = np.zeros((5, r))
     cvectors = np.zeros((1, r), dtype=np.complex128)
     column = np.zeros(r)
-    newton = np.zeros(4)
+    newton = np.zeros(5)  # outcome, error, iterations, rate, contraction estimate
+    newton[4] = 1.0
 
     t = 0.0
     x[:] = x0
@@ -425,7 +426,8 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                     decade_norm[level] = _norm(xn)
                 deepest = level
             if k_events:
-                event_function(t_new, xn.ctypes, p.ctypes, g_new.ctypes, n, n_p)
+                if located:  # else g_new holds the values at (t_new, xn) already
+                    event_function(t_new, xn.ctypes, p.ctypes, g_new.ctypes, n, n_p)
                 if events.any_crossed(g_old, g_new, directions, actions, True):
                     theta_cut = events.locate(method, event_function, records[trial], t, h, 1.0,
                                               p, g_old, directions, actions, True, -1, xs,
@@ -484,6 +486,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
             reached = False
         restart = False
         jumped = False
+        reset_state = False  # a reset or a sampled-data update changed the state
         terminal = False
         fired[:] = False
         if acting >= 0:
@@ -497,6 +500,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                     terminal = terminal or actions[j] == TERMINATE
             if not terminal:
                 jumped = _act(reset, actions, fired, t, x, p, xs, merged)
+                reset_state = jumped
                 if jumped:
                     terminal = _cascade(event_function, reset, directions, actions, t, x, p,
                                         g_mid, g_post, fired, fresh, xs, merged, event_t,
@@ -550,6 +554,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                 break
             restart = True
             jumped = True
+            reset_state = True
         if jumped and n_watch:
             _values(outputs, t, x, p, watch_states, ys, values)
             events.observe(method, outputs, records, slot_t0, slot_h, slots, t, values, p,
@@ -568,12 +573,15 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                 g_old[:] = g_new
         if implicit:
             guess = not restart
-            renew = restart or (newton[2] > 2 and newton[3] > 1e-3)
+            # A new Jacobian where the simplified Newton iterations contracted slowly, or
+            # the state was reset; across a switch or a time event the old one serves
+            # until the iterations say otherwise (their failure renews it, above).
+            renew = reset_state or newton[3] > radau5.JACOBIAN_RATE
             if renew:
                 radau5.jacobian(rhs, jac, has_jacobian, t, x, p, k[0], jacobian, xs, column,
                                 rtol, atol, stats)
                 factored = False
-            elif factor < 1.2:
+            elif 1.0 <= factor < radau5.KEEP_STEP:
                 factor = 1.0  # keep the step and the factorisations
             jacobian_current = renew
         size = _norm(x)

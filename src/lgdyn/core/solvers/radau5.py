@@ -10,15 +10,20 @@ Hairer & Wanner develop it in *Solving Ordinary Differential Equations II*,
   splits each iteration into one real ``n x n`` system, ``(gamma/h - J)``, and
   one complex one, ``((alpha - i beta)/h - J)`` (eq IV.8.15-8.18);
 * the iterations stop by the contraction rate test of eq IV.8.10-8.13
-  (at most 6, tolerance ``max(10 eps/rtol, min(0.03, rtol^0.5))``); where
-  they do not converge the Jacobian is refreshed, then the step halved;
+  (at most 6, tolerance ``max(10 eps/rtol, min(0.03, rtol^0.5))``), the first
+  one with the last step's rate relaxed, ``eta = max(eta_old, eps)^0.8``
+  (ibid. p. 121, Hairer's ``FACCON``), so that a well-predicted step converges
+  in one iteration; where they do not converge the Jacobian is refreshed, then
+  the step halved;
 * the error estimate of order 3 is ``(gamma/h - J)^-1 (f(x0) + sum e_i Z_i / h)``,
   ``e = (-13 - 7 sqrt 6, -13 + 7 sqrt 6, -1) / 3``, filtered once more after a
   rejection (eq IV.8.19-8.20);
 * the dense output is the collocation polynomial, whose extrapolation also
   starts the next step's iterations;
-* the factorisations are kept while the step size holds (a change of less
-  than 20 % is not made) and the Jacobian while the iterations converge fast.
+* the factorisations are kept while the step size holds (a growth of less
+  than 20 % is not made, :data:`KEEP_STEP`) and the Jacobian while the
+  iterations contract faster than :data:`JACOBIAN_RATE` (across switches and
+  time events too; a reset of the state renews it).
 
 The Jacobian comes from the model's ``jac`` cfunc; without one it is formed
 by forward differences of ``rhs`` (a fallback, counted in the statistics).
@@ -37,6 +42,14 @@ from lgdyn.core.solvers.linalg import lu_factor, lu_solve
 ERROR_ORDER = 3
 RECORD_ROWS = 4
 NEWTON_MAX_ITERATIONS = 6
+#: Contraction rate of the simplified Newton iterations above which the Jacobian is
+#: renewed after a step: Hairer's ``THET``, whose default 0.001 his code's documentation
+#: raises to 0.1 "if Jacobian evaluations are costly" (here one costs the right-hand side
+#: ``n`` times over, in complex arithmetic).
+JACOBIAN_RATE = 0.1
+#: Step-size changes by a factor in ``[1, KEEP_STEP)`` are not made, so that the
+#: factorisations are kept (Hairer's ``QUOT1 = 1``, ``QUOT2 = 1.2``).
+KEEP_STEP = 1.2
 # Newton outcomes.
 CONVERGED, RETRY_WITH_NEW_JACOBIAN, NOT_CONVERGED = 0, 1, 2
 
@@ -126,7 +139,8 @@ def attempt(rhs, t, h, x, p, f0, lu_real, lu_complex, pivots, stage, vectors, cv
     ``stage`` holds ``Z``, ``W`` and ``F`` (rows 0-2, 3-5, 6-8); the Newton
     iterations start from the extrapolated ``guess_record`` when ``guess``.
     Writes ``xn`` and the dense ``record``; ``result`` gets the Newton
-    outcome, the error norm, the iterations and the contraction rate.
+    outcome, the error norm, the iterations and the contraction rate, and its
+    entry 4 carries the contraction estimate from one step to the next.
     """
     n = x.size
     n_p = p.size
@@ -149,6 +163,9 @@ def attempt(rhs, t, h, x, p, f0, lu_real, lu_complex, pivots, stage, vectors, cv
                                + _TI[r, 2] * stage[2, i])
     eps = 2.220446049250313e-16
     tolerance = max(10.0 * eps / rtol, min(0.03, math.sqrt(rtol)))
+    # The last step's contraction estimate, relaxed (Hairer's FACCON): a good start
+    # converges in one iteration.
+    contraction = max(result[4], eps) ** 0.8
     converged = False
     old = -1.0
     rate = -1.0
@@ -188,6 +205,8 @@ def attempt(rhs, t, h, x, p, f0, lu_real, lu_complex, pivots, stage, vectors, cv
         if rate >= 0.0 and (rate >= 1.0 or rate ** (NEWTON_MAX_ITERATIONS - iteration)
                             / (1.0 - rate) * size > tolerance):
             break
+        if rate >= 0.0:
+            contraction = rate / (1.0 - rate)
         for i in range(n):
             stage[3, i] += real_rhs[i]
             stage[4, i] += complex_rhs[i].real
@@ -196,12 +215,13 @@ def attempt(rhs, t, h, x, p, f0, lu_real, lu_complex, pivots, stage, vectors, cv
             for i in range(n):
                 stage[r, i] = (_T[r, 0] * stage[3, i] + _T[r, 1] * stage[4, i]
                                + _T[r, 2] * stage[5, i])
-        if size == 0.0 or (rate >= 0.0 and rate / (1.0 - rate) * size < tolerance):
+        if size == 0.0 or contraction * size < tolerance:
             converged = True
             break
         old = size
     result[2] = iterations
     result[3] = rate
+    result[4] = contraction
     if not converged:
         result[0] = NOT_CONVERGED
         result[1] = math.nan
