@@ -121,7 +121,8 @@ def braked_roll_plot(roll: BrakedRoll, case_label: str | None = None) -> Axes:
         loads.set_ylabel("ground load on the tire [kN]")
         slip.plot(x, h["slip_ratio"], lw=1.6, color=first.colour, label="effective slip ratio")
         slip.set_ylabel("slip ratio [1]")
-        slip.set_xlabel("distance run [m] (the aircraft's, runway_position; the hub is at its own offset)")
+        slip.set_xlabel("distance run [m] (the aircraft's, runway_position; the hub at "
+                        "its own offset)")
         for ax in grid[:, column]:
             ax.grid(True, alpha=0.3)
         if column == 1:
