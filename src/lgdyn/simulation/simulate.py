@@ -21,6 +21,7 @@ in time (a brake's onset; ``breakpoints``) are stepped to exactly.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -36,6 +37,7 @@ from lgdyn.core.solvers import (
     Solution,
     TimeEvents,
     Watch,
+    driver,
     solve,
 )
 from lgdyn.core.solvers.signatures import REASON_BLOW_UP, REASON_TERMINAL_EVENT
@@ -50,6 +52,11 @@ from lgdyn.system.templates import Excitation, expandable
 from lgdyn.system.time_domain import TimeDomainModel, time_domain
 
 SOLVERS = ("dopri5", "radau5")
+#: The solver's work per run (:attr:`TimeHistory.statistics`), by its column of the
+#: driver's statistics.
+STATISTICS = {"accepted": driver.INFO_ACCEPTED, "rejected": driver.INFO_REJECTED,
+              "rhs": driver.INFO_RHS, "jacobians": driver.INFO_JACOBIANS,
+              "factorisations": driver.INFO_FACTORISATIONS, "events": driver.INFO_EVENTS}
 #: DOPRI5 is stable for ``|h lambda| <= 3.3`` (its stability region's reach on the
 #: real and imaginary axes, Hairer, Norsett & Wanner I, Fig. IV.2.1 of vol. II).
 EXPLICIT_STABILITY_LIMIT = 3.3
@@ -303,6 +310,7 @@ def simulate(
     tail = 0.9 * float(t_end)
     times = np.union1d(grid, [tail])
     on_grid = np.isin(times, grid)
+    started = time.perf_counter()
     solution = solve(rhs, flat, params, times, method=solver, jacobian=jacobian, rtol=rtol,
                      atol=atol, max_steps=max_steps, divergence_norm=limits,
                      events=events_given, sampled=sampled, time_events=timed,
@@ -314,6 +322,7 @@ def simulate(
                                  stop_after=int(stop_after_extrema)),
                      event_capacity=_event_capacity(event_names, system.matrix, float(t_end),
                                                     runs))
+    solve_seconds = time.perf_counter() - started
     states = solution.states
     picks = [0, int(np.searchsorted(times, tail)), times.size - 1]
     boundary = np.swapaxes(states[:, picks][..., state_watch], 1, 2)
@@ -349,7 +358,10 @@ def simulate(
         boundary_values=boundary[:, keep].reshape(*batch, len(keep), 3), atol=float(atol),
         event_names=event_names,
         event_times=event_times.reshape(*batch, event_times.shape[-1]),
-        event_indices=event_indices.reshape(*batch, event_indices.shape[-1]))
+        event_indices=event_indices.reshape(*batch, event_indices.shape[-1]),
+        statistics={name: solution.info[:, column].reshape(batch).copy()
+                    for name, column in STATISTICS.items()},
+        solve_seconds=solve_seconds)
 
 
 def _sampled(domain: TimeDomainModel, batch: tuple[int, ...]) -> SampledData | None:
