@@ -115,9 +115,8 @@ def test_a_small_and_a_large_disturbance_end_differently(hysteretic):
     inner, outer = _cycles_at(field, cycles, fold.after)
     yaw = field.state_names.index("gear.yaw")
     assert SMALL < inner.amplitude[yaw] < LARGE < outer.amplitude[yaw]
-    # the speed as a batch too: a batch given by the initial state alone is refused by
-    # simulate today (its boundary values' batch is the parameters', 1)
-    history = simulate(model, np.full(2, SPEED), 1.5, {"gear.yaw": np.array([SMALL, LARGE])},
+    # a batch given by the initial state alone (one parameter set, two runs)
+    history = simulate(model, SPEED, 1.5, {"gear.yaw": np.array([SMALL, LARGE])},
                        samples=301)
     assert list(np.ravel(history.status)) == ["ok", "ok"]
     small, large = history.peak_amplitudes("gear.yaw")

@@ -132,6 +132,12 @@ def test_tire_forces_of_the_history_follow_the_force_laws() -> None:
     assert np.allclose(history.signal("tire.side_force"), 180000.0 * w / 0.3, rtol=1e-12)
     ds = history.to_xarray()
     assert ds["side_force"].attrs["units"] == "N"
+    # A batch of initial states on one parameter set: each run's forces are its own
+    # (the linear gear's forces scale with the initial yaw; the batch once raised).
+    pair = simulate(somieski(), 60.0, 0.1, {"gear.yaw": np.array([YAW, 2.0 * YAW])})
+    first, second = pair.signal("tire.side_force")
+    assert np.allclose(first, history.signal("tire.side_force"), rtol=1e-9, atol=1e-9)
+    assert np.allclose(second, 2.0 * first, rtol=1e-6, atol=1e-6 * np.max(np.abs(first)))
     # Saturated tire: the side force never exceeds C_Falpha * delta.
     from pathlib import Path
 

@@ -431,10 +431,12 @@ def _forces(domain: TimeDomainModel | None, rhs: object, states: FloatArray,
     if domain is None:
         matrix = params[:, n * n:].reshape(-1, 2, n)
         return np.einsum("brn,btn->btr", matrix, states)
-    batch = domain.parameters.shape[:-1]
-    shaped = states.reshape(*batch, *states.shape[-2:]) if batch else states[0]
-    out = domain.outputs(times, shaped)[..., :count]
-    return out.reshape(-1, times.size, count)
+    # ``params`` are the runs' own parameter vectors (B, P), broadcast with the initial
+    # states: a batch of initial states on one parameter set has B runs too.
+    out = domain.compiled.watched_history(np.asarray(times, dtype=float),
+                                          np.ascontiguousarray(states),
+                                          np.ascontiguousarray(params))
+    return out[..., :count]
 
 
 def _check_step_budget(matrix: FloatArray, t_end: float, max_steps: int) -> None:
