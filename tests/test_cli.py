@@ -142,6 +142,14 @@ def test_critical_damping_decay_method(capsys) -> None:
                     "--speeds", "20:60:2", "--method", "decay")
     assert data["method"] == "decay"
     assert [p["status"] for p in data["points"]] == ["found", "found"]
+    # On this linear single-mode gear the decay criterion (3 periods to a quarter) and the
+    # eigen criterion meet at the same damper (tests/test_decay.py: within 1 %, measured
+    # 0.3 %), an independent reference for the decay method's numbers.
+    eigen = run_json(capsys, "critical-damping", NLG, "--param", "gear.torsional_damping",
+                     "--speeds", "20:60:2")
+    for decay_point, eigen_point in zip(data["points"], eigen["points"], strict=True):
+        assert decay_point["critical_value"] == pytest.approx(eigen_point["critical_value"],
+                                                              rel=0.01)
     assert main(["critical-damping", NLG, "--param", "gear.torsional_damping", "--speeds",
                  "20:60:2", "--method", "decay", "--initial", "gear.bogus=1"]) == 2
 

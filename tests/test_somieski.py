@@ -54,4 +54,12 @@ def test_nominal_damper_is_stable_throughout() -> None:
     result = critical_speeds(somieski(), 1.0, 100.0)
     assert result.crossings == ()
     assert result.stable_at_start
-    assert all(hurwitz(v, 50.0) > 0 for v in np.linspace(1.0, 100.0, 50))
+    # Routh-Hurwitz of the closed-form cubic, an independent verdict at each speed: it
+    # must be stable (a2 a1 > a0) where lgdyn's roots all decay, and lgdyn's must decay.
+    for v in np.linspace(1.0, 100.0, 50):
+        growth = eigen_analysis(somieski(), v).eigenvalues.real.max()
+        assert hurwitz(v, 50.0) > 0 and growth < 0, (v, growth)
+    # and the verdicts agree where the undamped gear is unstable (above 15.26 m/s)
+    for v in (10.0, 20.0, 60.0):
+        growth = eigen_analysis(somieski(torsional_damping=0.0), v).eigenvalues.real.max()
+        assert (hurwitz(v, 0.0) > 0) == (growth < 0), (v, growth)

@@ -34,6 +34,13 @@ def test_map_over_two_structural_parameters_at_fixed_speed() -> None:
                            Sweep.linspace("tire.relaxation_length", 0.1, 0.5, 4), speed=60.0)
     assert result.max_growth_rate.shape == (5, 4)
     assert result.speed == 60.0
+    # each cell is the pointwise eigen-analysis of its gear at 60 m/s
+    for i, caster in enumerate(np.linspace(-0.1, 0.3, 5)):
+        for j, length in enumerate(np.linspace(0.1, 0.5, 4)):
+            gear = model.with_values({"gear.caster": caster, "tire.relaxation_length": length})
+            growth, zeta, _ = modal.least_damped_summary(eigen_analysis(gear, 60.0).eigenvalues)
+            assert result.max_growth_rate[i, j] == pytest.approx(growth, rel=1e-9, abs=1e-9)
+            assert result.min_damping_ratio[i, j] == pytest.approx(zeta, rel=1e-9, abs=1e-12)
     with pytest.raises(ParameterError, match="speed"):
         stability_map(model, Sweep.linspace("gear.caster", 0.0, 0.3, 3),
                       Sweep.linspace("tire.relaxation_length", 0.1, 0.5, 3))
