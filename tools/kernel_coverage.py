@@ -85,9 +85,16 @@ EXAMPLES: tuple[tuple[str, ...], ...] = (
     ("simulate", "braking_strut.toml"),
     ("simulate", "raked_nlg.toml"),
     ("simulate", "brake_whirl.toml", "--initial", "whirl.fore_aft=1e-4"),
-    ("drop", "drop_test.toml", "--set", "drop.t_end={t}"),
+)
+#: Left out of :data:`EXAMPLES`, too long as Python: ``lgdyn runway`` of rough_runway.toml
+#: (its operating point and a 2 ms run for two bump lengths did not end within 10 minutes
+#: on the shared machine) and ``lgdyn drop`` of drop_test.toml (a drop must reach its
+#: lowest point, about 0.25 s, before it is reported).  Their kernel modules are the
+#: runway's and the drop rig's; both blocks' equations run in the NumPy suite.
+LONG_EXAMPLES: tuple[tuple[str, ...], ...] = (
     ("runway", "rough_runway.toml", "--set", "runway.t_end={t}", "--set", "runway.samples=3",
-     "--set", "study.footprint_fractions=[0.5]"),
+     "--set", "study.footprint_fractions=[0.5, 1.0]"),
+    ("drop", "drop_test.toml", "--set", "drop.t_end=0.5"),
 )
 
 
@@ -202,42 +209,88 @@ def _run_example(command: str, config: str, *extra: str) -> None:
     _check(status in (0, None), f"lgdyn {' '.join(arguments)}: exit {status}")
 
 
-def _compare_generated(module_count: int) -> str:
-    """Each generated module's ``evaluate`` against the NumPy evaluation, at a random state."""
+def _exercise(module: object, diagram: object, watched: tuple, rng: object) -> float:
+    """Every function and C entry of one generated module, at a random state; against the
+    NumPy evaluation of the same blocks where one exists.  Returns the worst relative
+    difference of ``evaluate`` and ``watched`` from NumPy."""
     import numpy as np
 
     from lgdyn.system import codegen
     from lgdyn.system.evaluation import Evaluator
 
+    evaluator = Evaluator(diagram)  # type: ignore[arg-type]
+    layout = codegen.parameter_layout(diagram.blocks)  # type: ignore[attr-defined]
+    p = np.ascontiguousarray(layout.vectors(diagram.blocks), dtype=float).reshape(-1)  # type: ignore[attr-defined]
+    n = len(evaluator.state_names)
+    x = rng.normal(scale=1e-3, size=n)  # type: ignore[attr-defined]
+    t = 0.001
+    evaluation = evaluator.evaluate(t, x)
     worst = 0.0
+
+    def close(ours: np.ndarray, reference: np.ndarray, what: str) -> float:
+        scale = max(float(np.abs(reference).max(initial=0.0)), 1.0)
+        distance = float(np.abs(ours - reference).max(initial=0.0)) / scale
+        _check(distance < 1e-12, f"generated {what} differs from NumPy by {distance:.3g}")
+        return distance
+
+    dx = np.empty(n)
+    module.evaluate(t, x, p, dx)  # type: ignore[attr-defined]
+    worst = max(worst, close(dx, np.real(evaluation.derivatives), "evaluate"))
+    y = np.empty(max(len(watched), 1))
+    module.watched(t, x, p, y)  # type: ignore[attr-defined]
+    reference = [sum(np.real(evaluation.signals[term]) for term in group) for group in watched]
+    if watched:
+        worst = max(worst, close(y[:len(watched)], np.asarray(reference, dtype=float),
+                                 "watched"))
+    g = np.full(64, np.nan)
+    module.switches(t, x, p, g)  # type: ignore[attr-defined]
+    switches = g.copy()
+    module.events(t, x, p, g)  # type: ignore[attr-defined]
+    written = int(np.sum(np.isfinite(switches)))
+    _check(bool(np.array_equal(g[:written], switches[:written])),
+           "events does not begin with the switches")
+    module.declared(t, x, p, np.full(64, np.nan))  # type: ignore[attr-defined]
+    module.times(t, x, p, np.full(64, np.nan))  # type: ignore[attr-defined]
+    x_new = np.empty(n)
+    module.update(t, x, p, x_new)  # type: ignore[attr-defined]
+    declared = [event for block in diagram.blocks.values()  # type: ignore[attr-defined]
+                for event in block.event_set()]
+    for index in range(max(len(declared), 1)):
+        module.reset(t, x, p, index, x_new)  # type: ignore[attr-defined]
+        _check(bool(np.all(np.isfinite(x_new))), "a reset gave a state that is not finite")
+    rows = np.empty(n * n)
+    module.jacobian_rows(t, x, p, rows)  # type: ignore[attr-defined]
+    jac = np.empty((2, n, n))
+    module.jacobian(t, np.stack([x, x]), np.stack([p, p]), jac)  # type: ignore[attr-defined]
+    _check(bool(np.array_equal(jac[0].ravel(), rows)), "jacobian and jacobian_rows differ")
+    # the C entries, as the solver calls them (pointers: the arrays' ctypes)
+    out = np.empty(max(n * n, 64))
+    for name in ("rhs", "switches", "watched", "jacobian", "update", "events", "declared",
+                 "times"):
+        module.pointer(name)(t, x.ctypes, p.ctypes, out.ctypes, n, p.size)  # type: ignore[attr-defined]
+        if name == "rhs":
+            _check(bool(np.array_equal(out[:n], dx)), "the rhs entry differs from evaluate")
+    switch_total = written
+    for name in ("reset", "declared_reset"):
+        index = switch_total if name == "reset" else 0
+        module.pointer(name)(t, x.ctypes, p.ctypes, index, x_new.ctypes, n, p.size)  # type: ignore[attr-defined]
+    return worst
+
+
+def _compare_generated(module_count: int) -> str:
+    """Each generated module exercised and checked against NumPy (:func:`_exercise`)."""
+    import numpy as np
+
     rng = np.random.default_rng(8)
-    for signature, (module, _) in codegen._BY_STRUCTURE.items():
-        del signature
-        diagram = _DIAGRAMS.get(id(module))
-        if diagram is None:
-            continue
-        evaluator = Evaluator(diagram)
-        layout = codegen.parameter_layout(diagram.blocks)
-        p = np.ascontiguousarray(layout.vectors(diagram.blocks), dtype=float).reshape(-1)
-        x = rng.normal(scale=1e-3, size=len(evaluator.state_names))
-        dx = np.empty_like(x)
-        module.evaluate(0.001, x, p, dx)
-        reference = np.real(evaluator.evaluate(0.001, x).derivatives)
-        scale = max(np.abs(reference).max(), 1.0)
-        distance = np.abs(dx - reference).max() / scale
-        _check(distance < 1e-12, f"a generated evaluate differs from NumPy by {distance:.3g}")
-        batch = np.stack([x, 1.1 * x])
-        jac = np.empty((2, x.size, x.size))
-        module.jacobian(0.001, batch, np.stack([p, p]), jac)
-        rows = np.empty(x.size * x.size)
-        module.jacobian_rows(0.001, x, p, rows)
-        _check(bool(np.array_equal(jac[0].ravel(), rows)), "jacobian and jacobian_rows differ")
-        worst = max(worst, distance)
-    return f"{module_count} modules; evaluate against NumPy worst {worst:.2e}"
+    worst = 0.0
+    for module, (diagram, watched) in _DIAGRAMS.values():
+        worst = max(worst, _exercise(module, diagram, watched, rng))
+    return f"{module_count} modules; evaluate and watched against NumPy worst {worst:.2e}"
 
 
-#: The diagram of each generated module (filled by the recording wrapper of compile_diagram).
-_DIAGRAMS: dict[int, object] = {}
+#: Each generated module, its diagram and watched sums (filled by the recording wrapper of
+#: compile_diagram), by the module's id.
+_DIAGRAMS: dict[int, tuple[object, tuple[object, tuple]]] = {}
 
 
 def workload_generated() -> str:
@@ -248,7 +301,7 @@ def workload_generated() -> str:
 
     def recording(diagram, watched=()):  # type: ignore[no-untyped-def]
         compiled = original(diagram, watched)
-        _DIAGRAMS[id(compiled.module)] = diagram
+        _DIAGRAMS[id(compiled.module)] = (compiled.module, (diagram, watched))
         return compiled
 
     import importlib
