@@ -72,8 +72,19 @@ loaded_radius = "0.28 m"
     assert model.state_names == ("gear.yaw", "gear.yaw_rate", "tire_right.deflection",
                                  "tire_left.deflection", "dual_wheels.spin_difference",
                                  "dual_wheels.twist")
-    result = eigen_analysis(model.with_values({"dual_wheels.axle_stiffness": 0.0}), 50.0)
-    assert np.all(np.isfinite(result.eigenvalues))
+    # The axle's twist acts only through its stiffness: the wheels' spin difference
+    # d(w_r - w_l)/dt = -2 k_a theta / I_p (the twist moment on each wheel, opposite),
+    # and with k_a = 0 the twist is a free coordinate, a root at exactly 0.
+    twist = model.state_names.index("dual_wheels.twist")
+    spin = model.state_names.index("dual_wheels.spin_difference")
+    matrix = model.linearise(50.0).matrix
+    assert matrix[spin, twist] == pytest.approx(-2.0 * 2e4 / 0.6, rel=1e-12)
+    assert np.count_nonzero(matrix[:, twist]) == 1
+    free = model.with_values({"dual_wheels.axle_stiffness": 0.0})
+    assert not np.any(free.linearise(50.0).matrix[:, twist])
+    result = eigen_analysis(free, 50.0)
+    assert np.min(np.abs(result.eigenvalues)) == 0.0
+    assert np.min(np.abs(eigen_analysis(model, 50.0).eigenvalues)) > 1.0
     assert isinstance(model.tire, Relaxation)
 
 
