@@ -59,7 +59,7 @@ from lgdyn.components.sources import ConstantAngle, ConstantForce, ConstantMomen
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.signals import same_unit
 from lgdyn.core.types import ComplexArray, FloatArray
-from lgdyn.system.equilibrium import OperatingPoint
+from lgdyn.system.equilibrium import OperatingPoint, continued_equilibrium, homotopy_equilibrium
 from lgdyn.system.evaluation import STEP, Evaluator
 from lgdyn.system.model import BlockModel
 from lgdyn.system.records import record
@@ -543,10 +543,12 @@ class SpeedScan:
 
 
 def gear_walk_over_speed(model: BlockModel, speeds: Sequence[float],
-                         controller: str | None = None) -> SpeedScan:
+                         controller: str | None = None,
+                         points: Sequence[OperatingPoint] | None = None) -> SpeedScan:
     """The gear-walk root and the least stable root of the frozen-speed loop at each of
     ``speeds`` [m/s]: the operating points continued in speed from the guess's own speed
-    (:meth:`~lgdyn.system.model.BlockModel.operating_points`), each linearised
+    (:meth:`~lgdyn.system.model.BlockModel.operating_points`; or ``points``, one per
+    speed, already solved: :func:`changed_operating_points`), each linearised
     (:func:`braking_linearisation`) and its gear-walk root named as :func:`name_modes`
     does.  A speed whose point cannot be reached raises
     :class:`~lgdyn.system.equilibrium.EquilibriumError`, naming the speed reached."""
@@ -555,8 +557,11 @@ def gear_walk_over_speed(model: BlockModel, speeds: Sequence[float],
     values = np.asarray([float(v) for v in speeds], dtype=float)
     walk = np.full(values.size, np.nan, dtype=complex)
     worst = np.zeros(values.size, dtype=complex)
-    for i, (speed, point) in enumerate(zip(values, model.operating_points(list(values)),
-                                           strict=True)):
+    solved = model.operating_points(list(values)) if points is None else list(points)
+    if len(solved) != values.size:
+        raise ParameterError("points", f"give one operating point per speed ({len(solved)} "
+                                       f"for {values.size})")
+    for i, (speed, point) in enumerate(zip(values, solved, strict=True)):
         shares = mode_shares(model, braking_linearisation(model, float(speed), point), name)
         root = gear_walk_root(shares)
         if root is not None:
@@ -567,3 +572,60 @@ def gear_walk_over_speed(model: BlockModel, speeds: Sequence[float],
                      gear_walk_damping_ratio=-walk.real / np.abs(walk),
                      max_growth_rate=worst.real,
                      max_growth_frequency_hz=np.abs(worst.imag) / (2.0 * np.pi))
+
+
+def parameter_changes(model: BlockModel, changed: BlockModel) -> dict[str, tuple[float, float]]:
+    """The numerical parameters in which ``changed`` differs from ``model`` [SI], by
+    ``block.parameter``: ``(model's value, changed's)``.  Options (strings) are not
+    compared; a block that only one of them has is refused, naming it."""
+    extra = set(model.blocks) ^ set(changed.blocks)
+    if extra:
+        raise ParameterError(sorted(extra)[0], "a changed model must have the same blocks as "
+                                               "the model it is carried over from")
+    changes = {}
+    for name, block in changed.blocks.items():
+        old = model.blocks[name]
+        for field in dataclasses.fields(block):  # type: ignore[arg-type]
+            new_value, old_value = getattr(block, field.name), getattr(old, field.name)
+            numeric = all(isinstance(v, (int, float, np.floating, np.integer))
+                          and not isinstance(v, bool) for v in (new_value, old_value))
+            if numeric and float(new_value) != float(old_value):
+                changes[f"{name}.{field.name}"] = (float(old_value), float(new_value))
+    return changes
+
+
+def changed_operating_points(model: BlockModel, changed: BlockModel, speeds: Sequence[float],
+                             start: OperatingPoint | None = None) -> list[OperatingPoint]:
+    """The braking points of ``changed`` (``model`` with some parameters changed: other
+    gains, bandwidths or slip target) at each of ``speeds`` [m/s].
+
+    ``model``'s point at its guess's own speed (``start`` if already solved) is carried
+    over to ``changed`` by a homotopy in the changed parameters (:func:`parameter_changes`,
+    :func:`~lgdyn.system.equilibrium.homotopy_equilibrium`), then continued in speed
+    (:func:`~lgdyn.system.equilibrium.continued_equilibrium`).  Needed where Newton from
+    ``model``'s guess alone does not converge for ``changed`` (a bandwidth of 40 Hz:
+    "the Jacobian is singular", the single-acting brake clamped on the way)."""
+    model, changed = require_braking(model), require_braking(changed)
+    speed_state = f"{model.speed_block}.speed"
+    if speed_state not in model.operating.guess:
+        raise ParameterError(speed_state, "the [operating_point] guess must give the speed "
+                                          "it was written for, to carry its point over")
+    hold = tuple(dict.fromkeys((speed_state, *changed.operating.hold)))
+    reference = float(model.operating.guess[speed_state])
+    start = model.operating_points([reference])[0] if start is None else start
+    if float(start.states[start.state_names.index(speed_state)]) != reference:
+        raise ParameterError("start", f"must be the point at the guess's own speed "
+                                      f"{reference:g} m/s")
+    changes = parameter_changes(model, changed)
+
+    def diagram_at(share: float) -> Any:
+        return changed.with_values({path: old + share * (new - old)
+                                    for path, (old, new) in changes.items()}).diagram()
+
+    point = homotopy_equilibrium(diagram_at, start, hold=hold, adjust=changed.operating.adjust,
+                                 targets=changed.operating.targets)
+    return continued_equilibrium(changed.diagram(),
+                                 dict(zip(point.state_names, point.states, strict=True)),
+                                 speed_state, [float(v) for v in speeds], hold=hold,
+                                 adjust=changed.operating.adjust,
+                                 targets=changed.operating.targets)

@@ -27,7 +27,9 @@ tolerance alone can accept a guess whose wheel moments are out by 1e-3); otherwi
 :func:`continued_equilibrium` reaches points far from the guess (the braking point
 over a whole stop, from a guess written for one speed): natural-parameter
 continuation in one held state, each solved point the start of the next, with a
-secant predictor and step halving (below).
+secant predictor and step halving (below).  :func:`homotopy_equilibrium` carries a
+solved point over to a changed model (other gains, another slip target) the same way, in
+a homotopy parameter from the old model's values to the new one's.
 """
 
 from __future__ import annotations
@@ -309,6 +311,67 @@ def _continue_to(solve: Callable[[Mapping[str, float], Mapping[str, float] | Non
                                   f"to {at:.6g}, not to {value:.6g}: Newton's method did not "
                                   "converge from there, even on a step halved "
                                   f"{MAX_HALVINGS} times (a fold, or a switch in the model)")
+
+
+def homotopy_equilibrium(diagram_at: Callable[[float], Diagram], start: OperatingPoint,
+                         hold: Sequence[str] = (), adjust: Sequence[str] = (),
+                         targets: Mapping[str, float] | None = None, t: float = 0.0,
+                         tolerance: float = 1e-10, max_iterations: int = 50
+                         ) -> OperatingPoint:
+    """The operating point of ``diagram_at(1)`` reached from ``start``, a point of
+    ``diagram_at(0)``, by natural-parameter continuation in the homotopy parameter
+    ``lambda`` from 0 to 1 (Seydel, sec. 4.1; ``diagram_at(lambda)`` is typically the
+    model with each changed parameter at ``p0 + lambda (p1 - p0)``).
+
+    The same stepping as :func:`continued_equilibrium`: the whole way first, a step
+    Newton does not converge from halved (at most :data:`MAX_HALVINGS` times), the next
+    after a success doubled, the predictor the secant through the last two points.
+    Where the change moves the point little (a controller's bandwidth, which leaves the
+    steady state as it is) one solve suffices; where Newton from the old point would
+    fall into another regime (a slip target far from the old one, the single-acting
+    brake clamped), the steps keep it on the branch through ``start``.  A fold in
+    ``lambda`` ends it with :class:`EquilibriumError` naming the ``lambda`` reached.
+    """
+    names = start.state_names
+
+    def solve(at: float, states: FloatArray, parameters: Mapping[str, float]
+              ) -> OperatingPoint:
+        return equilibrium(diagram_at(at), guess=dict(zip(names, states, strict=True)),
+                           hold=hold, adjust=adjust, targets=targets, t=t,
+                           tolerance=tolerance, max_iterations=max_iterations,
+                           parameter_guess=parameters)
+
+    path = [(0.0, start)]
+    step, halvings = 1.0, 0
+    for _ in range(MAX_STEPS):
+        at = path[-1][0]
+        if at == 1.0:
+            return path[-1][1]
+        trial = min(1.0, at + step)
+        states = np.array(path[-1][1].states, dtype=float)
+        parameters = dict(path[-1][1].parameters)
+        if len(path) > 1:
+            (before, old), (last, new) = path[-2], path[-1]
+            ratio = (trial - last) / (last - before)
+            states = states + ratio * (new.states - old.states)
+            parameters = {key: value + ratio * (value - old.parameters[key])
+                          for key, value in parameters.items()}
+        try:
+            point = solve(trial, states, parameters)
+        except EquilibriumError:
+            halvings += 1
+            if halvings > MAX_HALVINGS:
+                break
+            step *= 0.5
+            continue
+        path = [*path[-1:], (trial, point)]
+        halvings = 0
+        step *= 2.0
+    raise EquilibriumError("homotopy", f"the operating point was carried to lambda = "
+                                       f"{path[-1][0]:.6g} of the change, not to 1: Newton's "
+                                       "method did not converge from there, even on a step "
+                                       f"halved {MAX_HALVINGS} times (a fold, or a switch "
+                                       "in the model)")
 
 
 def _predicted(path: list[OperatingPoint], index: int, value: float
