@@ -1,0 +1,93 @@
+"""Spin-up peaks of seed 004's representative gear against the touchdown's sink speed.
+
+    python tools/gear_walk_spin_up.py [--sinks 1,2,3] [--t-end 0.3] [--json]
+
+Seed 004 sec. 3: the axle's fore-aft acceleration during the wheel's spin-up, +/-7 g at
+34 Hz with a rigid gear-fuselage attachment and +/-21 g at 23 Hz with the flexible one.
+The model (docs/gear_walk.md, "Spin-up") gives 9.8 and 13.1 g at a 1 m/s sink speed.  The
+seed does not give its touchdown conditions; this tool runs the touchdown of
+``tests/test_gear_walk.py`` (the main tire just touching, oleo extended, level, the
+wheel at rest, brakes off, 60 m/s) at each sink speed, for the flexible attachment and
+for its stiff limit (the attachment 1000x stiffer: the rigid case, as the test runs it),
+and prints the frequency and the largest |reading| of the accelerometer (its extrema
+located on the solver's dense solution) and the time the wheel takes to spin up (its
+speed at the 0.33 m rolling radius first above 0.9 of the forward speed).  Quoted in
+docs/gear_walk.md ("Spin-up: the sink speed").
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from lgdyn.io.config import load_config
+from lgdyn.simulation.simulate import simulate
+from lgdyn.system.model import Operating
+
+ROOT = Path(__file__).resolve().parents[1]
+GRAVITY = 9.80665
+RIGID_LIMIT = "airframe.attachment_stiffness=3.9e9"
+
+
+def touchdown(sink: float, overrides: tuple[str, ...], t_end: float) -> dict[str, float]:
+    """The spin-up at ``sink`` [m/s]: frequency [Hz], peak readings [g], spin-up time [s]."""
+    model = load_config(ROOT / "examples/gear_walk.toml",
+                        ["antiskid.brake_onset=10", *overrides]).model
+    free = dataclasses.replace(model.operating, hold=("antiskid.engaged", "antiskid.integral"),
+                               guess={**model.operating.guess, "antiskid.engaged": 0.0,
+                                      "antiskid.integral": 0.0, "antiskid.brake_force": 0.0,
+                                      "wheel.spin_rate": 180.0,
+                                      "tire.longitudinal_deflection": 0.0})
+    point = dataclasses.replace(model, operating=free).operating_point(60.0)
+    states = dict(zip(point.state_names, point.states, strict=True))
+    states.update({"wheel.spin_rate": 0.0, "tire.longitudinal_deflection": 0.0,
+                   "airframe.heave": 0.34 + 0.3 + 1.2, "airframe.pitch": 0.0,
+                   "airframe.stroke": 0.0, "airframe.bending": 0.0,
+                   "airframe.nose_stroke": 0.0, "airframe.heave_rate": -sink})
+    if "airframe.attachment" in states:
+        states["airframe.attachment"] = 0.0
+    start = dataclasses.replace(model, operating=Operating(hold=tuple(states), guess=states))
+    history = simulate(start, 60.0, t_end, {}, samples=int(5000 * t_end) + 1,
+                       solver="radau5", rtol=1e-7, atol=1e-9, watch=["accelerometer.reading"])
+    status = str(np.asarray(history.status).reshape(-1)[0])
+    if status != "ok":
+        raise RuntimeError(f"sink {sink} m/s: the run ended {status}")
+    times, values = history.turning_points("accelerometer.reading")[0]
+    large = times[np.abs(values) > 0.2 * np.abs(values).max()]
+    t = np.asarray(history.times, dtype=float)
+    spin = np.asarray(history.signal("wheel.spin_rate"), dtype=float).reshape(-1)
+    speed = np.asarray(history.signal("aircraft.speed"), dtype=float).reshape(-1)
+    spun = np.flatnonzero(spin * 0.33 > 0.9 * speed)
+    return {"frequency_hz": 0.5 / float(np.mean(np.diff(large[:8]))),
+            "peak_g": float(np.abs(values).max()) / GRAVITY,
+            "positive_g": float(values.max()) / GRAVITY,
+            "negative_g": float(values.min()) / GRAVITY,
+            "spin_up_time": float(t[spun[0]]) if spun.size else float("nan")}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sinks", default="1,2,3", help="sink speeds [m/s], comma-separated")
+    parser.add_argument("--t-end", type=float, default=0.3, help="run length [s]")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+    args = parser.parse_args()
+    results = {}
+    for sink in (float(s) for s in args.sinks.split(",")):
+        for label, overrides in (("rigid limit", (RIGID_LIMIT,)), ("flexible", ())):
+            results[f"{label}, sink {sink:g} m/s"] = touchdown(sink, overrides, args.t_end)
+            if not args.json:
+                r = results[f"{label}, sink {sink:g} m/s"]
+                print(f"{label:12s} sink {sink:4.2f} m/s: {r['frequency_hz']:6.2f} Hz, peak "
+                      f"{r['peak_g']:6.2f} g (+{r['positive_g']:.2f} / {r['negative_g']:.2f}), "
+                      f"spun up (V r_0.33 / V > 0.9) at {r['spin_up_time'] * 1e3:.1f} ms",
+                      flush=True)
+    if args.json:
+        print(json.dumps(results, indent=1))
+
+
+if __name__ == "__main__":
+    main()
