@@ -60,6 +60,7 @@ REFUSED: dict[str, str] = {
     "braking_strut.toml": SPEED_STATE,
     "gear_walk.toml": SPEED_STATE,
     "gear_walk_rigid.toml": SPEED_STATE,
+    "rough_runway_braking.toml": SPEED_STATE,
     "wheel_spin_up.toml": SPEED_STATE,
 }
 #: Speeds [m/s] at which the Jacobians are compared.
