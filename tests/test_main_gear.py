@@ -70,7 +70,36 @@ def test_swivel_on_relaxation_tire_simulates_its_linear_model() -> None:
 
 
 def test_main_gear_freeplay_limit_cycle_is_bounded() -> None:
+    """Without the torque-arm damper the gear is stable at the torque link's full
+    stiffness and unstable at low effective stiffness, so the 0.1 deg freeplay makes a
+    limit cycle.  Runs from inside (0.02 deg) and outside it (0.5 deg) settle on one
+    amplitude, which the describing function of a spring behind freeplay predicts:
+    k_eq(A) = k [1 - (2/pi)(asin(d/A) + (d/A) sqrt(1 - (d/A)^2))] equal to the stiffness
+    at which the freeplay-free gear's root is neutral.  Measured: 0.2017 deg simulated,
+    0.1921 deg by the describing function (its one-harmonic approximation: 5 %)."""
+    from scipy.optimize import brentq
+
     model = load_config(EXAMPLE).model.with_values({"gear.yaw_damping": 0.0})
-    history = simulate(model, 70.0, 0.5, {"gear.yaw": math.radians(0.5)})
-    assert history.status == "ok"
-    assert history.events is not None and int(history.events) > 0
+    history = simulate(model, 70.0, 4.0, {"gear.yaw": np.radians([0.02, 0.5])},
+                       samples=2001)
+    assert list(history.status) == ["ok", "ok"]
+    assert history.events is not None and np.all(np.asarray(history.events) > 0)
+    small, large = (np.asarray(peaks) for peaks in history.peak_amplitudes("gear.yaw"))
+    assert small[0] < small[-1] and large[0] > large[-1]       # grows in, decays onto it
+    assert np.ptp(small[-6:]) < 1e-6 * small[-1]                 # settled
+    assert small[-1] == pytest.approx(large[-1], rel=1e-6)       # one cycle from both sides
+    linear = model.with_values({"gear.torque_link_freeplay": None})
+
+    def growth(stiffness: float) -> float:
+        matrix = linear.with_values({"gear.yaw_stiffness": stiffness}).linearise(70.0).matrix
+        return float(np.max(np.linalg.eigvals(matrix).real))
+
+    stiffness, freeplay = 1.5e6, math.radians(0.1)
+    neutral = brentq(growth, 5e5, 1e6, xtol=1e-3)
+
+    def equivalent(amplitude: float) -> float:
+        r = freeplay / amplitude
+        return stiffness * (1.0 - (2.0 / math.pi) * (math.asin(r) + r * math.sqrt(1 - r * r)))
+
+    predicted = brentq(lambda a: equivalent(a) - neutral, freeplay * (1 + 1e-9), 100 * freeplay)
+    assert large[-1] == pytest.approx(predicted, rel=0.10)

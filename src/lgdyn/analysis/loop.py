@@ -52,6 +52,7 @@ from typing import Any
 import numpy as np
 from scipy import optimize
 
+from lgdyn.analysis.loop_defaults import DEFAULT_BREAK
 from lgdyn.components.block import Block
 from lgdyn.components.brakes.wheel import Wheel
 from lgdyn.components.mechanics import Structure
@@ -64,8 +65,6 @@ from lgdyn.system.evaluation import STEP, Evaluator
 from lgdyn.system.model import BlockModel
 from lgdyn.system.records import record
 
-#: The default break: the controller's filtered force into the brake.
-DEFAULT_BREAK = "antiskid.brake_force"
 #: The source block that drives the broken signal's targets.
 LOOP_INPUT = "loop_input"
 #: Constant sources by the unit of the signal they replace, and their output's name.

@@ -68,11 +68,14 @@ def _mode_names(model: object, speed: float, eigenvalues: list[complex]) -> list
     """Names of the modes of a braking loop (``gear_walk``, :mod:`lgdyn.analysis.loop`):
     for a general-form model whose speed is a state, with one PID controller block and a
     structure; of a truck gear's modes (:mod:`lgdyn.analysis.bogie`); none otherwise."""
-    from lgdyn.analysis.bogie import find_parts
-    from lgdyn.analysis.loop import braking_loop_named
     from lgdyn.system.model import BlockModel
 
-    if isinstance(model, BlockModel) and find_parts(model) is not None:  # a truck gear
+    if not isinstance(model, BlockModel):  # a template gear: no named modes (and no
+        return [None] * len(eigenvalues)   # import of the loop's and truck's analyses)
+    from lgdyn.analysis.bogie import find_parts
+    from lgdyn.analysis.loop import braking_loop_named
+
+    if find_parts(model) is not None:  # a truck gear
         from lgdyn.analysis.bogie import name_modes as name_bogie_modes
 
         return name_bogie_modes(model, speed, eigenvalues)

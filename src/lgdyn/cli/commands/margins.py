@@ -10,7 +10,7 @@ from lgdyn.cli.commands import Command
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from lgdyn.analysis.loop import DEFAULT_BREAK
+    from lgdyn.analysis.loop_defaults import DEFAULT_BREAK
 
     parser.add_argument("--break", dest="break_signal", default=DEFAULT_BREAK,
                         metavar="BLOCK.OUTPUT",
