@@ -69,6 +69,8 @@ def test_the_report_holds_every_section_and_needs_no_other_file(report) -> None:
     # the pedigree: every parameter of the demo gear, with the model's source
     assert "gear.torsional_damping" in text and "Somieski (1997)" in text
     assert "Probability of shimmy" in text
+    # papers by author and year, as everywhere a user reads (issue 8 section 5)
+    assert not re.search(r"\b[Ss]eed 00\d\b", text) and "Feng et al. (2014)" in text
 
 
 def test_modes_table_is_the_eigen_analysis(report) -> None:

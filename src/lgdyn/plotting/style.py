@@ -30,7 +30,8 @@ KNOT = 1852.0 / 3600.0  # [m/s]
 CRITERION_DAMPING_RATIO = decay_criterion_damping_ratio()
 
 #: Characters per line of a case label before it wraps.
-CASE_LABEL_WIDTH = 90
+#: (72 fits the narrowest figures, 10 in wide, at the title's medium font: 88 did not.)
+CASE_LABEL_WIDTH = 72
 
 UNSTABLE_COLOUR = "tab:red"
 MARGINAL_COLOUR = "gold"

@@ -8,6 +8,7 @@ from collections.abc import Iterable, Sequence
 from html import escape
 from typing import Any
 
+from lgdyn.io.papers import cite
 from lgdyn.report.build import Report, Table
 from lgdyn.report.evidence import LEVELS
 
@@ -23,16 +24,21 @@ figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #ccc; 
 """
 
 
+def _text(text: str) -> str:
+    """Text a reader sees: the papers by author and year (not by file number), escaped."""
+    return escape(cite(text))
+
+
 def _table(table: Table, classes: Sequence[str] = ()) -> str:
-    head = "".join(f"<th>{escape(h)}</th>" for h in table.head)
+    head = "".join(f"<th>{_text(h)}</th>" for h in table.head)
     rows = []
     for i, row in enumerate(table.rows):
         cls = f' class="{classes[i]}"' if i < len(classes) and classes[i] else ""
-        cells = "".join(f'<td class="unstable">{escape(c)}</td>' if c == "UNSTABLE"
-                        else f"<td>{escape(c)}</td>" for c in row)
+        cells = "".join(f'<td class="unstable">{_text(c)}</td>' if c == "UNSTABLE"
+                        else f"<td>{_text(c)}</td>" for c in row)
         rows.append(f"<tr{cls}>{cells}</tr>")
     body = "".join(rows) or f'<tr><td colspan="{len(table.head)}">none</td></tr>'
-    return (f"<table><caption>{escape(table.caption)}</caption><thead><tr>{head}</tr></thead>"
+    return (f"<table><caption>{_text(table.caption)}</caption><thead><tr>{head}</tr></thead>"
             f"<tbody>{body}</tbody></table>")
 
 
@@ -78,8 +84,8 @@ def render(report: Report) -> str:
         ("configuration", report.config_path), ("command", report.command),
         ("lgdyn version", report.version), ("written", now),
         ("speed of the analyses", "none" if report.speed is None else f"{report.speed:g} m/s")))
-    figures = [f'<figure><img src="{f.data_uri}" alt="{escape(f.caption)}">'
-               f"<figcaption>{escape(f.caption)}</figcaption></figure>" for f in report.figures]
+    figures = [f'<figure><img src="{f.data_uri}" alt="{_text(f.caption)}">'
+               f"<figcaption>{_text(f.caption)}</figcaption></figure>" for f in report.figures]
     pedigree = Table("Input pedigree: every parameter of the model", (
         "parameter", "value", "unit", "meaning", "model", "model's source", "origin"),
         tuple((r.path, r.value, r.unit, r.description, r.model, r.source, r.origin)
@@ -101,7 +107,7 @@ def render(report: Report) -> str:
                         ("factor", "level", "evidence in lgdyn", "gaps"),
                         tuple((c.factor, str(c.level), c.evidence, c.gaps)
                               for c in report.credibility))
-    missing = [f'<li class="missing">{escape(item)}</li>' for item in report.missing]
+    missing = [f'<li class="missing">{_text(item)}</li>' for item in report.missing]
     body = "".join([
         f"<h1>Design review: {escape(report.title)}</h1>", _table(provenance),
         _section("Figures", figures or ["<p>No figure could be drawn (below).</p>"]),
