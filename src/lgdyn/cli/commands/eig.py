@@ -83,7 +83,7 @@ def _mode_names(model: object, speed: float, eigenvalues: list[complex]) -> list
         return [None] * len(eigenvalues)
     from lgdyn.analysis.loop import name_modes
 
-    return name_modes(model, speed, eigenvalues)  # type: ignore[arg-type]
+    return name_modes(model, speed, eigenvalues)
 
 
 COMMAND = Command("eig", "eigenvalues, frequencies, damping ratios and mode shapes",
