@@ -302,6 +302,19 @@ def model_field(model: GearModel | BlockModel, parameters: Sequence[str],
         start = [model.value(name) for name in names]
     else:
         raise TypeError(f"model: expected a GearModel or BlockModel, got {type(model).__name__}")
+    starting = _starting_values(model, names, start, values)
+    evaluator = Evaluator(diagram)
+    _require_unconstrained(evaluator)
+    field = ModelField(evaluator=evaluator, parameter_names=names, targets=targets,
+                       values=tuple(starting))
+    _require_autonomous(field)
+    return field
+
+
+def _starting_values(model: GearModel | BlockModel, names: tuple[str, ...],
+                     start: list[Any], values: Mapping[str, float] | None) -> list[float]:
+    """The continued parameters' starting values: ``values`` where given, else ``start``
+    (the model's), each a scalar within its parameter's bounds."""
     given = dict(values or {})
     for index, name in enumerate(names):
         if name in given:
@@ -312,12 +325,7 @@ def model_field(model: GearModel | BlockModel, parameters: Sequence[str],
         if value is None or np.ndim(value) != 0:
             raise ParameterError(name, "needs one scalar starting value")
         model.spec(name).require(float(value))
-    evaluator = Evaluator(diagram)
-    _require_unconstrained(evaluator)
-    field = ModelField(evaluator=evaluator, parameter_names=names, targets=targets,
-                       values=tuple(float(v) for v in start))  # type: ignore[arg-type]
-    _require_autonomous(field)
-    return field
+    return [float(value) for value in start]
 
 
 def _braking_field(model: BlockModel, names: tuple[str, ...], speed: float | None,
@@ -340,17 +348,7 @@ def _braking_field(model: BlockModel, names: tuple[str, ...], speed: float | Non
         raise ParameterError("speed", "the forward speed is a state of this model "
                              "(forward_motion): give the speed of the braking point at which "
                              "it is frozen ([run] speed)")
-    start = [model.value(name) for name in names]
-    given = dict(values or {})
-    for index, name in enumerate(names):
-        if name in given:
-            start[index] = given.pop(name)
-    if given:
-        raise ParameterError(next(iter(given)), "is not one of the continued parameters")
-    for name, value in zip(names, start, strict=True):
-        if value is None or np.ndim(value) != 0:
-            raise ParameterError(name, "needs one scalar starting value")
-        model.spec(name).require(float(value))
+    start = _starting_values(model, names, [model.value(name) for name in names], values)
     at_start = model.with_values(dict(zip(names, start, strict=True)))
     point = at_start.operating_point(float(speed))
     if point.parameters:
