@@ -56,16 +56,18 @@ def check_sections(data: dict[str, Any]) -> None:
             raise ParameterError(section, f"give a [{section}] table")
 
 
-def override(data: dict[str, Any], item: str) -> None:
-    """Set ``section.key`` from ``--set PATH=VALUE`` (VALUE read as TOML, else as text)."""
+def override(data: dict[str, Any], item: str, sections: tuple[str, ...] = SECTIONS[1:]) -> None:
+    """Set ``section.key`` from ``--set PATH=VALUE`` (VALUE read as TOML, else as text),
+    ``section`` one of ``sections`` (the drop file's tables by default; ``lgdyn runway``
+    passes its own)."""
     path, sep, raw = item.partition("=")
     section, dot, key = path.strip().partition(".")
     if not sep or not dot or not key or "." in key:
         raise ParameterError("--set", f"an override is SECTION.KEY=VALUE, such as "
                                       f"strut.gas_pressure=2.7MPa (got {item!r})")
-    if section not in SECTIONS[1:]:
+    if section not in sections:
         raise ParameterError(path.strip(), f"unknown table; use one of "
-                                           f"{', '.join(SECTIONS[1:])}")
+                                           f"{', '.join(sections)}")
     try:
         value: Any = tomllib.loads(f"v = {raw.strip()}")["v"]
     except tomllib.TOMLDecodeError:

@@ -67,22 +67,10 @@ def _read(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _override(data: dict[str, Any], item: str) -> None:
-    """``--set SECTION.KEY=VALUE`` (VALUE read as TOML, else as text)."""
-    import tomllib
+    """``--set SECTION.KEY=VALUE`` on one of the runway file's tables."""
+    from lgdyn.io.drop_file import override
 
-    path, sep, raw = item.partition("=")
-    section, dot, key = path.strip().partition(".")
-    if not sep or not dot or not key or "." in key or section not in SECTIONS[1:]:
-        raise ParameterError("--set", f"an override is SECTION.KEY=VALUE with SECTION one of "
-                                      f"{', '.join(SECTIONS[1:])} (got {item!r})")
-    try:
-        value: Any = tomllib.loads(f"v = {raw.strip()}")["v"]
-    except tomllib.TOMLDecodeError:
-        value = raw.strip()
-    table = data.setdefault(section, {})
-    if not isinstance(table, dict):
-        raise ParameterError(section, "must be a table")
-    table[key] = value
+    override(data, item, SECTIONS[1:])
 
 
 def _quantity(value: Any, unit: str, key: str) -> Any:
