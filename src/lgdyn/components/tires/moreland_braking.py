@@ -32,10 +32,23 @@ roll; the contact lies ``R_g`` below the hub in the wheel plane):
     s_i     = (v_i - R_r Omega) / v_i                   slip ratio, braking positive
     F_z,i   = F_z - K_z b_i sin(gamma)                  the roll loads one, unloads the other
     D_i     = mu_x F_z,i tanh(C_w s_i / (mu_x F_z,i))   drag (slope C_w at small slip)
-    alpha   = -atan2(v_lat + R_g gamma', |v_long|)       sideslip of the contact
+    alpha   = psi_0 - atan2(v_lat + R_g gamma', |v_long|)  sideslip of the contact
     mu_psi,i= mu_psi_m sqrt(1 - (D_i / (mu_x F_z,i))^2)  lateral friction left by the drag
     F_y,i   = mu_psi,i F_z,i tanh(alpha / (C mu_psi,i F_z,i))   = alpha / C at small slip
     M_z,i   = -mu_1 alpha                               restoring aligning moment
+
+Three asymmetries, all zero by default (the seed's law; docs/bogie_chatter.md tests
+each as a source of the lateral motion of seed 000's Fig 11): ``psi_0``
+(``toe_angle``), the tires' heading turned left of the hub's (a toe-in, or the steady
+sideslip of a crabbed crosswind roll); ``e`` (``friction_split``), both friction
+coefficients of the left tire ``(1 + e)`` times and of the right ``(1 - e)`` times the
+parameters' (a split-friction runway: one side wet or painted); and ``w``
+(``cornering_drag_reduction``), the share of the side force given instead by the
+friction ellipse in force, ``F_y = sqrt(1 - (D/(mu_x F_z))^2) F_y0(alpha)`` with
+``F_y0`` the free-rolling force ``mu_psi_m F_z tanh(alpha/(C mu_psi_m F_z))``
+(Pacejka sec. 4.3.2): the seed's law keeps the slope ``1/C`` at any drag, so under a
+steady sideslip its side force depends on the slip ratio only through the cap
+(third order in ``alpha``); with ``w > 0`` it does so at first order.
 
 ``mu_psi`` as a function of slip ratio is the friction ellipse (Pacejka, *Tire and
 Vehicle Dynamics*, 3rd ed., sec. 4.3.2): the drag uses the fraction
@@ -78,18 +91,23 @@ ELLIPSE_FLOOR = 1e-12
 
 
 @kernel
-def tire_side(offset: Any, forward: Any, alpha: Any, camber: Any, u: Any, p: Any
+def tire_side(offset: Any, split: Any, forward: Any, alpha: Any, camber: Any, u: Any, p: Any
               ) -> tuple[Any, Any, Any, Any, Any]:
-    """One tire ``offset`` [m] left of the hub: ``(D, F_y, F_z, M_z, s)``."""
+    """One tire ``offset`` [m] left of the hub, its friction ``1 + split`` times the
+    parameters': ``(D, F_y, F_z, M_z, s)``."""
     speed = forward - offset * u.contact_yaw_rate
     slip = (speed - p.rolling_radius * u.spin_rate) / speed
     load = p.vertical_load - p.vertical_stiffness * offset * np.sin(camber)
-    cap = p.friction_limit * load
+    surface = 1.0 + split
+    cap = surface * p.friction_limit * load
     drag = cap * np.tanh(p.slip_stiffness * slip / cap)
     used = drag / cap
-    lateral = p.lateral_friction_peak * np.sqrt(maximum(1.0 - used * used, ELLIPSE_FLOOR))
-    side_cap = lateral * load
-    side = side_cap * np.tanh(alpha / (p.yaw_coefficient * side_cap))
+    share = np.sqrt(maximum(1.0 - used * used, ELLIPSE_FLOOR))
+    side_cap = surface * p.lateral_friction_peak * share * load
+    free_cap = surface * p.lateral_friction_peak * load
+    reduction = p.cornering_drag_reduction
+    side = ((1.0 - reduction) * side_cap * np.tanh(alpha / (p.yaw_coefficient * side_cap))
+            + reduction * share * free_cap * np.tanh(alpha / (p.yaw_coefficient * free_cap)))
     return drag, side, load, -p.torsional_stiffness * alpha, slip
 
 
@@ -100,10 +118,14 @@ def moreland_braking_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
     forward = u.contact_vx * cos + u.contact_vy * sin
     across = -u.contact_vx * sin + u.contact_vy * cos
     camber = u.contact_camber
-    alpha = -arctan2(across + p.loaded_radius * u.contact_camber_rate, absolute(forward))
+    alpha = p.toe_angle - arctan2(across + p.loaded_radius * u.contact_camber_rate,
+                                  absolute(forward))
     half = 0.5 * p.tire_spacing
-    drag_l, side_l, load_l, moment_l, slip_l = tire_side(half, forward, alpha, camber, u, p)
-    drag_r, side_r, load_r, moment_r, slip_r = tire_side(-half, forward, alpha, camber, u, p)
+    split = p.friction_split
+    drag_l, side_l, load_l, moment_l, slip_l = tire_side(half, split, forward, alpha, camber,
+                                                         u, p)
+    drag_r, side_r, load_r, moment_r, slip_r = tire_side(-half, -split, forward, alpha,
+                                                         camber, u, p)
     cg, sg = np.cos(camber), np.sin(camber)
     lever = p.loaded_radius * sg
     drop = p.loaded_radius * cg
@@ -181,3 +203,15 @@ class MorelandBrakingTire(Block):
                                      bound=Bound.POSITIVE, symbol="F_z")
     tire_spacing: Value = parameter("m", "lateral distance between the axle's two tires",
                                     bound=Bound.NONNEGATIVE, symbol="t", default=0.0)
+    toe_angle: Value = parameter("rad", "the tires' heading turned left of the hub's: a toe, "
+                                        "or the steady sideslip of a crabbed roll",
+                                 bound=Bound.SIGNED, symbol="psi_0", default=0.0)
+    friction_split: Value = parameter(
+        "1", "the left tire's friction coefficients (1 + e) times, the right's (1 - e) times "
+             "the parameters' (a split-friction runway)",
+        bound=Bound.SIGNED, symbol="e", default=0.0)
+    cornering_drag_reduction: Value = parameter(
+        "1", "share of the side force reduced by the friction ellipse in force "
+             "(0: slope 1/C at any drag, the seed's law; 1: the free-rolling side force "
+             "times sqrt(1 - (D/(mu_x F_z))^2))",
+        bound=Bound.NONNEGATIVE, symbol="w", default=0.0)
