@@ -31,10 +31,19 @@ timed in this run, on one thread:
 
 The sweep's model and the stop's are one compiled kernel: both carry the pulse blocks
 (the sweep's pulse of zero moment), so the compile is paid once.
+
+``python benchmarks/bench_bogie.py --only stop`` is the short mode (a minute warm, for
+timing on an idle machine): the compile, the sweep and its scipy baseline, and the stop
+with lgdyn's Dormand-Prince only (its real-time factor, wall and CPU, the best of
+:data:`REPEATS` runs, with and without the force outputs, and the solver's step count)
+against scipy's ``DOP853`` and ``RK45`` at rtol 1e-8; the implicit solvers (lgdyn's
+Radau IIA, whose callbacks compile at its first run, and scipy's ``Radau``, a minute)
+are left to the full run.
 """
 
 from __future__ import annotations
 
+import argparse
 import time
 import tomllib
 from pathlib import Path
@@ -58,6 +67,7 @@ STOP_SPEED = 4.4704  # 10 mph
 STOP_END = 0.45      # m/s: the slip ratio is singular at rest
 HIGH_SLOPE = -0.007  # s/m: the Fig 11 run's lining slope (docs/bogie_chatter.md)
 PULSE = (3.0e3, 0.02)  # N m on each axle's brakes (5 % of its brake torque), s
+REPEATS = 3  # the short mode's timed runs of each solver (the best is reported)
 
 
 def chatter_root(values: np.ndarray) -> complex:
@@ -160,7 +170,9 @@ def timed(function: Any, *args: Any) -> tuple[float, Any]:
 CPU = [0.0]
 
 
-def main() -> None:
+def main(only: str | None = None) -> None:
+    """The whole benchmark, or with ``only="stop"`` the short mode (module docstring)."""
+    short = only == "stop"
     model, speed, _ = parse_general(tomllib.loads(EXAMPLE.read_text()))
     assert speed is not None
     sweep_model = with_torque_pulse(fixed_clamp(model, STOP_SPEED), 0.0, 1.0, PULSE[1])
@@ -224,6 +236,9 @@ def main() -> None:
     scale = np.max(np.abs(truth - truth[0]))
     print(f"10 mph stop, {t_end:.3f} s simulated (reference: lgdyn dopri5 rtol 1e-11, "
           f"{reference.status}); errors: max |x - x_ref| / max |x_ref - x_ref(0)|")
+    if short:
+        short_stop(stop_model, stop, t_end, samples, truth, scale)
+        return
     for solver in ("dopri5", "radau5"):
         warm_time, _ = timed(run, solver, 1e-8, 1e-11)  # compile and warm
         print(f"  lgdyn simulate {solver}: first run {warm_time:.2f} s wall, {CPU[0]:.2f} s "
@@ -248,5 +263,58 @@ def main() -> None:
                   f"({t_end / CPU[0]:.2f}x real time on CPU), error {error:.1e}")
 
 
+def best_of(function: Any) -> tuple[float, float, Any]:
+    """The least wall and the least CPU time [s] of :data:`REPEATS` calls, and the last
+    result."""
+    walls, cpus = [], []
+    for _ in range(REPEATS):
+        wall, result = timed(function)
+        walls.append(wall)
+        cpus.append(CPU[0])
+    return min(walls), min(cpus), result
+
+
+def short_stop(stop_model: Any, stop: CompiledModel, t_end: float, samples: np.ndarray,
+               truth: np.ndarray, scale: float) -> None:
+    """The short mode's stop: lgdyn's Dormand-Prince (with and without the force outputs)
+    and scipy's explicit solvers at rtol 1e-8, the best of :data:`REPEATS` each."""
+    column = stop.names.index("gear.fore_aft")
+
+    def error(values: np.ndarray) -> float:
+        return float(np.max(np.abs(values - truth)) / scale)
+
+    for forces in (True, False):
+        def run(forces: bool = forces) -> Any:
+            return simulate(stop_model, STOP_SPEED, t_end, {}, samples=samples.size,
+                            rtol=1e-8, atol=1e-11, events=False, solver="dopri5",
+                            forces=forces)
+
+        first, _ = timed(run)
+        wall, cpu, history = best_of(run)
+        steps = int(np.sum(history.steps))
+        print(f"  lgdyn simulate dopri5 rtol 1e-8, force outputs {'on' if forces else 'off'}: "
+              f"{wall:.3f} s wall, {cpu:.3f} s CPU (best of {REPEATS}; first run "
+              f"{first:.2f} s wall): {t_end / wall:.2f}x real time in wall time, "
+              f"{t_end / cpu:.2f}x in CPU; {steps} steps, error "
+              f"{error(np.asarray(history.signal('gear.fore_aft')).reshape(-1)):.1e}")
+    for method in ("DOP853", "RK45"):
+        wall, cpu, solution = best_of(lambda m=method: solve_ivp(
+            stop.rhs, (0.0, t_end), stop.start, method=m, rtol=1e-8, atol=1e-11,
+            t_eval=samples))
+        failed = "" if solution.success else f" (failed: {solution.message})"
+        print(f"  scipy {method} rtol 1e-8 (same compiled right-hand side): {wall:.3f} s "
+              f"wall, {cpu:.3f} s CPU (best of {REPEATS}): {t_end / wall:.2f}x real time in "
+              f"wall time; {solution.nfev} right-hand sides, error "
+              f"{error(solution.y[column]):.1e}{failed}")
+
+
+def arguments() -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
+    parser.add_argument("--only", choices=("stop",), default=None,
+                        help="the short mode: the sweep and the 10 mph stop with its "
+                             "explicit baselines (no implicit solvers)")
+    return parser.parse_args()
+
+
 if __name__ == "__main__":
-    main()
+    main(arguments().only)

@@ -10,6 +10,7 @@ run compiles the model's equations, several minutes more).
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import tomllib
 from pathlib import Path
@@ -136,6 +137,115 @@ def coupling(model: BlockModel) -> None:
                       f"  |psi/x| {abs(mode.shape['yaw'] / x):.4f} rad/m")
 
 
+#: The tires' K_1 values of the footprint study [N/m] (a 49x17 tire's 1.5e6 is the C5A
+#: example's; the example's C gives relaxation lengths 1/(C K_1) of 0.36 to 2.9 m).
+FOOTPRINT_STIFFNESSES = (2.0e6, 1.5e6, 1.0e6, 7.0e5, 5.0e5, 3.5e5, 2.5e5)
+TIRES = ("forward_tire", "aft_tire")
+
+
+def _both(key: str, value: float) -> dict[str, float]:
+    return {f"{tire}.{key}": value for tire in TIRES}
+
+
+def with_footprints(lateral_stiffness: float, **gear: float) -> BlockModel:
+    """The example with Moreland's footprint spring ``K_1`` on both tire pairs
+    (``moreland_braking_footprint_tire``) and any gear values changed."""
+    data = tomllib.loads(EXAMPLE.read_text())
+    for table in data["block"]:
+        if table["name"] in TIRES:
+            table["type"] = "moreland_braking_footprint_tire"
+            table["lateral_stiffness"] = lateral_stiffness
+        if table["name"] == "gear":
+            table.update(gear)
+    model, _, _ = parse_general(data)
+    return model
+
+
+def chatter_mix(model: BlockModel, speed: float) -> tuple[BogieMode, BogieMode | None]:
+    """The fore-aft chatter mode (5-10 Hz) at ``speed`` under the Fig 11 conditions, and the
+    lowest mode named lateral, roll or yaw."""
+    modes = modes_at(halved_damping(model, HIGH_SLOPE), speed)
+    chatter = [m for m in modes if 5.0 < m.frequency_hz < 10.0 and m.name == "fore-aft"]
+    sideways = [m for m in modes if m.name in ("lateral", "roll", "yaw")]
+    return chatter[0], (sideways[0] if sideways else None)
+
+
+def _row(label: str, model: BlockModel, speed: float = STOP_SPEED) -> tuple[float, ...]:
+    chatter, side = chatter_mix(model, speed)
+    x = chatter.shape["fore_aft"]
+    ratios = tuple(abs(chatter.shape[k] / x) for k in ("lateral", "roll", "yaw"))
+    side_text = (f"{side.frequency_hz:6.2f} Hz zeta {side.damping_ratio:.3f} ({side.name})"
+                 if side else "-")
+    print(f"  {label:44s} chatter {chatter.frequency_hz:5.2f} Hz zeta "
+          f"{chatter.damping_ratio:.4f}  |y/x| {ratios[0]:.4f}  |phi/x| {ratios[1]:.4f} rad/m"
+          f"  |psi/x| {ratios[2]:.4f} rad/m; lowest sideways mode {side_text}")
+    return (*ratios, side.frequency_hz if side else np.nan)
+
+
+def asymmetries(model: BlockModel) -> None:
+    """The fore-aft chatter mode's lateral, roll and yaw content at 10 mph (Fig 11's
+    conditions) for each first-order coupling a braked truck can have
+    (docs/bogie_chatter.md), and against the tires' lateral spring K_1 (the figure)."""
+    print("the chatter mode's sideways content at 10 mph, Fig 11's conditions:")
+    _row("the example", model)
+    _row("bending axes square (k_xy = 0)", model.with_values({"gear.bending_coupling": 0.0}))
+    for degrees in (0.5, 1.0, 2.0):
+        toe = _both("toe_angle", np.radians(degrees))
+        _row(f"steady sideslip {degrees} deg (seed's law)", model.with_values(toe))
+        _row(f"steady sideslip {degrees} deg, ellipse in force",
+             model.with_values(toe | _both("cornering_drag_reduction", 1.0)))
+    for split in (0.1, 0.25, 0.5):
+        _row(f"split friction e = {split}", model.with_values(_both("friction_split", split)))
+    for forward, aft in ((0.06, 0.02), (0.02, 0.06)):
+        unequal = dataclasses.replace(model, operating=dataclasses.replace(
+            model.operating, targets={"forward_tire.slip_ratio": forward,
+                                      "aft_tire.slip_ratio": aft}))
+        _row(f"fore/aft braking unequal, slip {forward}/{aft}", unequal)
+    for k_1 in (1e12, *FOOTPRINT_STIFFNESSES):
+        _row(f"footprint spring K_1 = {k_1:.3g} N/m", with_footprints(k_1))
+    rows = {}
+    for degrees in (None, 45.0):
+        label = "bending axes as the example (16.9 deg)" if degrees is None \
+            else f"bending axes at {degrees:.0f} deg"
+        rows[label] = []
+        for k_1 in FOOTPRINT_STIFFNESSES:
+            varied = with_footprints(k_1)
+            if degrees is not None:
+                varied = turned(varied, np.radians(degrees))
+            rows[label].append(_row(f"K_1 = {k_1:.3g} N/m, {label}", varied))
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    stiffness = np.array(FOOTPRINT_STIFFNESSES) / 1e6
+    for (label, values), marker in zip(rows.items(), ("o", "s"), strict=True):
+        data = np.array(values)
+        for column, (name, colour) in enumerate((("|y/x| lateral", "tab:blue"),
+                                                 ("|phi/x| roll [rad/m]", "tab:green"),
+                                                 ("|psi/x| yaw [rad/m]", "tab:red"))):
+            axes[0].plot(stiffness, data[:, column], marker=marker, color=colour,
+                         ls="-" if marker == "o" else "--", label=f"{name}, {label}")
+        axes[1].plot(stiffness, data[:, 3], marker=marker, color="k",
+                     ls="-" if marker == "o" else "--", label=label)
+    axes[0].axhline(1.0, color="0.5", lw=0.8)
+    axes[0].text(0.26, 1.05, "seed: lateral of the order of the aft motion", color="0.4",
+                 fontsize=8)
+    axes[0].set_yscale("log")
+    axes[0].set_ylabel("chatter mode's content per fore-aft")
+    axes[0].set_title("7.2 Hz fore-aft chatter at 10 mph: its sideways content")
+    axes[0].legend(fontsize=6.5, loc="lower left")
+    axes[1].axhline(7.2, color="tab:orange", lw=1.0)
+    axes[1].text(0.26, 7.6, "chatter 7.2 Hz", color="tab:orange", fontsize=8)
+    axes[1].set_ylabel("lowest lateral/roll/yaw mode [Hz]")
+    axes[1].set_title("the truck's lowest sideways mode at 10 mph")
+    axes[1].legend(fontsize=7)
+    for axis in axes:
+        axis.set_xlabel("tire lateral spring K_1 [MN/m] (Moreland's footprint, c_1 = 0)")
+        axis.set_xscale("log")
+    figure.suptitle("Fig 11's conditions (mu' = -0.007 s/m, structural damping halved); "
+                    "without K_1 (the seed's stated law) |y/x| = 0.008, the mode at 36 Hz",
+                    fontsize=9)
+    figure.tight_layout()
+    figure.savefig(HERE / "bogie_lateral_mix.png", dpi=110)
+
+
 def trajectory_modes(model: BlockModel, history: TimeHistory, time: float
                      ) -> tuple[float, tuple[BogieMode, ...]]:
     """The speed and the modes of the linearisation about the run's own state at ``time``
@@ -233,10 +343,10 @@ def stop(model: BlockModel) -> None:
 
 
 def main(parts: list[str]) -> None:
-    """``python docs/bogie_chatter.py [modes] [margins] [coupling] [stop]`` (all by
-    default)."""
+    """``python docs/bogie_chatter.py [modes] [margins] [coupling] [asymmetries] [stop]``
+    (all by default)."""
     model, speed = load()
-    chosen = set(parts) or {"modes", "margins", "coupling", "stop"}
+    chosen = set(parts) or {"modes", "margins", "coupling", "asymmetries", "stop"}
     if "modes" in chosen:
         print_modes(model, speed)
     if "margins" in chosen:
@@ -244,6 +354,8 @@ def main(parts: list[str]) -> None:
         margins(model)
     if "coupling" in chosen:
         coupling(model)
+    if "asymmetries" in chosen:
+        asymmetries(model)
     if "stop" in chosen:
         stop(model)
 

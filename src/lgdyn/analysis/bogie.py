@@ -35,7 +35,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lgdyn.components.brakes.lining import BrakeLining
 from lgdyn.components.excitation import TorquePulse
+from lgdyn.components.tires.moreland_braking import MorelandBrakingTire
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.roots import bracketed_root
 from lgdyn.system.linear import LinearSystem
@@ -244,23 +246,24 @@ def tolerable_negative_damping(model: BlockModel, speed: float, band: tuple[floa
 
 def find_parts(model: BlockModel) -> BogieParts | None:
     """The parts of a model with one ``bogie_truck`` block (``None`` without one): the
-    structure, and the tire blocks and linings connected to its ports."""
+    structure, and the tire blocks (``moreland_braking_tire`` or its footprint variant)
+    and linings connected to its ports."""
     gears = [n for n, b in model.blocks.items() if type(b).type_name == "bogie_truck"]
     if len(gears) != 1:
         return None
     gear = gears[0]
 
-    def at(port: str, kind: str) -> str | None:
+    def at(port: str, kind: type) -> str | None:
         for source, target in model.connections:
             for mine, other in ((source, target), (target, source)):
                 block = other.partition(".")[0]
                 if mine == f"{gear}.{port}" and block in model.blocks \
-                        and type(model.blocks[block]).type_name == kind:
+                        and isinstance(model.blocks[block], kind):
                     return block
         return None
 
-    names = (at("forward", "moreland_braking_tire"), at("aft", "moreland_braking_tire"),
-             at("forward_stator", "brake_lining"), at("aft_stator", "brake_lining"))
+    names = (at("forward", MorelandBrakingTire), at("aft", MorelandBrakingTire),
+             at("forward_stator", BrakeLining), at("aft_stator", BrakeLining))
     if any(name is None for name in names):
         return None
     forward_tire, aft_tire, forward_lining, aft_lining = names

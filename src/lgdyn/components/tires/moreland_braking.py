@@ -142,6 +142,67 @@ def moreland_braking_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
 
 
 @kernel
+def hub_loads(camber: Any, half: Any, drag_l: Any, side_l: Any, load_l: Any, moment_l: Any,
+              slip_l: Any, drag_r: Any, side_r: Any, load_r: Any, moment_r: Any, slip_r: Any,
+              alpha: Any, p: Any) -> tuple[Any, ...]:
+    """The two tires' drag, side force, load, aligning moment and slip moved to the hub
+    (``half`` [m] either side), as in :func:`moreland_braking_outputs` (whose lines these
+    repeat: that kernel's text is kept as compiled)."""
+    cg, sg = np.cos(camber), np.sin(camber)
+    lever = p.loaded_radius * sg
+    drop = p.loaded_radius * cg
+    ry_l, ry_r = half * cg + lever, -half * cg + lever
+    rz_l, rz_r = half * sg - drop, -half * sg - drop
+    roll = ry_l * load_l - rz_l * side_l + ry_r * load_r - rz_r * side_r
+    yaw = ry_l * drag_l + moment_l + ry_r * drag_r + moment_r
+    shift = p.pressure_centre_ratio / p.fore_aft_stiffness
+    spin = (p.loaded_radius * (drag_l + drag_r)
+            + shift * (load_l * drag_l + load_r * drag_r))
+    force_x = -(drag_l + drag_r)
+    return (force_x, side_l + side_r, load_l + load_r, roll, yaw, force_x, spin,
+            0.5 * (slip_l + slip_r), alpha)
+
+
+@kernel
+def footprint_terms(x: Any, u: Any, p: Any) -> tuple[Any, Any, Any, Any]:
+    """``(v_long, Delta', psi_t, F_y)`` of :class:`MorelandBrakingFootprintTire`: the
+    speed along the heading, the footprint's deflection rate (seed 000 eq 27 with the
+    cornering law at ``c_1 = 0``), its sideslip ``psi_t = C F_y`` and one tire's side
+    force ``F_y = K_1 Delta``."""
+    cos, sin = np.cos(u.contact_yaw), np.sin(u.contact_yaw)
+    forward = u.contact_vx * cos + u.contact_vy * sin
+    across = -u.contact_vx * sin + u.contact_vy * cos
+    force = p.lateral_stiffness * x.footprint_deflection
+    sideslip = p.yaw_coefficient * force
+    rate = (absolute(forward) * (p.toe_angle - sideslip)
+            - across - p.loaded_radius * u.contact_camber_rate)
+    return forward, rate, sideslip, force
+
+
+@kernel
+def footprint_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """``(Delta',)``."""
+    _, rate, _, _ = footprint_terms(x, u, p)
+    return (rate,)
+
+
+@kernel
+def footprint_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
+    """The outputs of :func:`moreland_braking_outputs`, each tire's side force ``K_1 Delta``
+    and aligning moment ``-mu_1 psi_t`` from the footprint's deflection."""
+    forward, _, sideslip, force = footprint_terms(x, u, p)
+    camber = u.contact_camber
+    half = 0.5 * p.tire_spacing
+    split = p.friction_split
+    drag_l, _, load_l, moment_l, slip_l = tire_side(half, split, forward, sideslip, camber,
+                                                    u, p)
+    drag_r, _, load_r, moment_r, slip_r = tire_side(-half, -split, forward, sideslip,
+                                                    camber, u, p)
+    return hub_loads(camber, half, drag_l, force, load_l, moment_l, slip_l,
+                     drag_r, force, load_r, moment_r, slip_r, sideslip, p)
+
+
+@kernel
 def tire_pair_inertia(p: Any) -> tuple[Any, Any, Any, Any]:
     """``(mass, roll, pitch, yaw)`` of the pair at the hub; the spin inertia is the wheel's."""
     mass = 2.0 * p.mass
@@ -215,3 +276,36 @@ class MorelandBrakingTire(Block):
              "(0: slope 1/C at any drag, the seed's law; 1: the free-rolling side force "
              "times sqrt(1 - (D/(mu_x F_z))^2))",
         bound=Bound.NONNEGATIVE, symbol="w", default=0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MorelandBrakingFootprintTire(MorelandBrakingTire):
+    """The braked tire pair with the footprint's lateral spring ``K_1`` of Moreland's model.
+
+    Seed 000 calls the truck's cornering law "equivalent to the modified Moreland model
+    with C_1 = 0"; Moreland's model (eqs 1, 25-27) puts the law at the *footprint*, tied to
+    the wheel by the lateral spring ``K_1`` of the shimmy list (not in the truck's list).
+    With the yaw time constant at zero, ``C F = psi_t`` and ``F = K_1 Delta`` (lateral
+    damping ``C_L`` zero), eq 27 gives one state, the pair's footprint deflection
+    ``Delta`` (both tires alike; left positive):
+
+        Delta' = |v_long| (psi_0 - C K_1 Delta) - v_lat - R_g gamma'
+
+    a first-order lag of relaxation length ``sigma = 1/(C K_1)``.  As ``K_1 -> inf`` it
+    tends to the stateless law's small-slip side force ``alpha/C``
+    (:class:`MorelandBrakingTire`, ``tests/test_bogie.py``).  The side force is Moreland's
+    linear one (no friction cap, no drag reduction: ``cornering_drag_reduction`` is not
+    read); drag, loads and the other moments are the stateless block's.
+    """
+
+    type_name = "moreland_braking_footprint_tire"
+    state_declarations = (Signal("footprint_deflection", "m",
+                                 "lateral deflection Delta of the pair's footprints from "
+                                 "their wheel planes, positive left"),)
+    equations = Equations(derivatives=footprint_derivatives, outputs=footprint_outputs)
+    source = ("seed 000, 'Complex combinations of chatter and shimmy' and eqs 1, 25-27 "
+              "(Moreland's footprint with c_1 = 0 and its lateral spring K_1)")
+
+    lateral_stiffness: Value = parameter("N/m", "lateral spring rate of a tire (footprint "
+                                                "to wheel)", bound=Bound.POSITIVE,
+                                         symbol="K_1")
