@@ -43,6 +43,10 @@ EXAMPLE = HERE.parent / "examples" / "bogie_chatter.toml"
 STOP_SPEED = 4.4704       # 10 mph [m/s]
 HIGH_SLOPE = -0.007       # s/m: "negative damping ... relatively high" (the text)
 PULSE = (3.0e3, 0.02)     # N m on each axle's brakes (5 % of its brake torque), s
+PULSE_SPEED = 0.5 * STOP_SPEED  # m/s: the stop's midpoint, where the pulse comes
+#: The tires' lateral spring rates judged plausible for the example's tire [N/m]
+#: (docs/bogie_chatter.md).
+PLAUSIBLE_FOOTPRINT = (0.7e6, 2.0e6)
 
 
 def load() -> tuple[BlockModel, float]:
@@ -170,7 +174,7 @@ def chatter_mix(model: BlockModel, speed: float) -> tuple[BogieMode, BogieMode |
     return chatter[0], (sideways[0] if sideways else None)
 
 
-def _row(label: str, model: BlockModel, speed: float = STOP_SPEED) -> tuple[float, ...]:
+def _row(label: str, model: BlockModel, speed: float = PULSE_SPEED) -> tuple[float, ...]:
     chatter, side = chatter_mix(model, speed)
     x = chatter.shape["fore_aft"]
     ratios = tuple(abs(chatter.shape[k] / x) for k in ("lateral", "roll", "yaw"))
@@ -183,10 +187,12 @@ def _row(label: str, model: BlockModel, speed: float = STOP_SPEED) -> tuple[floa
 
 
 def asymmetries(model: BlockModel) -> None:
-    """The fore-aft chatter mode's lateral, roll and yaw content at 10 mph (Fig 11's
-    conditions) for each first-order coupling a braked truck can have
-    (docs/bogie_chatter.md), and against the tires' lateral spring K_1 (the figure)."""
-    print("the chatter mode's sideways content at 10 mph, Fig 11's conditions:")
+    """The fore-aft chatter mode's lateral, roll and yaw content at the stop's midpoint
+    (2.24 m/s, braking at 4 % slip, Fig 11's conditions) for each first-order coupling a
+    braked truck can have (docs/bogie_chatter.md), and against the tires' lateral spring
+    K_1 (the figure)."""
+    print(f"the chatter mode's sideways content at {PULSE_SPEED:.4g} m/s, Fig 11's "
+          "conditions:")
     _row("the example", model)
     _row("bending axes square (k_xy = 0)", model.with_values({"gear.bending_coupling": 0.0}))
     for degrees in (0.5, 1.0, 2.0):
@@ -201,8 +207,7 @@ def asymmetries(model: BlockModel) -> None:
             model.operating, targets={"forward_tire.slip_ratio": forward,
                                       "aft_tire.slip_ratio": aft}))
         _row(f"fore/aft braking unequal, slip {forward}/{aft}", unequal)
-    for k_1 in (1e12, *FOOTPRINT_STIFFNESSES):
-        _row(f"footprint spring K_1 = {k_1:.3g} N/m", with_footprints(k_1))
+    _row("footprint spring K_1 = 1e12 N/m (the limit)", with_footprints(1e12))
     rows = {}
     for degrees in (None, 45.0):
         label = "bending axes as the example (16.9 deg)" if degrees is None \
@@ -213,7 +218,7 @@ def asymmetries(model: BlockModel) -> None:
             if degrees is not None:
                 varied = turned(varied, np.radians(degrees))
             rows[label].append(_row(f"K_1 = {k_1:.3g} N/m, {label}", varied))
-    figure, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    figure, axes = plt.subplots(1, 2, figsize=(11, 5.6))
     stiffness = np.array(FOOTPRINT_STIFFNESSES) / 1e6
     for (label, values), marker in zip(rows.items(), ("o", "s"), strict=True):
         data = np.array(values)
@@ -225,24 +230,34 @@ def asymmetries(model: BlockModel) -> None:
         axes[1].plot(stiffness, data[:, 3], marker=marker, color="k",
                      ls="-" if marker == "o" else "--", label=label)
     axes[0].axhline(1.0, color="0.5", lw=0.8)
-    axes[0].text(0.26, 1.05, "seed: lateral of the order of the aft motion", color="0.4",
+    axes[0].text(0.26, 0.75, "seed: lateral of the order of the aft motion", color="0.4",
                  fontsize=8)
     axes[0].set_yscale("log")
-    axes[0].set_ylabel("chatter mode's content per fore-aft")
-    axes[0].set_title("7.2 Hz fore-aft chatter at 10 mph: its sideways content")
-    axes[0].legend(fontsize=6.5, loc="lower left")
-    axes[1].axhline(7.2, color="tab:orange", lw=1.0)
-    axes[1].text(0.26, 7.6, "chatter 7.2 Hz", color="tab:orange", fontsize=8)
+    axes[0].set_ylim(1e-3, 2.0)
+    axes[0].set_ylabel("chatter mode's content per fore-aft [1, rad/m]")
+    axes[0].set_title("the fore-aft chatter (6.5-7.2 Hz): its sideways content")
+    handles, labels = axes[0].get_legend_handles_labels()
+    figure.legend(handles, labels, fontsize=7, loc="lower center", ncol=2)
+    axes[1].axhspan(6.45, 7.2, color="tab:orange", alpha=0.25)
+    axes[1].text(0.26, 6.6, "fore-aft chatter 6.5-7.2 Hz", color="tab:orange", fontsize=8)
     axes[1].set_ylabel("lowest lateral/roll/yaw mode [Hz]")
-    axes[1].set_title("the truck's lowest sideways mode at 10 mph")
-    axes[1].legend(fontsize=7)
+    axes[1].set_title("the truck's lowest sideways mode")
+    axes[1].legend(fontsize=7, loc="center right")
+    axes[1].text(0.72, 0.96, "plausible K_1 (grey)", transform=axes[1].get_xaxis_transform(),
+                 fontsize=8, color="0.35", va="top")
     for axis in axes:
+        axis.axvspan(PLAUSIBLE_FOOTPRINT[0] / 1e6, PLAUSIBLE_FOOTPRINT[1] / 1e6, color="0.88",
+                     zorder=0)
         axis.set_xlabel("tire lateral spring K_1 [MN/m] (Moreland's footprint, c_1 = 0)")
         axis.set_xscale("log")
-    figure.suptitle("Fig 11's conditions (mu' = -0.007 s/m, structural damping halved); "
-                    "without K_1 (the seed's stated law) |y/x| = 0.008, the mode at 36 Hz",
-                    fontsize=9)
-    figure.tight_layout()
+        axis.set_xticks([0.25, 0.35, 0.5, 0.7, 1.0, 1.5, 2.0])
+        axis.set_xticklabels(["0.25", "0.35", "0.5", "0.7", "1", "1.5", "2"])
+        axis.minorticks_off()
+    figure.suptitle(f"Truck at the stop's midpoint ({PULSE_SPEED:.2f} m/s), Fig 11's conditions "
+                    "(mu' = -0.007 s/m, structural damping halved); grey: plausible K_1\n"
+                    "without K_1 (the seed's stated law): |y/x| 0.006, the lowest sideways "
+                    "mode at 36 Hz", fontsize=9)
+    figure.subplots_adjust(left=0.07, right=0.98, top=0.86, bottom=0.27, wspace=0.22)
     figure.savefig(HERE / "bogie_lateral_mix.png", dpi=110)
 
 
