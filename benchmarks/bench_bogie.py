@@ -291,12 +291,17 @@ def short_stop(stop_model: Any, stop: CompiledModel, t_end: float, samples: np.n
 
         first, _ = timed(run)
         wall, cpu, history = best_of(run)
-        steps = int(np.sum(history.steps))
+        work = {k: int(np.sum(v)) for k, v in (history.statistics or {}).items()}
         print(f"  lgdyn simulate dopri5 rtol 1e-8, force outputs {'on' if forces else 'off'}: "
               f"{wall:.3f} s wall, {cpu:.3f} s CPU (best of {REPEATS}; first run "
               f"{first:.2f} s wall): {t_end / wall:.2f}x real time in wall time, "
-              f"{t_end / cpu:.2f}x in CPU; {steps} steps, error "
+              f"{t_end / cpu:.2f}x in CPU; error "
               f"{error(np.asarray(history.signal('gear.fore_aft')).reshape(-1)):.1e}")
+        solve = history.solve_seconds or float("nan")
+        print(f"    solver's work: {work.get('accepted', 0)} accepted and "
+              f"{work.get('rejected', 0)} rejected steps, {work.get('rhs', 0)} right-hand "
+              f"sides; its compiled loop {solve:.3f} s wall (the last run), "
+              f"{1e6 * solve / max(work.get('rhs', 1), 1):.1f} us per right-hand side")
     for method in ("DOP853", "RK45"):
         wall, cpu, solution = best_of(lambda m=method: solve_ivp(
             stop.rhs, (0.0, t_end), stop.start, method=m, rtol=1e-8, atol=1e-11,
