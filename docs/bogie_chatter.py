@@ -3,8 +3,9 @@
 Prints the modes at the example's braking point, the tolerable lining negative
 damping of the chatter and squeal bands against speed, and the seed's Fig 11
 experiment (a brake-torque pulse halfway through a 10 mph stop, the lining's
-negative damping high, the structural damping halved); writes
-``docs/bogie_margins.png`` and ``docs/bogie_stop.png``.  A few minutes (the first
+negative damping high, the structural damping halved), and the chatter mode's sideways
+content for each first-order coupling tested (``asymmetries``); writes
+``docs/bogie_margins.png``, ``docs/bogie_stop.png`` and ``docs/bogie_lateral_mix.png``.  A few minutes (the first
 run compiles the model's equations, several minutes more).
 """
 
@@ -242,8 +243,9 @@ def asymmetries(model: BlockModel) -> None:
     axes[1].text(0.26, 6.6, "fore-aft chatter 6.5-7.2 Hz", color="tab:orange", fontsize=8)
     axes[1].set_ylabel("lowest lateral/roll/yaw mode [Hz]")
     axes[1].set_title("the truck's lowest sideways mode")
-    axes[1].legend(fontsize=7, loc="center right")
-    axes[1].text(0.72, 0.96, "plausible K_1 (grey)", transform=axes[1].get_xaxis_transform(),
+    axes[1].legend(fontsize=7, loc="upper left")
+    axes[1].set_ylim(top=16.5)
+    axes[1].text(1.0, 0.97, "plausible K_1 (grey)", transform=axes[1].get_xaxis_transform(),
                  fontsize=8, color="0.35", va="top")
     for axis in axes:
         axis.axvspan(PLAUSIBLE_FOOTPRINT[0] / 1e6, PLAUSIBLE_FOOTPRINT[1] / 1e6, color="0.88",
