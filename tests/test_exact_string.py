@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from scipy.integrate import quad
+from scipy.linalg import expm
 
 from lgdyn.analysis.critical_speed import critical_speeds
 from lgdyn.analysis.delay import delay_study
@@ -150,23 +151,39 @@ def test_exact_critical_speeds_agree_with_a_fine_realisation() -> None:
 
 def test_time_history_converges_with_the_memory_resolution() -> None:
     # A yaw-rate kick from rest: the trace is continuous, its slope jumps, so
-    # the Pade memory converges algebraically, not spectrally.  Tolerances
-    # 1e-11 keep the integrator's error below the differences measured.
-    def history(**values: object) -> np.ndarray:
-        run = simulate(model(**values), V, 0.2, {"gear.yaw_rate": 0.5}, samples=401,
-                       rtol=1e-11, atol=1e-14)
-        assert run.status[()] == "ok"
-        return np.asarray(run.states[..., 0])
+    # the Pade memory converges algebraically, not spectrally.  The model is linear, so
+    # each realisation's history is exp(A t) x0, stepped exactly by expm(A dt); the
+    # compiled time domain is checked against that once (each memory order would be its
+    # own compiled kernel, tens of seconds each on a fresh machine).
+    times = np.linspace(0.0, 0.2, 401)
 
-    # Each memory order is its own compiled kernel (its state's size), so the orders are
-    # few: against order 10 (itself 2.9e-8 from order 16, measured), orders 2, 4, 6.
-    reference = history(pade_order=10)
+    def exact(**values: object) -> np.ndarray:
+        system = model(**values).linearise(V)
+        assert system.constraint_count == 0
+        state = np.zeros(len(system.state_names))
+        state[list(system.state_names).index("gear.yaw_rate")] = 0.5
+        step = expm(system.matrix * (times[1] - times[0]))
+        trace = [state[0]]
+        for _ in times[1:]:
+            state = step @ state
+            trace.append(state[0])
+        return np.asarray(trace)
+
+    # The compiled kernel (order 6) follows its realisation's exact history: tolerances
+    # 1e-11 keep the integrator's error well below the memory differences measured below.
+    run = simulate(model(pade_order=6), V, 0.2, {"gear.yaw_rate": 0.5}, samples=401,
+                   rtol=1e-11, atol=1e-14)
+    assert run.status[()] == "ok"
+    assert run.state_names[0] == model(pade_order=6).linearise(V).state_names[0]
+    compiled = np.asarray(run.states[..., 0])
+    reference = exact(pade_order=10)  # itself 2.9e-8 from order 16, measured
     scale = np.abs(reference).max()
-    pade = [np.abs(history(pade_order=n) - reference).max() / scale for n in (2, 4, 6)]
+    assert np.abs(compiled - exact(pade_order=6)).max() / scale < 1e-8  # measured 1.6e-10
+    pade = [np.abs(exact(pade_order=n) - reference).max() / scale for n in (2, 4, 6)]
     assert all(b < 0.3 * a for a, b in itertools.pairwise(pade))
-    assert pade[-1] < 1e-6  # measured 2.6e-3, 5.0e-6, 7.0e-7 (against order 16)
+    assert pade[-1] < 1e-6  # measured 2.6e-3, 5.0e-6, 6.7e-7
     # The upwind contact line converges to the same history at first order.
-    grid = [np.abs(history(memory="grid", grid_points=n) - reference).max() / scale
+    grid = [np.abs(exact(memory="grid", grid_points=n) - reference).max() / scale
             for n in (50, 100)]
     assert 0.9 < np.log2(grid[0] / grid[1]) < 1.1  # measured 1.3e-2, 6.7e-3
 
