@@ -25,6 +25,7 @@ import pytest
 
 from lgdyn.analysis.bogie import halved_damping, modes_at
 from lgdyn.components.tires.moreland_braking import (
+    MorelandBrakingFootprintTire,
     footprint_derivatives,
     footprint_outputs,
     moreland_braking_outputs,
@@ -115,6 +116,7 @@ def test_the_footprint_closed_forms() -> None:
     the stateless block's (same inputs, no deflection)."""
     k_1 = 1.5e6
     model = _model(k_1)
+    assert isinstance(model.blocks["forward_tire"], MorelandBrakingFootprintTire)
     p = _parameters(model)
     c = float(np.real(p.yaw_coefficient))
     h = 1e-30
