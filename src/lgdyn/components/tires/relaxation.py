@@ -33,7 +33,11 @@ In the time domain the model can be nonlinear, after Somieski (1997):
   factor ``C`` and curvature ``E``.  The cubic and the Magic Formula depend on
   the vertical load ``normal_force``;
 * ``aligning_cutoff_angle``: the aligning moment is the half sine
-  ``-C_Malpha (alpha_g/pi) sin(pi alpha/alpha_g)``, zero beyond ``alpha_g``.
+  ``-C_Malpha (alpha_g/pi) sin(pi alpha/alpha_g)``, zero beyond ``alpha_g``;
+* ``saturation_smoothing`` ``w`` [rad], 0 by default (the exact laws): the saturation,
+  the cubic's knee and the aligning cut-off rounded over ``w``, each law evaluated at
+  the slip angle clipped smoothly to its corner (:mod:`lgdyn.components.tires._smoothing`,
+  Chen & Mangasarian 1996), within ``C_Falpha w ln 2`` and ``C_Malpha w ln 2``.
 
 All have the linear model above as their linearisation about straight running.
 """
@@ -52,7 +56,12 @@ from lgdyn.components.contact import SPEED, contact_inputs, contact_loads
 from lgdyn.components.nonlinear.tire_forces import aligning_half_sine
 from lgdyn.components.parameters import Bound, option, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE
-from lgdyn.components.tires._force_law import LINEAR, SideForceLaw, side_force_law
+from lgdyn.components.tires._force_law import (
+    LINEAR,
+    SideForceLaw,
+    side_force_law,
+    smoothed_slip,
+)
 from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.kernel import kernel
@@ -88,8 +97,9 @@ def relaxation_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     alpha = select(p.slip_kinematics == SLIP_ATAN, np.arctan(ratio), ratio)
     force = side_force_law(alpha, p.cornering_stiffness, p.saturation_angle,
                            p.side_force_law, p.normal_force, p.friction_coefficient,
-                           p.shape_factor, p.curvature_factor)
-    moment = (aligning_half_sine(alpha, p.aligning_stiffness, p.aligning_cutoff_angle)
+                           p.shape_factor, p.curvature_factor, p.saturation_smoothing)
+    cut = smoothed_slip(alpha, p.aligning_cutoff_angle, p.saturation_smoothing)
+    moment = (aligning_half_sine(cut, p.aligning_stiffness, p.aligning_cutoff_angle)
               - p.tread_width_moment / u.speed * u.contact_yaw_rate)
     return force, moment
 
@@ -97,12 +107,14 @@ def relaxation_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
 @kernel
 def relaxation_switches_block(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """The saturation knee of the linear law and the aligning cutoff, ``|alpha| - angle``
-    (1.0 where absent)."""
+    (1.0 where absent, or rounded by ``saturation_smoothing``: a smooth law has no switch)."""
     ratio = x.deflection / p.relaxation_length
     size = absolute(select(p.slip_kinematics == SLIP_ATAN, np.arctan(ratio), ratio))
-    knee = (real(p.saturation_angle) > 0.0) & (p.side_force_law == LINEAR)
+    exact = real(p.saturation_smoothing) <= 0.0
+    knee = (real(p.saturation_angle) > 0.0) & (p.side_force_law == LINEAR) & exact
+    cutoff = (real(p.aligning_cutoff_angle) > 0.0) & exact
     return (select(knee, size - p.saturation_angle, 1.0),
-            select(real(p.aligning_cutoff_angle) > 0.0, size - p.aligning_cutoff_angle, 1.0))
+            select(cutoff, size - p.aligning_cutoff_angle, 1.0))
 
 
 @TIRES.register("relaxation")

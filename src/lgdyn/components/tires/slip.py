@@ -69,7 +69,7 @@ def slip_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     alpha = slip_angle(u, p)
     force = side_force_law(alpha, p.cornering_stiffness, 0.0, p.side_force_law,
                            p.normal_force, p.friction_coefficient, p.shape_factor,
-                           p.curvature_factor)
+                           p.curvature_factor, p.saturation_smoothing)
     return force, -p.aligning_stiffness * alpha
 
 
