@@ -1,13 +1,19 @@
-"""The convergence table of docs/continuation.md ("Smoothing and its convergence"):
-cycles and the cycle fold of examples/subcritical_nlg.toml as the torsion block's
-friction law ``-T tanh(psi'/w_s)`` tends to Coulomb friction ``-T sign(psi')``
-(``w_s -> 0``, ``T = 100 N m`` held), at 40 m/s and in speed.
+"""The convergence tables of docs/continuation.md ("Smoothing and its convergence").
 
-    python tools/continuation_smoothing.py            # prints the table (NumPy only)
+* ``friction``: cycles and the cycle fold of examples/subcritical_nlg.toml as the torsion
+  block's friction law ``-T tanh(psi'/w_s)`` tends to Coulomb friction ``-T sign(psi')``
+  (``w_s -> 0``, ``T = 100 N m`` held), at 40 m/s and in speed: the branch of cycles
+  from the Hopf point at ``w_s = 5 rad/s``, then the inner (unstable) and outer
+  (stable) cycles at 40 m/s and the cycle fold, each carried down to ``w_s = 5/64 rad/s``.
+* ``tire``: the saturating shimmy cycle of examples/somieski_nlg_nonlinear.toml
+  (torsional damping 20 N m s/rad, 40 m/s, the side force saturated over most of the
+  cycle) as ``tire.saturation_smoothing`` ``w`` goes from 0.01 rad to 0.01/128 rad, on
+  80 intervals; then the exact law (``w = 0``) on the same mesh, and the order of
+  convergence of the amplitude from each halving.
 
-About a few minutes on one core: the branch of cycles from the Hopf point at
-``w_s = 5 rad/s``, then the inner (unstable) and outer (stable) cycles at 40 m/s and the
-cycle fold, each carried down to ``w_s = 5/64 rad/s``.
+    python tools/continuation_smoothing.py [friction|tire]   # both by default (NumPy only)
+
+A few minutes each on one core of the loaded machine.
 """
 
 from __future__ import annotations
@@ -18,13 +24,16 @@ from pathlib import Path
 
 import numpy as np
 
+from lgdyn.analysis.continuation.branch import Bifurcation
 from lgdyn.analysis.continuation.collocation import Collocation, Direction, Orbit
 from lgdyn.analysis.continuation.equilibria import continue_equilibria
 from lgdyn.analysis.continuation.field import model_field
-from lgdyn.analysis.continuation.periodic import CycleOptions, continue_cycles
+from lgdyn.analysis.continuation.floquet import floquet
+from lgdyn.analysis.continuation.periodic import REACHED_END, CycleOptions, continue_cycles
 from lgdyn.analysis.continuation.smoothing import (
     SmoothingRow,
     cycles_as_smoothing_vanishes,
+    fixed_cycle,
     folds_as_smoothing_vanishes,
 )
 from lgdyn.analysis.continuation.two_parameter import Restricted
@@ -34,6 +43,13 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "subcritical_nlg.to
 SMOOTHING = "gear.friction_smoothing_rate"
 SPEED = 40.0
 VALUES = tuple(5.0 / 2.0**k for k in range(7))
+TIRE_EXAMPLE = EXAMPLE.parent / "somieski_nlg_nonlinear.toml"
+TIRE_SMOOTHING = "tire.saturation_smoothing"
+TIRE_DAMPING = "gear.torsional_damping=20.0"
+TIRE_VALUES = tuple(0.01 / 2.0**k for k in range(8))
+TIRE_INTERVALS = 80
+#: lgdyn simulate's located peaks at 40 m/s, the exact law (tests/test_continuation_cycles_cli.py).
+SIMULATED_YAW = 0.3155404656
 
 
 def pinned(field, orbit: Orbit, speed: float) -> Orbit:
@@ -59,8 +75,64 @@ def table(name: str, rows: tuple[SmoothingRow, ...]) -> list[str]:
     return lines
 
 
+def tire_study() -> list[str]:
+    """The saturating cycle at 40 m/s as the tire's smoothing vanishes, then the exact law."""
+    model = load_config(TIRE_EXAMPLE, [TIRE_DAMPING]).model
+    first = TIRE_VALUES[0]
+    field = model_field(model, ["speed", TIRE_SMOOTHING],
+                        values={"speed": 20.0, TIRE_SMOOTHING: first})
+    (hopf,) = [b for b in continue_equilibria(Restricted(field, 0, first), 20.0, SPEED).bifurcations
+               if b.type == "hopf"]
+    start = Bifurcation("hopf", (float(hopf.parameter), first), 0, hopf.frequency_hz, hopf.state)
+    branch = continue_cycles(field, start, SPEED, CycleOptions(
+        ntst=TIRE_INTERVALS, step=0.3, max_step=6.0, trivial_tolerance=1e-2))
+    if branch.end_reason != REACHED_END:
+        raise SystemExit(f"the cycles did not reach {SPEED} m/s: {branch.end_reason}")
+    rows = cycles_as_smoothing_vanishes(field, branch.points[-1].orbit, TIRE_VALUES)
+    last = rows[-1].orbit
+    exact = None if last is None else fixed_cycle(
+        field, Orbit(last.mesh, last.nodes, last.period, np.array([SPEED, 0.0])))
+    lines = [f"{TIRE_EXAMPLE.name} ({TIRE_DAMPING}), {SPEED:g} m/s, {TIRE_INTERVALS} intervals: "
+             f"Hopf point at w = {first:g} rad: {float(hopf.parameter):.8g} m/s",
+             "  w [rad]      |yaw| [rad]     period [s]      |mu_1 - 1|  d|yaw| from the "
+             "previous  order"]
+    previous: tuple[float, float] | None = None
+    for row in rows:
+        yaw = row.amplitude["gear.yaw"]
+        change = "" if previous is None else f"{yaw - previous[0]:+.3e}"
+        order = ("" if previous is None or previous[1] == 0.0 else
+                 f"{np.log2(abs(previous[1] / (yaw - previous[0]))):.2f}")
+        lines.append(f"  {row.smoothing:10.4e}  {yaw:14.10f}  {row.period:14.11f}  "
+                     f"{row.trivial_error:10.2e}  {change:>12}  {order:>6}")
+        previous = (yaw, 0.0 if previous is None else yaw - previous[0])
+    if exact is None:
+        lines.append("  exact law (w = 0): Newton failed from the last smoothed cycle")
+    else:
+        error = floquet(Collocation(field, exact.mesh, 0), exact).trivial_error
+        lines.append(f"  exact law (w = 0): |yaw| {exact.amplitude[0]:.10f} rad, period "
+                     f"{exact.period:.11f} s, |mu_1 - 1| {error:.2e}")
+    rows_yaw = [r.amplitude["gear.yaw"] for r in rows]
+    richardson = rows_yaw[-1] + (rows_yaw[-1] - rows_yaw[-2]) / 3.0
+    lines.append(f"  second-order extrapolation of the last two rows: {richardson:.10f} rad; "
+                 f"simulated (exact law): {SIMULATED_YAW:.10f} rad")
+    return lines
+
+
 def main() -> int:
+    study = sys.argv[1] if len(sys.argv) > 1 else "all"
+    if study not in ("friction", "tire", "all"):
+        raise SystemExit(f"study: friction, tire or all (got {study!r})")
     begin = time.perf_counter()
+    lines = [] if study == "friction" else tire_study()
+    if study != "tire":
+        lines += friction_study()
+    lines.append(f"{time.perf_counter() - begin:.0f} s")
+    print("\n".join(lines))
+    return 0
+
+
+def friction_study() -> list[str]:
+    """The friction law's table (inner and outer cycles at 40 m/s, and the cycle fold)."""
     model = load_config(EXAMPLE).model
     field = model_field(model, ["speed", SMOOTHING], values={"speed": 10.0, SMOOTHING: 5.0})
     equilibria = continue_equilibria(Restricted(field, 0, 5.0), 10.0, 70.0)
@@ -87,9 +159,7 @@ def main() -> int:
                    cycles_as_smoothing_vanishes(field, outer, VALUES))
     lines += table("cycle fold (located in speed)",
                    folds_as_smoothing_vanishes(field, folds[0].point.orbit, VALUES))
-    lines.append(f"{time.perf_counter() - begin:.0f} s")
-    print("\n".join(lines))
-    return 0
+    return lines
 
 
 if __name__ == "__main__":

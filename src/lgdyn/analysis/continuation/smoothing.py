@@ -7,7 +7,10 @@ at first order across the switch, and the trivial Floquet multiplier, exactly 1 
 the exact orbit, is only within 1e-3 to 1e-2 of it.  lgdyn's blocks smooth such laws
 with a parameter of their own, set by its path like any other value: the torsion
 gear's Coulomb friction ``-T sign(psi')`` is ``-T tanh(psi'/w_s)`` with
-``gear.friction_smoothing_rate = w_s`` [rad/s] (:mod:`lgdyn.components.nonlinear.steering`).
+``gear.friction_smoothing_rate = w_s`` [rad/s] (:mod:`lgdyn.components.nonlinear.steering`);
+the lateral tires' saturation, seed 001's cubic knee and Somieski's aligning cut-off are
+rounded over ``tire.saturation_smoothing = w`` [rad] of slip angle, the exact law at a
+smoothly clipped slip (:mod:`lgdyn.components.tires._smoothing`, within ``L w ln 2``).
 A smoothed law is a different model, so its answers are trusted once they converge as
 the smoothing vanishes, which this module measures on a field of two parameters, the
 first (a speed) held and the second the smoothing parameter:
@@ -17,7 +20,8 @@ first (a speed) held and the second the smoothing parameter:
   previous value's cycle, the mesh re-equidistributed on it twice per value, and the
   step in the smoothing halved, in its logarithm, where Newton fails);
 * :func:`folds_as_smoothing_vanishes`: a cycle fold followed the same way, located at
-  each value by :func:`~.cycle_fold.locate_cycle_fold` (the first parameter free).
+  each value by :func:`~.cycle_fold.locate_cycle_fold` (the first parameter free);
+* :func:`fixed_cycle`: one cycle at given parameters (the exact law's, at smoothing 0).
 
 Each row carries the cycle's amplitudes, period, the first parameter (the fold's
 location) and the trivial multiplier's distance from 1.  What it cannot do: as the
@@ -62,6 +66,8 @@ class SmoothingRow:
         [s].
     trivial_error
         ``|mu_trivial - 1|`` of the cycle's Floquet multipliers.
+    orbit
+        The converged orbit itself (to go on from, e.g. to the exact law).
     """
 
     smoothing: float
@@ -69,10 +75,13 @@ class SmoothingRow:
     amplitude: dict[str, float]
     period: float
     trivial_error: float
+    orbit: Orbit | None = None
 
 
-def _fixed(field: VectorField, orbit: Orbit, tolerance: float) -> Orbit | None:
-    """The cycle at ``orbit``'s parameters by Newton from it, the mesh adapted on it."""
+def fixed_cycle(field: VectorField, orbit: Orbit, tolerance: float = 1e-10) -> Orbit | None:
+    """The cycle at ``orbit``'s parameters by Newton from it, the mesh re-equidistributed
+    on it :data:`ADAPTATIONS` times (``None`` where Newton fails): also the exact law's
+    cycle, with the smoothing parameter set to 0, for the last row of a study."""
     pin = Direction(np.zeros_like(orbit.nodes), 0.0, 1.0)
     for _ in range(ADAPTATIONS + 1):
         collocation = Collocation(field, orbit.mesh, 0)
@@ -139,14 +148,14 @@ def _row(field: VectorField, orbit: Orbit) -> SmoothingRow:
     multipliers = floquet(Collocation(field, orbit.mesh, 0), orbit)
     return SmoothingRow(float(orbit.parameters[1]), float(orbit.parameters[0]),
                         dict(zip(field.state_names, map(float, orbit.amplitude), strict=True)),
-                        float(orbit.period), multipliers.trivial_error)
+                        float(orbit.period), multipliers.trivial_error, orbit)
 
 
 def cycles_as_smoothing_vanishes(field: VectorField, cycle: Orbit, values: Sequence[float],
                                  tolerance: float = 1e-10) -> tuple[SmoothingRow, ...]:
     """``cycle`` (an orbit of the two-parameter ``field``) followed through the smoothing
     ``values`` [SI], its first parameter held (module docstring)."""
-    return _followed(field, cycle, values, _fixed, tolerance)
+    return _followed(field, cycle, values, fixed_cycle, tolerance)
 
 
 def folds_as_smoothing_vanishes(field: VectorField, fold: Orbit, values: Sequence[float],
