@@ -1,7 +1,7 @@
 """The tires' smoothed saturation and aligning cut-off against the exact laws (issue 12
 item 4): the closed-form error bound ``L w ln 2`` (lgdyn.components.tires._smoothing),
 the exact law at ``w = 0`` bit for bit, the slope by the complex step, and the block's
-parameter on the assembled nonlinear Somieski gear."""
+bad input (the assembled gear's field: tests/test_continuation_smoothing_tire.py)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ import math
 import numpy as np
 import pytest
 
-from lgdyn.analysis.continuation.field import model_field
 from lgdyn.components.nonlinear.tire_forces import (
     aligning_half_sine,
     saturated_side_force,
@@ -20,16 +19,16 @@ from lgdyn.components.tires._force_law import CUBIC, LINEAR, side_force_law
 from lgdyn.components.tires._smoothing import smooth_clip, smooth_plus
 from lgdyn.components.tires.relaxation import Relaxation
 from lgdyn.core.errors import ParameterError
-from lgdyn.io.config import load_config
 
 C_FALPHA = 180000.0           # Somieski's cornering stiffness [N/rad]
 C_MALPHA = 18000.0            # and aligning stiffness [N m/rad]
 DELTA = math.radians(5.0)     # saturation angle
 ALPHA_G = math.radians(10.0)  # aligning cut-off
-SLIPS = np.linspace(-0.6, 0.6, 120001)
+#: A grid with the corners on it (the bound is reached there).
+SLIPS = np.sort(np.concatenate([np.linspace(-0.6, 0.6, 24001),
+                                [-ALPHA_G, -DELTA, DELTA, ALPHA_G]]))
 WIDTHS = (2e-2, 5e-3, 1e-3, 1e-4)
 LN2 = math.log(2.0)
-SMOOTHING = "tire.saturation_smoothing"
 
 
 def law(alpha, law_code, smoothing, normal=9000.0, friction=0.8):
@@ -96,36 +95,6 @@ def test_complex_step_slope_is_the_sigmoid_form():
     np.testing.assert_allclose(slope, C_FALPHA * (1.0 - sigmoid), rtol=1e-12, atol=1e-9)
     # at straight running the cornering stiffness is scaled by tanh(d / 2w)
     assert slope[300] == pytest.approx(C_FALPHA * math.tanh(DELTA / (2 * width)), rel=1e-13)
-
-
-@pytest.fixture(scope="module")
-def somieski_field():
-    """Somieski's nonlinear gear in (speed, tire.saturation_smoothing)."""
-    model = load_config("examples/somieski_nlg_nonlinear.toml").model
-    return model_field(model, ["speed", SMOOTHING], values={"speed": 40.0, SMOOTHING: 0.0})
-
-
-def test_model_field_rounds_the_tire_within_the_bound(somieski_field):
-    """On the assembled gear (yaw, yaw rate, deflection): the yaw acceleration moves by at
-    most ``(e C_Falpha + C_Malpha) w ln 2 / I_z`` (caster 0.1 m, I_z = 1 kg m^2), and not
-    at all at ``w = 0`` (the example as written, bit for bit)."""
-    field = somieski_field
-    rng = np.random.default_rng(7)
-    states = np.vstack([rng.uniform(-0.4, 0.4, 400), rng.uniform(-150.0, 150.0, 400),
-                        0.3 * np.tan(rng.uniform(-0.4, 0.4, 400))])
-    states[:, :5] = [[0.0] * 5, [0.0] * 5, 0.3 * np.tan([DELTA, -DELTA, ALPHA_G, 0.3, 0.0])]
-    written = load_config("examples/somieski_nlg_nonlinear.toml").model
-    as_written = model_field(written, ["speed"], values={"speed": 40.0})
-    exact = field.rhs(states, np.array([[40.0], [0.0]]))
-    assert np.array_equal(exact, as_written.rhs(states, np.array([[40.0]])))
-    width = 1e-3
-    smooth = field.rhs(states, np.array([[40.0], [width]]))
-    yaw_index = field.state_names.index("gear.yaw_rate")
-    change = np.abs(smooth - exact)
-    bound = (0.1 * C_FALPHA + C_MALPHA) * width * LN2 / 1.0
-    assert 0.0 < np.max(change[yaw_index]) <= bound * (1.0 + 1e-12)
-    others = [i for i in range(len(field.state_names)) if i != yaw_index]
-    assert np.max(change[others]) == 0.0       # the kinematics are not smoothed
 
 
 def test_negative_smoothing_is_refused_by_name():
