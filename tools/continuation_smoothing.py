@@ -109,7 +109,8 @@ def tire_study() -> list[str]:
         lines.append("  exact law (w = 0): Newton failed from the last smoothed cycle")
     else:
         error = floquet(Collocation(field, exact.mesh, 0), exact).trivial_error
-        lines.append(f"  exact law (w = 0): |yaw| {exact.amplitude[0]:.10f} rad, period "
+        yaw = exact.amplitude[field.state_names.index("gear.yaw")]
+        lines.append(f"  exact law (w = 0): |yaw| {yaw:.10f} rad, period "
                      f"{exact.period:.11f} s, |mu_1 - 1| {error:.2e}")
     rows_yaw = [r.amplitude["gear.yaw"] for r in rows]
     richardson = rows_yaw[-1] + (rows_yaw[-1] - rows_yaw[-2]) / 3.0

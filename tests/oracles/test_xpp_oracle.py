@@ -35,7 +35,7 @@ import pytest
 
 from lgdyn.analysis.continuation.field import model_field
 from lgdyn.io.config import load_config
-from tests.oracles.xpp_somieski import parameters_of, python_rhs, ode_text
+from tests.oracles.xpp_somieski import ode_text, parameters_of, python_rhs
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "somieski_nlg_nonlinear.toml"
