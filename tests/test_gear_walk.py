@@ -336,3 +336,69 @@ def test_the_braking_point_is_continued_over_the_whole_stop() -> None:
     direct = equilibrium(model.diagram(), guess={**model.operating.guess, "aircraft.speed": 59.5},
                          hold=("aircraft.speed", "antiskid.engaged"))
     assert np.allclose(direct.states, points[1].states, rtol=1e-8, atol=1e-12)
+
+
+def _spin_up_tool() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("gear_walk_spin_up",
+                                                  ROOT / "tools" / "gear_walk_spin_up.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_step_drag_starts_both_gears_at_the_same_acceleration() -> None:
+    """The axle is a point mass on springs: over the flexible gear's two fore-aft modes
+    (body held level, at touchdown and at the static stroke) the participations
+    ``m_a x_j^2 / m_j`` sum to ``m_a c^T M^-1 c = 1`` (to 1e-12), as the rigid gear's one
+    mode does, so a step of drag gives ``F / m_a`` on both; the attachment's 20-22 Hz mode
+    carries 0.96 of it."""
+    tool = _spin_up_tool()
+    for stroke in (0.0, 0.16):
+        frequencies, shares, total = tool.axle_modes(stroke)
+        assert total == pytest.approx(1.0, abs=1e-12)
+        assert shares.sum() == pytest.approx(1.0, abs=1e-12)
+        assert 19.0 < frequencies[0] < 23.0 and frequencies[1] > 100.0
+        assert 0.95 < shares[0] < 0.97
+
+
+@pytest.mark.parametrize("tau", [0.0, 0.004, 0.02])
+def test_the_collapse_peak_is_the_oscillators_free_amplitude(tau: float) -> None:
+    """``collapse_peak``'s closed form against SciPy's integration of ``x'' + omega^2 x =
+    exp(-t / tau)`` from the static deflection (a step where ``tau = 0``): the free
+    acceleration amplitude ``hypot(a, a' / omega)`` after 25 time constants, to 1e-6."""
+    tool = _spin_up_tool()
+    omega = 2 * np.pi * 30.0
+
+    def force(t: float) -> float:
+        return 0.0 if tau == 0.0 else float(np.exp(-t / tau))
+
+    def rates(t: float, y: np.ndarray) -> list[float]:
+        return [y[1], force(t) - omega**2 * y[0]]
+
+    end = 25 * tau + 0.05
+    run = solve_ivp(rates, (0.0, end), [1.0 / omega**2, 0.0], method="DOP853", rtol=1e-11,
+                    atol=1e-14)
+    x, v = run.y[:, -1]
+    acceleration = force(end) - omega**2 * x     # the free oscillation's: F(end) ~ 1e-11
+    jerk = -omega**2 * v
+    amplitude = np.hypot(acceleration, jerk / omega)
+    assert amplitude == pytest.approx(tool.collapse_peak(tau, 30.0), rel=1e-6)
+
+
+def test_the_measured_spin_up_ratio_is_a_slow_collapse_not_a_step() -> None:
+    """docs/gear_walk.md ("why the attachment does not triple the peak"): the flexible /
+    rigid ratio of the 1 m/s touchdown's peaks, 13.09 / 9.84 = 1.33 (32.79 and 23.65 Hz,
+    measured), is the slow-collapse limit ``p_f f_r / f_f`` (1.329) to 0.2 %; a drag
+    collapsing in ``sigma / V`` = 3.3 ms (a step to the gear) would give 1.04.  On this
+    gear no collapse time gives more than 1.33, against the seed's 3."""
+    tool = _spin_up_tool()
+    _, shares, _ = tool.axle_modes(0.0)
+    rigid, flexible = (32.79, 1.0), (23.65, float(shares[0]))
+    taus = np.geomspace(1e-4, 10.0, 60)
+    ratios = np.array([tool.collapse_ratio(t, rigid, flexible) for t in taus])
+    assert np.all(np.diff(ratios) > 0)
+    assert ratios.max() < 32.79 / 23.65 * shares[0] + 1e-9
+    assert pytest.approx(ratios[-1], rel=2e-3) == 13.09 / 9.84
+    assert tool.collapse_ratio(0.2 / 60.0, rigid, flexible) == pytest.approx(1.04, abs=0.01)

@@ -45,8 +45,8 @@ def test_the_fitted_plants_pass_through_the_seeds_ultimate_point(tool: ModuleTyp
                                                                  plant_name: str) -> None:
     """K_u = k_p / 0.6 = 43.0 kN, T_u = 1.2 K_u / k_i = 48.50 ms (Table 2, NoFlex): the
     P-only loop on each fitted plant has its least damped pair on the axis at 1 / T_u."""
-    assert tool.SEED_ULTIMATE_GAIN == pytest.approx(43.0e3)
-    assert tool.SEED_ULTIMATE_PERIOD == pytest.approx(48.50e-3, rel=1e-3)
+    assert pytest.approx(43.0e3) == tool.SEED_ULTIMATE_GAIN
+    assert pytest.approx(48.50e-3, rel=1e-3) == tool.SEED_ULTIMATE_PERIOD
     roots = _ultimate_roots(tool, getattr(tool, plant_name)())
     omega = 2 * math.pi / tool.SEED_ULTIMATE_PERIOD
     nearest = roots[np.argmin(np.abs(roots - 1j * omega))]

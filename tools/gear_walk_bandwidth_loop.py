@@ -192,7 +192,7 @@ def main() -> None:
     parser.add_argument("--json", action="store_true", help="print JSON")
     args = parser.parse_args()
     omega, p = _ultimate_point()
-    wheel, delay = seed_wheel_plant(), seed_delay_plant()
+    wheel = seed_wheel_plant()
     fits = {"ultimate_frequency_hz": omega / (2 * math.pi), "plant_magnitude": abs(p),
             "plant_phase_deg": math.degrees(math.atan2(p.imag, p.real)),
             "wheel_pole": float(wheel[1][1]), "wheel_gain": float(wheel[0][0]),

@@ -21,12 +21,17 @@ import argparse
 import dataclasses
 import json
 from pathlib import Path
+from types import SimpleNamespace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from lgdyn.io.config import load_config
 from lgdyn.simulation.simulate import simulate
 from lgdyn.system.model import Operating
+
+if TYPE_CHECKING:
+    from types import ModuleType
 
 ROOT = Path(__file__).resolve().parents[1]
 GRAVITY = 9.80665
@@ -67,6 +72,78 @@ def touchdown(sink: float, overrides: tuple[str, ...], t_end: float) -> dict[str
             "positive_g": float(values.max()) / GRAVITY,
             "negative_g": float(values.min()) / GRAVITY,
             "spin_up_time": float(t[spun[0]]) if spun.size else float("nan")}
+
+
+#: The structure's coordinates (flexible attachment) and the two the axle moves by.
+COORDINATES = ("heave", "pitch", "stroke", "bending", "attachment", "nose_stroke")
+AXLE_COORDINATES = ("bending", "attachment")
+#: The complex step of the stiffness's derivative.
+STEP = 1e-30
+
+
+def _structure() -> ModuleType:
+    from lgdyn.components.structures.derived import gear_walk_flexible
+
+    return gear_walk_flexible
+
+
+def _state(values: dict[str, Any]) -> SimpleNamespace:
+    return SimpleNamespace(**values, **{f"{k}_rate": 0.0 for k in values})
+
+
+def axle_modes(stroke: float = 0.0, overrides: tuple[str, ...] = ()
+               ) -> tuple[np.ndarray, np.ndarray, float]:
+    """The flexible gear's fore-aft modes with the body held level (the leg's bending and
+    the attachment's rotation free; gravity's terms included), at oleo ``stroke`` [m]:
+    ``(frequencies [Hz], participations, sum)``.  A mode's participation at the axle is
+    ``m_a x_j^2 / m_j`` (``x_j`` the axle's fore-aft displacement ``bending - (L_m - s)
+    attachment`` in the mode, ``m_j`` its modal mass); they sum to ``m_a c^T M^-1 c = 1``
+    (the axle is a point mass ``m_a`` on springs, so a step force ``F`` on it starts
+    at ``F / m_a`` whatever the stiffnesses), and a step's first acceleration is
+    ``F / m_a`` on either gear."""
+    import scipy.linalg
+
+    module = _structure()
+    block = load_config(ROOT / "examples/gear_walk.toml", list(overrides)).model.blocks[
+        "airframe"]
+    p = SimpleNamespace(**block.parameter_values())  # type: ignore[attr-defined]
+    at = {"heave": 1.6, "pitch": 0.0, "stroke": stroke, "bending": 0.0, "attachment": 0.0,
+          "nose_stroke": 0.1}
+    keep = [COORDINATES.index(n) for n in AXLE_COORDINATES]
+    mass = np.array(module.gear_walk_flexible_mass_matrix(_state(at), p), dtype=float)
+    u = SimpleNamespace(brake_moment=0.0, speed=60.0, distance=0.0)
+    stiffness = np.zeros((len(COORDINATES), len(COORDINATES)))
+    for j, name in enumerate(COORDINATES):
+        shifted = {**at, name: at[name] + STEP * 1j}
+        forces = np.array(module.gear_walk_flexible_forces(0.0, _state(shifted), u, p),
+                          dtype=complex)
+        stiffness[:, j] = -forces.imag / STEP
+    m, k = mass[np.ix_(keep, keep)], stiffness[np.ix_(keep, keep)]
+    axle = np.array([1.0, -(p.main_extended_length - stroke)])
+    values, vectors = scipy.linalg.eig(k, m)
+    order = np.argsort(values.real)
+    frequencies = np.sqrt(values.real[order]) / (2.0 * np.pi)
+    shares = np.array([p.axle_mass * (axle @ v) ** 2 / (v @ m @ v)
+                       for v in vectors.real.T[order]])
+    return frequencies, shares, float(p.axle_mass * axle @ np.linalg.solve(m, axle))
+
+
+def collapse_peak(tau: float, frequency_hz: float, participation: float = 1.0) -> float:
+    """The free acceleration amplitude, over ``Delta F / m_a``, that a mode of
+    ``frequency_hz`` and axle ``participation`` keeps after a drag ``Delta F`` (applied
+    long before, quasi-statically) collapses as ``Delta F exp(-t / tau)``:
+    ``participation / sqrt(1 + (omega tau)^2)`` (``x'' + omega^2 x = F / m`` solved in
+    closed form; ``tau = 0`` is the step)."""
+    omega = 2.0 * np.pi * frequency_hz
+    return participation / float(np.sqrt(1.0 + (omega * tau) ** 2))
+
+
+def collapse_ratio(tau: float, rigid: tuple[float, float], flexible: tuple[float, float]
+                   ) -> float:
+    """The flexible/rigid ratio of :func:`collapse_peak` (each a ``(frequency [Hz],
+    participation)``): from ``p_f / p_r`` (a step) up to ``p_f f_r / (p_r f_f)`` (a slow
+    collapse, ``omega tau >> 1``), increasing in ``tau``."""
+    return collapse_peak(tau, *flexible) / collapse_peak(tau, *rigid)
 
 
 def main() -> None:
