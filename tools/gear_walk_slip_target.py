@@ -1,0 +1,150 @@
+"""Seed 004's slip-target finding (sec. 4.2, Fig. 9) at the braking point: the spin root.
+
+    python tools/gear_walk_slip_target.py linear [--speed 55] [--json]
+    python tools/gear_walk_slip_target.py time --case NAME [--kick 0.1] [--t-end 1.5]
+        [--out FILE.nc]
+
+Seed 004 keeps the target at 0.3 and moves the runway's peak of mu: below the target
+(condition 1, the wheel on the falling slope) "instability develops"; above it
+(condition 2) the stop is stable but brakes less.  The cases (:data:`CASES`) move the
+example's Magic Formula peak by its stiffness ``B`` (the peak slip is ``tan(pi / 2C) /
+B``), the Flex gains and the 0.3 target kept:
+
+* ``linear``: at each case's braking point (carried over by a homotopy,
+  :func:`lgdyn.analysis.loop.changed_operating_points`) the effective slip, mu and its
+  slope there, the open loop's spin root (the loop broken at the brake force, so the
+  pad force is held: on the falling slope the wheel's spin diverges, the wheel-lock
+  mechanism) and the closed loop's least stable root;
+* ``time``: from the case's braking point, the wheel's spin cut by ``--kick`` (a slip
+  step of about that size), the speed free, the compiled Radau IIA over ``--t-end``:
+  the estimated and the tire's relaxed slip, the brake force; ``--out`` writes the
+  history (NetCDF).  Quoted in docs/gear_walk_studies.md ("Slip target").
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from lgdyn.analysis.loop import braking_linearisation, changed_operating_points, open_loop
+from lgdyn.components.tires.mu_slip import friction_coefficient
+from lgdyn.io.config import load_config
+from lgdyn.system.evaluation import Evaluator
+from lgdyn.system.model import BlockModel, Operating
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "examples/gear_walk.toml"
+#: The cases: the Magic Formula stiffness B (C = 1.6: peak slip 1.4966 / B).
+CASES = {"example (peak 0.60)": 2.5, "peak 0.30 (seed's dry asphalt)": 4.99,
+         "peak 0.15 (below the target)": 9.98}
+
+
+def case_model(stiffness: float) -> BlockModel:
+    model = load_config(CONFIG, [f"tire.magic_stiffness={stiffness!r}"]).model
+    assert isinstance(model, BlockModel)
+    return model
+
+
+def braking_point(stiffness: float, speed: float) -> tuple[BlockModel, Any]:
+    base = load_config(CONFIG).model
+    model = case_model(stiffness)
+    return model, changed_operating_points(base, model, [speed])[0]  # type: ignore[arg-type]
+
+
+def spin_root(loop: Any) -> complex:
+    """The open loop's real root in which the wheel's spin takes the largest share."""
+    values, vectors = np.linalg.eig(loop.a)
+    wheel = loop.state_names.index("wheel.spin_rate")
+    share = np.abs(vectors[wheel]) / np.linalg.norm(vectors, axis=0)
+    real = (np.abs(values.imag) < 1e-9) & (np.abs(values) > 1e-6) & (np.abs(values) < 1e4)
+    return complex(values[int(np.argmax(np.where(real, share, -1.0)))])
+
+
+def linear(speed: float) -> dict[str, dict[str, float]]:
+    results = {}
+    for label, stiffness in CASES.items():
+        model, point = braking_point(stiffness, speed)
+        evaluator = Evaluator(model.diagram())
+        signals = evaluator.evaluate(0.0, point.states[:, None]).signals
+        slip = float(np.real(signals[("tire", "slip_ratio")]).ravel()[0])
+        record = evaluator.parameters()["tire"]
+
+        def mu(s: float, record: Any = record) -> float:
+            return float(np.asarray(friction_coefficient(np.asarray(s), record)))
+
+        root = spin_root(open_loop(model, speed, point=point))
+        closed = np.linalg.eigvals(braking_linearisation(model, speed, point).matrix)
+        worst = closed[int(np.argmax(closed.real))]
+        results[label] = {
+            "peak_slip": float(np.tan(np.pi / 3.2) / stiffness),
+            "effective_slip": slip, "mu": mu(slip),
+            "mu_slope": (mu(slip + 1e-6) - mu(slip - 1e-6)) / 2e-6,
+            "open_loop_spin_root": root.real,
+            "closed_loop_growth_rate": float(worst.real),
+            "closed_loop_frequency_hz": float(abs(worst.imag) / (2 * np.pi))}
+    return results
+
+
+def time_run(label: str, speed: float, kick: float, t_end: float, out: str | None
+             ) -> dict[str, Any]:
+    from lgdyn.simulation.simulate import simulate
+
+    model, point = braking_point(CASES[label], speed)
+    states = dict(zip(point.state_names, point.states, strict=True))
+    states["wheel.spin_rate"] *= 1.0 - kick
+    start = dataclasses.replace(model, operating=Operating(hold=tuple(states), guess=states))
+    began = time.process_time()
+    history = simulate(start, speed, t_end, {}, samples=int(1000 * t_end) + 1,
+                       solver="radau5", rtol=1e-7, atol=1e-9, watch=["airframe.bending"])
+    cpu = time.process_time() - began
+    names = history.state_names
+    x = np.asarray(history.states).reshape(-1, len(names))
+    radius = float(np.asarray(model.blocks["antiskid"].static_radius))  # type: ignore[attr-defined]
+    sigma = float(np.asarray(model.blocks["tire"].relaxation_length))  # type: ignore[attr-defined]
+    estimated = 1.0 - x[:, names.index("wheel.spin_rate")] * radius / x[:, names.index(
+        "aircraft.speed")]
+    relaxed = x[:, names.index("tire.longitudinal_deflection")] / sigma
+    times = np.asarray(history.times)
+    if out:
+        dataset = history.to_xarray()
+        dataset["estimated_slip"] = (("time",), estimated)
+        dataset["relaxed_slip"] = (("time",), relaxed)
+        dataset.attrs["case"] = f"{label}, kick {kick:g}, {speed:g} m/s"
+        partial = Path(out).with_suffix(".partial.nc")
+        dataset.to_netcdf(partial)
+        partial.replace(out)
+    late = times > 0.5 * t_end
+    return {"case": label, "kick": kick, "status": str(np.asarray(history.status).ravel()[0]),
+            "cpu_s": cpu, "slip_max": float(np.nanmax(relaxed)),
+            "estimated_slip_max": float(np.nanmax(estimated)),
+            "estimated_slip_late_range": [float(np.nanmin(estimated[late])),
+                                          float(np.nanmax(estimated[late]))],
+            "relaxed_slip_end": float(relaxed[-1]),
+            "speed_end": float(x[-1, names.index("aircraft.speed")])}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("mode", choices=("linear", "time"))
+    parser.add_argument("--speed", type=float, default=55.0, help="braking point [m/s]")
+    parser.add_argument("--case", choices=tuple(CASES), default="peak 0.15 (below the target)")
+    parser.add_argument("--kick", type=float, default=0.1, help="fraction of spin cut")
+    parser.add_argument("--t-end", type=float, default=1.5, help="run length [s]")
+    parser.add_argument("--out", help="NetCDF file of the time run")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    if args.out and not Path(args.out).parent.is_dir():
+        parser.error(f"--out: no directory {Path(args.out).parent}")
+    result: Any = linear(args.speed) if args.mode == "linear" else time_run(
+        args.case, args.speed, args.kick, args.t_end, args.out)
+    print(json.dumps(result, indent=1))
+
+
+if __name__ == "__main__":
+    main()
