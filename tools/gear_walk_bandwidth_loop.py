@@ -1,6 +1,7 @@
 """Seed 004's bandwidth study (sec. 4.1, Fig. 8) on the slip loop its own Table 2 implies.
 
     python tools/gear_walk_bandwidth_loop.py [--config FILE] [--speed 55] [--json]
+        [--png docs/braking/gear_walk_bandwidth_loop.png]
 
 Table 2's gains are classic Ziegler-Nichols PID gains (``k_p = 0.6 K_u``, ``k_i = 1.2 K_u /
 T_u``, ``k_d = 0.075 K_u T_u``): NoFlex, tuned on the gear without the attachment's
@@ -185,12 +186,66 @@ def model_plant(config: Path, speed: float) -> dict[str, list[float]]:
             "phase_deg": np.degrees(np.angle(plant)).tolist()}
 
 
+#: The wheel poles the figure spans [1/s] (the wheel plant's pole, then the family's).
+FIGURE_POLES = np.geomspace(5.6, 1.0e4, 60)
+#: The example's open-loop wheel root at 55 m/s [1/s] (docs/gear_walk_studies.md).
+MODEL_POLE = 51.5
+#: Seed 004's verdict on each case (sec. 4.1).
+SEED_VERDICTS = {("flex", "20/25"): "stable", ("noflex", "20/25"): "stable on the rigid gear",
+                 "40/50": "stable", "10/12.5": "catastrophic", "2/1": "stable, slower"}
+
+
+def figure(path: str) -> None:
+    """Each case's least stable growth rate against the family's wheel pole ``a``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axis = plt.subplots(figsize=(8.5, 6.5))
+    colours = {"20/25": "tab:blue", "40/50": "tab:green", "10/12.5": "tab:red",
+               "2/1": "tab:purple"}
+    omega, p = _ultimate_point()
+    poles = [a for a in FIGURE_POLES
+             if -math.atan2(p.imag, p.real) - math.atan(omega / a) >= 0.0]
+    for name, gains in GAIN_SETS.items():
+        for f_b, f_d in CASES[:4]:
+            key = f"{f_b:g}/{f_d:g}"
+            growth = [least_stable(closed_loop_roots(family_plant(a), gains, f_b, f_d))[0]
+                      for a in poles]
+            axis.plot(poles, growth, color=colours[key],
+                      linestyle="-" if name == "flex" else "--", linewidth=1.8,
+                      label=f"{'Flex' if name == 'flex' else 'NoFlex'} {key} Hz "
+                            f"(seed: {SEED_VERDICTS.get((name, key), SEED_VERDICTS.get(key))})")
+    axis.axhline(0.0, color="black", linewidth=1.0)
+    axis.axhspan(0.0, 30.0, color="tab:red", alpha=0.08)
+    axis.text(2000.0, 20.0, "growing (unstable)", fontsize=8, color="tab:red")
+    axis.axvline(poles[0], color="gray", linestyle=":")
+    axis.text(poles[0] * 1.05, 25.0, "wheel lag only\n(tau = 0)", fontsize=7)
+    axis.axvline(MODEL_POLE, color="black", linestyle=":")
+    axis.text(MODEL_POLE * 1.05, 25.0, "the example's\nwheel pole", fontsize=7)
+    axis.set_xscale("log")
+    axis.set_ylim(-50.0, 30.0)
+    axis.set_xlabel("wheel pole a [1/s] of K exp(-s tau)/(s + a), through the seed's "
+                    "NoFlex Ziegler-Nichols point")
+    axis.set_ylabel("least stable closed-loop root: growth rate [1/s]")
+    axis.set_title("Seed 004's bandwidth cases on the slip loop Table 2 implies "
+                   "(tools/gear_walk_bandwidth_loop.py)", fontsize=9)
+    axis.grid(True, alpha=0.3)
+    axis.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", help="also print this model's plant P(j omega)")
     parser.add_argument("--speed", type=float, default=55.0, help="its speed [m/s]")
     parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--png", help="draw the family's growth rates to this file")
     args = parser.parse_args()
+    if args.png:
+        figure(args.png)
     omega, p = _ultimate_point()
     wheel = seed_wheel_plant()
     fits = {"ultimate_frequency_hz": omega / (2 * math.pi), "plant_magnitude": abs(p),
