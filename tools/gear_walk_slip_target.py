@@ -3,6 +3,7 @@
     python tools/gear_walk_slip_target.py linear [--speed 55] [--json]
     python tools/gear_walk_slip_target.py time --case NAME [--kick 0.1] [--t-end 1.5]
         [--out FILE.nc]
+    python tools/gear_walk_slip_target.py figure --load A.nc B.nc --png FILE.png
 
 Seed 004 keeps the target at 0.3 and moves the runway's peak of mu: below the target
 (condition 1, the wheel on the falling slope) "instability develops"; above it
@@ -16,7 +17,9 @@ B``), the Flex gains and the 0.3 target kept:
   pad force is held: on the falling slope the wheel's spin diverges, the wheel-lock
   mechanism) and the closed loop's least stable root;
 * ``time``: from the case's braking point, the wheel's spin cut by ``--kick`` (a slip
-  step of about that size), the speed free, the compiled Radau IIA over ``--t-end``:
+  step of about that size), or with a negative kick from free rolling with the pilot's
+  force stepping on at 0.05 s (the seed's brake application and its overshoot); the
+  speed free, the compiled Radau IIA over ``--t-end``:
   the estimated and the tire's relaxed slip, the brake force; ``--out`` writes the
   history (NetCDF).  Quoted in docs/gear_walk_studies.md ("Slip target").
 """
@@ -91,13 +94,40 @@ def linear(speed: float) -> dict[str, dict[str, float]]:
     return results
 
 
+#: When the pilot's force steps on in an ``onset`` run [s].
+ONSET = 0.05
+
+
+def free_rolling(stiffness: float, speed: float) -> tuple[BlockModel, dict[str, float]]:
+    """The case's model braking from :data:`ONSET`, and its free-rolling point at
+    ``speed`` (solved with the pilot's force off, the latch and integral held at zero)."""
+    rolling = load_config(CONFIG, [f"tire.magic_stiffness={stiffness!r}",
+                                   "antiskid.brake_onset=10"]).model
+    assert isinstance(rolling, BlockModel)
+    free = dataclasses.replace(rolling.operating, hold=("antiskid.engaged", "antiskid.integral"),
+                               guess={**rolling.operating.guess, "antiskid.engaged": 0.0,
+                                      "antiskid.integral": 0.0, "antiskid.brake_force": 0.0,
+                                      "wheel.spin_rate": speed / 0.33,
+                                      "tire.longitudinal_deflection": 0.0})
+    point = dataclasses.replace(rolling, operating=free).operating_point(speed)
+    model = load_config(CONFIG, [f"tire.magic_stiffness={stiffness!r}",
+                                 f"antiskid.brake_onset={ONSET!r}"]).model
+    assert isinstance(model, BlockModel)
+    return model, dict(zip(point.state_names, point.states, strict=True))
+
+
 def time_run(label: str, speed: float, kick: float, t_end: float, out: str | None
              ) -> dict[str, Any]:
+    """From the braking point with the spin cut by ``kick``; ``kick < 0``: from free
+    rolling, the pilot braking from :data:`ONSET` (the seed's brake application)."""
     from lgdyn.simulation.simulate import simulate
 
-    model, point = braking_point(CASES[label], speed)
-    states = dict(zip(point.state_names, point.states, strict=True))
-    states["wheel.spin_rate"] *= 1.0 - kick
+    if kick < 0.0:
+        model, states = free_rolling(CASES[label], speed)
+    else:
+        model, point = braking_point(CASES[label], speed)
+        states = dict(zip(point.state_names, point.states, strict=True))
+        states["wheel.spin_rate"] *= 1.0 - kick
     start = dataclasses.replace(model, operating=Operating(hold=tuple(states), guess=states))
     began = time.process_time()
     history = simulate(start, speed, t_end, {}, samples=int(1000 * t_end) + 1,
@@ -129,18 +159,61 @@ def time_run(label: str, speed: float, kick: float, t_end: float, out: str | Non
             "speed_end": float(x[-1, names.index("aircraft.speed")])}
 
 
+def figure(files: list[str], path: str) -> None:
+    """The estimated slip (eq 7), the tire's relaxed slip and the brake force of the
+    time runs written by ``--out``, one colour per run."""
+    import matplotlib
+    import xarray as xr
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(8.5, 9.0), sharex=True)
+    styles = ("-", "--", "-.", ":")
+    for k, name in enumerate(files):
+        data = xr.open_dataset(name)
+        label = str(data.attrs.get("case", Path(name).stem))
+        t = data["time"].values
+        force = data["state_value"].sel(state="antiskid.brake_force").values.reshape(-1)
+        axes[0].plot(t, data["estimated_slip"].values, linestyle=styles[k % 4], label=label)
+        axes[1].plot(t, data["relaxed_slip"].values, linestyle=styles[k % 4], label=label)
+        axes[2].plot(t, force / 1e3, linestyle=styles[k % 4], label=label)
+    axes[0].axhline(0.3, color="black", linewidth=0.8)
+    axes[0].text(t[-1], 0.3, " target 0.3", va="bottom", ha="right", fontsize=7)
+    axes[0].set_ylabel("estimated slip (eq 7)")
+    axes[1].set_ylabel("tire slip u / sigma")
+    axes[2].set_ylabel("brake force [kN]")
+    axes[2].set_xlabel("time [s]")
+    for axis in axes:
+        axis.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=7)
+    axes[0].set_title("Seed 004 Fig. 9 cases: Flex gains, target 0.3, the runway's peak of mu "
+                      "moved (tools/gear_walk_slip_target.py)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("mode", choices=("linear", "time"))
+    parser.add_argument("mode", choices=("linear", "time", "figure"))
+    parser.add_argument("--load", nargs="*", default=[], help="figure: NetCDF files of runs")
+    parser.add_argument("--png", help="figure: the file to draw")
     parser.add_argument("--speed", type=float, default=55.0, help="braking point [m/s]")
     parser.add_argument("--case", choices=tuple(CASES), default="peak 0.15 (below the target)")
-    parser.add_argument("--kick", type=float, default=0.1, help="fraction of spin cut")
+    parser.add_argument("--kick", type=float, default=0.1,
+                        help="fraction of spin cut at the braking point; negative: brake "
+                             "from free rolling at 0.05 s")
     parser.add_argument("--t-end", type=float, default=1.5, help="run length [s]")
     parser.add_argument("--out", help="NetCDF file of the time run")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     if args.out and not Path(args.out).parent.is_dir():
         parser.error(f"--out: no directory {Path(args.out).parent}")
+    if args.mode == "figure":
+        if not args.png or not args.load:
+            parser.error("figure needs --load FILES and --png FILE")
+        figure(args.load, args.png)
+        return
     result: Any = linear(args.speed) if args.mode == "linear" else time_run(
         args.case, args.speed, args.kick, args.t_end, args.out)
     print(json.dumps(result, indent=1))
