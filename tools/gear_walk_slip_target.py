@@ -43,20 +43,27 @@ from lgdyn.system.model import BlockModel, Operating
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "examples/gear_walk.toml"
-#: The cases: the Magic Formula stiffness B (C = 1.6: peak slip 1.4966 / B).
-CASES = {"example (peak 0.60)": 2.5, "peak 0.30 (seed's dry asphalt)": 4.99,
-         "peak 0.15 (below the target)": 9.98}
+#: The cases: the Magic Formula's stiffness B and shape C (peak slip tan(pi / 2C) / B;
+#: the example's C = 1.6 unless given).
+CASES: dict[str, tuple[float, float]] = {
+    "example (peak 0.60)": (2.5, 1.6), "peak 0.30 (seed's dry asphalt)": (4.99, 1.6),
+    "peak 0.15 (below the target)": (9.98, 1.6),
+    "peak 0.15, steep fall (C = 1.9)": (7.28, 1.9)}
 
 
-def case_model(stiffness: float) -> BlockModel:
-    model = load_config(CONFIG, [f"tire.magic_stiffness={stiffness!r}"]).model
+def _curve(case: tuple[float, float]) -> list[str]:
+    return [f"tire.magic_stiffness={case[0]!r}", f"tire.magic_shape={case[1]!r}"]
+
+
+def case_model(case: tuple[float, float]) -> BlockModel:
+    model = load_config(CONFIG, _curve(case)).model
     assert isinstance(model, BlockModel)
     return model
 
 
-def braking_point(stiffness: float, speed: float) -> tuple[BlockModel, Any]:
+def braking_point(case: tuple[float, float], speed: float) -> tuple[BlockModel, Any]:
     base = load_config(CONFIG).model
-    model = case_model(stiffness)
+    model = case_model(case)
     return model, changed_operating_points(base, model, [speed])[0]  # type: ignore[arg-type]
 
 
@@ -69,10 +76,11 @@ def spin_root(loop: Any) -> complex:
     return complex(values[int(np.argmax(np.where(real, share, -1.0)))])
 
 
-def linear(speed: float) -> dict[str, dict[str, float]]:
+def linear(speed: float, labels: list[str]) -> dict[str, dict[str, float]]:
     results = {}
-    for label, stiffness in CASES.items():
-        model, point = braking_point(stiffness, speed)
+    for label in labels:
+        case = CASES[label]
+        model, point = braking_point(case, speed)
         evaluator = Evaluator(model.diagram())
         signals = evaluator.evaluate(0.0, point.states[:, None]).signals
         slip = float(np.real(signals[("tire", "slip_ratio")]).ravel()[0])
@@ -85,7 +93,7 @@ def linear(speed: float) -> dict[str, dict[str, float]]:
         closed = np.linalg.eigvals(braking_linearisation(model, speed, point).matrix)
         worst = closed[int(np.argmax(closed.real))]
         results[label] = {
-            "peak_slip": float(np.tan(np.pi / 3.2) / stiffness),
+            "peak_slip": float(np.tan(np.pi / (2.0 * case[1])) / case[0]),
             "effective_slip": slip, "mu": mu(slip),
             "mu_slope": (mu(slip + 1e-6) - mu(slip - 1e-6)) / 2e-6,
             "open_loop_spin_root": root.real,
@@ -98,11 +106,11 @@ def linear(speed: float) -> dict[str, dict[str, float]]:
 ONSET = 0.05
 
 
-def free_rolling(stiffness: float, speed: float) -> tuple[BlockModel, dict[str, float]]:
+def free_rolling(case: tuple[float, float], speed: float
+                 ) -> tuple[BlockModel, dict[str, float]]:
     """The case's model braking from :data:`ONSET`, and its free-rolling point at
     ``speed`` (solved with the pilot's force off, the latch and integral held at zero)."""
-    rolling = load_config(CONFIG, [f"tire.magic_stiffness={stiffness!r}",
-                                   "antiskid.brake_onset=10"]).model
+    rolling = load_config(CONFIG, [*_curve(case), "antiskid.brake_onset=10"]).model
     assert isinstance(rolling, BlockModel)
     free = dataclasses.replace(rolling.operating, hold=("antiskid.engaged", "antiskid.integral"),
                                guess={**rolling.operating.guess, "antiskid.engaged": 0.0,
@@ -110,8 +118,7 @@ def free_rolling(stiffness: float, speed: float) -> tuple[BlockModel, dict[str, 
                                       "wheel.spin_rate": speed / 0.33,
                                       "tire.longitudinal_deflection": 0.0})
     point = dataclasses.replace(rolling, operating=free).operating_point(speed)
-    model = load_config(CONFIG, [f"tire.magic_stiffness={stiffness!r}",
-                                 f"antiskid.brake_onset={ONSET!r}"]).model
+    model = load_config(CONFIG, [*_curve(case), f"antiskid.brake_onset={ONSET!r}"]).model
     assert isinstance(model, BlockModel)
     return model, dict(zip(point.state_names, point.states, strict=True))
 
@@ -145,7 +152,9 @@ def time_run(label: str, speed: float, kick: float, t_end: float, out: str | Non
         dataset = history.to_xarray()
         dataset["estimated_slip"] = (("time",), estimated)
         dataset["relaxed_slip"] = (("time",), relaxed)
-        dataset.attrs["case"] = f"{label}, kick {kick:g}, {speed:g} m/s"
+        start_of = ("brakes applied at 0.05 s from free rolling" if kick < 0.0
+                    else f"from the braking point, spin cut by {kick:g}")
+        dataset.attrs["case"] = f"{label}: {start_of}, {speed:g} m/s"
         partial = Path(out).with_suffix(".partial.nc")
         dataset.to_netcdf(partial)
         partial.replace(out)
@@ -196,6 +205,8 @@ def figure(files: list[str], path: str) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("mode", choices=("linear", "time", "figure"))
+    parser.add_argument("--cases", nargs="*", choices=tuple(CASES),
+                        help="linear: the cases (default: all)")
     parser.add_argument("--load", nargs="*", default=[], help="figure: NetCDF files of runs")
     parser.add_argument("--png", help="figure: the file to draw")
     parser.add_argument("--speed", type=float, default=55.0, help="braking point [m/s]")
@@ -214,7 +225,8 @@ def main() -> None:
             parser.error("figure needs --load FILES and --png FILE")
         figure(args.load, args.png)
         return
-    result: Any = linear(args.speed) if args.mode == "linear" else time_run(
+    result: Any = linear(args.speed, args.cases or list(CASES)) if args.mode == "linear" \
+        else time_run(
         args.case, args.speed, args.kick, args.t_end, args.out)
     print(json.dumps(result, indent=1))
 
