@@ -68,12 +68,15 @@ def braking_point(case: tuple[float, float], speed: float) -> tuple[BlockModel, 
 
 
 def spin_root(loop: Any) -> complex:
-    """The open loop's real root in which the wheel's spin takes the largest share."""
-    values, vectors = np.linalg.eig(loop.a)
+    """The open loop's real root in which the wheel's spin has the largest participation
+    factor ``|l_k,w r_w,k|`` (left and right eigenvectors: independent of the states'
+    units)."""
+    values, right = np.linalg.eig(loop.a)
+    left = np.linalg.inv(right)
     wheel = loop.state_names.index("wheel.spin_rate")
-    share = np.abs(vectors[wheel]) / np.linalg.norm(vectors, axis=0)
-    real = (np.abs(values.imag) < 1e-9) & (np.abs(values) > 1e-6) & (np.abs(values) < 1e4)
-    return complex(values[int(np.argmax(np.where(real, share, -1.0)))])
+    participation = np.abs(left[:, wheel] * right[wheel, :])
+    real = (np.abs(values.imag) < 1e-9) & (np.abs(values) > 1e-6)
+    return complex(values[int(np.argmax(np.where(real, participation, -1.0)))])
 
 
 def linear(speed: float, labels: list[str]) -> dict[str, dict[str, float]]:
