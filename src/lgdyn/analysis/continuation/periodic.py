@@ -71,6 +71,10 @@ HOPF_TOLERANCE = 1e-6
 LOCATE_ITERATIONS = 60
 #: Mesh adaptations of the first cycle before the branch starts (AUTO adapts from the start).
 START_ADAPTATIONS = 2
+#: A first cycle from a Hopf point that does not converge is tried again with its step
+#: (its amplitude) grown by this factor, at most this many times (:func:`_first_cycle`).
+START_GROWTH = 10.0
+START_GROWTHS = 3
 
 
 @dataclass(frozen=True)
@@ -409,6 +413,7 @@ def continue_cycles(field: VectorField, start: HopfStart | SimulatedCycle, to: f
               message: str) -> CycleBranch:
         return CycleBranch(name, names, tuple(points), tuple(found), reason, message)
 
+    first_step = opts.step
     if isinstance(start, SimulatedCycle):
         guess = simulated_cycle(start, mesh)
         frozen = Direction(np.zeros_like(guess.nodes), 0.0, 1.0)
@@ -435,14 +440,11 @@ def continue_cycles(field: VectorField, start: HopfStart | SimulatedCycle, to: f
                                                   start.frequency_hz, mesh)
         scale = 1.0 / np.sqrt(collocation.norm_squared(eigen_direction))
         tangent = replace(eigen_direction, nodes=eigen_direction.nodes * scale)
-        # the phase reference of the first step is the eigen-direction itself
-        guess = Orbit(mesh, equilibrium.nodes + opts.step * tangent.nodes, equilibrium.period,
-                      equilibrium.parameters.copy())
-        first = collocation.correct(guess, tangent.nodes, equilibrium, tangent, opts.step,
-                                    tolerance=opts.tolerance)
+        first, first_step = _first_cycle(collocation, equilibrium, tangent, opts)
         if not first.converged:
             return ended([], [], START_FAILED, f"the first cycle from the Hopf point did not "
-                         f"converge ({first.reason}); try a smaller step")
+                         f"converge ({first.reason}) at first steps from {opts.step:g} to "
+                         f"{first_step:g}")
         orbit = first.orbit
         tangent = stepper.tangent(orbit, tangent)
 
@@ -462,7 +464,7 @@ def continue_cycles(field: VectorField, start: HopfStart | SimulatedCycle, to: f
         tangent = stepper.tangent(orbit, adapted_tangent)
     points = [stepper.point(orbit, tangent)]
     found: list[CycleBifurcation] = []
-    ds = opts.step
+    ds = first_step
     initial_side = np.sign(to - points[0].parameter)
     while True:
         if len(points) >= opts.max_points:
@@ -524,6 +526,34 @@ def continue_cycles(field: VectorField, start: HopfStart | SimulatedCycle, to: f
         if opts.adapt_every and len(points) % opts.adapt_every == 0:
             orbit, tangent = stepper.remesh(point.orbit, tangent)
             points[-1] = replace(point, orbit=orbit)
+
+
+def _first_cycle(collocation: Collocation, equilibrium: Orbit, tangent: Direction,
+                 options: CycleOptions) -> tuple[Correction, float]:
+    """The first cycle from a Hopf point, one arclength step along the eigen-direction
+    ``tangent`` from the ``equilibrium`` (the phase reference is the eigen-direction itself),
+    and the step that gave it.
+
+    The step is ``options.step``, grown by :data:`START_GROWTH` up to
+    :data:`START_GROWTHS` times where Newton fails.  The Hopf point is where the cycles
+    meet the equilibria (a branch point of the collocation equations): the Newton matrix's
+    condition grows as the inverse of the first cycle's amplitude, and the cycle's
+    parameter, which departs from the Hopf point's as the amplitude squared, is fixed by
+    residuals proportional to the amplitude.  A step that is small for the field's
+    scales (in the SI norm, 0.3 is an oscillation of 0.4 N/s in a brake force's rate of a
+    2.5 kN force, 1e-6 of it: examples/gear_walk.toml) leaves that parameter to the
+    residuals' rounding, and Newton wanders there, above its tolerance, without
+    converging.  A larger first cycle is better conditioned; one too large for Newton's
+    first guess (the eigen-direction) fails too, and the start then fails, saying so."""
+    for growth in range(START_GROWTHS + 1):
+        step = options.step * START_GROWTH ** growth
+        guess = Orbit(equilibrium.mesh, equilibrium.nodes + step * tangent.nodes,
+                      equilibrium.period, equilibrium.parameters.copy())
+        first = collocation.correct(guess, tangent.nodes, equilibrium, tangent, step,
+                                    tolerance=options.tolerance)
+        if first.converged:
+            return first, step
+    return first, step
 
 
 def _through_equilibrium(collocation: Collocation, last: Orbit, new: Orbit) -> float | None:
