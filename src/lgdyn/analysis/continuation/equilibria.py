@@ -50,6 +50,8 @@ from lgdyn.core.types import ComplexArray, FloatArray
 
 #: Slack [scaled parameter] by which a located point may lie outside its step.
 _SLACK = 1e-9
+#: Most bisections of a step whose Hopf point Newton does not locate within it.
+BISECTIONS = 20
 
 
 @runtime_checkable
@@ -165,13 +167,10 @@ def _bifurcations(field: VectorField, scaling: Scaling, path: Path,
     notes: list[str] = []
     for i in range(len(path.points) - 1):
         a, b = path.points[i], path.points[i + 1]
-        low, high = sorted((a[-1], b[-1]))
         for fraction, value_a, value_b in _complex_crossings(eigenvalues[i], eigenvalues[i + 1]):
-            guess = a + fraction * (b - a)
-            omega = abs((1 - fraction) * value_a.imag + fraction * value_b.imag)
-            located = locate_hopf(field, scaling, guess[:-1], guess[-1:], omega, (0,),
-                                  options)
-            if located is None or not low - _SLACK <= located[2][0] <= high + _SLACK:
+            located = _hopf_in_step(field, scaling, (a, b), (value_a, value_b), fraction,
+                                    options)
+            if located is None:
                 notes.append(f"a Hopf point between {_lam(scaling, a)} and {_lam(scaling, b)} "
                              "was detected but not located")
                 continue
@@ -191,6 +190,71 @@ def _bifurcations(field: VectorField, scaling: Scaling, path: Path,
             x, mu = folded
             found.append(Bifurcation("fold", float(scaling.parameters(mu)[0]), 0, state=x))
     return found, notes
+
+
+def _hopf_in_step(field: VectorField, scaling: Scaling, step: tuple[FloatArray, FloatArray],
+                  pair: tuple[complex, complex], fraction: float, options: ArclengthOptions
+                  ) -> tuple[FloatArray, float, FloatArray] | None:
+    """The Hopf point where the eigenvalue ``pair[0]`` at ``step[0]`` crosses the imaginary
+    axis as ``pair[1]`` at ``step[1]`` (at ``fraction`` of the step by linear interpolation),
+    located within the step, or ``None``.
+
+    Newton on the augmented system starts from the step's interpolated point.  Where its
+    real part turns within the step (the pair crosses back soon after, a narrow band of
+    instability: Somieski's gear on the Schlippe tire at 6.635 and 7.447 m/s, a step of
+    1.2 m/s), that guess can lie nearer the next crossing, outside the step, and Newton
+    converges there.  Then the step is bisected: the equilibrium at its middle parameter by
+    Newton from the chord, the half where the pair's real part changes sign kept, and
+    Newton started again from that half's interpolation, at most :data:`BISECTIONS` times."""
+    a, b = step
+    value_a, value_b = pair
+    for _ in range(BISECTIONS + 1):
+        low, high = sorted((a[-1], b[-1]))
+        guess = a + fraction * (b - a)
+        omega = abs((1 - fraction) * value_a.imag + fraction * value_b.imag)
+        located = locate_hopf(field, scaling, guess[:-1], guess[-1:], omega, (0,), options)
+        if located is not None and low - _SLACK <= located[2][0] <= high + _SLACK:
+            return located
+        middle = _equilibrium_near(field, scaling, 0.5 * (a + b), options)
+        if middle is None:
+            return None
+        lam = scaling.parameters(middle[-1:])
+        values = np.linalg.eigvals(field.jacobian(middle[:-1, None], lam[:, None])[:, :, 0])
+        value_m = _paired(np.array([value_a, value_b]), values.astype(complex))
+        if value_m is None:
+            return None
+        if (value_m.real < 0.0) != (value_a.real < 0.0):
+            b, value_b = middle, value_m
+        else:
+            a, value_a = middle, value_m
+        fraction = float(value_a.real / (value_a.real - value_b.real))
+    return None
+
+
+def _equilibrium_near(field: VectorField, scaling: Scaling, z: FloatArray,
+                      options: ArclengthOptions) -> FloatArray | None:
+    """The equilibrium at ``z``'s parameter by Newton from ``z``'s state (``None``: none)."""
+    system = EquilibriumSystem(field, scaling)
+    n = len(z) - 1
+    mu = z[-1]
+
+    def residual(x: FloatArray) -> FloatArray:
+        return system.residual(np.append(x, mu))
+
+    def jacobian(x: FloatArray) -> FloatArray:
+        return system.jacobian(np.append(x, mu))[:, :n]
+
+    x, converged, _, _ = newton(residual, jacobian, z[:-1], options)
+    return np.append(x, mu) if converged else None
+
+
+def _paired(pair: ComplexArray, values: ComplexArray) -> complex | None:
+    """The eigenvalue of ``values`` that continues the pair between its two ends (the
+    one nearest the pair's mean, in the upper half-plane), or ``None``."""
+    upper = values[values.imag > 0.0]
+    if upper.size == 0:
+        return None
+    return complex(upper[np.argmin(np.abs(upper - np.mean(pair)))])
 
 
 def _lam(scaling: Scaling, z: FloatArray) -> str:

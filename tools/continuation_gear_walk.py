@@ -1,0 +1,113 @@
+"""The gear-walk limit cycles against the anti-skid's proportional gain (issue 12 item 8).
+
+    python tools/continuation_gear_walk.py [--points 30] [--max-step 300] [--check 1]
+
+examples/gear_walk.toml at its steady braking point at 60 m/s (the speed and the latch
+frozen, as ``lgdyn continue --param antiskid.proportional_gain`` freezes them): the Hopf
+point in k_p is located on the equilibrium branch from 26000 to 27500 N, the branch of
+cycles is followed from it (NumPy field, 40 intervals of degree 4, the command's first
+step 0.3 in the SI norm, grown where the first cycle does not converge), and one cycle
+of the branch (``--check``) is checked against a time simulation of the same frozen
+field: scipy's Radau (rtol 1e-10, atol 1e-12, the field's exact Jacobian) from the
+cycle's first node over one period.  The cycles are unstable (the Hopf point is
+subcritical), so the check integrates one period, where the unstable multiplier
+(1 + 2e-6 there) does not grow a departure beyond the integrator's error.  Prints the
+Hopf point, a table of the branch, and per state the cycle's peak-to-peak against the
+simulation's with the simulation's return to its start, relative to the peak-to-peak.
+Slow: about 11 s a cycle on the shared 2-core machine, 12 min for the Radau period.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from lgdyn.analysis.continuation.arclength import ArclengthOptions
+from lgdyn.analysis.continuation.collocation import Orbit
+from lgdyn.analysis.continuation.equilibria import continue_equilibria
+from lgdyn.analysis.continuation.field import VectorField, model_field
+from lgdyn.analysis.continuation.periodic import CycleOptions, continue_cycles
+from lgdyn.io.config import load_config
+
+ROOT = Path(__file__).resolve().parents[1]
+GAIN = "antiskid.proportional_gain"
+SPEED = 60.0                         # [m/s], the example's [run] speed
+LOW, HIGH = 26000.0, 27500.0         # [N], the equilibrium range around the Hopf point
+SHOWN = ("antiskid.brake_force", "wheel.spin_rate", "antiskid.integral",
+         "airframe.attachment")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", type=int, default=30, help="cycles on the branch")
+    parser.add_argument("--max-step", type=float, default=300.0,
+                        help="largest arclength step, SI norm (the command's: 0.02 of the "
+                             "range 15000-30000)")
+    parser.add_argument("--check", type=int, default=1,
+                        help="index of the cycle checked by Radau (-1: none)")
+    args = parser.parse_args()
+    started = time.perf_counter()
+    model = load_config(ROOT / "examples" / "gear_walk.toml").model
+    field = model_field(model, [GAIN], speed=SPEED, values={GAIN: LOW})
+    equilibria = continue_equilibria(field, LOW, HIGH,
+                                     options=ArclengthOptions(step=0.1, max_step=0.5))
+    hopf = next(b for b in equilibria.bifurcations if b.type == "hopf")
+    print(f"hopf at k_p = {hopf.parameter:.8f} N, {hopf.frequency_hz:.6f} Hz "
+          f"({time.perf_counter() - started:.0f} s)")
+    options = CycleOptions(ntst=40, step=0.3, max_step=args.max_step, max_points=args.points,
+                           trivial_tolerance=1e-2)
+    branch = continue_cycles(field, hopf, 30000.0, options)
+    print(f"cycles: {len(branch.points)} points, {branch.end_reason}: {branch.message} "
+          f"({time.perf_counter() - started:.0f} s)")
+    names = field.state_names
+    columns = [names.index(name) for name in SHOWN]
+    print("k_p [N]          period [s]     " + "  ".join(f"ptp {n:>22s}" for n in SHOWN)
+          + "  stable  max|mu|      |mu_trivial-1|")
+    for point in branch.points:
+        ptp = point.orbit.peak_to_peak
+        print(f"{point.parameter:.6f}  {point.orbit.period:.9e}  "
+              + "  ".join(f"{ptp[i]:26.6e}" for i in columns)
+              + f"  {point.stable!s:6s}  {np.max(np.abs(point.floquet.multipliers)):.9f}"
+              f"  {point.floquet.trivial_error:.2e}")
+    for bifurcation in branch.bifurcations:
+        print(f"{bifurcation.type} at k_p = {bifurcation.parameter:.8f}")
+    if 0 <= args.check < len(branch.points):
+        _check(field, branch.points[args.check].orbit, names)
+    sys.stdout.flush()
+
+
+def _check(field: VectorField, orbit: Orbit, names: tuple[str, ...]) -> None:
+    """One period of Radau from the cycle's first node against the cycle."""
+    lam = orbit.parameters[:, None]
+    start = orbit.nodes[:, 0]
+    period = orbit.period
+
+    def rate(_: float, x: np.ndarray) -> np.ndarray:
+        return field.rhs(x[:, None], lam)[:, 0]
+
+    def jacobian(_: float, x: np.ndarray) -> np.ndarray:
+        return field.jacobian(x[:, None], lam)[:, :, 0]
+
+    began = time.perf_counter()
+    solution = solve_ivp(rate, (0.0, period), start, method="Radau", jac=jacobian,
+                         rtol=1e-10, atol=1e-12, dense_output=True)
+    simulated = solution.sol(np.linspace(0.0, period, 2001))
+    print(f"Radau over one period at k_p = {float(lam[0, 0]):.6f}: status {solution.status}, "
+          f"{solution.nfev} evaluations, {time.perf_counter() - began:.0f} s")
+    ptp = orbit.peak_to_peak
+    for i, name in enumerate(names):
+        if ptp[i] <= 1e-15 * max(1.0, abs(start[i])):
+            continue          # a state the cycle leaves at rest (to rounding)
+        difference = (np.ptp(simulated[i]) - ptp[i]) / ptp[i]
+        returned = (solution.y[i, -1] - start[i]) / ptp[i]
+        print(f"  {name:34s} ptp {ptp[i]:.6e}  simulated {np.ptp(simulated[i]):.6e}  "
+              f"relative {difference: .2e}  return {returned: .2e}")
+
+
+if __name__ == "__main__":
+    main()
