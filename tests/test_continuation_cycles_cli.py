@@ -56,7 +56,8 @@ def test_a_linear_model_has_no_limit_cycle_and_says_so(capsys):
 
 
 @pytest.mark.parametrize(("argv", "key"), [(["--intervals", "2"], "--intervals"),
-                                           (["--trivial-tolerance", "0"], "--trivial-tolerance")])
+                                           (["--trivial-tolerance", "0"], "--trivial-tolerance"),
+                                           (["--max-cycles", "0"], "--max-cycles")])
 def test_cycle_options_are_checked_before_the_work(capsys, argv, key):
     assert main(["continue", NONLINEAR, "--param", "speed", "--from", "20", "--to", "40",
                  *argv]) == 2

@@ -1,6 +1,7 @@
 """The gear-walk limit cycles against the anti-skid's proportional gain (issue 12 item 8).
 
-    python tools/continuation_gear_walk.py [--points 30] [--max-step 300] [--check 1]
+    python tools/continuation_gear_walk.py [--points 30] [--max-step 300] [--first-step 0.3]
+                                           [--check 1]
 
 examples/gear_walk.toml at its steady braking point at 60 m/s (the speed and the latch
 frozen, as ``lgdyn continue --param antiskid.proportional_gain`` freezes them): the Hopf
@@ -48,6 +49,8 @@ def main() -> None:
     parser.add_argument("--max-step", type=float, default=300.0,
                         help="largest arclength step, SI norm (the command's: 0.02 of the "
                              "range 15000-30000)")
+    parser.add_argument("--first-step", type=float, default=0.3,
+                        help="first arclength step, SI norm (the command's: 0.3)")
     parser.add_argument("--check", type=int, default=1,
                         help="index of the cycle checked by Radau (-1: none)")
     args = parser.parse_args()
@@ -59,8 +62,8 @@ def main() -> None:
     hopf = next(b for b in equilibria.bifurcations if b.type == "hopf")
     print(f"hopf at k_p = {hopf.parameter:.8f} N, {hopf.frequency_hz:.6f} Hz "
           f"({time.perf_counter() - started:.0f} s)")
-    options = CycleOptions(ntst=40, step=0.3, max_step=args.max_step, max_points=args.points,
-                           trivial_tolerance=1e-2)
+    options = CycleOptions(ntst=40, step=args.first_step, max_step=args.max_step,
+                           max_points=args.points, trivial_tolerance=1e-2)
     branch = continue_cycles(field, hopf, 30000.0, options)
     print(f"cycles: {len(branch.points)} points, {branch.end_reason}: {branch.message} "
           f"({time.perf_counter() - started:.0f} s)")

@@ -33,6 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--intervals", type=int, default=CYCLE_INTERVALS,
                         help="mesh intervals of the limit cycles' collocation (degree 4, "
                              f"default {CYCLE_INTERVALS}, adapted as the branch goes)")
+    parser.add_argument("--max-cycles", type=int, default=MAX_CYCLES,
+                        help=f"most cycles on a branch of cycles (default {MAX_CYCLES}); a "
+                             "subcritical branch that never folds back is followed until then")
     parser.add_argument("--trivial-tolerance", type=arguments.number,
                         default=TRIVIAL_TOLERANCE,
                         help="largest |mu - 1| of a cycle's trivial Floquet multiplier before "
@@ -53,6 +56,8 @@ MIN_INTERVALS, MAX_INTERVALS = 4, 2000
 #: for linearity before its cycles are followed.
 LINEARITY_SCALES = np.logspace(-2, 3, 11)
 TRIVIAL_TOLERANCE = 1e-2
+#: Most cycles on one branch (CycleOptions' default), and the largest --max-cycles.
+MAX_CYCLES, MAX_CYCLES_LIMIT = 400, 100_000
 #: The cycle-fold curves' least largest step, as a fraction of the box (they are smooth;
 #: --max-step raises it).
 CYCLE_FOLD_STEP = 0.05
@@ -117,6 +122,9 @@ def run(args: argparse.Namespace) -> None:
     if not MIN_INTERVALS <= args.intervals <= MAX_INTERVALS:
         raise ParameterError("--intervals", f"must lie in {MIN_INTERVALS}..{MAX_INTERVALS} "
                                             f"(got {args.intervals})")
+    if not 1 <= args.max_cycles <= MAX_CYCLES_LIMIT:
+        raise ParameterError("--max-cycles", f"must lie in 1..{MAX_CYCLES_LIMIT} "
+                                             f"(got {args.max_cycles})")
     if not 0.0 < args.trivial_tolerance < 1.0:
         raise ParameterError("--trivial-tolerance", f"must lie in (0, 1) "
                                                     f"(got {args.trivial_tolerance:g})")
@@ -196,7 +204,8 @@ def _with_cycles(field: Any, result: Any, start: float, stop: float,
 
     options = CycleOptions(ntst=args.intervals, step=CYCLE_FIRST_STEP,
                            max_step=max(CYCLE_FIRST_STEP, args.max_step * abs(stop - start)),
-                           trivial_tolerance=args.trivial_tolerance)
+                           trivial_tolerance=args.trivial_tolerance,
+                           max_points=args.max_cycles)
     branches, bifurcations = list(result.branches), list(result.bifurcations)
     notes = list(result.notes)
     runs: list[CycleRun] = []
