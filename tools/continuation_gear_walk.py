@@ -39,6 +39,10 @@ ROOT = Path(__file__).resolve().parents[1]
 GAIN = "antiskid.proportional_gain"
 SPEED = 60.0                         # [m/s], the example's [run] speed
 LOW, HIGH = 26000.0, 27500.0         # [N], the equilibrium range around the Hopf point
+#: The check's tolerance on the peak-to-peak amplitudes and the return, relative to the
+#: peak-to-peak: the collocation's error on 40 intervals of this smooth cycle (the
+#: integrator's, at rtol 1e-10, is far below).
+TOLERANCE = 1e-5
 SHOWN = ("antiskid.brake_force", "wheel.spin_rate", "antiskid.integral",
          "airframe.attachment")
 
@@ -80,12 +84,15 @@ def main() -> None:
     for bifurcation in branch.bifurcations:
         print(f"{bifurcation.type} at k_p = {bifurcation.parameter:.8f}")
     if 0 <= args.check < len(branch.points):
-        _check(field, branch.points[args.check].orbit, names)
-    sys.stdout.flush()
+        worst = _check(field, branch.points[args.check].orbit, names)
+        print(f"worst relative difference {worst:.2e} (tolerance {TOLERANCE:g})")
+        if not worst <= TOLERANCE:
+            sys.exit(1)
 
 
-def _check(field: VectorField, orbit: Orbit, names: tuple[str, ...]) -> None:
-    """One period of Radau from the cycle's first node against the cycle."""
+def _check(field: VectorField, orbit: Orbit, names: tuple[str, ...]) -> float:
+    """One period of Radau from the cycle's first node against the cycle: the worst
+    relative difference of a peak-to-peak amplitude or of the return."""
     lam = orbit.parameters[:, None]
     start = orbit.nodes[:, 0]
     period = orbit.period
@@ -103,13 +110,16 @@ def _check(field: VectorField, orbit: Orbit, names: tuple[str, ...]) -> None:
     print(f"Radau over one period at k_p = {float(lam[0, 0]):.6f}: status {solution.status}, "
           f"{solution.nfev} evaluations, {time.perf_counter() - began:.0f} s")
     ptp = orbit.peak_to_peak
+    worst = 0.0
     for i, name in enumerate(names):
         if ptp[i] <= 1e-15 * max(1.0, abs(start[i])):
-            continue          # a state the cycle leaves at rest (to rounding)
+            continue          # a state the cycle leaves at rest (to rounding: the bristle)
         difference = (np.ptp(simulated[i]) - ptp[i]) / ptp[i]
         returned = (solution.y[i, -1] - start[i]) / ptp[i]
         print(f"  {name:34s} ptp {ptp[i]:.6e}  simulated {np.ptp(simulated[i]):.6e}  "
               f"relative {difference: .2e}  return {returned: .2e}")
+        worst = max(worst, abs(difference), abs(returned))
+    return worst
 
 
 if __name__ == "__main__":
