@@ -25,7 +25,9 @@ branch point) is reported as ``"branch_point"`` but not followed.
 Starting from a Hopf point ``(x_0, lam_0)`` with critical eigenvalue ``i omega``
 and eigenvector ``v``: the first cycle is ``x_0 + a Re(v e^(2 pi i t))``,
 ``T = 2 pi/omega``, with the amplitude ``a`` set by the first step ``ds`` (the
-branch's tangent there is the eigen-direction; Kuznetsov sec. 10.3.3).
+branch's tangent there is the eigen-direction; Kuznetsov sec. 10.3.3), grown tenfold
+where that first cycle does not converge (:func:`_first_cycle`: a step small for the
+field's scales leaves the cycle's parameter to rounding).
 """
 
 from __future__ import annotations
