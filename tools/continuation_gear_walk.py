@@ -15,7 +15,8 @@ subcritical), so the check integrates one period, where the unstable multiplier
 (1 + 2e-6 there) does not grow a departure beyond the integrator's error.  Prints the
 Hopf point, a table of the branch, and per state the cycle's peak-to-peak against the
 simulation's with the simulation's return to its start, relative to the peak-to-peak.
-Slow: about 11 s a cycle on the shared 2-core machine, 12 min for the Radau period.
+Slow: about 11 s a cycle on the shared 2-core machine, 9 to 13 min for the Radau
+period.  Exit status 1 where the check exceeds its tolerance (TOLERANCE).
 """
 
 from __future__ import annotations
