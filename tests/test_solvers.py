@@ -226,6 +226,37 @@ def test_finite_time_blow_up_ends_at_its_time() -> None:
     assert sol.stop_time[0] == pytest.approx(1.0, abs=1e-8)
 
 
+def test_the_step_trace_tiles_the_run_and_names_the_state_that_sets_the_step() -> None:
+    """``trace_steps``: the trial steps in order, the same run as without a trace."""
+    from lgdyn.core.solvers import driver
+
+    a = np.array([[-1e6, 1.0, 0.0], [0.0, -1.0, 10.0], [0.0, -10.0, -1.0]])
+    x0 = np.array([[1.0, 1.0, 0.0]])
+    times = np.linspace(0.0, 2.0, 21)
+    plain = solve(linear_rhs, x0, a.reshape(1, -1), times, method="radau5",
+                  jacobian=linear_jacobian, rtol=1e-9, atol=1e-12)
+    traced = solve(linear_rhs, x0, a.reshape(1, -1), times, method="radau5",
+                   jacobian=linear_jacobian, rtol=1e-9, atol=1e-12, trace_steps=100_000)
+    assert np.array_equal(plain.states, traced.states)
+    rows = traced.trace[0][np.isfinite(traced.trace[0, :, driver.TRACE_T])]
+    assert rows.shape[0] == traced.info[0, driver.INFO_STEPS]
+    outcome = rows[:, driver.TRACE_OUTCOME]
+    accepted = rows[outcome == driver.TRACE_ACCEPTED]
+    assert accepted.shape[0] == traced.info[0, driver.INFO_ACCEPTED]
+    assert np.sum(outcome == driver.TRACE_REJECTED) == traced.info[0, driver.INFO_REJECTED]
+    # The accepted steps tile [0, 2] in order; each meets the tolerance.
+    assert np.allclose(np.cumsum(accepted[:, driver.TRACE_H])[:-1], accepted[1:, driver.TRACE_T],
+                       rtol=1e-12, atol=0.0)
+    assert math.isclose(accepted[-1, driver.TRACE_T] + accepted[-1, driver.TRACE_H], 2.0,
+                        rel_tol=1e-12)
+    assert np.all(accepted[:, driver.TRACE_ERROR] <= 1.0)
+    # Once the fast state has decayed (1e-6 s), the oscillation (states 1 and 2, 10 rad/s)
+    # sets every step, with steps far beyond the fast mode's explicit bound 3.3e-6 s.
+    late = accepted[accepted[:, driver.TRACE_T] > 1e-3]
+    assert set(late[:, driver.TRACE_WORST].astype(int)) <= {1, 2}
+    assert np.median(late[:, driver.TRACE_H]) * 1e6 > 1e3
+
+
 def test_controllers_meet_the_tolerance_and_batches_equal_single_runs() -> None:
     a = np.array([[0.0, 1.0], [-400.0, -2.0]])
     times = np.linspace(0.0, 1.0, 11)

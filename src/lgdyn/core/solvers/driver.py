@@ -74,6 +74,14 @@ INFO_SIZE = 11
 # Entries of a run's real statistics.
 FINFO_STOP_TIME, FINFO_LAST_STEP = 0, 1
 FINFO_SIZE = 2
+# Columns of a run's step trace (one row per trial step, while rows last): the time, the
+# step, the error norm (NaN where Newton failed), the outcome, the state with the largest
+# weighted error and that weighted error, the Newton iterations and contraction rate.
+TRACE_T, TRACE_H, TRACE_ERROR, TRACE_OUTCOME, TRACE_WORST, TRACE_WORST_ERROR = range(6)
+TRACE_ITERATIONS, TRACE_RATE = 6, 7
+TRACE_COLUMNS = 8
+# Outcomes of a trial step in the trace.
+TRACE_ACCEPTED, TRACE_REJECTED, TRACE_NEWTON_FAILED, TRACE_CUT_AT_EVENT = 1, 0, -1, -2
 
 
 @numba.njit(cache=True)
@@ -210,6 +218,28 @@ def _marks(time_function, time_count, breakpoints, t_end, x, p):
 
 
 @numba.njit(cache=True)
+def _trace(trace, row, t, h, err, outcome, error, x, xn, rtol, atol, newton):
+    """Writes trial step ``row`` of the trace (while rows last); returns the next row."""
+    if row >= trace.shape[0]:
+        return row + 1
+    worst, largest = -1, 0.0
+    if math.isfinite(err):
+        for i in range(x.size):
+            ratio = abs(error[i]) / (atol + rtol * max(abs(x[i]), abs(xn[i])))
+            if ratio > largest or worst < 0:
+                worst, largest = i, ratio
+    trace[row, TRACE_T] = t
+    trace[row, TRACE_H] = h
+    trace[row, TRACE_ERROR] = err
+    trace[row, TRACE_OUTCOME] = outcome
+    trace[row, TRACE_WORST] = worst
+    trace[row, TRACE_WORST_ERROR] = largest
+    trace[row, TRACE_ITERATIONS] = newton[2]
+    trace[row, TRACE_RATE] = newton[3]
+    return row + 1
+
+
+@numba.njit(cache=True)
 def _blown_up(decade_norm, deepest, size, scale):
     """Whether a run whose step has shrunk to nothing is blowing up.
 
@@ -240,8 +270,12 @@ def _blown_up(decade_norm, deepest, size, scale):
 def run(method, controller, rhs, jac, has_jacobian, event_function, directions, actions,
         reset, update, period, time_function, time_count, breakpoints, outputs, output_count,
         watch_states, x0, p, times, rtol, atol, max_steps, limit, stop_after, subsamples, out,
-        extreme_t, extreme_y, extreme_n, event_t, event_i, info, finfo):
-    """Integrate one trajectory; see the module docstring.  Returns the output times filled."""
+        extreme_t, extreme_y, extreme_n, event_t, event_i, info, finfo, trace):
+    """Integrate one trajectory; see the module docstring.  Returns the output times filled.
+
+    ``trace`` (rows of :data:`TRACE_COLUMNS`, none to keep no trace) gets the run's trial
+    steps in order, as many as it has rows.
+    """
     n = x0.size
     n_p = p.size
     k_events = directions.size
@@ -286,6 +320,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
     column = np.zeros(r)
     newton = np.zeros(5)  # outcome, error, iterations, rate, contraction estimate
     newton[4] = 1.0
+    traced = 0
 
     t = 0.0
     x[:] = x0
@@ -372,6 +407,8 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                                slot_t0[max(current, 0)], slot_h[max(current, 0)], xn,
                                records[trial], rtol, atol, rejected, stats, newton)
                 if newton[0] != radau5.CONVERGED:
+                    traced = _trace(trace, traced, t, h, math.nan, TRACE_NEWTON_FAILED,
+                                    vectors[2], x, xn, rtol, atol, newton)
                     if not jacobian_current:
                         radau5.jacobian(rhs, jac, has_jacobian, t, x, p, k[0], jacobian, xs,
                                         column, rtol, atol, stats)
@@ -400,6 +437,9 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                     theta = events.locate(method, event_function, records[trial], t, h, 1.0, p,
                                           g_old, directions, actions, True, -1, xs, g_mid)
                     if theta < 1.0 and theta * h > 1e-12 * (1.0 + abs(t)):
+                        traced = _trace(trace, traced, t, h, err, TRACE_CUT_AT_EVENT,
+                                        vectors[2] if implicit else error, x, xn, rtol, atol,
+                                        newton)
                         h = theta * h * (1.0 + 1e-6)
                         located = True
                         continue
@@ -408,6 +448,9 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                     2 * radau5.NEWTON_MAX_ITERATIONS + newton[2])
             else:
                 safety = 0.9
+            traced = _trace(trace, traced, t, h, err,
+                            TRACE_REJECTED if err > 1.0 else TRACE_ACCEPTED,
+                            vectors[2] if implicit else error, x, xn, rtol, atol, newton)
             if err > 1.0:
                 h *= step_factor(controller, err, err_old, h, h_old, exponent, safety, 0.2,
                                  largest, False)
@@ -616,7 +659,7 @@ def run_batch(method, controller, rhs, jac, has_jacobian, event_function, direct
               reset, update, periods, time_function, time_count, breakpoints, outputs,
               output_count, watch_states, x0, params, times, rtol, atol, max_steps, limits,
               stop_after, subsamples, out, extreme_t, extreme_y, extreme_n, event_t, event_i,
-              info, finfo):
+              info, finfo, trace):
     """:func:`run` over a batch, ``NaN`` in the outputs after each run ended.
 
     Serial and free of the GIL: :func:`~lgdyn.core.solvers.solve` runs slices of a
@@ -629,7 +672,7 @@ def run_batch(method, controller, rhs, jac, has_jacobian, event_function, direct
                       breakpoints, outputs, output_count, watch_states,
                       x0[b], params[b], times, rtol, atol, max_steps, limits[b], stop_after,
                       subsamples, out[b], extreme_t[b], extreme_y[b], extreme_n[b], event_t[b],
-                      event_i[b], info[b], finfo[b])
+                      event_i[b], info[b], finfo[b], trace[b])
         for j in range(reached, times.size):
             for i in range(x0.shape[1]):
                 out[b, j, i] = np.nan

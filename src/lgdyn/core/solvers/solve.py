@@ -109,7 +109,8 @@ class Solution:
     (:mod:`.driver`'s ``INFO_*`` entries); ``extrema_times`` and
     ``extrema_values`` ``(B, M, X)`` with ``extrema_counts`` ``(B, M)`` valid
     entries; ``event_times``, ``event_indices`` ``(B, E)`` with
-    ``event_counts`` ``(B,)``.
+    ``event_counts`` ``(B,)``; ``trace`` ``(B, S, driver.TRACE_COLUMNS)`` the first
+    ``S = trace_steps`` trial steps of each run (NaN rows beyond its last).
     """
 
     times: FloatArray = field(repr=False)
@@ -124,6 +125,7 @@ class Solution:
     event_times: FloatArray = field(repr=False)
     event_indices: np.ndarray = field(repr=False)
     event_counts: np.ndarray = field(repr=False)
+    trace: FloatArray = field(repr=False, default_factory=lambda: np.zeros((0, 0, 0)))
 
     @property
     def status_names(self) -> list[str]:
@@ -180,6 +182,7 @@ def solve(
     event_capacity: int = 256,
     subsamples: int = 8,
     threads: int | None = None,
+    trace_steps: int = 0,
 ) -> Solution:
     """Integrate a batch of trajectories of ``x' = rhs(t, x; p)`` from ``t = 0``.
 
@@ -215,6 +218,9 @@ def solve(
     threads
         Threads that share the batch (the compiled loop runs without the GIL);
         default numba's thread count (``NUMBA_NUM_THREADS``), at most one per run.
+    trace_steps
+        Trial steps recorded per run (``Solution.trace``; 0: none), for diagnosing
+        what sets the step size.
     """
     x0 = np.ascontiguousarray(initial, dtype=float)
     p = np.ascontiguousarray(params, dtype=float)
@@ -286,10 +292,12 @@ def solve(
         event_i = np.full((count, events_kept), -1, dtype=np.int64)
         info = np.zeros((count, driver.INFO_SIZE), dtype=np.int64)
         finfo = np.zeros((count, driver.FINFO_SIZE))
+        trace = np.full((count, max(int(trace_steps), 0), driver.TRACE_COLUMNS), np.nan)
         _run_on_threads(arguments, periods, timing, outputs, output_count, states, x0, p, t,
                         (float(rtol), float(atol), int(max_steps)), limits,
                         (int(watch.stop_after), int(subsamples)),
-                        (out, extreme_t, extreme_y, extreme_n, event_t, event_i, info, finfo),
+                        (out, extreme_t, extreme_y, extreme_n, event_t, event_i, info, finfo,
+                         trace),
                         threads)
         needed = int(extreme_n.max(initial=0))
         if needed <= capacity:
@@ -301,7 +309,8 @@ def solve(
                     extrema_times=extreme_t[:, :signals], extrema_values=extreme_y[:, :signals],
                     extrema_counts=np.minimum(extreme_n[:, :signals], capacity),
                     event_times=event_t, event_indices=event_i,
-                    event_counts=np.minimum(info[:, driver.INFO_EVENT_RECORDS], events_kept))
+                    event_counts=np.minimum(info[:, driver.INFO_EVENT_RECORDS], events_kept),
+                    trace=trace)
 
 
 def _run_on_threads(arguments: tuple[Any, ...], periods: FloatArray,
