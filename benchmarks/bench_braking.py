@@ -33,23 +33,32 @@ leg's bending rate, the walk's growth read from the located turning points).
 from __future__ import annotations
 
 import argparse
+import importlib
 import math
+import os
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from lgdyn.analysis.braking import (
     BrakingRoles,
+    BrakingRun,
     CompiledModel,
     Integration,
     before_braking,
+    braking_run,
     breakpoints,
     find_roles,
     integrate,
     integrate_scipy,
     with_disturbance,
 )
+from lgdyn.core.solvers.solve import Solution
 from lgdyn.io import load_config
 from lgdyn.simulation import simulate
 from lgdyn.system.model import BlockModel
@@ -57,6 +66,27 @@ from lgdyn.system.model import BlockModel
 ROOT = Path(__file__).parents[1]
 MATCH_RTOL = 1e-7
 REFERENCE_RTOL = 1e-11
+
+
+@dataclass(frozen=True)
+class Seconds:
+    """A wall-clock and a CPU time (``time.process_time``: this process, all threads) [s]."""
+
+    wall: float
+    cpu: float
+
+    @staticmethod
+    def start() -> Seconds:
+        return Seconds(time.perf_counter(), time.process_time())
+
+    def stop(self) -> Seconds:
+        return Seconds(time.perf_counter() - self.wall, time.process_time() - self.cpu)
+
+    def least(self, other: Seconds) -> Seconds:
+        return Seconds(min(self.wall, other.wall), min(self.cpu, other.cpu))
+
+    def __str__(self) -> str:
+        return f"{self.cpu:.3f} s CPU ({self.wall:.3f} s wall)"
 
 
 def error(run: Integration, reference: Integration, columns: list[int]) -> float:
@@ -95,6 +125,149 @@ def work(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
     return best
 
 
+#: The stop's phases for the step diagnosis [s]: touchdown and spin-up, the free roll, the
+#: brake's onset and the anti-skid's first cycles, braking, the disturbance's double ramp
+#: (2.5-2.53 s) and the walk after it.
+PHASES = ((0.0, 0.05, "touchdown, spin-up"), (0.05, 1.0, "free roll"),
+          (1.0, 1.3, "brake onset, anti-skid"), (1.3, 2.5, "braked roll"),
+          (2.5, 2.53, "600 N double ramp"), (2.53, 4.0, "walk after the ramp"))
+
+
+@contextmanager
+def traced(steps: int) -> Iterator[list[Solution]]:
+    """``simulate`` with its solver's step trace kept (``solve(..., trace_steps=steps)``):
+    the solutions are appended to the list yielded."""
+    # The module (the package exports its function under the same name).
+    module = importlib.import_module("lgdyn.simulation.simulate")
+    solutions: list[Solution] = []
+    original = module.solve
+
+    def solve_traced(*args: Any, **kwargs: Any) -> Solution:
+        solution = original(*args, **kwargs, trace_steps=steps)
+        solutions.append(solution)
+        return solution
+
+    module.solve = solve_traced  # type: ignore[assignment]
+    try:
+        yield solutions
+    finally:
+        module.solve = original  # type: ignore[assignment]
+
+
+def diagnose(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
+             samples: int, rtol: float) -> None:
+    """Why the stop takes the steps it takes: per phase, the accepted and rejected steps,
+    the step sizes, which block's state has the largest weighted error (the one that
+    sets the step), and the stiffness (the Jacobian's largest eigenvalue against the step:
+    ``h |lambda|`` far above 3.3, DOPRI5's stability bound, is a step an explicit method
+    could not take)."""
+    from lgdyn.core.solvers import driver
+
+    prepared = before_braking(model, roles.antiskid, roles.wheel, speed,
+                              (roles.tire, roles.brake))
+    with traced(400_000) as solutions:
+        history = simulate(prepared, speed, t_end, {f"{roles.wheel}.spin_rate": 0.0},
+                           samples=samples, rtol=rtol, atol=rtol * 1e-2, solver="radau5",
+                           watch=[roles.walk_state], forces=False,
+                           breakpoints=breakpoints(model, roles, t_end))
+    trace = solutions[-1].trace[0]
+    trace = trace[np.isfinite(trace[:, driver.TRACE_T])]
+    names = history.state_names
+    blocks = sorted({name.partition(".")[0] for name in names})
+    compiled = CompiledModel(prepared, speed)
+    assert tuple(compiled.names) == tuple(names)
+    states = history.states.reshape(-1, *history.states.shape[-2:])[0]
+    times = np.asarray(history.times)
+    outcome = trace[:, driver.TRACE_OUTCOME]
+    print(f"step diagnosis at rtol {rtol:g}, atol {rtol * 1e-2:g}: {trace.shape[0]} trial steps")
+    print(f"  {'phase':24s} {'accepted':>8s} {'rejected':>8s} {'Newton':>6s} {'cut':>4s} "
+          f"{'h median':>9s} {'h min':>9s} {'h|lam|':>8s} {'Newton it':>9s}  largest weighted "
+          "error (share of accepted steps)")
+    for start, stop, label in PHASES:
+        if start >= t_end:
+            break
+        inside = (trace[:, driver.TRACE_T] >= start) & (trace[:, driver.TRACE_T] < stop)
+        kept = inside & (outcome == driver.TRACE_ACCEPTED)
+        h = trace[kept, driver.TRACE_H]
+        worst = trace[kept, driver.TRACE_WORST].astype(int)
+        share = {b: 0 for b in blocks}
+        for w in worst:
+            share[names[w].partition(".")[0]] += 1
+        leading = sorted(share.items(), key=lambda item: -item[1])[:3]
+        # Stiffness: the Jacobian's spectral radius at the output times in the phase.
+        picks = np.flatnonzero((times >= start) & (times < stop))
+        picks = picks[:: max(1, picks.size // 20)]
+        median = float(np.median(h)) if h.size else math.nan
+        radius, stiff, fastest = math.nan, 0, ""
+        for i in picks:
+            values, vectors = np.linalg.eig(compiled.jacobian(times[i], states[i]))
+            top = int(np.argmax(np.abs(values)))
+            if not abs(values[top]) <= radius:
+                radius = float(abs(values[top]))
+                fastest = names[int(np.argmax(np.abs(vectors[:, top])))]
+            stiff = max(stiff, int(np.sum(np.abs(values) * median > 3.3)))
+        iterations = float(np.mean(trace[kept, driver.TRACE_ITERATIONS])) if h.size else math.nan
+        print(f"  {label:24s} {int(kept.sum()):8d} "
+              f"{int(np.sum(inside & (outcome == driver.TRACE_REJECTED))):8d} "
+              f"{int(np.sum(inside & (outcome == driver.TRACE_NEWTON_FAILED))):6d} "
+              f"{int(np.sum(inside & (outcome == driver.TRACE_CUT_AT_EVENT))):4d} "
+              f"{median:9.2e} {float(np.min(h)) if h.size else math.nan:9.2e} "
+              f"{median * radius:8.3g} "
+              f"{iterations:9.2f}  "
+              + ", ".join(f"{b} {100 * c / max(kept.sum(), 1):.0f} %" for b, c in leading)
+              + f"; {stiff} modes beyond the explicit bound, the fastest {radius:.3g} 1/s "
+              f"({fastest})")
+    kept = outcome == driver.TRACE_ACCEPTED
+    worst = trace[kept, driver.TRACE_WORST].astype(int)
+    counts = np.bincount(worst, minlength=len(names))
+    print("  states setting the step (largest weighted error), share of all accepted steps: "
+          + ", ".join(f"{names[i]} {100 * counts[i] / kept.sum():.1f} %"
+                      for i in np.argsort(-counts)[:8] if counts[i]))
+
+
+def figures(run: BrakingRun) -> dict[str, float]:
+    """The JSON's figures of a stop (``lgdyn brake --json``) that a user reads."""
+    walk = run.walk
+    return {"gear_walk.frequency_hz": _number(walk.frequency_hz),
+            "gear_walk.growth_rate": _number(walk.growth_rate),
+            "gear_walk.peak_to_peak": _number(walk.peak_to_peak),
+            "gear_walk.peak_axle_acceleration_g": run.peak_axle_acceleration_g,
+            "mean_deceleration_g": run.mean_deceleration_g,
+            "stopping_distance": run.stopping_distance,
+            "slip_ratio.mean": run.slip_mean, "slip_ratio.max": run.slip_max}
+
+
+def _number(value: float | None) -> float:
+    return math.nan if value is None else float(value)
+
+
+def accuracy(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
+             rtols: list[float], reference_rtol: float) -> dict[float, float]:
+    """The JSON's figures at each rtol (atol = rtol / 100) against a tight reference:
+    prints each figure's relative difference (the growth rate's relative to its size
+    or 1 1/s, whichever is larger, since it may be near zero) and returns, per rtol, the
+    largest of them."""
+    reference = figures(braking_run(model, roles, speed=speed, t_end=t_end,
+                                    rtol=reference_rtol, atol=reference_rtol * 1e-2))
+    print(f"the JSON's figures against rtol {reference_rtol:g}: "
+          + ", ".join(f"{k} {v:.8g}" for k, v in reference.items()))
+    worst: dict[float, float] = {}
+    for rtol in rtols:
+        start, cpu = time.perf_counter(), time.process_time()
+        run = braking_run(model, roles, speed=speed, t_end=t_end, rtol=rtol, atol=rtol * 1e-2)
+        seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
+        got = figures(run)
+        differences = {}
+        for key, value in reference.items():
+            floor = 1.0 if key == "gear_walk.growth_rate" else 0.0
+            differences[key] = abs(got[key] - value) / max(abs(value), floor)
+        worst[rtol] = max(differences.values())
+        print(f"  rtol {rtol:g}: {run.steps} steps, the whole brake run {seconds:.2f} s wall "
+              f"{cpu:.2f} s CPU; largest relative difference {worst[rtol]:.1e} ("
+              + ", ".join(f"{k} {v:.1e}" for k, v in differences.items()) + ")")
+    return worst
+
+
 def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: int,
                   t_end: float) -> None:
     """The (k_p, f_B) map by batched linear analysis against simulating each point."""
@@ -108,10 +281,10 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
     x = Sweep.linspace(gain, 0.5 * k_p, 2.0 * k_p, size)
     y = Sweep.linspace(bandwidth, 10.0, 50.0, size)
     braking = model.with_values({f"{roles.antiskid}.brake_onset": 0.0})
-    start = time.perf_counter()
+    clock = Seconds.start()
     linear = parameter_map(braking, x, y, speed)
-    linear_seconds = time.perf_counter() - start
-    start = time.perf_counter()
+    linear_seconds = clock.stop()
+    clock = Seconds.start()
     verdicts = []
     for gx in x.values:
         for gy in y.values:
@@ -125,12 +298,16 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
             late = swings[len(swings) // 2:]
             early = swings[:len(swings) // 2]
             verdicts.append(bool(late.size and early.size and late.mean() > early.mean()))
-    simulated_seconds = time.perf_counter() - start
-    agree = float(np.mean(np.array(verdicts).reshape(size, size) == linear.unstable))
+    simulated_seconds = clock.stop()
+    simulated = np.array(verdicts).reshape(size, size)
+    agree = float(np.mean(simulated == linear.unstable))
     print(f"(k_p, f_B) map, {size} x {size} points at {speed:g} m/s: batched linear analysis "
-          f"{linear_seconds:.2f} s, one {t_end:g} s simulation per point {simulated_seconds:.2f}"
-          f" s: {simulated_seconds / linear_seconds:.3g}x; verdicts agree on {100 * agree:.0f} "
-          f"% of the points (growing swings against a root in the right half-plane)")
+          f"{linear_seconds}, one {t_end:g} s simulation per point {simulated_seconds}: "
+          f"{simulated_seconds.cpu / linear_seconds.cpu:.3g}x in CPU, "
+          f"{simulated_seconds.wall / linear_seconds.wall:.3g}x in wall; verdicts agree on "
+          f"{100 * agree:.0f} % of the points (growing swings against a root in the right "
+          f"half-plane; unstable: linear {int(linear.unstable.sum())}, simulated "
+          f"{int(simulated.sum())})")
 
 
 def main() -> None:
@@ -146,35 +323,54 @@ def main() -> None:
                         help="also time the (k_p, f_B) stability map on N x N points")
     parser.add_argument("--map-t-end", type=float, default=1.0)
     parser.add_argument("--skip-scipy", action="store_true")
+    parser.add_argument("--accuracy", default="",
+                        help="rtols at which to compare the JSON's figures with a reference")
+    parser.add_argument("--quick", action="store_true",
+                        help="the short mode: scipy's Radau at rtol 1e-8 and 1e-9 only (the two "
+                             "that bracket lgdyn's accuracy) and a 3 x 3 map")
+    parser.add_argument("--diagnose", action="store_true",
+                        help="only the step diagnosis: per phase, what sets the step size")
     args = parser.parse_args()
     config = load_config(args.config, args.set)
     speed = float(config.speed)  # type: ignore[arg-type]
     roles = find_roles(config.model, speed)  # type: ignore[arg-type]
     model = with_disturbance(config.model, roles)  # type: ignore[arg-type]
     samples = int(1000 * args.t_end) + 1
+    if args.diagnose:
+        diagnose(model, roles, speed, args.t_end, samples, MATCH_RTOL)
+        return
+    if args.accuracy:
+        accuracy(model, roles, speed, args.t_end, [float(r) for r in args.accuracy.split(",")],
+                 1e-10)
+        return
 
-    def ours(rtol: float) -> tuple[float, Integration]:
-        start = time.perf_counter()
+    if args.quick:
+        args.methods, args.rtols, args.map = "Radau", "1e-8,1e-9", args.map or 3
+
+    def ours(rtol: float) -> tuple[Seconds, Integration]:
+        clock = Seconds.start()
         result = integrate(model, roles, speed=speed, t_end=args.t_end, samples=samples,
                            rtol=rtol, atol=rtol * 1e-2)
-        return time.perf_counter() - start, result
+        return clock.stop(), result
 
     first, _ = ours(MATCH_RTOL)
-    best = math.inf
+    best = Seconds(math.inf, math.inf)
     for _ in range(3):
         seconds, run = ours(MATCH_RTOL)
-        best = min(best, seconds)
+        best = best.least(seconds)
     print(f"{args.config}: {len(run.state_names)} states, t_end {args.t_end:g} s, "
-          f"status {run.status}")
-    print(f"first run (compile or numba-cache load, and the run): {first:.2f} s; "
-          f"one-time cost {first - best:.2f} s")
+          f"status {run.status}; machine load {os.getloadavg()[0]:.1f} on "
+          f"{os.cpu_count()} cores")
+    print(f"first run (compile or numba-cache load, and the run): {first}; "
+          f"one-time cost {first.wall - best.wall:.2f} s wall, {first.cpu - best.cpu:.2f} s CPU")
     work(model, roles, speed, args.t_end, samples)
     _, reference = ours(REFERENCE_RTOL)
     columns = [run.state_names.index(roles.walk_state),
                run.state_names.index(f"{roles.aircraft}.speed")]
     ours_error = error(run, reference, columns)
-    print(f"lgdyn brake (compiled Radau IIA, rtol {MATCH_RTOL:g}): {best:.3f} s (best of 3), "
-          f"{run.steps} steps, error {ours_error:.2e}, {args.t_end / best:.3g}x real time")
+    print(f"lgdyn brake (compiled Radau IIA, rtol {MATCH_RTOL:g}): {best} (best of 3), "
+          f"{run.steps} steps, error {ours_error:.2e}, {args.t_end / best.cpu:.3g}x real time "
+          f"in CPU, {args.t_end / best.wall:.3g}x in wall")
 
     if args.map:
         stability_map(model, roles, speed, args.map, args.map_t_end)
@@ -186,34 +382,41 @@ def main() -> None:
         points = []
         for rtol in (float(r) for r in args.rtols.split(",")):
             compiled.rhs_calls = 0
-            start = time.perf_counter()
+            clock = Seconds.start()
             result = integrate_scipy(model, roles, speed=speed, t_end=args.t_end,
                                      samples=samples, rtol=rtol, atol=rtol * 1e-2,
                                      compiled=compiled, method=method)
-            seconds = time.perf_counter() - start
+            seconds = clock.stop()
             err = error(result, reference, columns)
-            points.append((err, seconds))
-            print(f"  scipy {method} rtol {rtol:g}: {seconds:.2f} s, error {err:.2e}, "
+            points.append((err, seconds.cpu))
+            print(f"  scipy {method} rtol {rtol:g}: {seconds}, error {err:.2e}, "
                   f"{result.status}, {result.steps} f evaluations")
-        finite = sorted(p for p in points if math.isfinite(p[0]) and p[0] > 0.0)
-        below = [p for p in finite if p[0] <= ours_error]
-        above = [p for p in finite if p[0] > ours_error]
-        if below and above:
-            (e1, t1), (e2, t2) = above[0], below[-1]
-            w = (math.log(ours_error) - math.log(e1)) / (math.log(e2) - math.log(e1))
-            matched = math.exp(math.log(t1) + w * (math.log(t2) - math.log(t1)))
-            print(f"scipy {method} at equal accuracy: {matched:.2f} s, "
-                  f"{matched / best:.3g}x lgdyn's time")
-        elif below:
-            slowest = min(t for _, t in below)
-            print(f"scipy {method}: every run is at least as accurate as lgdyn's; the fastest "
-                  f"takes {slowest:.2f} s, {slowest / best:.3g}x lgdyn's time")
-        else:
-            fastest = min(t for _, t in finite) if finite else math.nan
-            print(f"scipy {method}: no run reaches lgdyn's accuracy {ours_error:.2e}; its "
-                  f"fastest less accurate run takes {fastest:.2f} s "
-                  f"({fastest / best:.3g}x lgdyn's time, a lower bound)")
+        matched_ratio(method, points, ours_error, best.cpu)
 
+
+def matched_ratio(method: str, points: list[tuple[float, float]], ours_error: float,
+                  ours_cpu: float) -> None:
+    """Prints the baseline's CPU time at lgdyn's accuracy against lgdyn's: log-log
+    interpolation between the two runs that bracket it, else a bound."""
+    finite = sorted(p for p in points if math.isfinite(p[0]) and p[0] > 0.0)
+    below = [p for p in finite if p[0] <= ours_error]
+    above = [p for p in finite if p[0] > ours_error]
+    if below and above:
+        (e1, t1), (e2, t2) = above[0], below[-1]
+        w = (math.log(ours_error) - math.log(e1)) / (math.log(e2) - math.log(e1))
+        matched = math.exp(math.log(t1) + w * (math.log(t2) - math.log(t1)))
+        print(f"scipy {method} at equal accuracy: {matched:.2f} s CPU, "
+              f"{matched / ours_cpu:.3g}x lgdyn's CPU time")
+    elif below:
+        fastest = min(t for _, t in below)
+        print(f"scipy {method}: every run is at least as accurate as lgdyn's; the fastest "
+              f"takes {fastest:.2f} s CPU, {fastest / ours_cpu:.3g}x lgdyn's (not at equal "
+              "accuracy: rerun with a looser rtol)")
+    else:
+        fastest = min(t for _, t in finite) if finite else math.nan
+        print(f"scipy {method}: no run reaches lgdyn's accuracy {ours_error:.2e}; its "
+              f"fastest less accurate run takes {fastest:.2f} s CPU "
+              f"({fastest / ours_cpu:.3g}x lgdyn's, a lower bound)")
 
 if __name__ == "__main__":
     main()
