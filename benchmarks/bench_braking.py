@@ -33,6 +33,7 @@ leg's bending rate, the walk's growth read from the located turning points).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib
 import math
 import os
@@ -105,23 +106,27 @@ def work(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
     returns the integrator loop's best time of three [s]."""
     prepared = before_braking(model, roles.antiskid, roles.wheel, speed,
                               (roles.tire, roles.brake))
-    best, history = math.inf, None
+    best, best_cpu, history = math.inf, math.inf, None
     for _ in range(3):
+        cpu = time.process_time()
         history = simulate(prepared, speed, t_end, {f"{roles.wheel}.spin_rate": 0.0},
                            samples=samples, rtol=MATCH_RTOL, atol=MATCH_RTOL * 1e-2,
                            solver="radau5", watch=[roles.walk_state], forces=False,
                            breakpoints=breakpoints(model, roles, t_end))
+        best_cpu = min(best_cpu, time.process_time() - cpu)
         best = min(best, float(history.solve_seconds or math.inf))
     assert history is not None and history.statistics is not None
     counts = {name: int(np.asarray(value).reshape(-1)[0])
               for name, value in history.statistics.items()}
     steps = counts["accepted"] + counts["rejected"]
-    print(f"  the integrator's loop alone: {best:.3f} s (best of 3), {t_end / best:.3g}x "
-          f"real time; {counts['accepted']} accepted and {counts['rejected']} rejected "
+    print(f"  the integrator's loop alone: {best:.3f} s wall (best of 3), {t_end / best:.3g}x "
+          f"real time in wall; the whole simulate {best_cpu:.3f} s CPU (its operating point "
+          f"included), {t_end / best_cpu:.3g}x in CPU; {counts['accepted']} accepted and "
+          f"{counts['rejected']} rejected "
           f"steps, {counts['rhs']} right-hand sides ({counts['rhs'] / max(steps, 1):.2f} a "
           f"step), {counts['jacobians']} Jacobians, {counts['factorisations']} LU "
           f"factorisations, {counts['events']} events; {1e6 * best / max(steps, 1):.1f} us "
-          "a step")
+          "a step in wall")
     return best
 
 
@@ -147,11 +152,11 @@ def traced(steps: int) -> Iterator[list[Solution]]:
         solutions.append(solution)
         return solution
 
-    module.solve = solve_traced  # type: ignore[assignment]
+    setattr(module, "solve", solve_traced)  # noqa: B010 (patched for this run only)
     try:
         yield solutions
     finally:
-        module.solve = original  # type: ignore[assignment]
+        setattr(module, "solve", original)  # noqa: B010
 
 
 def diagnose(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
@@ -271,7 +276,7 @@ def accuracy(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
 def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: int,
                   t_end: float) -> None:
     """The (k_p, f_B) map by batched linear analysis against simulating each point."""
-    from lgdyn.analysis.parameter_map import parameter_map
+    from lgdyn.analysis.parameter_map import batched_points, parameter_map
     from lgdyn.analysis.sweep import Sweep
 
     gain = f"{roles.antiskid}.proportional_gain"
@@ -284,20 +289,28 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
     clock = Seconds.start()
     linear = parameter_map(braking, x, y, speed)
     linear_seconds = clock.stop()
+    # Each simulation starts from its point's braking equilibrium; Newton from the example's
+    # guess fails at some points (a singular Jacobian), so the guesses are the batched
+    # points, solved here outside the clock: the simulations' time is a lower bound.
+    gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
+    starts, _, names = batched_points(braking, {gain: gx.ravel(), bandwidth: gy.ravel()},
+                                      braking.operating_point(speed).states)
     clock = Seconds.start()
     verdicts = []
-    for gx in x.values:
-        for gy in y.values:
-            point = braking.with_values({gain: float(gx), bandwidth: float(gy)})
-            history = simulate(point, speed, t_end, {f"{roles.structure}.bending_rate": 0.05},
-                               samples=int(1000 * t_end) + 1, rtol=MATCH_RTOL,
-                               atol=MATCH_RTOL * 1e-2, solver="radau5",
-                               watch=[roles.walk_state], forces=False)
-            _, ext_y = history.turning_points(roles.walk_state)[0]
-            swings = np.abs(np.diff(np.asarray(ext_y)))
-            late = swings[len(swings) // 2:]
-            early = swings[:len(swings) // 2]
-            verdicts.append(bool(late.size and early.size and late.mean() > early.mean()))
+    for index, (px, py) in enumerate(zip(gx.ravel(), gy.ravel(), strict=True)):
+        point = braking.with_values({gain: float(px), bandwidth: float(py)})
+        guess = dict(zip(names, (float(v) for v in starts[:, index]), strict=True))
+        point = dataclasses.replace(point, operating=dataclasses.replace(
+            point.operating, guess=guess))
+        history = simulate(point, speed, t_end, {f"{roles.structure}.bending_rate": 0.05},
+                           samples=int(1000 * t_end) + 1, rtol=MATCH_RTOL,
+                           atol=MATCH_RTOL * 1e-2, solver="radau5",
+                           watch=[roles.walk_state], forces=False)
+        _, ext_y = history.turning_points(roles.walk_state)[0]
+        swings = np.abs(np.diff(np.asarray(ext_y)))
+        late = swings[len(swings) // 2:]
+        early = swings[:len(swings) // 2]
+        verdicts.append(bool(late.size and early.size and late.mean() > early.mean()))
     simulated_seconds = clock.stop()
     simulated = np.array(verdicts).reshape(size, size)
     agree = float(np.mean(simulated == linear.unstable))
@@ -323,6 +336,8 @@ def main() -> None:
                         help="also time the (k_p, f_B) stability map on N x N points")
     parser.add_argument("--map-t-end", type=float, default=1.0)
     parser.add_argument("--skip-scipy", action="store_true")
+    parser.add_argument("--map-only", action="store_true",
+                        help="only the (k_p, f_B) map against simulation (with --map N)")
     parser.add_argument("--accuracy", default="",
                         help="rtols at which to compare the JSON's figures with a reference")
     parser.add_argument("--quick", action="store_true",
@@ -346,6 +361,9 @@ def main() -> None:
 
     if args.quick:
         args.methods, args.rtols, args.map = "Radau", "1e-8,1e-9", args.map or 3
+    if args.map_only:
+        stability_map(model, roles, speed, args.map or 3, args.map_t_end)
+        return
 
     def ours(rtol: float) -> tuple[Seconds, Integration]:
         clock = Seconds.start()
