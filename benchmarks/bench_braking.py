@@ -21,13 +21,24 @@ whose first compile takes minutes).  Reported, all timed in this run on one thre
 Accuracy: the largest error over the run of the gear-walk coordinate and of the aircraft's
 speed (each relative to its largest value), against lgdyn's Radau IIA at rtol 1e-11.
 
+Times are CPU (``time.process_time``) and wall; on a shared machine the CPU times are the
+ones to compare, and the load average is printed.  ``--quick`` is the short mode that
+still times the 4 s stop and the map against their baselines in one run: scipy's Radau
+at rtol 1e-8 and 1e-9 only (the two that bracket lgdyn's accuracy) and a 3 x 3 map.
+``--diagnose`` prints what sets the step per phase of the stop (the solver's step trace,
+``solve(..., trace_steps=N)``), ``--accuracy RTOLS`` the JSON's figures at each rtol
+against rtol 1e-10 (docs/time_domain.md, "What sets the step" and "The accuracy a user
+needs"), ``--map-only`` the map alone.
+
 Also printed: where lgdyn's work goes (accepted and rejected steps, right-hand sides,
 Jacobians, LU factorisations, events; the integrator's loop alone, ``solve_seconds``,
 beside the whole run with its operating point), and with ``--map N`` the (k_p, f_B)
 stability map by batched linear analysis (:func:`lgdyn.analysis.parameter_map.parameter_map`,
 N x N points) against deciding the same points by simulation (one braked run of
 ``--map-t-end`` seconds from each point's braking operating point, kicked by the
-leg's bending rate, the walk's growth read from the located turning points).
+leg's bending rate, the walk's growth read from the located turning points; the points'
+equilibria are the map's batched ones, given to each simulation as its guess and not
+counted in its time, so the ratio is a lower bound).
 """
 
 from __future__ import annotations
@@ -66,6 +77,9 @@ from lgdyn.system.model import BlockModel
 
 ROOT = Path(__file__).parents[1]
 MATCH_RTOL = 1e-7
+#: The loosest rtol whose JSON figures stay within 1e-4 of a tight reference on the
+#: representative gear (1.5e-5 measured; rtol 1e-4 gives 3.1e-4: docs/time_domain.md).
+USER_RTOL = 1e-5
 REFERENCE_RTOL = 1e-11
 
 
@@ -389,6 +403,15 @@ def main() -> None:
     print(f"lgdyn brake (compiled Radau IIA, rtol {MATCH_RTOL:g}): {best} (best of 3), "
           f"{run.steps} steps, error {ours_error:.2e}, {args.t_end / best.cpu:.3g}x real time "
           f"in CPU, {args.t_end / best.wall:.3g}x in wall")
+
+    user = Seconds(math.inf, math.inf)
+    for _ in range(3):
+        seconds, loose = ours(USER_RTOL)
+        user = user.least(seconds)
+    print(f"lgdyn brake at rtol {USER_RTOL:g} (the JSON's figures to 1e-4): {user} (best of "
+          f"3), {loose.steps} steps, error {error(loose, reference, columns):.2e}, "
+          f"{args.t_end / user.cpu:.3g}x real time in CPU, {args.t_end / user.wall:.3g}x in "
+          "wall")
 
     if args.map:
         stability_map(model, roles, speed, args.map, args.map_t_end)
