@@ -74,11 +74,42 @@ class Evaluator:
             (name, output) for name, block in diagram.blocks.items()
             for output in type(block).multiplier_outputs]
         check_rate_readers(diagram)
+        # What every evaluation reads of the diagram, gathered once (a linearisation per
+        # speed evaluates the same diagram hundreds of times): each input's field, drivers
+        # and default; each block's output names, equations and coordinate count; the
+        # structures' mounts and groups; the expanded state names.
+        self._names = _expanded_names(diagram)
+        self._input_plan: dict[str, tuple[tuple[str, str, tuple[tuple[str, str], ...], Any],
+                                          ...]] = {}
+        self._multiplier_fields: dict[str, tuple[tuple[str, tuple[str, str]], ...]] = {}
+        self._output_names: dict[str, list[str]] = {}
+        self._equations: dict[str, Any] = {}
+        self._coordinate_count: dict[str, int] = {}
+        self._mount: dict[str, Any] = {}
+        self._group: dict[str, tuple[str, ...]] = {}
+        for name, block in diagram.blocks.items():
+            self._input_plan[name] = tuple(
+                (s.name, s.field, tuple(diagram.drivers[name][s.name]),
+                 0.0 if s.default is None else s.default)
+                for s in self._input_signals[name])
+            self._multiplier_fields[name] = tuple(
+                (output.replace(".", "_"), (name, output))
+                for output in type(block).multiplier_outputs)
+            if isinstance(block, Structure):
+                self._coordinate_count[name] = len(block.coordinates())
+                self._mount[name] = diagram.mount_of(name)
+                self._group[name] = diagram.group(name)
+                continue
+            self._equations[name] = block.equation_set()
+            self._output_names[name] = [
+                s.name for s in block.output_signals()
+                if s.name not in type(block).multiplier_outputs
+                and s.name not in dict(type(block).rate_outputs)]
 
     @property
     def state_names(self) -> tuple[str, ...]:
         """``block.state`` of every row of ``x`` (a vector state's components numbered)."""
-        return _expanded_names(self.diagram)
+        return self._names
 
     @property
     def constraint_count(self) -> int:
@@ -106,22 +137,21 @@ class Evaluator:
     def _inputs(self, name: str, block: Block, signals: dict[tuple[str, str], Any],
                 only: tuple[str, ...] | None = None) -> Any:
         fields, values = [], []
-        for s in self._input_signals[name]:
-            if only is not None and s.name not in only:
+        for signal, field, sources, default in self._input_plan[name]:
+            if only is not None and signal not in only:
                 continue
-            sources = self.diagram.drivers[name][s.name]
             if sources:
                 value = signals[sources[0]]
                 for source in sources[1:]:
                     value = value + signals[source]
             else:
-                value = 0.0 if s.default is None else s.default
-            fields.append(s.field)
+                value = default
+            fields.append(field)
             values.append(value)
         if only is None:  # its own constraint multipliers (a state driven by its reaction)
-            for output in type(block).multiplier_outputs:
-                fields.append(output.replace(".", "_"))
-                values.append(signals[(name, output)])
+            for field, key in self._multiplier_fields[name]:
+                fields.append(field)
+                values.append(signals[key])
         return record(tuple(fields), values)
 
     def evaluate(self, t: Any, x: Any, parameters: dict[str, Any] | None = None,
@@ -154,14 +184,12 @@ class Evaluator:
                     _port_outputs(name, block, self._group_rates(name, x), motions[name],
                                   signals)
                     continue
-                equations = block.equation_set()
+                equations = self._equations[name]
                 if equations.outputs is None:
                     continue
                 u = self._inputs(name, block, signals) if block.feedthrough else None
                 values = equations.outputs(t, states, u, p[name])
-                names = [s.name for s in block.output_signals()
-                         if s.name not in type(block).multiplier_outputs
-                         and s.name not in dict(type(block).rate_outputs)]
+                names = self._output_names[name]
                 if len(values) != len(names):
                     raise ValueError(f"{type(block).__name__}: outputs returned {len(values)} "
                                      f"values for {len(names)} outputs")
@@ -175,10 +203,10 @@ class Evaluator:
                     continue
                 states = self._states(name, block, x)
                 u = self._inputs(name, block, signals)
-                equations = block.equation_set()
-                if block.state_signals():
+                equations = self._equations[name]
+                if self._state_signals[name]:
                     values = equations.derivatives(t, states, u, p[name])  # type: ignore[misc]
-                    own[name] = _rows(values, block)
+                    own[name] = _rows(values, block, self._state_signals[name])
                     _rate_outputs(name, block, own[name], signals)
                 if equations.constraints is not None:
                     residuals.extend(equations.constraints(t, states, u, p[name]))
@@ -197,8 +225,7 @@ class Evaluator:
 
     def _coordinates(self, name: str, x: Any, rates: bool = False) -> list[Any]:
         """A structure's coordinates (or their rates) as rows of ``x``."""
-        block = self.diagram.blocks[name]
-        n = len(block.coordinates())  # type: ignore[attr-defined]
+        n = self._coordinate_count[name]
         start = self.offsets[name] + (n if rates else 0)
         return [x[start + i] for i in range(n)]
 
@@ -206,14 +233,14 @@ class Evaluator:
         """The rates of the coordinates a structure's ports move with: its own, then its
         mount's parent's."""
         rates = self._coordinates(name, x, rates=True)
-        mount = self.diagram.mount_of(name)
+        mount = self._mount[name]
         return rates if mount is None else rates + self._coordinates(mount.parent, x, True)
 
     def _absolute(self, name: str, x: Any) -> Any:
         """A structure's state record, its coordinates carried by its mount's motion."""
         block = self.diagram.blocks[name]
         states = self._states(name, block, x)
-        mount = self.diagram.mount_of(name)
+        mount = self._mount[name]
         if mount is None:
             return states
         q = self._coordinates(mount.parent, x)
@@ -234,7 +261,7 @@ class Evaluator:
         kinematic = tuple(s.name for s in block.kinematic_inputs())
         u = self._inputs(name, block, signals, only=kinematic)
         motions = block.mechanics.kinematics(t, self._absolute(name, x), u, p[name])
-        mount = self.diagram.mount_of(name)
+        mount = self._mount[name]
         if mount is None:
             return tuple(motions)
         q = self._coordinates(mount.parent, x)
@@ -264,8 +291,8 @@ class Evaluator:
         """The joint mass matrix and forces of a structure's group (itself, or a mounted
         pair): Lagrange's equations, with the ports' loads by virtual work (``loads``)
         and the inertia carried at the ports."""
-        members = self.diagram.group(name)
-        sizes = [len(self.diagram.blocks[m].coordinates()) for m in members]  # type: ignore[attr-defined]
+        members = self._group[name]
+        sizes = [self._coordinate_count[m] for m in members]
         total = sum(sizes)
         mass: list[list[Any]] = [[0.0] * total for _ in range(total)]
         forces: list[Any] = [0.0] * total
@@ -281,7 +308,7 @@ class Evaluator:
                 for j in range(n):
                     mass[start + i][start + j] = own[i][j]
             start += n
-        mount = self.diagram.mount_of(members[0])
+        mount = self._mount[members[0]]
         if mount is not None:  # the child's inertia moves with the parent: M T, T^T M T
             n, m = sizes
             child = [[mass[i][j] for j in range(n)] for i in range(n)]
@@ -386,7 +413,7 @@ class Evaluator:
         """
         p = self.parameters() if parameters is None else parameters
         a0, b, rows, batch = self._jacobians(x0, t, p)
-        names = _expanded_names(self.diagram)
+        names = self._names
         if rows is None:
             _check_finite(a0)
             return LinearSystem(matrix=a0, state_names=names, constraint_count=0,
@@ -649,9 +676,11 @@ def _rate_outputs(name: str, block: Block, rows: list[Any],
         signals[(name, output)] = rows[names.index(state)]
 
 
-def _rows(values: tuple[Any, ...], block: Block) -> list[Any]:
-    """Derivative values split into rows (a vector state gives several)."""
-    signals = block.state_signals()
+def _rows(values: tuple[Any, ...], block: Block,
+          signals: tuple[Any, ...] | None = None) -> list[Any]:
+    """Derivative values split into rows (a vector state gives several); ``signals`` the
+    block's state declarations (default: asked of the block)."""
+    signals = block.state_signals() if signals is None else signals
     if len(values) != len(signals):
         raise ValueError(f"{type(block).__name__}: derivatives returned {len(values)} values "
                          f"for {len(signals)} states")
@@ -697,6 +726,10 @@ def _add_port(mass: list[list[Any]], forces: list[Any], u: Any, port: str,
     m = [getattr(u, f"{port}_{c}") for c in ("mx", "my", "mz")]
     ground_force = (f[0] * cos - f[1] * sin, f[0] * sin + f[1] * cos, f[2])
     ground_moment = (m[0] * cos - m[1] * sin, m[0] * sin + m[1] * cos, m[2])
+    if inertia and not _any_dual(motion.translation, motion.rotation, inertia,
+                                 (ground_force, ground_moment)):
+        _add_port_arrays(mass, forces, motion, ground_force, ground_moment, inertia)
+        return
     for i in range(n):
         forces[i] = forces[i] + sum(motion.translation[r][i] * ground_force[r]
                                     for r in range(3)) \
@@ -708,3 +741,44 @@ def _add_port(mass: list[list[Any]], forces: list[Any], u: Any, port: str,
                     carried[0] * motion.translation[r][i] * motion.translation[r][j]
                     + carried[r + 1] * motion.rotation[r][i] * motion.rotation[r][j]
                     for r in range(3))
+
+
+def _any_dual(*nested: Any) -> bool:
+    """Whether any entry of the nested rows is a dual number (:mod:`lgdyn.core.dual`)."""
+    return any(isinstance(v, dual.Dual) for rows in nested for row in rows for v in row)
+
+
+def _add_port_arrays(mass: list[list[Any]], forces: list[Any], motion: PortMotion,
+                     ground_force: tuple[Any, Any, Any], ground_moment: tuple[Any, Any, Any],
+                     inertia: list[Any]) -> None:
+    """:func:`_add_port` on stacked arrays, the same products summed in the same order
+    (so bit for bit the loops' values): ``(3, n, *shape)`` Jacobians instead of ``n^2``
+    Python-level sums per carried inertia (the fuselage's mounted pair: 8 ms a
+    linearisation)."""
+    n = len(forces)
+    values = [v for row in (*motion.translation, *motion.rotation) for v in row]
+    shape = np.broadcast_shapes(*(np.shape(v) for v in values),
+                                *(np.shape(v) for v in (*ground_force, *ground_moment)),
+                                *(np.shape(v) for carried in inertia for v in carried))
+    translation = _stacked(motion.translation, shape)
+    rotation = _stacked(motion.rotation, shape)
+    by_force = [translation[r] * ground_force[r] for r in range(3)]
+    by_moment = [rotation[r] * ground_moment[r] for r in range(3)]
+    force_load = 0.0 + by_force[0] + by_force[1] + by_force[2]
+    moment_load = 0.0 + by_moment[0] + by_moment[1] + by_moment[2]
+    for i in range(n):
+        forces[i] = forces[i] + force_load[i] + moment_load[i]
+    for carried in inertia:
+        terms = [carried[0] * translation[r][:, None] * translation[r][None, :]
+                 + carried[r + 1] * rotation[r][:, None] * rotation[r][None, :]
+                 for r in range(3)]
+        added = 0.0 + terms[0] + terms[1] + terms[2]
+        for i in range(n):
+            row = mass[i]
+            for j in range(n):
+                row[j] = row[j] + added[i, j]
+
+
+def _stacked(rows: Any, shape: tuple[int, ...]) -> Any:
+    """Rows of entries (scalars or arrays) as one ``(len(rows), n, *shape)`` array."""
+    return np.array([[np.broadcast_to(v, shape) for v in row] for row in rows])
