@@ -37,6 +37,11 @@ STEP = 1e-20
 #: below it, one evaluation of the whole diagram has less Python per call: about 3 ms
 #: against 8 ms for Somieski's gear).
 BLOCKWISE_POINTS = 1024
+#: From this many coordinates a port's loads and carried inertia are summed on stacked
+#: arrays (:func:`_add_port_arrays`); below, the loops over entries do fewer NumPy calls
+#: (measured: a 1-coordinate gear 2.5 ms slower per 1000 linearisations on arrays, the
+#: fuselage's 6-coordinate pair 8 ms faster per linearisation).
+ARRAY_PORT_COORDINATES = 3
 
 
 @dataclass(frozen=True)
@@ -219,8 +224,8 @@ class Evaluator:
                              else own.get(name, []))
             batch = np.broadcast_shapes(np.shape(x)[1:], *(np.shape(v) for v in parts),
                                         *(np.shape(r) for r in residuals))
-            dx = dual.stack(parts, batch)
-            res = dual.stack(residuals, batch) if residuals else np.zeros((0, *batch))
+            dx = _stack(parts, batch)
+            res = _stack(residuals, batch) if residuals else np.zeros((0, *batch))
         return Evaluation(derivatives=dx, signals=signals, residuals=res)
 
     def _coordinates(self, name: str, x: Any, rates: bool = False) -> list[Any]:
@@ -368,8 +373,8 @@ class Evaluator:
         else:
             shape = np.broadcast_shapes(*(np.shape(v) for row in mass for v in row),
                                         *(np.shape(v) for v in forces))
-            vector = dual.stack(forces, shape)
-            flat = dual.stack([v for row in mass for v in row], shape)
+            vector = _stack(forces, shape)
+            flat = _stack([v for row in mass for v in row], shape)
             matrix = flat.reshape(total, total, *shape) if not isinstance(flat, dual.Dual) \
                 else dual.Dual(flat.value.reshape(total, total, *shape),
                                flat.tangent.reshape(total, total, *shape))
@@ -726,8 +731,8 @@ def _add_port(mass: list[list[Any]], forces: list[Any], u: Any, port: str,
     m = [getattr(u, f"{port}_{c}") for c in ("mx", "my", "mz")]
     ground_force = (f[0] * cos - f[1] * sin, f[0] * sin + f[1] * cos, f[2])
     ground_moment = (m[0] * cos - m[1] * sin, m[0] * sin + m[1] * cos, m[2])
-    if inertia and not _any_dual(motion.translation, motion.rotation, inertia,
-                                 (ground_force, ground_moment)):
+    if inertia and n >= ARRAY_PORT_COORDINATES and not _any_dual(
+            motion.translation, motion.rotation, inertia, (ground_force, ground_moment)):
         _add_port_arrays(mass, forces, motion, ground_force, ground_moment, inertia)
         return
     for i in range(n):
@@ -781,4 +786,26 @@ def _add_port_arrays(mass: list[list[Any]], forces: list[Any], motion: PortMotio
 
 def _stacked(rows: Any, shape: tuple[int, ...]) -> Any:
     """Rows of entries (scalars or arrays) as one ``(len(rows), n, *shape)`` array."""
-    return np.array([[np.broadcast_to(v, shape) for v in row] for row in rows])
+    values = [v for row in rows for v in row]
+    out = np.empty((len(rows), len(rows[0]), *shape), dtype=_dtype(values))
+    for r, row in enumerate(rows):
+        for i, value in enumerate(row):
+            out[r, i] = value
+    return out
+
+
+def _stack(parts: list[Any], shape: tuple[int, ...]) -> Any:
+    """:func:`lgdyn.core.dual.stack` (the same values): the rows assigned into one array
+    rather than each broadcast first, which costs more than the copy on small batches."""
+    if not parts or any(isinstance(part, dual.Dual) for part in parts):
+        return dual.stack(parts, shape)
+    out = np.empty((len(parts), *shape), dtype=_dtype(parts))
+    for index, part in enumerate(parts):
+        out[index] = part
+    return out
+
+
+def _dtype(values: list[Any]) -> Any:
+    """The dtype ``np.array`` gives the values stacked (through their distinct dtypes:
+    NumPy 1's ``result_type`` takes at most 32 arguments)."""
+    return np.result_type(*{np.result_type(value) for value in values})
