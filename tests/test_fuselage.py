@@ -161,3 +161,46 @@ def test_state_names_are_the_matrix_order() -> None:
     model = load_config(EXAMPLE).model
     assert model.state_names == model.linearise(60.0).state_names
     assert set(model.state_units) == set(model.state_names)
+
+
+def test_stacked_port_sums_equal_the_loops_bit_for_bit(monkeypatch: pytest.MonkeyPatch) -> None:
+    # The mounted pair's port loads and carried inertia are summed on stacked arrays
+    # (evaluation._add_port_arrays); the loops over entries are the reference: the same
+    # products in the same order, so the same bits, with scalar and batched entries
+    # mixed as a structure's Jacobians give them (complex: the complex step).
+    from lgdyn.components.mechanics import PortMotion
+    from lgdyn.system import evaluation
+    from lgdyn.system.records import record
+
+    rng = np.random.default_rng(7)
+    n, shape = 4, (5, 3)
+
+    def entry(i: int) -> object:
+        return 0.0 if i % 3 == 0 else (rng.normal(size=shape) + 1j * rng.normal(size=shape))
+
+    rows = [tuple(entry(3 * r + i) for i in range(n)) for r in range(6)]
+    motion = PortMotion(position=(0.0, 0.0, 0.0), yaw=0.0, camber=0.0,
+                        heading=(rng.normal(size=shape), 0.3), translation=tuple(rows[:3]),
+                        rotation=tuple(rows[3:]), drift=(0.0, 0.0, 0.0))  # type: ignore[arg-type]
+    loads = ("fx", "fy", "fz", "mx", "my", "mz")
+    u = record(tuple(f"contact_{c}" for c in loads),
+               [rng.normal(size=shape) + 1j * rng.normal(size=shape) for _ in loads])
+    inertia = [(2.0, rng.normal(size=shape), 0.5, 0.7), (1.5, 0.2, 0.1, 0.3)]
+
+    base_forces = [rng.normal(size=shape) for _ in range(n)]
+
+    def summed() -> tuple[list[list[object]], list[object]]:
+        mass: list[list[object]] = [[float(i == j) for j in range(n)] for i in range(n)]
+        forces: list[object] = list(base_forces)
+        evaluation._add_port(mass, forces, u, "contact", motion, inertia)
+        return mass, forces
+
+    stacked = summed()
+    monkeypatch.setattr(evaluation, "ARRAY_PORT_COORDINATES", n + 1)  # the loops
+    looped = summed()
+    for i in range(n):
+        assert np.array_equal(np.broadcast_to(stacked[1][i], shape),
+                              np.broadcast_to(looped[1][i], shape))
+        for j in range(n):
+            assert np.array_equal(np.broadcast_to(stacked[0][i][j], shape),
+                                  np.broadcast_to(looped[0][i][j], shape))
