@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from lgdyn.components.base import StructureMatrices
-from lgdyn.components.block import Block, Table, replaced
+from lgdyn.components.block import Block, Equations, Table, replaced
 from lgdyn.components.mechanics import FRAME_ACCELERATION, PortMotion, Structure
 from lgdyn.core import dual
 from lgdyn.core.errors import ParameterError
@@ -88,7 +88,7 @@ class Evaluator:
                                           ...]] = {}
         self._multiplier_fields: dict[str, tuple[tuple[str, tuple[str, str]], ...]] = {}
         self._output_names: dict[str, list[str]] = {}
-        self._equations: dict[str, Any] = {}
+        self._equations: dict[str, Equations] = {}
         self._coordinate_count: dict[str, int] = {}
         self._mount: dict[str, Any] = {}
         self._group: dict[str, tuple[str, ...]] = {}

@@ -82,13 +82,32 @@ class BlockModel:
     carriers: tuple[tuple[str, str], ...] = ()
     mounts: tuple[Mount, ...] = ()
     operating: Operating = field(default_factory=Operating)
+    # The evaluator of this model's diagram and its parameter records, built once (the
+    # diagram is validated and its evaluation plan gathered once, not per linearisation:
+    # a speed search linearises hundreds of times); ``init=False``: a copy made by
+    # ``dataclasses.replace`` (``with_values``) starts with an empty cache.
+    _evaluation_cache: dict[str, Any] = field(
+        default_factory=dict, init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         for name, block in self.blocks.items():
             if not isinstance(block, Block):
                 raise TypeError(f"blocks[{name!r}]: expected a lgdyn Block, got "
                                 f"{type(block).__name__}")
-        self.diagram()  # every connection checked at construction
+        self._evaluator()  # every connection checked at construction
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled without the evaluation cache (rebuilt on first use)."""
+        return {**self.__dict__, "_evaluation_cache": {}}
+
+    def _evaluator(self) -> Evaluator:
+        """The (cached) evaluator of :meth:`diagram`, as given."""
+        cache = self._evaluation_cache
+        if "evaluator" not in cache:
+            cache["evaluator"] = evaluator = Evaluator(self.diagram())
+            cache["parameters"] = evaluator.parameters()
+        evaluator = cache["evaluator"]
+        return evaluator
 
     # -- the speed ------------------------------------------------------------------------
     @property
@@ -174,7 +193,7 @@ class BlockModel:
     @property
     def state_names(self) -> tuple[str, ...]:
         """The states, ``block.state``."""
-        return Evaluator(self.diagram()).state_names
+        return self._evaluator().state_names
 
     @property
     def state_units(self) -> dict[str, str]:
@@ -220,7 +239,13 @@ class BlockModel:
         """
         checked = SPEED.require(speed)
         if not self.speed_is_state:
-            return Evaluator(self.diagram(checked)).linearise()
+            # the diagram at ``checked`` is this one with the speed block's parameter set:
+            # the cached evaluator, that block's record replaced
+            evaluator, name = self._evaluator(), self.speed_block
+            parameters = dict(self._evaluation_cache["parameters"])
+            at_speed = dataclasses.replace(self.blocks[name], speed=checked)  # type: ignore[type-var]
+            parameters[name] = evaluator.parameters({name: at_speed})[name]
+            return evaluator.linearise(parameters=parameters)
         systems = []
         for point in self.operating_points([float(v) for v in np.atleast_1d(checked).ravel()]):
             evaluator = Evaluator(self._adjusted(point))
