@@ -39,8 +39,9 @@ STEP = 1e-20
 BLOCKWISE_POINTS = 1024
 #: From this many coordinates a port's loads and carried inertia are summed on stacked
 #: arrays (:func:`_add_port_arrays`); below, the loops over entries do fewer NumPy calls
-#: (measured: a 1-coordinate gear 2.5 ms slower per 1000 linearisations on arrays, the
-#: fuselage's 6-coordinate pair 8 ms faster per linearisation).
+#: (under cProfile on a loaded machine, per linearisation: Somieski's one-coordinate gear
+#: 0.6 ms by the loops, 2.6 ms on arrays; the fuselage example's mounted pair 11.4 ms by
+#: the loops, 9.2 ms on arrays).
 ARRAY_PORT_COORDINATES = 3
 
 
@@ -758,8 +759,7 @@ def _add_port_arrays(mass: list[list[Any]], forces: list[Any], motion: PortMotio
                      inertia: list[Any]) -> None:
     """:func:`_add_port` on stacked arrays, the same products summed in the same order
     (so bit for bit the loops' values): ``(3, n, *shape)`` Jacobians instead of ``n^2``
-    Python-level sums per carried inertia (the fuselage's mounted pair: 8 ms a
-    linearisation)."""
+    Python-level sums per carried inertia (:data:`ARRAY_PORT_COORDINATES`)."""
     n = len(forces)
     values = [v for row in (*motion.translation, *motion.rotation) for v in row]
     shape = np.broadcast_shapes(*(np.shape(v) for v in values),
