@@ -5,11 +5,13 @@
 :data:`RHS_SIGNATURE`); the switches become ``SWITCH`` events of the solver
 package, located so that no step straddles one.  :func:`rhs_cfunc` makes a
 right-hand side from a jitted ``f(t, x, p, dx)`` on arrays; ``linear_rhs``
-and ``linear_jacobian`` are ``x' = A x`` with ``A`` stored row by row in ``p``.
+and ``linear_jacobian`` are ``x' = A x`` with ``A`` stored row by row in ``p``, made
+when first asked for (module ``__getattr__``), not at import.
 """
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -82,8 +84,7 @@ def rhs_cfunc(function: Callable[..., None]) -> Any:
     return array_cfunc(function)
 
 
-@callback(SWITCH_SIGNATURE, cache=True)
-def no_switches(t, x_ptr, p_ptr, g_ptr, n, n_p):
+def _no_switches(t, x_ptr, p_ptr, g_ptr, n, n_p):
     """No switching functions."""
 
 
@@ -97,16 +98,33 @@ def _linear(t: float, x: FloatArray, p: FloatArray, dx: FloatArray) -> None:
         dx[i] = total
 
 
-@callback(RHS_SIGNATURE, cache=True)
-def linear_rhs(t, x_ptr, p_ptr, dx_ptr, n, n_p):
+def _linear_rhs(t, x_ptr, p_ptr, dx_ptr, n, n_p):
     """``dx = A x`` with ``A`` stored row by row in ``p`` (``N*N`` entries)."""
     _linear(t, carray(x_ptr, (n,)), carray(p_ptr, (n_p,)), carray(dx_ptr, (n,)))
 
 
-@callback(RHS_SIGNATURE, cache=True)
-def linear_jacobian(t, x_ptr, p_ptr, j_ptr, n, n_p):
+def _linear_jacobian(t, x_ptr, p_ptr, j_ptr, n, n_p):
     """The Jacobian ``A`` of :data:`linear_rhs`, row by row."""
     p = carray(p_ptr, (n_p,))
     matrix = carray(j_ptr, (n * n,))
     for i in range(n * n):
         matrix[i] = p[i]
+
+
+#: The callbacks of this module, by name, made on first use (:func:`__getattr__`).
+_CALLBACKS = {"no_switches": _no_switches, "linear_rhs": _linear_rhs,
+              "linear_jacobian": _linear_jacobian}
+
+
+@functools.cache
+def _callback(name: str) -> Any:
+    return callback(RHS_SIGNATURE, cache=True)(_CALLBACKS[name])
+
+
+def __getattr__(name: str) -> Any:
+    """``no_switches``, ``linear_rhs`` and ``linear_jacobian``: cfuncs of
+    :data:`RHS_SIGNATURE`, compiled (or loaded from numba's cache) when first asked for,
+    not at import (PEP 562), so that a run of a block model never loads them."""
+    if name in _CALLBACKS:
+        return _callback(name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

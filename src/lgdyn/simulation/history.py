@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 def extrema(signal: FloatArray, times: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -275,6 +277,8 @@ class TimeHistory:
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over ``run``, ``time`` and ``state``."""
+        import xarray as xr  # here, not at import: a run without a file needs no xarray
+
         runs = self.status.size
         variables: dict[str, Any] = {
             "state_value": (("run", "time", "state"),

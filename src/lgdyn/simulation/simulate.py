@@ -28,8 +28,8 @@ import numpy as np
 
 from lgdyn.components.excitation import CosineBarrier, LateralProfile, TorquePulse
 from lgdyn.components.mechanics import Structure
+from lgdyn.core import integrate  # its cfuncs are made on first use, not at import
 from lgdyn.core.errors import ParameterError
-from lgdyn.core.integrate import linear_jacobian, linear_rhs
 from lgdyn.core.solvers import (
     REASON_NAMES,
     STATUS_NAMES,
@@ -279,7 +279,7 @@ def simulate(
                 f"constraint; {model.gear.type_name!r} on {model.tire.type_name!r} "
                 f"simulates its linear model only"
             )
-        rhs, jacobian = linear_rhs, linear_jacobian
+        rhs, jacobian = integrate.linear_rhs, integrate.linear_jacobian
         output_function = output_functions.linear()
         output_count = 2
         # y = C x: the port model's outputs of unit states, after A in each parameter vector.

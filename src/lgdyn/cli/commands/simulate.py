@@ -90,8 +90,9 @@ def run(args: argparse.Namespace) -> int:
         units = model.state_units
         shown = (DEFAULT_STATE if DEFAULT_STATE in names
                  else next(iter(initial)) if initial else names[0])
-        outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args,
-                                                       state_units=units))
+        if "--out" in outputs:  # xarray (and what it imports) only for a file
+            outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args,
+                                                           state_units=units))
         if "--png" in outputs:
             from lgdyn.plotting import time_history_plot
 

@@ -23,12 +23,17 @@ body.  :func:`callback` is ``numba.cfunc`` with the JIT on and, with it off,
 wraps the same Python source in a :class:`PythonCallback`, which the
 uncompiled driver calls with its arrays' ``ctypes`` objects.  A callback's body
 views its pointers with :data:`carray`.
+
+The do-nothing callbacks ``no_function`` and ``no_reset`` are made when first
+asked for (module ``__getattr__``), never at import.
 """
 
 from __future__ import annotations
 
 import ctypes
 import functools
+import os
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -123,6 +128,79 @@ def _view(pointer: Any, shape: tuple[int, ...]) -> Any:
 carray: Any = _view if numba.config.DISABLE_JIT else numba.carray  # type: ignore[attr-defined]
 
 
+#: Set (to anything but ``0``) to load lgdyn's cached machine code by numba's own path,
+#: which first loads every one of numba's typing and lowering registries
+#: (:func:`light_cache_loads`).
+FULL_LOAD_VARIABLE = "LGDYN_NUMBA_FULL_LOAD"
+
+
+def _light_load(cache: Any) -> bool:
+    """Whether numba's disk cache ``cache`` holds lgdyn's own serial code.
+
+    Its Python function lives in an lgdyn module (the package's, or a generated
+    kernel module ``lgdyn_system_*``) and is not compiled ``parallel=True`` (a parallel
+    function's dispatcher is left to numba's own path).
+    """
+    function = getattr(cache, "_py_func", None)
+    module = getattr(function, "__module__", None) or ""
+    if not module.startswith("lgdyn"):
+        return False
+    compiled = sys.modules[module].__dict__.get(getattr(function, "__name__", ""), None) \
+        if module in sys.modules else None
+    options = getattr(compiled, "targetoptions", None) or {}
+    return not options.get("parallel", False)
+
+
+def light_cache_loads() -> bool:
+    """Let numba load lgdyn's cached machine code without first loading all its registries.
+
+    numba's ``Cache.load_overload`` calls ``target_context.refresh()`` before every load
+    from its disk cache.  The first refresh in a process imports and installs every
+    typing and lowering registry numba has (0.5-0.6 s on an idle machine, most of the
+    cost of a warm ``lgdyn simulate`` beyond ``lgdyn eig``); a load itself needs none
+    of them: it maps the cached object code, and the compiler, which does need them,
+    refreshes them itself whenever something is compiled.  For lgdyn's own serial
+    functions (:func:`_light_load`) this replaces that refresh by what loading does
+    need: the NRT (numba's runtime, whose symbols the object code links to) and the
+    typing of first-class function values (``numba.experimental.function_type``, by
+    which the driver takes the C callbacks).  Everything else, a cache miss, a parallel
+    function, any code outside lgdyn, keeps numba's own path.
+
+    Installed once per process, when numba has the private methods this relies on
+    (checked on numba 0.68); ``$LGDYN_NUMBA_FULL_LOAD`` set keeps numba's own path.
+    Returns whether it is installed.
+    """
+    import numba.core.caching as caching
+
+    cache_class = caching.Cache
+    original = cache_class.load_overload
+    if getattr(original, "lgdyn_light", False):
+        return True
+    if os.environ.get(FULL_LOAD_VARIABLE, "0") not in ("", "0"):
+        return False
+    if not (hasattr(cache_class, "_load_overload")
+            and hasattr(cache_class, "_guard_against_spurious_io_errors")):
+        return False  # another numba: its own path
+    from numba.core.runtime import nrt
+
+    def load_overload(self: Any, sig: Any, target_context: Any) -> Any:
+        if not _light_load(self):
+            return original(self, sig, target_context)
+        import numba.experimental.function_type  # noqa: F401  (typeof of a cfunc value)
+
+        nrt.rtsys.initialize(target_context)
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+        return None  # an I/O error swallowed by the guard: a miss, as numba's own
+
+    load_overload.lgdyn_light = True  # type: ignore[attr-defined]
+    cache_class.load_overload = load_overload
+    return True
+
+
+light_cache_loads()
+
+
 def callback(signature: Any, **options: Any) -> Callable[[Callable[..., Any]], Any]:
     """``numba.cfunc(signature, **options)``; with the JIT disabled, :class:`PythonCallback`.
 
@@ -134,18 +212,38 @@ def callback(signature: Any, **options: Any) -> Callable[[Callable[..., Any]], A
     return numba.cfunc(signature, **options)
 
 
-@callback(RHS_SIGNATURE, cache=True)
-def no_function(t, x_ptr, p_ptr, out_ptr, n, n_p):
+def _no_function(t, x_ptr, p_ptr, out_ptr, n, n_p):
     """Writes nothing: no Jacobian, no events, no update or no outputs."""
 
 
-@callback(RESET_SIGNATURE, cache=True)
-def no_reset(t, x_ptr, p_ptr, index, out_ptr, n, n_p):
+def _no_reset(t, x_ptr, p_ptr, index, out_ptr, n, n_p):
     """Leaves the state as it is."""
     x = carray(x_ptr, (n,))
     out = carray(out_ptr, (n,))
     for i in range(n):
         out[i] = x[i]
+
+
+#: The do-nothing callbacks, by name: ``no_function`` (:data:`RHS_SIGNATURE`) and
+#: ``no_reset`` (:data:`RESET_SIGNATURE`), made on first use (:func:`__getattr__`).
+_DO_NOTHING = {"no_function": (RHS_SIGNATURE, _no_function),
+               "no_reset": (RESET_SIGNATURE, _no_reset)}
+
+
+@functools.cache
+def _do_nothing(name: str) -> Any:
+    signature, function = _DO_NOTHING[name]
+    return callback(signature, cache=True)(function)
+
+
+def __getattr__(name: str) -> Any:
+    """``no_function`` and ``no_reset``, compiled (or loaded from numba's cache) when first
+    asked for, not at import (PEP 562): a process that never solves, or solves without
+    them, pays nothing for them, and the first of numba's loads, which sets up its
+    compilation target (about 0.6 s), comes with the first run that needs compiled code."""
+    if name in _DO_NOTHING:
+        return _do_nothing(name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def array_cfunc(function: Callable[..., None], rows: int | None = None) -> Any:

@@ -10,7 +10,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from lgdyn.core.solvers import driver
+from lgdyn.core.solvers import driver, signatures
 from lgdyn.core.solvers.signatures import (
     ACTION_NAMES,
     CONTROLLER_NAMES,
@@ -23,8 +23,6 @@ from lgdyn.core.solvers.signatures import (
     REASON_NAMES,
     RISING,
     STATUS_NAMES,
-    no_function,
-    no_reset,
 )
 from lgdyn.core.types import FloatArray
 
@@ -216,6 +214,7 @@ def solve(
         Threads that share the batch (the compiled loop runs without the GIL);
         default numba's thread count (``NUMBA_NUM_THREADS``), at most one per run.
     """
+    no_function, no_reset = signatures.no_function, signatures.no_reset  # made on first use
     x0 = np.ascontiguousarray(initial, dtype=float)
     p = np.ascontiguousarray(params, dtype=float)
     t = np.ascontiguousarray(times, dtype=float)

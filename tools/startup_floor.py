@@ -1,0 +1,136 @@
+"""numba's floor on a warm run: what loading cached machine code costs, and what could avoid it.
+
+Each case runs in a fresh process (``--repeat`` times, the median reported), on a warm
+cache, and times one step inside it with ``time.perf_counter``:
+
+* ``import numba``: the import alone (every ``lgdyn`` command that loads a component
+  pays it: the components' kernels are registered with numba at import);
+* ``first cached cfunc``: after ``import numba``, loading one small cfunc from numba's
+  disk cache (``no_reset``), which first sets up numba's compilation target (the CPU
+  context, its codegen and the typing and lowering registries);
+* ``second cached cfunc``: the next load (``no_function``), the target already set up;
+* ``first cached cfunc, no refresh``: the first load again, with numba's
+  ``Cache.load_overload`` told not to refresh its registries first (only its compiler
+  needs them, and it refreshes them itself); the loaded function is called and its
+  result checked;
+* ``llvmlite, numba's object code``: no numba target at all: the cached object code of
+  ``no_reset`` read from numba's cache file, added to an llvmlite MCJIT engine, and
+  called through ctypes; the result checked.
+
+    python tools/startup_floor.py [--repeat 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+
+PRELUDE = """
+import ctypes, time, json, sys
+import numpy as np
+start = time.perf_counter()
+import numba
+imported = time.perf_counter() - start
+"""
+
+CASES = {
+    "import numba": "result = imported",
+    "first cached cfunc": """
+from lgdyn.core.solvers import signatures
+start = time.perf_counter()
+signatures.no_reset
+result = time.perf_counter() - start
+""",
+    "second cached cfunc": """
+from lgdyn.core.solvers import signatures
+signatures.no_reset
+start = time.perf_counter()
+signatures.no_function
+result = time.perf_counter() - start
+""",
+    "first cached cfunc, no refresh": """
+import numba.core.caching as caching
+def load_overload(self, sig, target_context):
+    with self._guard_against_spurious_io_errors():
+        return self._load_overload(sig, target_context)
+caching.Cache.load_overload = load_overload
+from lgdyn.core.solvers import signatures
+start = time.perf_counter()
+function = signatures.no_reset
+x = np.arange(4.0); out = np.zeros(4); p = np.zeros(1)
+double_p = ctypes.POINTER(ctypes.c_double)
+function.ctypes(0.0, x.ctypes.data_as(double_p), p.ctypes.data_as(double_p), 0,
+                out.ctypes.data_as(double_p), 4, 1)
+result = time.perf_counter() - start
+assert function.cache_hits == 1 and np.array_equal(out, x), (function.cache_hits, out)
+""",
+    "llvmlite, numba's object code": """
+import ctypes, pathlib, pickle
+import llvmlite.binding as llvm
+from lgdyn.core.solvers import signatures
+start = time.perf_counter()
+folder = pathlib.Path(signatures.__file__).parent / "__pycache__"
+index = next(folder.glob("signatures._no_reset-*.nbi"))
+with open(index, "rb") as stream:
+    version = pickle.load(stream)
+    stamp, overloads = pickle.loads(stream.read())
+name = next(iter(overloads.values()))
+with open(folder / name, "rb") as stream:
+    libdata, fndesc = pickle.loads(stream.read())[:2]
+library_name, kind, (object_code, shared_bitcode) = libdata
+llvm.initialize_native_target()
+llvm.initialize_native_asmprinter()
+machine = llvm.Target.from_default_triple().create_target_machine()
+engine = llvm.create_mcjit_compiler(llvm.parse_assembly(""), machine)
+engine.add_object_file(llvm.ObjectFileRef.from_data(object_code))
+engine.finalize_object()
+address = engine.get_function_address(fndesc.llvm_cfunc_wrapper_name)
+double_p = ctypes.POINTER(ctypes.c_double)
+prototype = ctypes.CFUNCTYPE(None, ctypes.c_double, double_p, double_p, ctypes.c_ssize_t,
+                             double_p, ctypes.c_ssize_t, ctypes.c_ssize_t)
+function = prototype(address)
+x = np.arange(4.0); out = np.zeros(4); p = np.zeros(1)
+function(0.0, x.ctypes.data_as(double_p), p.ctypes.data_as(double_p), 0,
+         out.ctypes.data_as(double_p), 4, 1)
+result = time.perf_counter() - start
+assert np.array_equal(out, x), out
+""",
+}
+
+
+def run_case(body: str) -> float:
+    code = PRELUDE + body + "\nprint(json.dumps(result))\n"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=False)
+    if done.returncode:
+        raise SystemExit(done.stderr[-3000:])
+    return float(json.loads(done.stdout.splitlines()[-1]))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    repeat = parser.parse_args().repeat
+    for body in CASES.values():  # warm-up: numba's cache filled
+        run_case(body)
+    times: dict[str, list[float]] = {name: [] for name in CASES}
+    for _ in range(repeat):
+        for name, body in CASES.items():
+            times[name].append(run_case(body))
+    print(f"numba's floor, median of {repeat} fresh processes each (numba {_numba()})")
+    print(f"{'case':34s} {'median [s]':>10s} {'min [s]':>8s}")
+    for name, values in times.items():
+        print(f"{name:34s} {statistics.median(values):10.3f} {min(values):8.3f}")
+
+
+def _numba() -> str:
+    import numba
+
+    return str(numba.__version__)
+
+
+if __name__ == "__main__":
+    main()
