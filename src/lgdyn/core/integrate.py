@@ -36,9 +36,10 @@ from lgdyn.core.types import FloatArray
 #: ``k`` values whose sign changes mark the right-hand side's discontinuities.
 SWITCH_SIGNATURE = RHS_SIGNATURE
 
+# ``linear_rhs``, ``linear_jacobian`` and ``no_switches`` are made on first use
+# (:func:`__getattr__`), so they are not module globals that ``__all__`` could list.
 __all__ = ["DIVERGED", "FAILED", "OK", "RHS_SIGNATURE", "STATUS_NAMES", "STOPPED",
-           "SWITCH_SIGNATURE", "integrate", "linear_jacobian", "linear_rhs", "no_switches",
-           "rhs_cfunc", "switch_events"]
+           "SWITCH_SIGNATURE", "integrate", "rhs_cfunc", "switch_events"]
 
 
 def switch_events(switches: object, switch_count: int) -> Events | None:

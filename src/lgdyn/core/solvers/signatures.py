@@ -194,7 +194,7 @@ def light_cache_loads() -> bool:
         return None  # an I/O error swallowed by the guard: a miss, as numba's own
 
     load_overload.lgdyn_light = True  # type: ignore[attr-defined]
-    cache_class.load_overload = load_overload
+    cache_class.load_overload = load_overload  # type: ignore[method-assign]
     return True
 
 
@@ -226,8 +226,8 @@ def _no_reset(t, x_ptr, p_ptr, index, out_ptr, n, n_p):
 
 #: The do-nothing callbacks, by name: ``no_function`` (:data:`RHS_SIGNATURE`) and
 #: ``no_reset`` (:data:`RESET_SIGNATURE`), made on first use (:func:`__getattr__`).
-_DO_NOTHING = {"no_function": (RHS_SIGNATURE, _no_function),
-               "no_reset": (RESET_SIGNATURE, _no_reset)}
+_DO_NOTHING: dict[str, tuple[Any, Callable[..., None]]] = {
+    "no_function": (RHS_SIGNATURE, _no_function), "no_reset": (RESET_SIGNATURE, _no_reset)}
 
 
 @functools.cache
