@@ -5,14 +5,16 @@ cache, and times one step inside it with ``time.perf_counter``:
 
 * ``import numba``: the import alone (every ``lgdyn`` command that loads a component
   pays it: the components' kernels are registered with numba at import);
-* ``first cached cfunc``: after ``import numba``, loading one small cfunc from numba's
-  disk cache (``no_reset``), which first sets up numba's compilation target (the CPU
-  context, its codegen and the typing and lowering registries);
-* ``second cached cfunc``: the next load (``no_function``), the target already set up;
-* ``first cached cfunc, no refresh``: the first load again, with numba's
-  ``Cache.load_overload`` told not to refresh its registries first (only its compiler
-  needs them, and it refreshes them itself); the loaded function is called and its
-  result checked;
+* ``first cached cfunc, numba's path``: after ``import numba``, loading one small cfunc
+  from numba's disk cache (``no_reset``) as numba does it (``LGDYN_NUMBA_FULL_LOAD=1``):
+  it first sets up numba's compilation target (the CPU context, its codegen and every
+  typing and lowering registry);
+* ``second cached cfunc, numba's path``: the next load (``no_function``), the target
+  already set up;
+* ``first cached cfunc, light path``: the first load by lgdyn's default
+  (:func:`lgdyn.core.solvers.signatures.light_cache_loads`: the CPU context, its codegen
+  and numba's runtime, without the registries); the function called and its result
+  checked;
 * ``llvmlite, numba's object code``: no numba target at all: the cached object code of
   ``no_reset`` read from numba's cache file, added to an llvmlite MCJIT engine, and
   called through ctypes; the result checked.
@@ -38,25 +40,24 @@ imported = time.perf_counter() - start
 
 CASES = {
     "import numba": "result = imported",
-    "first cached cfunc": """
+    "first cached cfunc, numba's path": """
+import os
+os.environ["LGDYN_NUMBA_FULL_LOAD"] = "1"
 from lgdyn.core.solvers import signatures
 start = time.perf_counter()
 signatures.no_reset
 result = time.perf_counter() - start
 """,
-    "second cached cfunc": """
+    "second cached cfunc, numba's path": """
+import os
+os.environ["LGDYN_NUMBA_FULL_LOAD"] = "1"
 from lgdyn.core.solvers import signatures
 signatures.no_reset
 start = time.perf_counter()
 signatures.no_function
 result = time.perf_counter() - start
 """,
-    "first cached cfunc, no refresh": """
-import numba.core.caching as caching
-def load_overload(self, sig, target_context):
-    with self._guard_against_spurious_io_errors():
-        return self._load_overload(sig, target_context)
-caching.Cache.load_overload = load_overload
+    "first cached cfunc, light path": """
 from lgdyn.core.solvers import signatures
 start = time.perf_counter()
 function = signatures.no_reset

@@ -214,7 +214,7 @@ def solve(
         Threads that share the batch (the compiled loop runs without the GIL);
         default numba's thread count (``NUMBA_NUM_THREADS``), at most one per run.
     """
-    no_function, no_reset = signatures.no_function, signatures.no_reset  # made on first use
+    no_function = signatures.no_function  # made on first use (no_reset only where needed)
     x0 = np.ascontiguousarray(initial, dtype=float)
     p = np.ascontiguousarray(params, dtype=float)
     t = np.ascontiguousarray(times, dtype=float)
@@ -242,12 +242,12 @@ def solve(
         directions = _codes(events.directions, (EITHER, RISING, FALLING), "directions")
         if directions.size != actions.size:
             raise ValueError("give one direction and one action per event")
-        reset = no_reset if events.reset is None else events.reset
+        reset = signatures.no_reset if events.reset is None else events.reset
         if events.reset is None and np.any(actions == ACTION_NAMES.index("reset")):
             raise ValueError("a reset event needs a reset function")
     else:
         function, actions, directions, reset = no_function, np.zeros(0, np.int64), \
-            np.zeros(0, np.int64), no_reset
+            np.zeros(0, np.int64), signatures.no_reset
     if sampled is not None:
         update = sampled.update
         periods = np.broadcast_to(np.asarray(sampled.period, dtype=float), (count,)).copy()
