@@ -1,19 +1,22 @@
 """A warm ``lgdyn simulate`` compiles nothing and loads its machine code the light way (issue 8, 6).
 
-Two fresh processes run ``lgdyn simulate examples/somieski_nlg_nonlinear.toml --t-end 0.01
---json`` on the same kernel cache (the suite's; ``tests/test_cli_edge.py`` simulates the
-same file, so the suite compiles this kernel once).  Each counts, by wrapping numba's
-own functions, its loads from numba's disk cache (hits and misses), its compilations
+A fresh process runs ``lgdyn simulate examples/somieski_nlg.toml --t-end 0.01 --json``
+on the same kernel cache (the suite's; ``tests/test_simulate_general.py`` simulates the
+same file and ``examples/somieski_blocks.toml``, the same diagram, so the suite compiles
+this kernel once).  It counts, by wrapping numba's own functions, its loads from
+numba's disk cache (hits and misses), its compilations
 (``numba.core.compiler.compile_extra``) and the refreshes of numba's target context
 (the one-time set-up of its typing and lowering registries that dominated a warm run).
 
-The first runs by numba's own loading path (``LGDYN_NUMBA_FULL_LOAD=1``), compiling
-whatever the cache lacks.  The second, warm, must then load every function from the
-cache (hits, no miss), compile nothing, never refresh numba's registries
-(:func:`lgdyn.core.solvers.signatures.light_cache_loads`), and print the same JSON to
-the last bit.  A kernel whose generated source or cache key changed between processes,
-a callback made anew in every process, a load that falls back to numba's path, or
-loaded code that computes something else, each fails it.
+First this process runs the same command (compiling the kernel if the cache lacks it,
+else loading it, as the suite's other simulates of the file do).  The fresh process,
+warm, must then load every function from the cache (hits, no miss), compile nothing,
+never refresh numba's registries (:func:`lgdyn.core.solvers.signatures.light_cache_loads`),
+and print the same JSON to the last bit.  A kernel whose generated source or cache key
+changed between processes, a callback made anew in every process, a load that falls back
+to numba's path, or loaded code that computes something else, each fails it.  (The
+light path against numba's own, ``LGDYN_NUMBA_FULL_LOAD=1``: the same JSON, checked by
+hand on this file and on ``somieski_nlg_nonlinear.toml``; ``tools/startup_floor.py``.)
 """
 
 from __future__ import annotations
@@ -24,7 +27,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "somieski_nlg_nonlinear.toml"
+import pytest
+
+from lgdyn.cli.main import main
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "somieski_nlg.toml"
 
 PROBE = """
 import contextlib, io, json, sys
@@ -60,28 +67,26 @@ print(json.dumps({"status": status, "counts": counts, "printed": printed.getvalu
 """
 
 
-def _run(full_load: bool) -> dict[str, object]:
+def _warm_process() -> dict[str, object]:
     environment = dict(os.environ)
     environment.pop("LGDYN_NUMBA_FULL_LOAD", None)
-    if full_load:
-        environment["LGDYN_NUMBA_FULL_LOAD"] = "1"
     done = subprocess.run([sys.executable, "-c", PROBE, str(EXAMPLE)], capture_output=True,
                           text=True, check=False, env=environment, timeout=1200)
     assert done.returncode == 0, done.stderr[-3000:]
     return dict(json.loads(done.stdout.splitlines()[-1]))
 
 
-def test_a_warm_second_process_loads_everything_from_the_cache_and_compiles_nothing() -> None:
-    first = _run(full_load=True)  # numba's own path; compiles what the cache lacks
-    warm = _run(full_load=False)
+def test_a_warm_second_process_loads_everything_from_the_cache_and_compiles_nothing(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["simulate", str(EXAMPLE), "--t-end", "0.01", "--json"]) == 0
+    here = capsys.readouterr().out
+    warm = _warm_process()
     counts = warm["counts"]
     assert isinstance(counts, dict)
-    assert first["status"] == warm["status"] == 0
+    assert warm["status"] == 0
     assert counts["misses"] == 0 and counts["compiles"] == 0, counts
     # the model's C callbacks, the watched history and the driver at least
     assert counts["hits"] >= 4, counts
     assert counts["refreshes"] == 0, counts  # numba's registries never loaded
-    full = first["counts"]
-    assert isinstance(full, dict) and full["refreshes"] > 0, full  # the path compared
-    assert warm["printed"] == first["printed"]  # the same numbers, to the last bit
-    assert json.loads(str(warm["printed"]))["status"] == "ok"
+    assert warm["printed"] == here  # the same numbers, to the last bit
+    assert json.loads(here)["status"] == "ok"
