@@ -3,13 +3,15 @@
 Prints the modes at the example's braking point, the tolerable lining negative
 damping of the chatter and squeal bands against speed, and the seed's Fig 11
 experiment (a brake-torque pulse halfway through a 10 mph stop, the lining's
-negative damping high, the structural damping halved); writes
-``docs/bogie_margins.png`` and ``docs/bogie_stop.png``.  A few minutes (the first
+negative damping high, the structural damping halved), and the chatter mode's sideways
+content for each first-order coupling tested (``asymmetries``); writes
+``docs/bogie_margins.png``, ``docs/bogie_stop.png`` and ``docs/bogie_lateral_mix.png``.  A few minutes (the first
 run compiles the model's equations, several minutes more).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import tomllib
 from pathlib import Path
@@ -42,6 +44,10 @@ EXAMPLE = HERE.parent / "examples" / "bogie_chatter.toml"
 STOP_SPEED = 4.4704       # 10 mph [m/s]
 HIGH_SLOPE = -0.007       # s/m: "negative damping ... relatively high" (the text)
 PULSE = (3.0e3, 0.02)     # N m on each axle's brakes (5 % of its brake torque), s
+PULSE_SPEED = 0.5 * STOP_SPEED  # m/s: the stop's midpoint, where the pulse comes
+#: The tires' lateral spring rates judged plausible for the example's tire [N/m]
+#: (docs/bogie_chatter.md).
+PLAUSIBLE_FOOTPRINT = (0.7e6, 2.0e6)
 
 
 def load() -> tuple[BlockModel, float]:
@@ -134,6 +140,127 @@ def coupling(model: BlockModel) -> None:
                       f"zeta {mode.damping_ratio:.4f}  |y/x| {abs(mode.shape['lateral'] / x):.4f}"
                       f"  |phi/x| {abs(mode.shape['roll'] / x):.4f} rad/m"
                       f"  |psi/x| {abs(mode.shape['yaw'] / x):.4f} rad/m")
+
+
+#: The tires' K_1 values of the footprint study [N/m] (a 49x17 tire's 1.5e6 is the C5A
+#: example's; the example's C gives relaxation lengths 1/(C K_1) of 0.36 to 2.9 m).
+FOOTPRINT_STIFFNESSES = (2.0e6, 1.5e6, 1.0e6, 7.0e5, 5.0e5, 3.5e5, 2.5e5)
+TIRES = ("forward_tire", "aft_tire")
+
+
+def _both(key: str, value: float) -> dict[str, float]:
+    return {f"{tire}.{key}": value for tire in TIRES}
+
+
+def with_footprints(lateral_stiffness: float, **gear: float) -> BlockModel:
+    """The example with Moreland's footprint spring ``K_1`` on both tire pairs
+    (``moreland_braking_footprint_tire``) and any gear values changed."""
+    data = tomllib.loads(EXAMPLE.read_text())
+    for table in data["block"]:
+        if table["name"] in TIRES:
+            table["type"] = "moreland_braking_footprint_tire"
+            table["lateral_stiffness"] = lateral_stiffness
+        if table["name"] == "gear":
+            table.update(gear)
+    model, _, _ = parse_general(data)
+    return model
+
+
+def chatter_mix(model: BlockModel, speed: float) -> tuple[BogieMode, BogieMode | None]:
+    """The fore-aft chatter mode (5-10 Hz) at ``speed`` under the Fig 11 conditions, and the
+    lowest mode named lateral, roll or yaw."""
+    modes = modes_at(halved_damping(model, HIGH_SLOPE), speed)
+    chatter = [m for m in modes if 5.0 < m.frequency_hz < 10.0 and m.name == "fore-aft"]
+    sideways = [m for m in modes if m.name in ("lateral", "roll", "yaw")]
+    return chatter[0], (sideways[0] if sideways else None)
+
+
+def _row(label: str, model: BlockModel, speed: float = PULSE_SPEED) -> tuple[float, ...]:
+    chatter, side = chatter_mix(model, speed)
+    x = chatter.shape["fore_aft"]
+    ratios = tuple(abs(chatter.shape[k] / x) for k in ("lateral", "roll", "yaw"))
+    side_text = (f"{side.frequency_hz:6.2f} Hz zeta {side.damping_ratio:.3f} ({side.name})"
+                 if side else "-")
+    print(f"  {label:44s} chatter {chatter.frequency_hz:5.2f} Hz zeta "
+          f"{chatter.damping_ratio:.4f}  |y/x| {ratios[0]:.4f}  |phi/x| {ratios[1]:.4f} rad/m"
+          f"  |psi/x| {ratios[2]:.4f} rad/m; lowest sideways mode {side_text}")
+    return (*ratios, side.frequency_hz if side else np.nan)
+
+
+def asymmetries(model: BlockModel) -> None:
+    """The fore-aft chatter mode's lateral, roll and yaw content at the stop's midpoint
+    (2.24 m/s, braking at 4 % slip, Fig 11's conditions) for each first-order coupling a
+    braked truck can have (docs/bogie_chatter.md), and against the tires' lateral spring
+    K_1 (the figure)."""
+    print(f"the chatter mode's sideways content at {PULSE_SPEED:.4g} m/s, Fig 11's "
+          "conditions:")
+    _row("the example", model)
+    _row("bending axes square (k_xy = 0)", model.with_values({"gear.bending_coupling": 0.0}))
+    for degrees in (0.5, 1.0, 2.0):
+        toe = _both("toe_angle", np.radians(degrees))
+        _row(f"steady sideslip {degrees} deg (seed's law)", model.with_values(toe))
+        _row(f"steady sideslip {degrees} deg, ellipse in force",
+             model.with_values(toe | _both("cornering_drag_reduction", 1.0)))
+    for split in (0.1, 0.25, 0.5):
+        _row(f"split friction e = {split}", model.with_values(_both("friction_split", split)))
+    for forward, aft in ((0.06, 0.02), (0.02, 0.06)):
+        unequal = dataclasses.replace(model, operating=dataclasses.replace(
+            model.operating, targets={"forward_tire.slip_ratio": forward,
+                                      "aft_tire.slip_ratio": aft}))
+        _row(f"fore/aft braking unequal, slip {forward}/{aft}", unequal)
+    _row("footprint spring K_1 = 1e12 N/m (the limit)", with_footprints(1e12))
+    rows = {}
+    for degrees in (None, 45.0):
+        label = "bending axes as the example (16.9 deg)" if degrees is None \
+            else f"bending axes at {degrees:.0f} deg"
+        rows[label] = []
+        for k_1 in FOOTPRINT_STIFFNESSES:
+            varied = with_footprints(k_1)
+            if degrees is not None:
+                varied = turned(varied, np.radians(degrees))
+            rows[label].append(_row(f"K_1 = {k_1:.3g} N/m, {label}", varied))
+    figure, axes = plt.subplots(1, 2, figsize=(11, 5.6))
+    stiffness = np.array(FOOTPRINT_STIFFNESSES) / 1e6
+    for (label, values), marker in zip(rows.items(), ("o", "s"), strict=True):
+        data = np.array(values)
+        for column, (name, colour) in enumerate((("|y/x| lateral", "tab:blue"),
+                                                 ("|phi/x| roll [rad/m]", "tab:green"),
+                                                 ("|psi/x| yaw [rad/m]", "tab:red"))):
+            axes[0].plot(stiffness, data[:, column], marker=marker, color=colour,
+                         ls="-" if marker == "o" else "--", label=f"{name}, {label}")
+        axes[1].plot(stiffness, data[:, 3], marker=marker, color="k",
+                     ls="-" if marker == "o" else "--", label=label)
+    axes[0].axhline(1.0, color="0.5", lw=0.8)
+    axes[0].text(0.26, 0.75, "seed: lateral of the order of the aft motion", color="0.4",
+                 fontsize=8)
+    axes[0].set_yscale("log")
+    axes[0].set_ylim(1e-3, 2.0)
+    axes[0].set_ylabel("chatter mode's content per fore-aft [1, rad/m]")
+    axes[0].set_title("the fore-aft chatter (6.5-7.2 Hz): its sideways content")
+    handles, labels = axes[0].get_legend_handles_labels()
+    figure.legend(handles, labels, fontsize=7, loc="lower center", ncol=2)
+    axes[1].axhspan(6.45, 7.2, color="tab:orange", alpha=0.25)
+    axes[1].text(0.26, 6.6, "fore-aft chatter 6.5-7.2 Hz", color="tab:orange", fontsize=8)
+    axes[1].set_ylabel("lowest lateral/roll/yaw mode [Hz]")
+    axes[1].set_title("the truck's lowest sideways mode")
+    axes[1].legend(fontsize=7, loc="upper left")
+    axes[1].set_ylim(top=16.5)
+    axes[1].text(1.0, 0.97, "plausible K_1 (grey)", transform=axes[1].get_xaxis_transform(),
+                 fontsize=8, color="0.35", va="top")
+    for axis in axes:
+        axis.axvspan(PLAUSIBLE_FOOTPRINT[0] / 1e6, PLAUSIBLE_FOOTPRINT[1] / 1e6, color="0.88",
+                     zorder=0)
+        axis.set_xlabel("tire lateral spring K_1 [MN/m] (Moreland's footprint, c_1 = 0)")
+        axis.set_xscale("log")
+        axis.set_xticks([0.25, 0.35, 0.5, 0.7, 1.0, 1.5, 2.0])
+        axis.set_xticklabels(["0.25", "0.35", "0.5", "0.7", "1", "1.5", "2"])
+        axis.minorticks_off()
+    figure.suptitle(f"Truck at the stop's midpoint ({PULSE_SPEED:.2f} m/s), Fig 11's conditions "
+                    "(mu' = -0.007 s/m, structural damping halved); grey: plausible K_1\n"
+                    "without K_1 (the seed's stated law): |y/x| 0.006, the lowest sideways "
+                    "mode at 36 Hz", fontsize=9)
+    figure.subplots_adjust(left=0.07, right=0.98, top=0.86, bottom=0.27, wspace=0.22)
+    figure.savefig(HERE / "bogie_lateral_mix.png", dpi=110)
 
 
 def trajectory_modes(model: BlockModel, history: TimeHistory, time: float
@@ -233,10 +360,10 @@ def stop(model: BlockModel) -> None:
 
 
 def main(parts: list[str]) -> None:
-    """``python docs/bogie_chatter.py [modes] [margins] [coupling] [stop]`` (all by
-    default)."""
+    """``python docs/bogie_chatter.py [modes] [margins] [coupling] [asymmetries] [stop]``
+    (all by default)."""
     model, speed = load()
-    chosen = set(parts) or {"modes", "margins", "coupling", "stop"}
+    chosen = set(parts) or {"modes", "margins", "coupling", "asymmetries", "stop"}
     if "modes" in chosen:
         print_modes(model, speed)
     if "margins" in chosen:
@@ -244,6 +371,8 @@ def main(parts: list[str]) -> None:
         margins(model)
     if "coupling" in chosen:
         coupling(model)
+    if "asymmetries" in chosen:
+        asymmetries(model)
     if "stop" in chosen:
         stop(model)
 

@@ -32,10 +32,23 @@ roll; the contact lies ``R_g`` below the hub in the wheel plane):
     s_i     = (v_i - R_r Omega) / v_i                   slip ratio, braking positive
     F_z,i   = F_z - K_z b_i sin(gamma)                  the roll loads one, unloads the other
     D_i     = mu_x F_z,i tanh(C_w s_i / (mu_x F_z,i))   drag (slope C_w at small slip)
-    alpha   = -atan2(v_lat + R_g gamma', |v_long|)       sideslip of the contact
+    alpha   = psi_0 - atan2(v_lat + R_g gamma', |v_long|)  sideslip of the contact
     mu_psi,i= mu_psi_m sqrt(1 - (D_i / (mu_x F_z,i))^2)  lateral friction left by the drag
     F_y,i   = mu_psi,i F_z,i tanh(alpha / (C mu_psi,i F_z,i))   = alpha / C at small slip
     M_z,i   = -mu_1 alpha                               restoring aligning moment
+
+Three asymmetries, all zero by default (the seed's law; docs/bogie_chatter.md tests
+each as a source of the lateral motion of seed 000's Fig 11): ``psi_0``
+(``toe_angle``), the tires' heading turned left of the hub's (a toe-in, or the steady
+sideslip of a crabbed crosswind roll); ``e`` (``friction_split``), both friction
+coefficients of the left tire ``(1 + e)`` times and of the right ``(1 - e)`` times the
+parameters' (a split-friction runway: one side wet or painted); and ``w``
+(``cornering_drag_reduction``), the share of the side force given instead by the
+friction ellipse in force, ``F_y = sqrt(1 - (D/(mu_x F_z))^2) F_y0(alpha)`` with
+``F_y0`` the free-rolling force ``mu_psi_m F_z tanh(alpha/(C mu_psi_m F_z))``
+(Pacejka sec. 4.3.2): the seed's law keeps the slope ``1/C`` at any drag, so under a
+steady sideslip its side force depends on the slip ratio only through the cap
+(third order in ``alpha``); with ``w > 0`` it does so at first order.
 
 ``mu_psi`` as a function of slip ratio is the friction ellipse (Pacejka, *Tire and
 Vehicle Dynamics*, 3rd ed., sec. 4.3.2): the drag uses the fraction
@@ -78,18 +91,23 @@ ELLIPSE_FLOOR = 1e-12
 
 
 @kernel
-def tire_side(offset: Any, forward: Any, alpha: Any, camber: Any, u: Any, p: Any
+def tire_side(offset: Any, split: Any, forward: Any, alpha: Any, camber: Any, u: Any, p: Any
               ) -> tuple[Any, Any, Any, Any, Any]:
-    """One tire ``offset`` [m] left of the hub: ``(D, F_y, F_z, M_z, s)``."""
+    """One tire ``offset`` [m] left of the hub, its friction ``1 + split`` times the
+    parameters': ``(D, F_y, F_z, M_z, s)``."""
     speed = forward - offset * u.contact_yaw_rate
     slip = (speed - p.rolling_radius * u.spin_rate) / speed
     load = p.vertical_load - p.vertical_stiffness * offset * np.sin(camber)
-    cap = p.friction_limit * load
+    surface = 1.0 + split
+    cap = surface * p.friction_limit * load
     drag = cap * np.tanh(p.slip_stiffness * slip / cap)
     used = drag / cap
-    lateral = p.lateral_friction_peak * np.sqrt(maximum(1.0 - used * used, ELLIPSE_FLOOR))
-    side_cap = lateral * load
-    side = side_cap * np.tanh(alpha / (p.yaw_coefficient * side_cap))
+    share = np.sqrt(maximum(1.0 - used * used, ELLIPSE_FLOOR))
+    side_cap = surface * p.lateral_friction_peak * share * load
+    free_cap = surface * p.lateral_friction_peak * load
+    reduction = p.cornering_drag_reduction
+    side = ((1.0 - reduction) * side_cap * np.tanh(alpha / (p.yaw_coefficient * side_cap))
+            + reduction * share * free_cap * np.tanh(alpha / (p.yaw_coefficient * free_cap)))
     return drag, side, load, -p.torsional_stiffness * alpha, slip
 
 
@@ -100,10 +118,14 @@ def moreland_braking_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
     forward = u.contact_vx * cos + u.contact_vy * sin
     across = -u.contact_vx * sin + u.contact_vy * cos
     camber = u.contact_camber
-    alpha = -arctan2(across + p.loaded_radius * u.contact_camber_rate, absolute(forward))
+    alpha = p.toe_angle - arctan2(across + p.loaded_radius * u.contact_camber_rate,
+                                  absolute(forward))
     half = 0.5 * p.tire_spacing
-    drag_l, side_l, load_l, moment_l, slip_l = tire_side(half, forward, alpha, camber, u, p)
-    drag_r, side_r, load_r, moment_r, slip_r = tire_side(-half, forward, alpha, camber, u, p)
+    split = p.friction_split
+    drag_l, side_l, load_l, moment_l, slip_l = tire_side(half, split, forward, alpha, camber,
+                                                         u, p)
+    drag_r, side_r, load_r, moment_r, slip_r = tire_side(-half, -split, forward, alpha,
+                                                         camber, u, p)
     cg, sg = np.cos(camber), np.sin(camber)
     lever = p.loaded_radius * sg
     drop = p.loaded_radius * cg
@@ -117,6 +139,67 @@ def moreland_braking_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
     force_x = -(drag_l + drag_r)
     return (force_x, side_l + side_r, load_l + load_r, roll, yaw, force_x, spin,
             0.5 * (slip_l + slip_r), alpha)
+
+
+@kernel
+def hub_loads(camber: Any, half: Any, drag_l: Any, side_l: Any, load_l: Any, moment_l: Any,
+              slip_l: Any, drag_r: Any, side_r: Any, load_r: Any, moment_r: Any, slip_r: Any,
+              alpha: Any, p: Any) -> tuple[Any, ...]:
+    """The two tires' drag, side force, load, aligning moment and slip moved to the hub
+    (``half`` [m] either side), as in :func:`moreland_braking_outputs` (whose lines these
+    repeat: that kernel's text is kept as compiled)."""
+    cg, sg = np.cos(camber), np.sin(camber)
+    lever = p.loaded_radius * sg
+    drop = p.loaded_radius * cg
+    ry_l, ry_r = half * cg + lever, -half * cg + lever
+    rz_l, rz_r = half * sg - drop, -half * sg - drop
+    roll = ry_l * load_l - rz_l * side_l + ry_r * load_r - rz_r * side_r
+    yaw = ry_l * drag_l + moment_l + ry_r * drag_r + moment_r
+    shift = p.pressure_centre_ratio / p.fore_aft_stiffness
+    spin = (p.loaded_radius * (drag_l + drag_r)
+            + shift * (load_l * drag_l + load_r * drag_r))
+    force_x = -(drag_l + drag_r)
+    return (force_x, side_l + side_r, load_l + load_r, roll, yaw, force_x, spin,
+            0.5 * (slip_l + slip_r), alpha)
+
+
+@kernel
+def footprint_terms(x: Any, u: Any, p: Any) -> tuple[Any, Any, Any, Any]:
+    """``(v_long, Delta', psi_t, F_y)`` of :class:`MorelandBrakingFootprintTire`: the
+    speed along the heading, the footprint's deflection rate (seed 000 eq 27 with the
+    cornering law at ``c_1 = 0``), its sideslip ``psi_t = C F_y`` and one tire's side
+    force ``F_y = K_1 Delta``."""
+    cos, sin = np.cos(u.contact_yaw), np.sin(u.contact_yaw)
+    forward = u.contact_vx * cos + u.contact_vy * sin
+    across = -u.contact_vx * sin + u.contact_vy * cos
+    force = p.lateral_stiffness * x.footprint_deflection
+    sideslip = p.yaw_coefficient * force
+    rate = (absolute(forward) * (p.toe_angle - sideslip)
+            - across - p.loaded_radius * u.contact_camber_rate)
+    return forward, rate, sideslip, force
+
+
+@kernel
+def footprint_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
+    """``(Delta',)``."""
+    _, rate, _, _ = footprint_terms(x, u, p)
+    return (rate,)
+
+
+@kernel
+def footprint_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
+    """The outputs of :func:`moreland_braking_outputs`, each tire's side force ``K_1 Delta``
+    and aligning moment ``-mu_1 psi_t`` from the footprint's deflection."""
+    forward, _, sideslip, force = footprint_terms(x, u, p)
+    camber = u.contact_camber
+    half = 0.5 * p.tire_spacing
+    split = p.friction_split
+    drag_l, _, load_l, moment_l, slip_l = tire_side(half, split, forward, sideslip, camber,
+                                                    u, p)
+    drag_r, _, load_r, moment_r, slip_r = tire_side(-half, -split, forward, sideslip,
+                                                    camber, u, p)
+    return hub_loads(camber, half, drag_l, force, load_l, moment_l, slip_l,
+                     drag_r, force, load_r, moment_r, slip_r, sideslip, p)
 
 
 @kernel
@@ -181,3 +264,48 @@ class MorelandBrakingTire(Block):
                                      bound=Bound.POSITIVE, symbol="F_z")
     tire_spacing: Value = parameter("m", "lateral distance between the axle's two tires",
                                     bound=Bound.NONNEGATIVE, symbol="t", default=0.0)
+    toe_angle: Value = parameter("rad", "the tires' heading turned left of the hub's: a toe, "
+                                        "or the steady sideslip of a crabbed roll",
+                                 bound=Bound.SIGNED, symbol="psi_0", default=0.0)
+    friction_split: Value = parameter(
+        "1", "the left tire's friction coefficients (1 + e) times, the right's (1 - e) times "
+             "the parameters' (a split-friction runway)",
+        bound=Bound.SIGNED, symbol="e", default=0.0)
+    cornering_drag_reduction: Value = parameter(
+        "1", "share of the side force reduced by the friction ellipse in force "
+             "(0: slope 1/C at any drag, the seed's law; 1: the free-rolling side force "
+             "times sqrt(1 - (D/(mu_x F_z))^2))",
+        bound=Bound.NONNEGATIVE, symbol="w", default=0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MorelandBrakingFootprintTire(MorelandBrakingTire):
+    """The braked tire pair with the footprint's lateral spring ``K_1`` of Moreland's model.
+
+    Seed 000 calls the truck's cornering law "equivalent to the modified Moreland model
+    with C_1 = 0"; Moreland's model (eqs 1, 25-27) puts the law at the *footprint*, tied to
+    the wheel by the lateral spring ``K_1`` of the shimmy list (not in the truck's list).
+    With the yaw time constant at zero, ``C F = psi_t`` and ``F = K_1 Delta`` (lateral
+    damping ``C_L`` zero), eq 27 gives one state, the pair's footprint deflection
+    ``Delta`` (both tires alike; left positive):
+
+        Delta' = |v_long| (psi_0 - C K_1 Delta) - v_lat - R_g gamma'
+
+    a first-order lag of relaxation length ``sigma = 1/(C K_1)``.  As ``K_1 -> inf`` it
+    tends to the stateless law's small-slip side force ``alpha/C``
+    (:class:`MorelandBrakingTire`, ``tests/test_bogie.py``).  The side force is Moreland's
+    linear one (no friction cap, no drag reduction: ``cornering_drag_reduction`` is not
+    read); drag, loads and the other moments are the stateless block's.
+    """
+
+    type_name = "moreland_braking_footprint_tire"
+    state_declarations = (Signal("footprint_deflection", "m",
+                                 "lateral deflection Delta of the pair's footprints from "
+                                 "their wheel planes, positive left"),)
+    equations = Equations(derivatives=footprint_derivatives, outputs=footprint_outputs)
+    source = ("seed 000, 'Complex combinations of chatter and shimmy' and eqs 1, 25-27 "
+              "(Moreland's footprint with c_1 = 0 and its lateral spring K_1)")
+
+    lateral_stiffness: Value = parameter("N/m", "lateral spring rate of a tire (footprint "
+                                                "to wheel)", bound=Bound.POSITIVE,
+                                         symbol="K_1")
