@@ -21,6 +21,22 @@ Spans nest, so they do not add up; ``total`` is the whole run from the first
 import.  Use a warm cache (run it once first) to see a warm run.
 
     python tools/startup_profile.py examples/somieski_nlg_nonlinear.toml [--t-end 0.01]
+
+Measured 2026-12-17 on the shared 2-core machine (load average 13-16, so every wall
+time is 3-5x an idle machine's; the proportions are what matter), warm caches,
+``--t-end 0.01``, before (03cf577) and after this tool's branch:
+
+=================================  ==========  ==========
+span [s]                           before      after
+=================================  ==========  ==========
+import numba (``eig`` pays it too)  2.4-2.6     2.2-2.9
+import lgdyn.simulation            6.3-7.4     1.9-2.9
+numba target init (registries)     2.3         0 (light loads)
+numba cache loads (count)          11          8
+simulate (the call)                0.5-0.6     1.5 (the loads moved here)
+to_xarray without ``--out``        ~2 (dask)   0
+total                              14.3-16.0   10.2-11.6
+=================================  ==========  ==========
 """
 
 from __future__ import annotations
