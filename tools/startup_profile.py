@@ -35,8 +35,12 @@ numba target init (registries)     2.3         0 (light loads)
 numba cache loads (count)          11          8
 simulate (the call)                0.5-0.6     1.5 (the loads moved here)
 to_xarray without ``--out``        ~2 (dask)   0
-total                              14.3-16.0   10.2-11.6
 =================================  ==========  ==========
+
+The steadier comparison, interleaved in one run (``benchmarks/bench_startup.py``'s part
+2, medians of 3): the first ``simulate`` command in a process that ran ``eig`` first took
+9.49 s before, 5.13 s with the lazy loads alone (``LGDYN_NUMBA_FULL_LOAD=1``) and 2.47 s
+with the light loads; the second took 0.16-0.18 s in each.
 """
 
 from __future__ import annotations
