@@ -10,7 +10,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from lgdyn.core.solvers import driver
+from lgdyn.core.solvers import driver, signatures
 from lgdyn.core.solvers.signatures import (
     ACTION_NAMES,
     CONTROLLER_NAMES,
@@ -23,8 +23,6 @@ from lgdyn.core.solvers.signatures import (
     REASON_NAMES,
     RISING,
     STATUS_NAMES,
-    no_function,
-    no_reset,
 )
 from lgdyn.core.types import FloatArray
 
@@ -222,6 +220,7 @@ def solve(
         Trial steps recorded per run (``Solution.trace``; 0: none), for diagnosing
         what sets the step size.
     """
+    no_function = signatures.no_function  # made on first use (no_reset only where needed)
     x0 = np.ascontiguousarray(initial, dtype=float)
     p = np.ascontiguousarray(params, dtype=float)
     t = np.ascontiguousarray(times, dtype=float)
@@ -249,12 +248,12 @@ def solve(
         directions = _codes(events.directions, (EITHER, RISING, FALLING), "directions")
         if directions.size != actions.size:
             raise ValueError("give one direction and one action per event")
-        reset = no_reset if events.reset is None else events.reset
+        reset = signatures.no_reset if events.reset is None else events.reset
         if events.reset is None and np.any(actions == ACTION_NAMES.index("reset")):
             raise ValueError("a reset event needs a reset function")
     else:
         function, actions, directions, reset = no_function, np.zeros(0, np.int64), \
-            np.zeros(0, np.int64), no_reset
+            np.zeros(0, np.int64), signatures.no_reset
     if sampled is not None:
         update = sampled.update
         periods = np.broadcast_to(np.asarray(sampled.period, dtype=float), (count,)).copy()
