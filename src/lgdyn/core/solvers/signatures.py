@@ -132,6 +132,9 @@ carray: Any = _view if numba.config.DISABLE_JIT else numba.carray  # type: ignor
 #: which first loads every one of numba's typing and lowering registries
 #: (:func:`light_cache_loads`).
 FULL_LOAD_VARIABLE = "LGDYN_NUMBA_FULL_LOAD"
+#: The numba releases (major, minor) whose private loading path the light loads were
+#: checked against (the whole test suite); any other release keeps numba's own path.
+LIGHT_LOAD_RELEASES = ((0, 68),)
 
 
 def _light_load(cache: Any) -> bool:
@@ -167,7 +170,8 @@ def light_cache_loads() -> bool:
     function, any code outside lgdyn, keeps numba's own path.
 
     Installed once per process, when numba has the private methods this relies on
-    (checked on numba 0.68); ``$LGDYN_NUMBA_FULL_LOAD`` set keeps numba's own path.
+    (checked on numba 0.68, :data:`LIGHT_LOAD_RELEASES`; any other release keeps numba's own
+    path); ``$LGDYN_NUMBA_FULL_LOAD`` set keeps numba's own path.
     Returns whether it is installed.
     """
     import numba.core.caching as caching
@@ -178,6 +182,8 @@ def light_cache_loads() -> bool:
         return True
     if os.environ.get(FULL_LOAD_VARIABLE, "0") not in ("", "0"):
         return False
+    if tuple(int(part) for part in numba.__version__.split(".")[:2]) not in LIGHT_LOAD_RELEASES:
+        return False  # a release not checked: numba's own path
     if not (hasattr(cache_class, "_load_overload")
             and hasattr(cache_class, "_guard_against_spurious_io_errors")):
         return False  # another numba: its own path
