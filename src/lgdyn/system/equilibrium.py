@@ -270,47 +270,73 @@ def continued_equilibrium(diagram: Diagram, guess: Mapping[str, float], state: s
                            parameter_guess=parameters)
 
     start = solve(guess, None)
+    index = start.state_names.index(state)
     wanted = [float(v) for v in values]
     found: dict[float, OperatingPoint] = {reference: start}
+
+    def solve_at(value: float, states: FloatArray, parameters: dict[str, float]
+                 ) -> OperatingPoint:
+        states = np.array(states, dtype=float)
+        states[index] = value
+        return solve(dict(zip(start.state_names, states, strict=True)), parameters)
+
     for side in (sorted(v for v in set(wanted) if v > reference),
                  sorted((v for v in set(wanted) if v < reference), reverse=True)):
-        path = [start]
+        path = [(reference, start)]
         for value in side:
-            path = _continue_to(solve, path, state, value, reference)
-            found[value] = path[-1]
+            try:
+                path = _stepped(solve_at, path, value)
+            except _NotReachedError as stop:
+                raise EquilibriumError(state, f"the operating point was continued from "
+                                              f"{reference:.6g} to {stop.at:.6g}, not to "
+                                              f"{value:.6g}: Newton's method did not "
+                                              "converge from there, even on a step halved "
+                                              f"{MAX_HALVINGS} times (a fold, or a switch "
+                                              "in the model)") from None
+            found[value] = path[-1][1]
     return [found[v] for v in wanted]
 
 
-def _continue_to(solve: Callable[[Mapping[str, float], Mapping[str, float] | None],
-                                 OperatingPoint],
-                 path: list[OperatingPoint], state: str, value: float, reference: float
-                 ) -> list[OperatingPoint]:
-    """``path`` (solved points, the last nearest ``value``) continued to ``value``; the
-    last two points of the result."""
-    index = path[-1].state_names.index(state)
-    at = float(path[-1].states[index])
+class _NotReachedError(Exception):
+    """:func:`_stepped` stopped at ``at``."""
+
+    def __init__(self, at: float) -> None:
+        super().__init__(at)
+        self.at = at
+
+
+def _stepped(solve: Callable[[float, FloatArray, dict[str, float]], OperatingPoint],
+             path: list[tuple[float, OperatingPoint]], value: float
+             ) -> list[tuple[float, OperatingPoint]]:
+    """``path`` (solved points by their continuation coordinate, the last nearest
+    ``value``) continued to ``value``: the last two points of the result.
+
+    The stepping that :func:`continued_equilibrium` and :func:`homotopy_equilibrium`
+    share: the whole way first; the predictor the secant through the last two points
+    (the last alone where there is one), states and adjusted parameters alike; a step
+    from which ``solve(coordinate, states, parameters)`` raises :class:`EquilibriumError`
+    halved (at most :data:`MAX_HALVINGS` times in a row, then :class:`_NotReachedError`), the
+    next after a success doubled, up to what is left."""
+    at = path[-1][0]
     step = value - at
     halvings = 0
     for _ in range(MAX_STEPS):
         if at == value:
             return path[-2:]
         trial = value if abs(step) >= abs(value - at) else at + step
-        states, parameters = _predicted(path, index, trial)
+        states, parameters = _predicted(path, trial)
         try:
-            point = solve(dict(zip(path[-1].state_names, states, strict=True)), parameters)
+            point = solve(trial, states, parameters)
         except EquilibriumError:
             halvings += 1
             if halvings > MAX_HALVINGS:
                 break
             step *= 0.5
             continue
-        path = [*path[-1:], point]
+        path = [*path[-1:], (trial, point)]
         at, halvings = trial, 0
         step *= 2.0
-    raise EquilibriumError(state, f"the operating point was continued from {reference:.6g} "
-                                  f"to {at:.6g}, not to {value:.6g}: Newton's method did not "
-                                  "converge from there, even on a step halved "
-                                  f"{MAX_HALVINGS} times (a fold, or a switch in the model)")
+    raise _NotReachedError(at)
 
 
 def homotopy_equilibrium(diagram_at: Callable[[float], Diagram], start: OperatingPoint,
@@ -323,12 +349,12 @@ def homotopy_equilibrium(diagram_at: Callable[[float], Diagram], start: Operatin
     ``lambda`` from 0 to 1 (Seydel, sec. 4.1; ``diagram_at(lambda)`` is typically the
     model with each changed parameter at ``p0 + lambda (p1 - p0)``).
 
-    The same stepping as :func:`continued_equilibrium`: the whole way first, a step
-    Newton does not converge from halved (at most :data:`MAX_HALVINGS` times), the next
-    after a success doubled, the predictor the secant through the last two points.
-    Where the change moves the point little (a controller's bandwidth, which leaves the
-    steady state as it is) one solve suffices; where Newton from the old point would
-    fall into another regime (a slip target far from the old one, the single-acting
+    The same stepping as :func:`continued_equilibrium` (:func:`_stepped`): the whole way
+    first, a step Newton does not converge from halved (at most :data:`MAX_HALVINGS`
+    times), the next after a success doubled, the predictor the secant through the last
+    two points.  Where the change moves the point little (a controller's bandwidth, which
+    leaves the steady state as it is) one solve suffices; where Newton from the old point
+    would fall into another regime (a slip target far from the old one, the single-acting
     brake clamped), the steps keep it on the branch through ``start``.  A fold in
     ``lambda`` ends it with :class:`EquilibriumError` naming the ``lambda`` reached.
     """
@@ -341,53 +367,29 @@ def homotopy_equilibrium(diagram_at: Callable[[float], Diagram], start: Operatin
                            tolerance=tolerance, max_iterations=max_iterations,
                            parameter_guess=parameters)
 
-    path = [(0.0, start)]
-    step, halvings = 1.0, 0
-    for _ in range(MAX_STEPS):
-        at = path[-1][0]
-        if at == 1.0:
-            return path[-1][1]
-        trial = min(1.0, at + step)
-        states = np.array(path[-1][1].states, dtype=float)
-        parameters = dict(path[-1][1].parameters)
-        if len(path) > 1:
-            (before, old), (last, new) = path[-2], path[-1]
-            ratio = (trial - last) / (last - before)
-            states = states + ratio * (new.states - old.states)
-            parameters = {key: value + ratio * (value - old.parameters[key])
-                          for key, value in parameters.items()}
-        try:
-            point = solve(trial, states, parameters)
-        except EquilibriumError:
-            halvings += 1
-            if halvings > MAX_HALVINGS:
-                break
-            step *= 0.5
-            continue
-        path = [*path[-1:], (trial, point)]
-        halvings = 0
-        step *= 2.0
-    raise EquilibriumError("homotopy", f"the operating point was carried to lambda = "
-                                       f"{path[-1][0]:.6g} of the change, not to 1: Newton's "
-                                       "method did not converge from there, even on a step "
-                                       f"halved {MAX_HALVINGS} times (a fold, or a switch "
-                                       "in the model)")
+    try:
+        return _stepped(solve, [(0.0, start)], 1.0)[-1][1]
+    except _NotReachedError as stop:
+        raise EquilibriumError("homotopy", f"the operating point was carried to lambda = "
+                                           f"{stop.at:.6g} of the change, not to 1: Newton's "
+                                           "method did not converge from there, even on a "
+                                           f"step halved {MAX_HALVINGS} times (a fold, or a "
+                                           "switch in the model)") from None
 
 
-def _predicted(path: list[OperatingPoint], index: int, value: float
+def _predicted(path: list[tuple[float, OperatingPoint]], value: float
                ) -> tuple[FloatArray, dict[str, float]]:
-    """The secant predictor at ``value`` of state ``index`` through the last two points
-    (the last point alone where there is one), with that state set to ``value``."""
-    last = path[-1]
+    """The secant predictor at the coordinate ``value`` through the last two points of
+    ``path`` (the last point alone where there is one)."""
+    at, last = path[-1]
     states = np.array(last.states, dtype=float)
     parameters = dict(last.parameters)
     if len(path) > 1:
-        before = path[-2]
-        ratio = (value - last.states[index]) / (last.states[index] - before.states[index])
+        was, before = path[-2]
+        ratio = (value - at) / (at - was)
         states = states + ratio * (last.states - before.states)
         parameters = {key: v + ratio * (v - before.parameters[key])
                       for key, v in parameters.items()}
-    states[index] = value
     return states, parameters
 
 
