@@ -3,15 +3,25 @@
 For a :class:`~lgdyn.system.model.BlockModel` whose speed is a state, every point of the
 grid has its own steady braking point: the parameters of a map (a gain, a filter
 frequency, an attachment stiffness) may move it (a stiffer attachment deflects less
-under the same drag). :func:`parameter_map` solves all the points at once by Newton's
-method on the stacked, batched equations (the model's parameters as arrays over the
-grid, the exact Jacobian of the free states' equations by one batched complex-step
-evaluation per iteration, each point's step halved until its residual falls), from the
-model's own operating point, with the held states kept; it stops where every point's
-residual, scaled as in :func:`~lgdyn.system.equilibrium.equilibrium`, is below
-``1e-10``, and reports the points that do not converge as a failure. A model whose
-``[operating_point]`` adjusts parameters to targets is refused (its adjusted parameters
-are solved one point at a time by ``lgdyn eig``).
+under the same drag; the controller's integral, which carries the brake force, scales
+as ``1 / k_i``).  :func:`grid_points` continues the braking point across the grid from
+solved neighbours: the row nearest the model's own value of the second parameter from
+the model's point, then row by row outwards, each point carried from its neighbour in
+the row before by a homotopy in the two parameters (:func:`carried_points`, the batched
+form of :func:`~lgdyn.system.equilibrium.homotopy_equilibrium`: Newton's method on the
+stacked, batched equations with the exact Jacobian of the free states' equations by one
+batched complex-step evaluation per iteration, each point's own step halved where it
+does not converge), then the points left unsolved once more from a solved neighbour in
+their own row.  A point is solved where its residual, scaled as in
+:func:`~lgdyn.system.equilibrium.equilibrium`, is below ``1e-10``.  A point that is not
+reached, or whose steady state is not the controller's active regime, has no braking
+point: it is reported with its reason (:data:`REASONS`: the wheel locks; the anti-skid
+does not act, the single-acting brake at the pilot's force; Newton's method did not
+converge on the way, a fold or a switch), its growth rates are ``NaN`` and it is neither
+stable nor unstable.  What it can miss: it follows the branch through the model's own
+point, so a second branch of braking points, or one beyond a fold, is not looked for.
+A model whose ``[operating_point]`` adjusts parameters to targets is refused (its
+adjusted parameters are solved one point at a time by ``lgdyn eig``).
 
 The closed loops (held states frozen, :mod:`lgdyn.analysis.loop`) are then solved by one
 batched eigenvalue call; each point gives the largest growth rate of all its roots and
@@ -41,7 +51,7 @@ from lgdyn.analysis.provenance import describe
 from lgdyn.analysis.sweep import Sweep
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.types import FloatArray
-from lgdyn.system.equilibrium import EquilibriumError
+from lgdyn.system.equilibrium import MAX_STEPS, REFINED, EquilibriumError
 from lgdyn.system.evaluation import STEP, Evaluator
 from lgdyn.system.model import BlockModel
 
@@ -50,6 +60,27 @@ TOLERANCE = 1e-10
 ITERATIONS = 40
 #: A root grows where its real part exceeds this share of the largest root's size.
 NEUTRAL = 1e-9
+#: Newton's iterations on one continuation step of a map's homotopy, and its smallest
+#: step (a share of the change): a point whose step would fall below it is given up.
+STEP_ITERATIONS = 10
+SMALLEST_STEP = 2.0 ** -8
+#: Halvings of one Newton step (its line search) before the point is given up.
+LINE_HALVINGS = 12
+#: Reason codes of a map point (``no_equilibrium_reason`` in the NetCDF).
+SOLVED, LOCKS, CLAMPED, NOT_CONVERGED = 0, 1, 2, 3
+REASONS = {
+    SOLVED: "solved",
+    LOCKS: "the wheel locks (the estimated slip ratio reaches 0.95 on the way)",
+    CLAMPED: "the anti-skid does not act (its PID force reaches zero: the single-acting "
+             "brake is at the pilot's force, which cannot hold the slip at its target)",
+    NOT_CONVERGED: "Newton's method did not converge on the way from a solved neighbour, "
+                   "even on a step of 2**-8 of the change (a fold, or a switch of the model)",
+}
+#: The controller's outputs that tell its regime: its estimated slip ratio and its PID
+#: force ``F_ABS``; a wheel locks where the slip reaches :data:`LOCKED_SLIP`.
+REGIME_SIGNALS = ("estimated_slip", "antiskid_force", "command")
+LOCKED_SLIP = 0.95
+CLAMP_SHARE = 1e-2
 
 
 @dataclass(frozen=True)
@@ -68,7 +99,11 @@ class ParameterMap:
         The gear-walk root's real part [1/s] and frequency [Hz] (``NaN`` where no
         oscillatory root involves the controller).
     unstable
-        Where a root grows.
+        Where a root grows (never where unsolved).
+    reason
+        Codes of :data:`REASONS`: :data:`SOLVED` where the point has a braking point in
+        the controller's active regime, else why not; the growth rates are ``NaN``
+        there, and the point is neither stable nor unstable.
     """
 
     x: Sweep
@@ -80,12 +115,23 @@ class ParameterMap:
     gear_walk_growth_rate: FloatArray = field(repr=False)
     gear_walk_frequency_hz: FloatArray = field(repr=False)
     unstable: np.ndarray = field(repr=False)
+    reason: np.ndarray = field(repr=False)
     reference_points: dict[str, tuple[float, float]] = field(default_factory=dict)
 
     @property
+    def solved(self) -> np.ndarray:
+        """Where the point has a braking point."""
+        return np.asarray(self.reason == SOLVED)
+
+    @property
     def unstable_fraction(self) -> float:
-        """Share of unstable points."""
-        return float(np.mean(self.unstable))
+        """Share of unstable points among the solved ones."""
+        return float(np.sum(self.unstable) / max(int(np.sum(self.solved)), 1))
+
+    def unsolved_counts(self) -> dict[str, int]:
+        """How many points have no braking point, by reason."""
+        return {REASONS[int(code)]: int(np.sum(self.reason == code))
+                for code in np.unique(self.reason) if code != SOLVED}
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset over the two parameters, CF-style units."""
@@ -102,7 +148,13 @@ class ParameterMap:
                                         {"units": "Hz", "long_name": "frequency of the "
                                                                      "gear-walk root"}),
                 "unstable": (dims, self.unstable.astype(np.int8),
-                             {"long_name": "1 where a root grows"}),
+                             {"long_name": "1 where a root grows (0 where unsolved)"}),
+                "no_equilibrium_reason": (dims, self.reason.astype(np.int8), {
+                    "long_name": "why the point has no braking point (0: it has)",
+                    "flag_values": np.array(list(REASONS), dtype=np.int8),
+                    "flag_meanings": " ".join(("solved", "wheel_locks", "antiskid_inactive",
+                                               "not_converged")),
+                    "comment": "; ".join(f"{k}: {v}" for k, v in REASONS.items())}),
             },
             coords={self.x.path: (self.x.path, self.x.values, {"units": self.x_unit}),
                     self.y.path: (self.y.path, self.y.values, {"units": self.y_unit})},
@@ -111,29 +163,98 @@ class ParameterMap:
         ), "braking-loop stability map")
 
 
+@dataclass(frozen=True)
+class GridPoints:
+    """The braking points of a map's grid, from :func:`grid_points`; arrays over the flat
+    grid (``x`` index major).
+
+    Attributes
+    ----------
+    states
+        ``(N, B)`` [SI]; ``NaN`` where unsolved.
+    state_names
+        The model's states.
+    reason
+        ``(B,)`` codes of :data:`REASONS`: 0 where solved.
+    reached
+        ``(B,)`` the share ``lambda`` of the last change tried from a solved neighbour that
+        was reached (1 where solved).
+    """
+
+    states: FloatArray = field(repr=False)
+    state_names: tuple[str, ...]
+    reason: np.ndarray = field(repr=False)
+    reached: FloatArray = field(repr=False)
+
+    @property
+    def solved(self) -> np.ndarray:
+        """Where the point is solved."""
+        return np.asarray(self.reason == SOLVED)
+
+
 def batched_points(model: BlockModel, values: Mapping[str, FloatArray], start: FloatArray
                    ) -> tuple[FloatArray, FloatArray, tuple[str, ...]]:
     """The steady braking points of ``model`` with its parameters set to ``values`` (arrays
-    ``(B,)``), from the states ``start``: the states ``(N, B)``, the closed loops' full
-    matrices ``(B, N, N)`` there, and the state names."""
+    ``(B,)``), Newton's method from the states ``start`` directly: the states ``(N, B)``,
+    the closed loops' full matrices ``(B, N, N)`` there, and the state names; a point that
+    does not converge is an :class:`EquilibriumError` (:func:`grid_points` continues
+    instead)."""
+    varied = _batch_model(model, values)
+    evaluator = Evaluator(varied.diagram())
+    names = evaluator.state_names
+    count = int(np.size(next(iter(values.values()))))
+    x = np.repeat(np.asarray(start, dtype=float)[:, None], count, axis=1)
+    x, converged, norm = _newton(evaluator, _free(model, names), x, ITERATIONS)
+    if not converged.all():
+        raise EquilibriumError("equilibrium", f"Newton's method left "
+                                              f"{int(np.sum(~converged))} of {count} map "
+                                              f"points unsolved (largest scaled residual "
+                                              f"{float(np.nanmax(norm)):.3g})")
+    matrices = np.broadcast_to(np.asarray(evaluator.linearise(x).matrix),
+                               (count, len(names), len(names)))
+    return x, np.array(matrices), names
+
+
+def _batch_model(model: BlockModel, values: Mapping[str, FloatArray]) -> BlockModel:
     if model.operating.adjust:
         raise ParameterError("operating_point.adjust", "a map solves its points in one "
                                                        "batch without adjusted parameters; "
                                                        "remove them (the controller's "
                                                        "integral finds the brake force)")
     varied = model.with_values(dict(values))
-    evaluator = Evaluator(varied.diagram())
-    names = evaluator.state_names
-    if evaluator.constraint_count:
+    if Evaluator(varied.diagram()).constraint_count:
         raise ParameterError("tire", "operating points of constrained gears are not solved")
-    count = int(np.size(next(iter(values.values()))))
+    return varied
+
+
+def _free(model: BlockModel, names: tuple[str, ...]) -> np.ndarray:
     frozen = set(held_states(model))
-    free = np.array([i for i, n in enumerate(names) if n not in frozen])
-    x = np.repeat(np.asarray(start, dtype=float)[:, None], count, axis=1)
+    return np.array([i for i, n in enumerate(names) if n not in frozen])
+
+
+def _newton(evaluator: Evaluator, free: np.ndarray, x: FloatArray, iterations: int
+            ) -> tuple[FloatArray, np.ndarray, FloatArray]:
+    """Newton's method on every point of the batch ``x`` ``(N, B)`` at once, the exact
+    Jacobian of the free states' equations by one batched complex-step evaluation per
+    iteration, each point's step halved until its scaled residual falls (at most
+    :data:`LINE_HALVINGS` times; a point whose step cannot be made to lower it is given
+    up).  A point is
+    converged where its scaled residual (each equation over its Jacobian row times the
+    unknowns' sizes floored at 1, as :func:`~lgdyn.system.equilibrium.equilibrium`
+    scales it) is below :data:`TOLERANCE` and the last step no longer halved its
+    unscaled residual (:data:`~lgdyn.system.equilibrium.REFINED`: to rounding).  Returns
+    the states, where converged, and the scaled residuals."""
+    count = x.shape[1]
+    names = evaluator.state_names
+    x = np.array(x, dtype=float)
+    done = np.zeros(count, dtype=bool)
+    stuck = ~np.all(np.isfinite(x), axis=0)
+    previous = np.full(count, np.inf)
     norm = np.full(count, np.inf)
 
     def residual(states: FloatArray) -> FloatArray:
-        f = np.real(np.asarray(evaluator.evaluate(0.0, states).derivatives))
+        with np.errstate(all="ignore"):
+            f = np.real(np.asarray(evaluator.evaluate(0.0, states).derivatives))
         return np.broadcast_to(f, states.shape)[free]
 
     def jacobian_at(states: FloatArray) -> FloatArray:
@@ -141,38 +262,45 @@ def batched_points(model: BlockModel, values: Mapping[str, FloatArray], start: F
         directions = np.broadcast_to(states[:, None, :], (len(names), free.size, count)
                                      ).astype(complex)
         directions[free, np.arange(free.size)] += 1j * STEP
-        f = np.asarray(evaluator.evaluate(0.0, directions).derivatives)
+        with np.errstate(all="ignore"):
+            f = np.asarray(evaluator.evaluate(0.0, directions).derivatives)
         f = np.broadcast_to(f, directions.shape)[free]
         return np.ascontiguousarray(np.moveaxis(np.imag(f) / STEP, -1, 0))
 
-    for _ in range(ITERATIONS + 1):
+    for _ in range(iterations + 1):
+        x[:, stuck] = np.where(np.isfinite(x[:, stuck]), x[:, stuck], 0.0)
         f = residual(x)
         jacobian = jacobian_at(x)
+        bad = ~(np.all(np.isfinite(f), axis=0) & np.all(np.isfinite(jacobian), axis=(1, 2)))
+        stuck |= bad
+        jacobian[bad] = np.eye(free.size)
+        f = np.where(bad, 0.0, f)
         scale = np.maximum(np.einsum("bij,jb->ib", np.abs(jacobian),
                                      np.maximum(np.abs(x[free]), 1.0)), 1e-300)
-        norm = np.max(np.abs(f) / scale, axis=0)
-        if np.all(norm < TOLERANCE):
-            matrices = np.broadcast_to(np.asarray(evaluator.linearise(x).matrix),
-                                       (count, len(names), len(names)))
-            return x, np.array(matrices), names
-        step = _newton_steps(jacobian, f)
+        norm = np.where(bad, np.inf, np.max(np.abs(f) / scale, axis=0))
+        raw = np.max(np.abs(f), axis=0)
+        done |= (norm < TOLERANCE) & ~(raw < REFINED * previous) & ~stuck
+        going = ~done & ~stuck
+        if not going.any():
+            break
+        previous = np.where(going, raw, previous)
+        step = np.where(going, _newton_steps(jacobian, f), 0.0)
         # damped: halve each point's step until its scaled residual falls (as the
-        # scalar solver does), at most 30 times
+        # scalar solver does); a converged point is refined undamped
         length = np.ones(count)
-        for _ in range(30):
+        settled = ~going | (norm < TOLERANCE)
+        for _ in range(LINE_HALVINGS):
             trial = x.copy()
             trial[free] += length * step
-            with np.errstate(all="ignore"):
-                trial_norm = np.max(np.abs(residual(trial)) / scale, axis=0)
-            worse = ~(np.isfinite(trial_norm) & (trial_norm < norm)) & (norm >= TOLERANCE)
+            trial_norm = np.max(np.abs(residual(trial)) / scale, axis=0)
+            worse = ~(np.isfinite(trial_norm) & (trial_norm < norm)) & ~settled
             if not worse.any():
                 break
             length = np.where(worse, 0.5 * length, length)
-        x[free] += length * step
-    bad = int(np.sum(~(norm < TOLERANCE)))
-    raise EquilibriumError("equilibrium", f"Newton's method left {bad} of {count} map points "
-                                          f"unsolved (largest scaled residual "
-                                          f"{float(np.nanmax(norm)):.3g})")
+        else:
+            stuck |= worse
+        x[free] += np.where(stuck, 0.0, length * step)
+    return x, done & ~stuck, norm
 
 
 def _newton_steps(jacobian: FloatArray, residual: FloatArray) -> FloatArray:
@@ -183,6 +311,178 @@ def _newton_steps(jacobian: FloatArray, residual: FloatArray) -> FloatArray:
     except np.linalg.LinAlgError:
         return np.stack([np.linalg.lstsq(j, -r, rcond=None)[0]
                          for j, r in zip(jacobian, residual.T, strict=True)], axis=1)
+
+
+def carried_points(model: BlockModel, old: Mapping[str, FloatArray],
+                   new: Mapping[str, FloatArray], start: FloatArray
+                   ) -> tuple[FloatArray, np.ndarray, FloatArray, FloatArray]:
+    """The braking points of ``model`` at the parameters ``new`` (arrays ``(B,)``), each
+    carried from its solved point ``start[:, b]`` at the parameters ``old`` by a homotopy,
+    batched: the batched form of :func:`~lgdyn.system.equilibrium.homotopy_equilibrium`.
+
+    Each point has its own share ``lambda`` of the change (the parameters at ``old +
+    lambda (new - old)``), the whole way first; Newton's method (:func:`_newton`, at most
+    :data:`STEP_ITERATIONS` iterations) from the secant predictor through the point's
+    last two solved shares (its last one alone at first); a point whose step does not
+    converge halves it (below :data:`SMALLEST_STEP` it is given up: a bound on the
+    steps, also where successes and failures alternate towards a fold or a clamp), one
+    that does doubles it.  Returns the states ``(N, B)`` (``NaN``
+    where not reached), where reached, the share reached, and the last solved states
+    (those at the share reached)."""
+    paths = list(new)
+    count = int(np.size(new[paths[0]]))
+    low = {p: np.broadcast_to(np.asarray(old[p], dtype=float), (count,)) for p in paths}
+    high = {p: np.broadcast_to(np.asarray(new[p], dtype=float), (count,)) for p in paths}
+    names = Evaluator(model.diagram()).state_names
+    free = _free(model, names)
+    last = np.array(np.broadcast_to(start, (len(names), count)), dtype=float)
+    before = last.copy()
+    at, was = np.zeros(count), np.full(count, np.nan)
+    step = np.ones(count)
+    active = np.all(np.isfinite(last), axis=0)
+    failed = ~active
+    for _ in range(MAX_STEPS):
+        active &= at < 1.0
+        if not active.any():
+            break
+        index = np.flatnonzero(active)
+        trial = np.minimum(1.0, at[index] + step[index])
+        secant = np.isfinite(was[index])
+        ratio = np.where(secant, (trial - at[index])
+                         / np.where(secant, at[index] - was[index], 1.0), 0.0)
+        guess = last[:, index] + ratio * (last[:, index] - before[:, index])
+        values = {p: low[p][index] + trial * (high[p][index] - low[p][index]) for p in paths}
+        evaluator = Evaluator(model.with_values(values).diagram())
+        solved, converged, _ = _newton(evaluator, free, guess, STEP_ITERATIONS)
+        good, poor = index[converged], index[~converged]
+        before[:, good], was[good] = last[:, good], at[good]
+        last[:, good], at[good] = solved[:, converged], trial[converged]
+        step[good] *= 2.0
+        step[poor] *= 0.5
+        gone = poor[step[poor] < SMALLEST_STEP]
+        failed[gone] = True
+        active[gone] = False
+    reached = at >= 1.0
+    states = np.where(reached, last, np.nan)
+    return states, reached, at, last
+
+
+def grid_points(model: BlockModel, x: Sweep, y: Sweep, speed: float,
+                start: FloatArray | None = None) -> GridPoints:
+    """The braking points over the grid ``x`` by ``y`` at ``speed`` [m/s], each continued
+    from a solved neighbour (see the module docstring): the row of ``y`` nearest the
+    model's own value from the model's point (each point of the row by its own homotopy,
+    batched over the row), then each next row outwards from the row before it (each
+    point from its neighbour there, or the nearest solved point of that row), then each
+    point left unsolved once more from a solved neighbour in its own row or column (in
+    passes, until no point has one it was not tried from).
+    A point not reached is reported, with its reason (:func:`_reasons`), not solved;
+    ``start`` is the model's own point at ``speed`` where already solved."""
+    model = require_braking(model)
+    names = Evaluator(model.diagram()).state_names
+    nx, ny = x.values.size, y.values.size
+    gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
+    states = np.full((len(names), nx, ny), np.nan)
+    reached = np.zeros((nx, ny))
+    last = np.full((len(names), nx, ny), np.nan)
+    last_values = np.full((2, nx, ny), np.nan)
+    solved = np.zeros((nx, ny), dtype=bool)
+    filled: set[tuple[int, int]] = set()
+
+    def carry(targets: list[tuple[int, int]], sources: list[tuple[int, int] | None],
+              start: FloatArray | None = None) -> None:
+        """Carry each target from its source's point (the model's own where ``None``)."""
+        if not targets:
+            return
+        ti, tj = (np.array(v) for v in zip(*targets, strict=True))
+        begin = np.stack([model_start if s is None else states[:, s[0], s[1]]
+                          for s in sources], axis=1)
+        old_x = np.array([x0 if s is None else gx[s] for s in sources])
+        old_y = np.array([y0 if s is None else gy[s] for s in sources])
+        found, ok, share, end = carried_points(
+            model, {x.path: old_x, y.path: old_y},
+            {x.path: gx[ti, tj], y.path: gy[ti, tj]}, begin)
+        states[:, ti, tj] = np.where(ok, found, states[:, ti, tj])
+        solved[ti, tj] |= ok
+        better = ~ok & (share >= reached[ti, tj])
+        reached[ti, tj] = np.where(ok, 1.0, np.maximum(share, reached[ti, tj]))
+        last[:, ti[better], tj[better]] = end[:, better]
+        last_values[0, ti[better], tj[better]] = old_x[better] + share[better] * (
+            gx[ti[better], tj[better]] - old_x[better])
+        last_values[1, ti[better], tj[better]] = old_y[better] + share[better] * (
+            gy[ti[better], tj[better]] - old_y[better])
+
+    model_start = np.asarray(model.operating_point(speed).states if start is None
+                             else start, dtype=float)
+    x0, y0 = float(np.asarray(model.value(x.path))), float(np.asarray(model.value(y.path)))
+    first = int(np.argmin(np.abs(y.values - y0)))
+    carry([(i, first) for i in range(nx)], [None] * nx)
+    for rows in (range(first + 1, ny), range(first - 1, -1, -1)):
+        for j in rows:
+            source_row = j - 1 if j > first else j + 1
+            done = np.flatnonzero(solved[:, source_row])
+            if not done.size:
+                break
+            sources: list[tuple[int, int] | None] = [
+                (int(done[np.argmin(np.abs(done - i))]), source_row) for i in range(nx)]
+            carry([(i, j) for i in range(nx)], sources)
+    while True:
+        targets, sources = [], []
+        for i, j in zip(*np.nonzero(~solved), strict=True):
+            for di, dj in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+                si, sj = int(i + di), int(j + dj)
+                if 0 <= si < nx and 0 <= sj < ny and solved[si, sj] \
+                        and (int(i), int(j)) not in filled:
+                    targets.append((int(i), int(j)))
+                    sources.append((si, sj))
+                    break
+        if not targets:
+            break
+        filled.update(targets)
+        carry(targets, sources)
+    reason = np.where(solved, SOLVED, NOT_CONVERGED).astype(np.int8)
+    flat_last = last.reshape(len(names), -1)
+    flat_values = last_values.reshape(2, -1)
+    flat_reason = reason.reshape(-1)
+    flat_states = states.reshape(len(names), -1)
+    # a solved point outside the controller's active regime is no braking point either
+    checked = _reasons(model, x.path, y.path, flat_states,
+                       np.stack([gx.ravel(), gy.ravel()]), flat_reason == SOLVED)
+    unsolved = np.flatnonzero(flat_reason != SOLVED)
+    attempted = unsolved[np.all(np.isfinite(flat_last[:, unsolved]), axis=0)]
+    diagnosed = _reasons(model, x.path, y.path, flat_last[:, attempted],
+                         flat_values[:, attempted], np.ones(attempted.size, dtype=bool))
+    flat_reason = np.where(checked == SOLVED, flat_reason, checked)
+    flat_reason[attempted] = np.where(diagnosed == SOLVED, NOT_CONVERGED, diagnosed)
+    flat_states[:, flat_reason != SOLVED] = np.nan
+    return GridPoints(states=flat_states, state_names=names, reason=flat_reason,
+                      reached=np.where(flat_reason == SOLVED, 1.0, reached.ravel()))
+
+
+def _reasons(model: BlockModel, x_path: str, y_path: str, states: FloatArray,
+             values: FloatArray, where: np.ndarray) -> np.ndarray:
+    """Why the points ``states`` ``(N, B)`` (at the parameters ``values`` ``(2, B)``) are
+    no braking points in the controller's active regime, codes of :data:`REASONS`
+    (:data:`SOLVED` where they are, or where not ``where``): the wheel locks (the
+    controller's estimated slip at least :data:`LOCKED_SLIP`), or its PID force
+    ``F_ABS`` is not below ``-CLAMP_SHARE`` of the brake command (at the single-acting
+    clamp or past it: the brake at the pilot's force, the anti-skid does not act; a path
+    that ends there ends at the clamp)."""
+    codes = np.full(states.shape[1], SOLVED, dtype=np.int8)
+    name = controller_block(model)
+    outputs = {s.name for s in model.blocks[name].output_signals()}
+    index = np.flatnonzero(where)
+    if not index.size or not set(REGIME_SIGNALS) <= outputs:
+        return codes
+    varied = model.with_values({x_path: values[0, index], y_path: values[1, index]})
+    with np.errstate(all="ignore"):
+        signals = Evaluator(varied.diagram()).evaluate(0.0, states[:, index]).signals
+    slip = np.broadcast_to(np.real(signals[(name, REGIME_SIGNALS[0])]), index.shape)
+    force = np.broadcast_to(np.real(signals[(name, REGIME_SIGNALS[1])]), index.shape)
+    command = np.broadcast_to(np.real(signals[(name, REGIME_SIGNALS[2])]), index.shape)
+    clamped = ~(force < -CLAMP_SHARE * np.abs(command))
+    codes[index] = np.select([slip >= LOCKED_SLIP, clamped], [LOCKS, CLAMPED], SOLVED)
+    return codes
 
 
 def parameter_map(model: BlockModel, x: Sweep, y: Sweep, speed: float,
@@ -198,12 +498,21 @@ def parameter_map(model: BlockModel, x: Sweep, y: Sweep, speed: float,
         model.spec(sweep.path)
     name = controller_block(model, controller)
     start = model.operating_point(speed).states
+    points = grid_points(model, x, y, speed, start)
+    solved = points.solved
+    if not solved.any():
+        raise EquilibriumError("equilibrium", "no point of the map has a braking point: "
+                                              + REASONS[int(np.max(points.reason))])
     gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
-    values = {x.path: gx.ravel(), y.path: gy.ravel()}
-    _, matrices, names = batched_points(model, values, start)
+    values = {x.path: gx.ravel()[solved], y.path: gy.ravel()[solved]}
+    states = points.states[:, solved]
+    names = points.state_names
+    evaluator = Evaluator(model.with_values(values).diagram())
+    matrices = np.broadcast_to(np.asarray(evaluator.linearise(states).matrix),
+                               (int(solved.sum()), len(names), len(names)))
     frozen = set(held_states(model))
     kept = [i for i, n in enumerate(names) if n not in frozen]
-    closed = matrices[:, kept][:, :, kept]
+    closed = np.array(matrices[:, kept][:, :, kept])
     kept_names = tuple(names[i] for i in kept)
     roots, right = np.linalg.eig(closed)
     left = np.linalg.inv(right)
@@ -222,12 +531,19 @@ def parameter_map(model: BlockModel, x: Sweep, y: Sweep, speed: float,
     growth = np.max(roots.real, axis=-1)
     size = np.max(np.abs(roots), axis=-1)
     shape = (x.values.size, y.values.size)
+
+    def spread(values: np.ndarray, fill: object = np.nan) -> np.ndarray:
+        out = np.full(solved.size, fill, dtype=np.asarray(values).dtype)
+        out[solved] = values
+        return out.reshape(shape)
+
     return ParameterMap(
         x=x, y=y, x_unit=model.spec(x.path).unit, y_unit=model.spec(y.path).unit,
-        speed=float(speed), max_growth_rate=growth.reshape(shape),
-        gear_walk_growth_rate=np.where(has, chosen.real, np.nan).reshape(shape),
-        gear_walk_frequency_hz=np.where(has, chosen.imag / (2 * np.pi), np.nan).reshape(shape),
-        unstable=(growth > NEUTRAL * size).reshape(shape),
+        speed=float(speed), max_growth_rate=spread(growth),
+        gear_walk_growth_rate=spread(np.where(has, chosen.real, np.nan)),
+        gear_walk_frequency_hz=spread(np.where(has, chosen.imag / (2 * np.pi), np.nan)),
+        unstable=spread(growth > NEUTRAL * size, False),
+        reason=points.reason.reshape(shape),
         reference_points=dict(reference_points or {}))
 
 

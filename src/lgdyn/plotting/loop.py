@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
@@ -22,6 +23,8 @@ from lgdyn.plotting.style import (
     stability_norm,
 )
 
+#: Cells with no braking point: neither stable nor unstable.
+NO_EQUILIBRIUM_COLOUR = "0.55"
 #: Markers of the reference points (Table 2's gain sets), in order.
 POINT_MARKERS = ("o", "s", "^", "D", "v")
 
@@ -78,7 +81,8 @@ def parameter_map_plot(result: ParameterMap, ax: Axes | None = None,
                        case_label: str | None = None) -> Axes:
     """The largest growth rate of the closed loop's roots over the map (red growing, blue
     decaying, the deepest red the most unstable point), the boundary where it is zero
-    (black), hatching over every unstable point, and the reference points (Table 2's
+    (black), hatching over every unstable point, grey cells where there is no braking
+    point (with its reason in the legend), and the reference points (Table 2's
     sets).  The gear-walk root's own growth rate is in the NetCDF: where the gear's
     bending and a controller mode hybridise, the naming rule may pick the decaying one
     of the pair, so it colours only when asked (``variable="gear_walk_growth_rate"``):
@@ -93,6 +97,13 @@ def parameter_map_plot(result: ParameterMap, ax: Axes | None = None,
                         cmap=stability_colours(unstable_below=False))
     ax.figure.colorbar(cells, ax=ax, label=MAP_VARIABLES[variable])
     handles: list[Any] = []
+    unsolved = ~np.asarray(result.solved).T
+    if unsolved.any():
+        _draw_cells(ax, x, y, np.ma.masked_where(~unsolved, np.ones(unsolved.shape)),
+                    cmap=ListedColormap([NO_EQUILIBRIUM_COLOUR]), vmin=0.0, vmax=2.0)
+        for reason, count in result.unsolved_counts().items():
+            handles.append(Patch(facecolor=NO_EQUILIBRIUM_COLOUR,
+                                 label=f"no braking point ({count} points): {reason}"))
     unstable = np.asarray(result.unstable).T
     if unstable.any():
         ax.contourf(x, y, unstable.astype(float), levels=[0.5, 1.5], colors="none",
@@ -100,7 +111,7 @@ def parameter_map_plot(result: ParameterMap, ax: Axes | None = None,
         handles.append(Patch(facecolor="none", hatch="//", label="unstable (a root grows)"))
     growth = np.asarray(result.max_growth_rate).T
     if np.nanmin(growth) < 0.0 < np.nanmax(growth):
-        ax.contour(x, y, growth, levels=[0.0], colors="black", linewidths=1.6)
+        ax.contour(x, y, np.ma.masked_invalid(growth), levels=[0.0], colors="black", linewidths=1.6)
         handles.append(Line2D([], [], color="black", linewidth=1.6,
                               label="stability boundary (largest growth rate 0)"))
     for index, (label, (px, py)) in enumerate(result.reference_points.items()):
@@ -118,6 +129,9 @@ def parameter_map_plot(result: ParameterMap, ax: Axes | None = None,
     ax.set_ylabel(axis_label(result.y.path, result.y_unit))
     fraction = 100.0 * result.unstable_fraction
     set_title(ax, f"Braking-loop stability at {result.speed:.4g} m/s (speed frozen): "
-                  f"{fraction:.3g} % unstable", case_label)
+                  f"{fraction:.3g} % unstable"
+                  + ("" if not unsolved.any() else
+                     f" of the {int(np.sum(~unsolved))} points with a braking point"),
+              case_label)
     legend_below(ax, handles)
     return ax

@@ -99,14 +99,17 @@ def _braking_map(args: argparse.Namespace, config: Any, outputs: Any) -> None:
     data: dict[str, Any] = {
         "x": x.path, "y": y.path, "points": int(x.values.size * y.values.size),
         "speed": speed, "unstable_fraction": result.unstable_fraction,
-        "max_growth_rate": float(result.max_growth_rate.max()),
+        "max_growth_rate": float(_finite_max(result.max_growth_rate)),
         "max_gear_walk_growth_rate": float(_finite_max(result.gear_walk_growth_rate)),
-        "reference_points": {label: {"x": px, "y": py, "unstable": bool(
-            _unstable_at(result, px, py))} for label, (px, py) in points.items()},
+        "solved_points": int(result.solved.sum()),
+        "no_equilibrium": result.unsolved_counts(),
+        "reference_points": {label: {"x": px, "y": py, "unstable": _unstable_at(result, px, py)}
+                             for label, (px, py) in points.items()},
         "files": files,
     }
     text = (f"braking-loop map {x.path} x {y.path} at {speed:.6g} m/s (speed frozen): "
-            f"{data['points']} points, {100 * result.unstable_fraction:.6g} % unstable "
+            f"{data['points']} points, {data['solved_points']} with a braking point, "
+            f"{100 * result.unstable_fraction:.6g} % of those unstable "
             f"(largest growth rate {data['max_growth_rate']:.6g} 1/s); "
             f"{arguments.written(files)}")
     arguments.emit(args, data, text)
@@ -120,14 +123,17 @@ def _finite_max(values: Any) -> float:
 
 
 def _unstable_at(result: Any, px: float, py: float) -> bool | None:
-    """Whether the map's nearest point to ``(px, py)`` is unstable (``None`` outside)."""
+    """Whether the map's nearest point to ``(px, py)`` is unstable (``None`` outside, or
+    where that point has no braking point)."""
     import numpy as np
 
     x, y = result.x.values, result.y.values
     if not (x[0] <= px <= x[-1] and y[0] <= py <= y[-1]):
         return None
-    return bool(result.unstable[int(np.argmin(np.abs(x - px))),
-                                int(np.argmin(np.abs(y - py)))])
+    i, j = int(np.argmin(np.abs(x - px))), int(np.argmin(np.abs(y - py)))
+    if not result.solved[i, j]:
+        return None
+    return bool(result.unstable[i, j])
 
 
 COMMAND = Command("map", "stability map over two parameters", add_arguments, run)
