@@ -491,6 +491,21 @@ class BrakedRoll:
             "peak_drag_load": self.peak_drag_load,
             "peak_forward_load": self.peak_forward_load, "steps": self.steps})
 
+    def to_xarray(self) -> xr.Dataset:
+        """The histories over ``time`` (:data:`BRAKED_UNITS`) and every state, the figures
+        of merit as attributes."""
+        data: dict[str, Any] = {
+            name: ("time", values, {"units": BRAKED_UNITS[name],
+                                    "long_name": name.replace("_", " ")})
+            for name, values in self.histories.items()}
+        for index, name in enumerate(self.state_names):
+            data[f"state_{name}"] = ("time", self.states[:, index],
+                                     {"long_name": f"state {name}"})
+        attrs = {k: v for k, v in self.to_dict().items() if v is not None}
+        return describe(xr.Dataset(data, coords={"time": ("time", self.times,
+                                                          {"units": "s"})}, attrs=attrs),
+                        "braked roll of a gear over a runway profile")
+
 
 def _only(model: Any, cls: type, what: str) -> str:
     found = [name for name, block in model.blocks.items() if isinstance(block, cls)]

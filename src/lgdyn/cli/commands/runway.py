@@ -16,6 +16,15 @@ The configuration (``docs/rough_runway.md``, ``examples/rough_runway.toml``):
   (relative to the configuration's folder);
 * ``[study]`` (optional): ``footprint_fractions``, bump lengths as multiples of the
   static footprint length, for the obstacle-length study of the ``[ground]`` bump.
+
+A general-form configuration (``[[block]]`` tables: a braking model with a
+``forward_motion`` aircraft, a ``runway_position`` and a ``rough_polytropic`` tire under a
+braked tire, ``examples/rough_runway_braking.toml``) is a **braked roll** over its
+profile instead (:func:`lgdyn.analysis.runway.braked_roll`): from its braking point at
+``--speed`` (default ``[run] speed``) for ``--t-end`` (required), sampled at
+``--samples`` instants (default 3001); the profile's loads act on the gear and the
+aircraft.  ``--t-end`` and ``--samples`` belong to the braked roll only (the rolling rig
+reads ``[runway] t_end`` and ``samples``).
 """
 
 from __future__ import annotations
@@ -43,11 +52,20 @@ SECTION_OF = {"tire": "", "strut": "", "lengths": "study", "bump_height": "groun
 GROUND_KEYS = ("bump_start", "bump_length", "bump_height", "step_position", "step_height")
 
 
+#: The braked roll's default number of output instants.
+BRAKED_SAMPLES = 3001
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     arguments.add_output(parser, "--out", arguments.NETCDF,
                          "NetCDF file of the histories and the length study")
     arguments.add_output(parser, "--png", arguments.FIGURE,
                          "figure: loads, stroke and deflection against distance; the study")
+    parser.add_argument("--t-end", help="a braked roll's duration (a general-form "
+                                         "configuration), e.g. 0.6 or '0.6 s'")
+    parser.add_argument("--samples", help=f"a braked roll's output instants (default "
+                                           f"{BRAKED_SAMPLES})")
+    arguments.add_speed(parser, "a braked roll's starting speed (default: [run] speed)")
 
 
 def _read(args: argparse.Namespace) -> dict[str, Any]:
@@ -185,10 +203,83 @@ def _fractions(table: dict[str, Any]) -> list[float]:
     return [float(f) for f in fractions]
 
 
+def _general_form(args: argparse.Namespace) -> bool:
+    """Whether the configuration is a general-form model (``[[block]]`` tables)."""
+    from lgdyn.io.config import read_toml
+
+    return "block" in read_toml(args.config)
+
+
+def _braked_options(args: argparse.Namespace) -> tuple[float, int]:
+    """``--t-end`` [s] and ``--samples`` of a braked roll, checked."""
+    from lgdyn.io.quantities import parse_option
+
+    if args.t_end is None:
+        raise ParameterError("--t-end", "a braked roll needs its duration, e.g. --t-end 0.6")
+    t_end = parse_option(args.t_end, "s", "--t-end")
+    if not t_end > 0.0:
+        raise ParameterError("--t-end", f"must be a duration > 0 s (got {args.t_end!r})")
+    samples = BRAKED_SAMPLES
+    if args.samples is not None:
+        text = str(args.samples).strip()
+        if not text.isdigit() or not 2 <= int(text) <= 1_000_000:
+            raise ParameterError("--samples", f"must be a whole number from 2 to 1000000 "
+                                              f"(got {args.samples!r})")
+        samples = int(text)
+    return t_end, samples
+
+
+def _braked(args: argparse.Namespace) -> int:
+    """The braked roll of a general-form model over its profile (the module docstring)."""
+    from lgdyn.analysis.runway import braked_roll
+    from lgdyn.io.config import load_config
+    from lgdyn.system.model import BlockModel
+
+    t_end, samples = _braked_options(args)
+    with arguments.outputs(args) as outputs:
+        config = load_config(args.config, args.set or ())
+        if not isinstance(config.model, BlockModel) or not config.model.speed_is_state:
+            raise ParameterError("block", "a braked roll needs a general-form model with a "
+                                          "forward_motion block (the speed a state)")
+        speed = arguments.speed(args, config)
+        result = braked_roll(config.model, speed=speed, t_end=t_end, samples=samples)
+        outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
+        if "--png" in outputs:
+            from lgdyn.plotting.runway import braked_roll_plot
+
+            outputs.write("--png", arguments.figure_writer(braked_roll_plot(
+                result, case_label=arguments.case_label(args, config))))
+        files = outputs.commit()
+    summary = {**result.to_dict(), "speed": speed, "t_end": t_end, "files": files}
+    if result.status != "ok":
+        text = f"braked roll {result.status}: {result.message}"
+    else:
+        text = (f"braked roll from {speed:.6g} m/s over {t_end:.6g} s: peak vertical load "
+                f"{result.peak_vertical_load:.6g} N (static {result.static_vertical_load:.6g}"
+                f" N) at {result.peak_vertical_distance:.4g} m, least "
+                f"{result.least_vertical_load:.6g} N; the profile's drag "
+                f"{result.peak_drag_load:.6g} N rearward, {result.peak_forward_load:.6g} N "
+                f"forward; {result.steps} solver steps")
+    text += "; " + arguments.written(files)
+    arguments.emit(args, summary, text)
+    if result.status != "ok":
+        print(f"\nlgdyn: error: {result.message}", file=sys.stderr)
+        return FAILED_RUN
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     import json
 
     import numpy as np
+
+    if _general_form(args):
+        return _braked(args)
+    for option, value in (("--t-end", args.t_end), ("--samples", args.samples),
+                          ("--speed", args.speed)):
+        if value is not None:
+            raise ParameterError(option, "belongs to a braked roll (a general-form "
+                                         "configuration); this rolling rig reads [runway]")
 
     from lgdyn.analysis.runway import RunwayAnalysis, length_study, roll, static_deflection
     from lgdyn.analysis.runway import footprint_length as footprint_of
