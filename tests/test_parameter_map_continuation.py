@@ -8,9 +8,8 @@ against an independent single-point solve (the scalar Newton of
 and its eigenvalues (``numpy.linalg.eigvals``).  A point with no braking point in the
 controller's active regime (a pilot's force below the steady braking force: the
 single-acting brake cannot hold the slip at its target) is reported with its reason and
-coloured neither stable
-nor unstable.  NumPy evaluation only, at the guess's own speed (60 m/s: one solve per
-single point, no continuation in speed).
+coloured neither stable nor unstable.  NumPy evaluation only, at the guess's own speed
+(60 m/s: one solve per single point, no continuation in speed).
 """
 
 from __future__ import annotations

@@ -65,11 +65,13 @@ from lgdyn.components.elements.fuselage import Fuselage, FuselageMode
 from lgdyn.components.mechanics import Structure
 from lgdyn.components.motion import ConstantSpeed
 from lgdyn.components.parameters import required_of, settings_of
+from lgdyn.components.runway import RoughGroundTire
 from lgdyn.components.structures.modal_gear import ModalGear
 from lgdyn.components.tires.mu_slip import MuSlipPoint
 from lgdyn.components.tires.wheel_plane import WheelPlaneTire
 from lgdyn.core.errors import ParameterError
 from lgdyn.io.modal_gear import file_digest, read_modal_gear, resolve
+from lgdyn.io.profile_csv import read_profile_fields, resolve_profile
 from lgdyn.io.quantities import parse_quantity
 from lgdyn.system.assembly import KINEMATICS
 from lgdyn.system.diagram import Mount
@@ -89,6 +91,10 @@ NESTED: dict[type[Block], tuple[str, type[Component]]] = {
 #: Block fields read from a file the configuration names, and their readers.
 FILES: dict[type[Block], tuple[str, Callable[[Path, str], Any]]] = {
     ModalGear: ("model", read_modal_gear)}
+#: Keys that name a file the configuration reads several block fields from (not a field
+#: themselves), and their readers (a dictionary of the fields).
+TABLE_FILES: dict[type[Block], tuple[str, Callable[[Path, str], dict[str, Any]]]] = {
+    RoughGroundTire: ("profile_file", read_profile_fields)}
 
 
 def is_general(data: dict[str, Any]) -> bool:
@@ -274,6 +280,10 @@ def _blocks(entries: list[dict[str, Any]], speed: float | None, folder: Path | N
             field_name = FILES[cls][0]
             path = resolve(entry[field_name], f"{name}.{field_name}", folder)
             entry_si[field_name] = {"file": str(entry[field_name]), "sha256": file_digest(path)}
+        if cls in TABLE_FILES and TABLE_FILES[cls][0] in entry:
+            field_name = TABLE_FILES[cls][0]
+            path = resolve_profile(entry[field_name], f"{name}.{field_name}", folder)
+            entry_si[field_name] = {"file": str(entry[field_name]), "sha256": file_digest(path)}
         si.append(entry_si)
     return blocks, si
 
@@ -285,12 +295,15 @@ def _block(name: str, cls: type[Block], table: dict[str, Any], speed: float | No
     values: dict[str, Any] = {}
     nested_field, nested_cls = NESTED.get(cls, ("", Component))
     file_field, reader = FILES.get(cls, ("", None))
+    table_field, table_reader = TABLE_FILES.get(cls, ("", None))
     for key, raw in table.items():
         path = f"{name}.{key}"
         if key == nested_field:
             values[key] = _nested(raw, path, nested_cls)
         elif key == file_field and reader is not None:
             values[key] = reader(resolve(raw, path, folder), path)
+        elif key == table_field and table_reader is not None:
+            values.update(table_reader(resolve_profile(raw, path, folder), path))
         elif key in options:
             try:
                 values[key] = options[key].check(raw)
@@ -302,7 +315,8 @@ def _block(name: str, cls: type[Block], table: dict[str, Any], speed: float | No
             values[key] = parse_quantity(raw, specs[key].unit, path)
         else:
             valid = ", ".join([*specs, *options, *([nested_field] if nested_field else []),
-                               *([file_field] if file_field else [])])
+                               *([file_field] if file_field else []),
+                               *([table_field] if table_field else [])])
             raise ParameterError(path, f"unknown key for block type {cls.type_name!r}; "
                                        f"valid: {valid}")
     if issubclass(cls, ConstantSpeed):
