@@ -375,7 +375,8 @@ def grid_points(model: BlockModel, x: Sweep, y: Sweep, speed: float,
     batched over the row), then each next row outwards from the row before it (each
     point from its neighbour there, or the nearest solved point of that row), then each
     point left unsolved once more from a solved neighbour in its own row or column (in
-    passes, until no point has one it was not tried from).
+    passes, until no point has one it was not tried from), but for a point whose path
+    ended where the wheel locks or the anti-skid lets go (:func:`_reasons`).
     A point not reached is reported, with its reason (:func:`_reasons`), not solved;
     ``start`` is the model's own point at ``speed`` where already solved."""
     model = require_braking(model)
@@ -426,6 +427,15 @@ def grid_points(model: BlockModel, x: Sweep, y: Sweep, speed: float,
             sources: list[tuple[int, int] | None] = [
                 (int(done[np.argmin(np.abs(done - i))]), source_row) for i in range(nx)]
             carry([(i, j) for i in range(nx)], sources)
+    # a point whose path ended where the wheel locks or the anti-skid lets go has no
+    # braking point there: it is not tried again from another neighbour
+    ended = np.argwhere(~solved & np.all(np.isfinite(last), axis=0))
+    if ended.size:
+        codes = _reasons(model, x.path, y.path, last[:, ended[:, 0], ended[:, 1]],
+                         last_values[:, ended[:, 0], ended[:, 1]],
+                         np.ones(len(ended), dtype=bool))
+        filled.update((int(i), int(j)) for (i, j), code in zip(ended, codes, strict=True)
+                      if code != SOLVED)
     while True:
         targets, sources = [], []
         for i, j in zip(*np.nonzero(~solved), strict=True):
