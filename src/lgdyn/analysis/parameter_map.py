@@ -76,6 +76,9 @@ REASONS = {
     NOT_CONVERGED: "Newton's method did not converge on the way from a solved neighbour, "
                    "even on a step of 2**-8 of the change (a fold, or a switch of the model)",
 }
+#: The reasons in a few words, for a figure's legend.
+REASON_LABELS = {LOCKS: "the wheel locks", CLAMPED: "the anti-skid does not act",
+                 NOT_CONVERGED: "not reached (a fold or a switch)"}
 #: The controller's outputs that tell its regime: its estimated slip ratio and its PID
 #: force ``F_ABS``; a wheel locks where the slip reaches :data:`LOCKED_SLIP`.
 REGIME_SIGNALS = ("estimated_slip", "antiskid_force", "command")
@@ -128,9 +131,9 @@ class ParameterMap:
         """Share of unstable points among the solved ones."""
         return float(np.sum(self.unstable) / max(int(np.sum(self.solved)), 1))
 
-    def unsolved_counts(self) -> dict[str, int]:
-        """How many points have no braking point, by reason."""
-        return {REASONS[int(code)]: int(np.sum(self.reason == code))
+    def unsolved_counts(self, labels: Mapping[int, str] = REASONS) -> dict[str, int]:
+        """How many points have no braking point, by reason (``labels``: its words)."""
+        return {labels[int(code)]: int(np.sum(self.reason == code))
                 for code in np.unique(self.reason) if code != SOLVED}
 
     def to_xarray(self) -> xr.Dataset:

@@ -11,7 +11,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from lgdyn.analysis.loop import Margins, Nyquist
-from lgdyn.analysis.parameter_map import ParameterMap
+from lgdyn.analysis.parameter_map import REASON_LABELS, ParameterMap
 from lgdyn.plotting.maps import _draw_cells
 from lgdyn.plotting.style import (
     UNSTABLE_COLOUR,
@@ -101,9 +101,9 @@ def parameter_map_plot(result: ParameterMap, ax: Axes | None = None,
     if unsolved.any():
         _draw_cells(ax, x, y, np.ma.masked_where(~unsolved, np.ones(unsolved.shape)),
                     cmap=ListedColormap([NO_EQUILIBRIUM_COLOUR]), vmin=0.0, vmax=2.0)
-        for reason, count in result.unsolved_counts().items():
+        for reason, count in result.unsolved_counts(REASON_LABELS).items():
             handles.append(Patch(facecolor=NO_EQUILIBRIUM_COLOUR,
-                                 label=f"no braking point ({count} points): {reason}"))
+                                 label=f"no braking point, {reason} ({count} points)"))
     unstable = np.asarray(result.unstable).T
     if unstable.any():
         ax.contourf(x, y, unstable.astype(float), levels=[0.5, 1.5], colors="none",
@@ -131,7 +131,7 @@ def parameter_map_plot(result: ParameterMap, ax: Axes | None = None,
     set_title(ax, f"Braking-loop stability at {result.speed:.4g} m/s (speed frozen): "
                   f"{fraction:.3g} % unstable"
                   + ("" if not unsolved.any() else
-                     f" of the {int(np.sum(~unsolved))} points with a braking point"),
+                     f" ({int(np.sum(unsolved))} points grey)"),
               case_label)
     legend_below(ax, handles)
     return ax
