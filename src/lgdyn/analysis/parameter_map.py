@@ -195,41 +195,6 @@ class GridPoints:
         return np.asarray(self.reason == SOLVED)
 
 
-def batched_points(model: BlockModel, values: Mapping[str, FloatArray], start: FloatArray
-                   ) -> tuple[FloatArray, FloatArray, tuple[str, ...]]:
-    """The steady braking points of ``model`` with its parameters set to ``values`` (arrays
-    ``(B,)``), Newton's method from the states ``start`` directly: the states ``(N, B)``,
-    the closed loops' full matrices ``(B, N, N)`` there, and the state names; a point that
-    does not converge is an :class:`EquilibriumError` (:func:`grid_points` continues
-    instead)."""
-    varied = _batch_model(model, values)
-    evaluator = Evaluator(varied.diagram())
-    names = evaluator.state_names
-    count = int(np.size(next(iter(values.values()))))
-    x = np.repeat(np.asarray(start, dtype=float)[:, None], count, axis=1)
-    x, converged, norm = _newton(evaluator, _free(model, names), x, ITERATIONS)
-    if not converged.all():
-        raise EquilibriumError("equilibrium", f"Newton's method left "
-                                              f"{int(np.sum(~converged))} of {count} map "
-                                              f"points unsolved (largest scaled residual "
-                                              f"{float(np.nanmax(norm)):.3g})")
-    matrices = np.broadcast_to(np.asarray(evaluator.linearise(x).matrix),
-                               (count, len(names), len(names)))
-    return x, np.array(matrices), names
-
-
-def _batch_model(model: BlockModel, values: Mapping[str, FloatArray]) -> BlockModel:
-    if model.operating.adjust:
-        raise ParameterError("operating_point.adjust", "a map solves its points in one "
-                                                       "batch without adjusted parameters; "
-                                                       "remove them (the controller's "
-                                                       "integral finds the brake force)")
-    varied = model.with_values(dict(values))
-    if Evaluator(varied.diagram()).constraint_count:
-        raise ParameterError("tire", "operating points of constrained gears are not solved")
-    return varied
-
-
 def _free(model: BlockModel, names: tuple[str, ...]) -> np.ndarray:
     frozen = set(held_states(model))
     return np.array([i for i, n in enumerate(names) if n not in frozen])
@@ -383,7 +348,15 @@ def grid_points(model: BlockModel, x: Sweep, y: Sweep, speed: float,
     A point not reached is reported, with its reason (:func:`_reasons`), not solved;
     ``start`` is the model's own point at ``speed`` where already solved."""
     model = require_braking(model)
-    names = Evaluator(model.diagram()).state_names
+    if model.operating.adjust:
+        raise ParameterError("operating_point.adjust", "a map solves its points in one "
+                                                       "batch without adjusted parameters; "
+                                                       "remove them (the controller's "
+                                                       "integral finds the brake force)")
+    evaluator = Evaluator(model.diagram())
+    if evaluator.constraint_count:
+        raise ParameterError("tire", "operating points of constrained gears are not solved")
+    names = evaluator.state_names
     nx, ny = x.values.size, y.values.size
     gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
     states = np.full((len(names), nx, ny), np.nan)
