@@ -12,6 +12,8 @@ from lgdyn.components.nonlinear.steering import (
     coulomb_moment,
     freeplay_describing,
     freeplay_moment,
+    smoothed_clearance_factor,
+    smoothed_freeplay_moment,
     squared_damper_describing,
     squared_damper_moment,
 )
@@ -35,6 +37,8 @@ __all__ = [
     "saturated_side_force",
     "seed001_cubic_side_force",
     "seed001_slip_angle",
+    "smoothed_clearance_factor",
+    "smoothed_freeplay_moment",
     "squared_damper_describing",
     "squared_damper_moment",
 ]

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from lgdyn.components.nonlinear.smoothing import smooth_clip, smooth_outside
 from lgdyn.core.kernel import kernel
 from lgdyn.core.ops import absolute, heaviside, nonzero, real, select, sign
 from lgdyn.core.ops_numba import compiled
@@ -50,6 +51,17 @@ def squared_damper_describing(amplitude: float, frequency: float, coefficient: f
 def clearance_factor(angle: Any, clearance: Any) -> Any:
     """Seed 001 eq 10's unit step ``1(|theta| - eps)``: the damper acts beyond ``eps``."""
     return heaviside(absolute(angle) - clearance)
+
+
+@kernel
+def smoothed_clearance_factor(angle: Any, clearance: Any, smoothing: Any) -> Any:
+    """:func:`clearance_factor` with its step rounded over ``w`` [rad] (``smoothing``):
+    ``sigma((theta - eps)/w) + sigma((-theta - eps)/w)``, infinitely differentiable and
+    within ``2 exp(-||theta| - eps|/w)`` of the step
+    (:func:`~lgdyn.components.nonlinear.smoothing.smooth_outside`); ``w <= 0`` is the
+    exact step, bit for bit."""
+    return select(real(smoothing) > 0.0, smooth_outside(angle, clearance, smoothing),
+                  clearance_factor(angle, clearance))
 
 
 def clearance_damper_describing(amplitude: float, coefficient: float, clearance: float) -> float:
@@ -93,6 +105,23 @@ def freeplay_moment(angle: Any, stiffness: Any, freeplay: Any) -> Any:
     outside = select(real(angle) > real(freeplay), -stiffness * (angle - freeplay), 0.0)
     dead_zone = select(real(angle) < -real(freeplay), -stiffness * (angle + freeplay), outside)
     return select(real(freeplay) > 0.0, dead_zone, -stiffness * angle)
+
+
+@kernel
+def smoothed_freeplay_moment(angle: Any, stiffness: Any, freeplay: Any, smoothing: Any) -> Any:
+    """:func:`freeplay_moment` with its corners rounded over ``w`` [rad] (``smoothing``).
+
+    The dead zone is ``-k (theta - clip(theta, -delta, delta))``; the smoothed law takes
+    the smooth clip of Chen & Mangasarian (1996)
+    (:func:`~lgdyn.components.nonlinear.smoothing.smooth_clip`), so it is infinitely
+    differentiable and within ``k w ln 2`` of the exact moment everywhere (the bound
+    reached at the corners ``|theta| = delta``).  Its slope at ``theta = 0`` is ``-k (1 -
+    tanh(delta/(2 w)))``, about ``-2 k exp(-delta/w)``.  ``w <= 0`` or ``delta <= 0`` is
+    :func:`freeplay_moment` itself, bit for bit.
+    """
+    smooth = -stiffness * (angle - smooth_clip(angle, freeplay, smoothing))
+    return select((real(smoothing) > 0.0) & (real(freeplay) > 0.0), smooth,
+                  freeplay_moment(angle, stiffness, freeplay))
 
 
 def freeplay_describing(amplitude: float, stiffness: float, freeplay: float) -> float:

@@ -38,7 +38,7 @@ from lgdyn.components.base import Structure as LegacyStructure
 from lgdyn.components.catalogue import STRUCTURES
 from lgdyn.components.contact import DISTANCE, SPEED
 from lgdyn.components.mechanics import MechanicalEquations, PortMotion, Structure
-from lgdyn.components.nonlinear.steering import freeplay_moment
+from lgdyn.components.nonlinear.steering import smoothed_freeplay_moment
 from lgdyn.components.parameters import Bound, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE, STEERING_MOMENT
 from lgdyn.core.kernel import kernel
@@ -77,8 +77,9 @@ def swivel_forces(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
 def main_gear_forces(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """The bar with the torque link behind its freeplay and the side brace's coupling
     ``-k_ypsi (psi, y)``."""
-    lateral, yaw = bar_forces(x, u, p, freeplay_moment(x.yaw, p.yaw_stiffness,
-                                                       p.torque_link_freeplay))
+    spring = smoothed_freeplay_moment(x.yaw, p.yaw_stiffness, p.torque_link_freeplay,
+                                      p.freeplay_smoothing)
+    lateral, yaw = bar_forces(x, u, p, spring)
     return lateral - p.twist_coupling * x.yaw, yaw - p.twist_coupling * x.lateral
 
 
@@ -101,9 +102,10 @@ def swivel_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion]:
 
 @kernel
 def main_gear_switches(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
-    """The torque link's freeplay edges, ``|psi| - delta_f`` (1.0 without freeplay)."""
-    return (select(real(p.torque_link_freeplay) > 0.0,
-                   absolute(x.yaw) - p.torque_link_freeplay, 1.0),)
+    """The torque link's freeplay edges, ``|psi| - delta_f`` (1.0 without freeplay, or
+    rounded by ``freeplay_smoothing``: a smooth law has no switch)."""
+    exact = (real(p.torque_link_freeplay) > 0.0) & (real(p.freeplay_smoothing) <= 0.0)
+    return (select(exact, absolute(x.yaw) - p.torque_link_freeplay, 1.0),)
 
 
 @STRUCTURES.register("swivel")
@@ -172,6 +174,11 @@ class MainGear(Swivel):
     torque_link_freeplay: Value | None = parameter(
         "rad", "half-width of the freeplay in the torque link", symbol="delta_f",
         optional=True,
+    )
+    freeplay_smoothing: Value = parameter(
+        "rad", "yaw width over which the torque link freeplay's corners are rounded, -c_gamma "
+        "(psi - clip_w(psi, delta_f)), within c_gamma w ln 2; 0: the exact dead zone",
+        bound=Bound.NONNEGATIVE, symbol="w_f", default=0.0,
     )
 
     nonlinear_settings = ("torque_link_freeplay",)

@@ -33,9 +33,9 @@ from lgdyn.components.catalogue import STRUCTURES
 from lgdyn.components.contact import DISTANCE, SPEED
 from lgdyn.components.mechanics import MechanicalEquations, PortMotion, Structure
 from lgdyn.components.nonlinear.steering import (
-    clearance_factor,
     coulomb_moment,
-    freeplay_moment,
+    smoothed_clearance_factor,
+    smoothed_freeplay_moment,
     squared_damper_moment,
 )
 from lgdyn.components.parameters import Bound, parameter, setting
@@ -63,9 +63,10 @@ def torsion_forces(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
     """Yaw moment of the spring (behind the freeplay), the dampers (beyond the clearance),
     the Coulomb friction and any applied moment [N m]."""
     psi, rate = x.yaw, x.yaw_rate
-    spring = freeplay_moment(psi, p.torsional_stiffness, p.freeplay)
+    spring = smoothed_freeplay_moment(psi, p.torsional_stiffness, p.freeplay,
+                                      p.freeplay_smoothing)
     active = select(real(p.clearance_angle) <= 0.0, 1.0,
-                    clearance_factor(psi, p.clearance_angle))
+                    smoothed_clearance_factor(psi, p.clearance_angle, p.clearance_smoothing))
     damper = active * (-p.torsional_damping * rate
                        + squared_damper_moment(rate, p.squared_damping))
     rub = coulomb_moment(rate, p.friction_torque, p.friction_smoothing_rate)
@@ -94,10 +95,13 @@ def torsion_kinematics(t: Any, x: Any, u: Any, p: Any) -> tuple[PortMotion]:
 
 @kernel
 def torsion_switches_block(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
-    """The clearance edges and the freeplay edges, ``|psi| - angle`` (1.0 where absent)."""
+    """The clearance edges and the freeplay edges, ``|psi| - angle`` (1.0 where absent, or
+    rounded by ``clearance_smoothing`` / ``freeplay_smoothing``: a smooth law has no switch)."""
     size = absolute(x.yaw)
-    return (select(real(p.clearance_angle) > 0.0, size - p.clearance_angle, 1.0),
-            select(real(p.freeplay) > 0.0, size - p.freeplay, 1.0))
+    clearance = (real(p.clearance_angle) > 0.0) & (real(p.clearance_smoothing) <= 0.0)
+    freeplay = (real(p.freeplay) > 0.0) & (real(p.freeplay_smoothing) <= 0.0)
+    return (select(clearance, size - p.clearance_angle, 1.0),
+            select(freeplay, size - p.freeplay, 1.0))
 
 
 @STRUCTURES.register("torsion")
@@ -145,6 +149,16 @@ class Torsion(Structure, LegacyStructure):
     freeplay: Value | None = parameter(
         "rad", "half-width of the freeplay in the torsional spring path", symbol="delta_f",
         optional=True,
+    )
+    clearance_smoothing: Value = parameter(
+        "rad", "yaw width over which the clearance's step is rounded, sigma((psi - epsilon)/w) "
+        "+ sigma((-psi - epsilon)/w); 0: the exact step", bound=Bound.NONNEGATIVE,
+        symbol="w_epsilon", default=0.0,
+    )
+    freeplay_smoothing: Value = parameter(
+        "rad", "yaw width over which the freeplay's corners are rounded, -k_psi (psi - "
+        "clip_w(psi, delta_f)), within k_psi w ln 2; 0: the exact dead zone",
+        bound=Bound.NONNEGATIVE, symbol="w_f", default=0.0,
     )
     kinematics: str = setting(KINEMATICS, "kinematics: linearised, or large angles (the run's)")
 

@@ -13,7 +13,8 @@ The smoothed law is the exact law evaluated at a smoothly clipped slip angle,
 
     clip_w(x, d) = x - s_w(x - d) + s_w(-x - d),   s_w(z) = w ln(1 + exp(z/w)),
 
-with ``s_w`` the smooth plus function of Chen & Mangasarian (1996), the integral of
+with ``s_w`` the smooth plus function of Chen & Mangasarian (1996)
+(:mod:`lgdyn.components.nonlinear.smoothing`, shared with the freeplay), the integral of
 the logistic sigmoid (``s_w(z) -> max(z, 0)`` as ``w -> 0``).  ``clip_w`` is odd,
 infinitely differentiable, strictly increasing and maps the real line onto
 ``(-d, d)``; its error is bounded in closed form,
@@ -42,26 +43,9 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
+from lgdyn.components.nonlinear.smoothing import smooth_clip, smooth_plus
 from lgdyn.core.kernel import kernel
-from lgdyn.core.ops import absolute, clip, maximum, nonzero, real, select
-
-
-@kernel
-def smooth_plus(z: Any, width: Any) -> Any:
-    """``w ln(1 + exp(z/w))`` [unit of z], written overflow-free as
-    ``max(z, 0) + w ln(1 + exp(-|z|/w))`` (``width > 0``)."""
-    return maximum(z, 0.0 * z) + width * np.log(1.0 + np.exp(-absolute(z) / width))
-
-
-@kernel
-def smooth_clip(x: Any, limit: Any, width: Any) -> Any:
-    """``x`` held within ``[-limit, limit]``: exactly (``width <= 0``) or smoothly,
-    ``x - s_w(x - d) + s_w(-x - d)``, within ``width ln 2`` of it (module docstring)."""
-    w = select(real(width) > 0.0, width, 1.0 + 0.0 * width)
-    smooth = x - smooth_plus(x - limit, w) + smooth_plus(-x - limit, w)
-    return select(real(width) > 0.0, smooth, clip(x, -limit, limit))
+from lgdyn.core.ops import nonzero
 
 
 @kernel
