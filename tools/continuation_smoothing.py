@@ -11,7 +11,16 @@
   80 intervals; then the exact law (``w = 0``) on the same mesh, and the order of
   convergence of the amplitude from each halving.
 
-    python tools/continuation_smoothing.py [friction|tire]   # both by default (NumPy only)
+* ``freeplay`` and ``clearance``: the same gear's cycle at 40 m/s (damping 20 N m s/rad,
+  the tire held smooth at ``tire.saturation_smoothing = 0.0025 rad`` so that the steering
+  law is the only corner) with a freeplay of 0.02 rad in the torsional spring, or a
+  clearance of 0.05 rad before the dampers act: the cycle without it is carried into it
+  in five steps at the first smoothing value, then followed as ``gear.freeplay_smoothing``
+  (from 0.004 rad) or ``gear.clearance_smoothing`` (from 0.01 rad) halves six times on
+  160 intervals, then the exact law (``w = 0``) from the last cycle on the same mesh.
+
+    python tools/continuation_smoothing.py [friction|tire|freeplay|clearance]
+    # friction and tire by default (NumPy only)
 
 A few minutes each on one core of the loaded machine.
 """
@@ -48,6 +57,11 @@ TIRE_SMOOTHING = "tire.saturation_smoothing"
 TIRE_DAMPING = "gear.torsional_damping=20.0"
 TIRE_VALUES = tuple(0.01 / 2.0**k for k in range(8))
 TIRE_INTERVALS = 80
+STEERING_SETS = ["gear.torsional_damping=20.0", "tire.saturation_smoothing=0.0025"]
+#: Each steering law's (parameter, value, smoothing parameter, first smoothing) [rad].
+STEERING = {"freeplay": ("gear.freeplay", 0.02, "gear.freeplay_smoothing", 0.004),
+            "clearance": ("gear.clearance_angle", 0.05, "gear.clearance_smoothing", 0.01)}
+STEERING_INTERVALS = 160
 #: lgdyn simulate's located peaks at 40 m/s, the exact law (tests/test_continuation_cycles_cli.py).
 SIMULATED_YAW = 0.3155404656
 
@@ -119,14 +133,72 @@ def tire_study() -> list[str]:
     return lines
 
 
+def steering_study(law: str) -> list[str]:
+    """The cycle at 40 m/s with the freeplay or the clearance as its smoothing vanishes."""
+    path, value, smoothing, first = STEERING[law]
+    plain = load_config(TIRE_EXAMPLE, STEERING_SETS).model
+    tire = "tire.saturation_smoothing"
+    field = model_field(plain, ["speed", tire], values={"speed": 25.0, tire: 0.0025})
+    (hopf,) = [b for b in continue_equilibria(Restricted(field, 0, 0.0025), 25.0, SPEED)
+               .bifurcations if b.type == "hopf"]
+    start = Bifurcation("hopf", (float(hopf.parameter), 0.0025), 0, hopf.frequency_hz,
+                        hopf.state)
+    branch = continue_cycles(field, start, SPEED, CycleOptions(
+        ntst=STEERING_INTERVALS, step=0.3, max_step=6.0, trivial_tolerance=1e-2))
+    if branch.end_reason != REACHED_END:
+        raise SystemExit(f"the cycles did not reach {SPEED} m/s: {branch.end_reason}")
+    model = load_config(TIRE_EXAMPLE, [*STEERING_SETS, f"{path}={value}"]).model
+    steering = model_field(model, [path, smoothing], speed=SPEED, values={path: 0.0,
+                                                                          smoothing: first})
+    orbit: Orbit | None = branch.points[-1].orbit
+    for size in np.linspace(0.0, value, 6)[1:]:
+        assert orbit is not None
+        orbit = fixed_cycle(steering, Orbit(orbit.mesh, orbit.nodes, orbit.period,
+                                            np.array([size, first])))
+    if orbit is None:
+        raise SystemExit(f"no cycle with {path} = {value}")
+    rows = cycles_as_smoothing_vanishes(steering, orbit, [first / 2.0**k for k in range(7)])
+    last = rows[-1].orbit
+    exact = None if last is None else fixed_cycle(
+        steering, Orbit(last.mesh, last.nodes, last.period, np.array([value, 0.0])))
+    lines = [f"{TIRE_EXAMPLE.name} ({', '.join(STEERING_SETS)}), {path} = {value:g} rad, "
+             f"{SPEED:g} m/s, {STEERING_INTERVALS} intervals",
+             "  w [rad]      |yaw| [rad]     period [s]      |mu_1 - 1|  d|yaw|       "
+             "d period     order (period)"]
+    previous: tuple[float, float, float] | None = None
+    for row in rows:
+        yaw = row.amplitude["gear.yaw"]
+        change = "" if previous is None else f"{yaw - previous[0]:+.3e}  " \
+                                            f"{row.period - previous[1]:+.3e}"
+        order = ("" if previous is None or previous[2] == 0.0 else
+                 f"{np.log2(abs(previous[2] / (row.period - previous[1]))):.2f}")
+        lines.append(f"  {row.smoothing:10.4e}  {yaw:14.10f}  {row.period:14.11f}  "
+                     f"{row.trivial_error:10.2e}  {change:>22}  {order:>6}")
+        previous = (yaw, row.period, 0.0 if previous is None else row.period - previous[1])
+    if exact is None:
+        lines.append("  exact law (w = 0): Newton failed from the last smoothed cycle")
+    else:
+        error = floquet(Collocation(steering, exact.mesh, 0), exact).trivial_error
+        yaw = exact.amplitude[steering.state_names.index("gear.yaw")]
+        lines.append(f"  exact law (w = 0): |yaw| {yaw:.10f} rad, period "
+                     f"{exact.period:.11f} s, |mu_1 - 1| {error:.2e}")
+    periods = [r.period for r in rows]
+    lines.append(f"  second-order extrapolation of the last two periods: "
+                 f"{periods[-1] + (periods[-1] - periods[-2]) / 3.0:.11f} s")
+    return lines
+
+
 def main() -> int:
     study = sys.argv[1] if len(sys.argv) > 1 else "all"
-    if study not in ("friction", "tire", "all"):
-        raise SystemExit(f"study: friction, tire or all (got {study!r})")
+    if study not in ("friction", "tire", "freeplay", "clearance", "all"):
+        raise SystemExit(f"study: friction, tire, freeplay, clearance or all (got {study!r})")
     begin = time.perf_counter()
-    lines = [] if study == "friction" else tire_study()
-    if study != "tire":
-        lines += friction_study()
+    if study in STEERING:
+        lines = steering_study(study)
+    else:
+        lines = [] if study == "friction" else tire_study()
+        if study != "tire":
+            lines += friction_study()
     lines.append(f"{time.perf_counter() - begin:.0f} s")
     print("\n".join(lines))
     return 0
