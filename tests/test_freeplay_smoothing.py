@@ -169,5 +169,5 @@ def test_cycle_across_the_freeplay_converges_at_second_order():
     assert max(r.trivial_error for r in rows) < 1e-4
 
 
-#: The period's second-order limit from the 160-interval table (docs/continuation.md).
-FREEPLAY_LIMIT = 0.0203150149
+#: The period's second-order limit from the 160-interval table (docs/continuation.md) [s].
+FREEPLAY_LIMIT = 0.02031501491
