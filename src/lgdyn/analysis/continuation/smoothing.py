@@ -10,7 +10,10 @@ gear's Coulomb friction ``-T sign(psi')`` is ``-T tanh(psi'/w_s)`` with
 ``gear.friction_smoothing_rate = w_s`` [rad/s] (:mod:`lgdyn.components.nonlinear.steering`);
 the lateral tires' saturation, seed 001's cubic knee and Somieski's aligning cut-off are
 rounded over ``tire.saturation_smoothing = w`` [rad] of slip angle, the exact law at a
-smoothly clipped slip (:mod:`lgdyn.components.tires._smoothing`, within ``L w ln 2``).
+smoothly clipped slip (:mod:`lgdyn.components.tires._smoothing`, within ``L w ln 2``);
+the steering freeplay is rounded over ``gear.freeplay_smoothing`` (within ``k w ln 2``)
+and the steering clearance's step over ``gear.clearance_smoothing`` [rad]
+(:mod:`lgdyn.components.nonlinear.smoothing`).
 A smoothed law is a different model, so its answers are trusted once they converge as
 the smoothing vanishes, which this module measures on a field of two parameters, the
 first (a speed) held and the second the smoothing parameter:
