@@ -126,19 +126,8 @@ def moreland_braking_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, ...]:
                                                          u, p)
     drag_r, side_r, load_r, moment_r, slip_r = tire_side(-half, -split, forward, alpha,
                                                          camber, u, p)
-    cg, sg = np.cos(camber), np.sin(camber)
-    lever = p.loaded_radius * sg
-    drop = p.loaded_radius * cg
-    ry_l, ry_r = half * cg + lever, -half * cg + lever
-    rz_l, rz_r = half * sg - drop, -half * sg - drop
-    roll = ry_l * load_l - rz_l * side_l + ry_r * load_r - rz_r * side_r
-    yaw = ry_l * drag_l + moment_l + ry_r * drag_r + moment_r
-    shift = p.pressure_centre_ratio / p.fore_aft_stiffness
-    spin = (p.loaded_radius * (drag_l + drag_r)
-            + shift * (load_l * drag_l + load_r * drag_r))
-    force_x = -(drag_l + drag_r)
-    return (force_x, side_l + side_r, load_l + load_r, roll, yaw, force_x, spin,
-            0.5 * (slip_l + slip_r), alpha)
+    return hub_loads(camber, half, drag_l, side_l, load_l, moment_l, slip_l,
+                     drag_r, side_r, load_r, moment_r, slip_r, alpha, p)
 
 
 @kernel
@@ -146,8 +135,8 @@ def hub_loads(camber: Any, half: Any, drag_l: Any, side_l: Any, load_l: Any, mom
               slip_l: Any, drag_r: Any, side_r: Any, load_r: Any, moment_r: Any, slip_r: Any,
               alpha: Any, p: Any) -> tuple[Any, ...]:
     """The two tires' drag, side force, load, aligning moment and slip moved to the hub
-    (``half`` [m] either side), as in :func:`moreland_braking_outputs` (whose lines these
-    repeat: that kernel's text is kept as compiled)."""
+    (``half`` [m] either side), for :func:`moreland_braking_outputs` and the footprint
+    variant."""
     cg, sg = np.cos(camber), np.sin(camber)
     lever = p.loaded_radius * sg
     drop = p.loaded_radius * cg
