@@ -56,7 +56,8 @@ def test_the_general_form_is_the_template_exactly() -> None:
     assert blocks.si["block"][0] == {
         "name": "gear", "type": "torsion", "yaw_inertia": 1.0, "torsional_stiffness": 1e5,
         "torsional_damping": 50.0, "caster": 0.1, "squared_damping": 0.0,
-        "friction_torque": 0.0, "friction_smoothing_rate": 0.001}
+        "friction_torque": 0.0, "friction_smoothing_rate": 0.001,
+        "clearance_smoothing": 0.0, "freeplay_smoothing": 0.0}
     assert blocks.si["connection"] == [{"from": "gear.contact", "to": "tire.contact"}]
 
 

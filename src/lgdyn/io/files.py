@@ -22,6 +22,21 @@ if TYPE_CHECKING:
     import xarray as xr
 
 
+def resolve_input(raw: object, key: str, folder: Path | None, example: str) -> Path:
+    """The input file a configuration names at ``key``, relative to its ``folder``.
+
+    ``example`` is a file name the message offers (``'runway.csv'``)."""
+    if not isinstance(raw, str) or not raw:
+        raise ParameterError(key, f"give the file name as a string, such as {example!r}")
+    path = Path(raw)
+    if not path.is_absolute() and folder is not None:
+        path = folder / path
+    if not path.is_file():
+        raise ParameterError(key, f"no such file {str(path)!r} (a path is relative to the "
+                                  "configuration's folder)")
+    return path
+
+
 def check_writable(path: str | Path, key: str | None = None) -> Path:
     """Check, before any work, that ``path`` can be written; return it.
 

@@ -28,7 +28,7 @@ import numpy as np
 
 from lgdyn.components.structures.modal_gear import ModalGearData
 from lgdyn.core.errors import ParameterError
-from lgdyn.io.files import atomic_path
+from lgdyn.io.files import atomic_path, resolve_input
 
 #: The arrays of the file, in :class:`ModalGearData`'s order.
 ARRAYS = ("coordinate_names", "coordinate_units", "mass", "stiffness", "damping", "port_names",
@@ -37,17 +37,8 @@ TEXT = ("coordinate_names", "coordinate_units", "port_names")
 
 
 def resolve(raw: object, key: str, folder: Path | None) -> Path:
-    """The file a configuration names at ``key``, relative to its ``folder``."""
-    if not isinstance(raw, str) or not raw:
-        raise ParameterError(key, "give the reduced model's file name as a string, such as "
-                                  "'c5a_main_gear.npz'")
-    path = Path(raw)
-    if not path.is_absolute() and folder is not None:
-        path = folder / path
-    if not path.is_file():
-        raise ParameterError(key, f"no such file {str(path)!r} (a path is relative to the "
-                                  "configuration's folder)")
-    return path
+    """The reduced model's file a configuration names at ``key``, relative to ``folder``."""
+    return resolve_input(raw, key, folder, "c5a_main_gear.npz")
 
 
 def read_modal_gear(path: Path, key: str) -> ModalGearData:

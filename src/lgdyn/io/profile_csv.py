@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from lgdyn.core.errors import ParameterError
+from lgdyn.io.files import resolve_input
 
 #: A unit in a header cell: ``name [unit]``, ``name (unit)`` or ``name_unit``.
 _UNIT = re.compile(r"\[\s*([^\]]+?)\s*\]|\(\s*([^)]+?)\s*\)|_([A-Za-z]+)\s*$")
@@ -99,16 +100,7 @@ def _header_scales(row: list[str], path: Path, number: int, key: str
 
 def resolve_profile(raw: object, key: str, folder: Path | None) -> Path:
     """The profile file a configuration names at ``key``, relative to its ``folder``."""
-    if not isinstance(raw, str) or not raw:
-        raise ParameterError(key, "give the profile's CSV file name as a string, such as "
-                                  "'runway.csv'")
-    path = Path(raw)
-    if not path.is_absolute() and folder is not None:
-        path = folder / path
-    if not path.is_file():
-        raise ParameterError(key, f"no such file {str(path)!r} (a path is relative to the "
-                                  "configuration's folder)")
-    return path
+    return resolve_input(raw, key, folder, "runway.csv")
 
 
 def read_profile_fields(path: Path, key: str) -> dict[str, Any]:
