@@ -44,7 +44,7 @@ from lgdyn.components.strut.drop_rig import STANDARD_GRAVITY
 from lgdyn.components.tires.polytropic import PolytropicTire
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.integrate import switch_events
-from lgdyn.core.solvers import REASON_NAMES, STATUS_NAMES, Watch, solve
+from lgdyn.core.solvers import REASON_NAMES, STATUS_NAMES, Solution, Watch, solve
 from lgdyn.core.types import FloatArray
 from lgdyn.system.codegen import compile_diagram
 from lgdyn.system.diagram import Diagram, interconnect
@@ -307,10 +307,7 @@ def roll(strut: OleoStrut, tire: RoughGroundTire, gear: RunwayGear, *, t_end: fl
                      events=switch_events(compiled.switches, compiled.switch_count),
                      watch=Watch(outputs=compiled.watched, output_count=len(WATCHED),
                                  capacity=1024))
-    status = STATUS_NAMES[int(solution.status[0])]
-    message = "" if status == "ok" else (
-        f"{status} at t = {float(solution.stop_time[0]):.6g} s: "
-        f"{REASON_NAMES[int(solution.reason[0])]}")
+    status, message = _ending(solution)
     states = solution.states[0]
     histories = _histories(diagram, times, states, body)
     extrema = [solution.extrema(0, k) for k in range(len(WATCHED))]
@@ -549,10 +546,7 @@ def braked_roll(model: Any, *, speed: float, t_end: float, samples: int = 3001,
                      time_events=compiled.time_events(),
                      watch=Watch(outputs=compiled.watched, output_count=len(watched),
                                  capacity=4096))
-    status = STATUS_NAMES[int(solution.status[0])]
-    message = "" if status == "ok" else (
-        f"{status} at t = {float(solution.stop_time[0]):.6g} s: "
-        f"{REASON_NAMES[int(solution.reason[0])]}")
+    status, message = _ending(solution)
     states = solution.states[0]
     evaluator = Evaluator(diagram)
     result = evaluator.evaluate(times, states.T)
@@ -609,3 +603,12 @@ def _aircraft(diagram: Diagram) -> str:
 
     return next(name for name, block in diagram.blocks.items()
                 if isinstance(block, ForwardMotion))
+
+
+def _ending(solution: Solution) -> tuple[str, str]:
+    """The run's status name, and why it ended where it did not finish ("" if it did)."""
+    status = STATUS_NAMES[int(solution.status[0])]
+    message = "" if status == "ok" else (
+        f"{status} at t = {float(solution.stop_time[0]):.6g} s: "
+        f"{REASON_NAMES[int(solution.reason[0])]}")
+    return status, message
