@@ -23,7 +23,6 @@ from lgdyn.components.base import Structure, StructureMatrices, Tire
 from lgdyn.components.block import Block, replaced
 from lgdyn.components.elements import DualWheels, Fuselage
 from lgdyn.components.mechanics import Structure as MechanicalStructure
-from lgdyn.components.motion import ConstantSpeed
 from lgdyn.components.parameters import Bound, ParameterSpec
 from lgdyn.core import dual
 from lgdyn.core.errors import ParameterError
@@ -174,7 +173,12 @@ class GearModel:
             cache["parameters"] = evaluator.parameters()
         evaluator = cache["evaluator"]
         parameters = dict(cache["parameters"])
-        parameters["run"] = evaluator.parameters({"run": ConstantSpeed(speed=speed)})["run"]
+        # the speed checked as the run block's parameter is (the same declaration), then
+        # set on a copy of that block without validating it again: a speed search
+        # linearises hundreds of times
+        run = replaced(evaluator.diagram.blocks["run"], {"speed": SPEED.require(speed)},
+                       validate=False)
+        parameters["run"] = evaluator.parameters({"run": run})["run"]
         return evaluator, parameters
 
     def diagram(self, speed: Value, excitation: Excitation | None = None) -> Diagram:

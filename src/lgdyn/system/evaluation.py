@@ -617,12 +617,18 @@ class ConstantDual(dual.Dual):
     shape like :class:`Constant`."""
 
 
+#: Record values that never carry the batch (scalars, tables), for :func:`_record_shapes`.
+_UNBATCHED = (float, int, str, Constant, ConstantDual)
+
+
 def _record_shapes(p: dict[str, Any]) -> list[tuple[int, ...]]:
     """The shapes of the batched values of the records (scalars and tables left out)."""
     shapes = []
     for rec in p.values():
         for value in rec:
-            if isinstance(value, float | int | str | Constant | ConstantDual):
+            # a plain float first: most values are (a tuple, not a union, for isinstance:
+            # a linearisation per speed asks this of every record)
+            if type(value) is float or isinstance(value, _UNBATCHED):
                 continue
             shape = np.shape(value)
             if shape:

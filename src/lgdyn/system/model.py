@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from lgdyn.components.block import Block
+from lgdyn.components.block import Block, replaced
 from lgdyn.components.motion import ConstantSpeed, ForwardMotion
 from lgdyn.components.parameters import Bound, ParameterSpec
 from lgdyn.core.errors import ParameterError
@@ -243,7 +243,9 @@ class BlockModel:
             # the cached evaluator, that block's record replaced
             evaluator, name = self._evaluator(), self.speed_block
             parameters = dict(self._evaluation_cache["parameters"])
-            at_speed = dataclasses.replace(self.blocks[name], speed=checked)  # type: ignore[type-var]
+            # ``checked`` passed the speed's declaration (the block's own bounds): the
+            # block's copy is not validated again
+            at_speed = replaced(self.blocks[name], {"speed": checked}, validate=False)
             parameters[name] = evaluator.parameters({name: at_speed})[name]
             return evaluator.linearise(parameters=parameters)
         systems = []
