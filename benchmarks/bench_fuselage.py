@@ -11,6 +11,12 @@ tolerances and output times) on ``x' = A x`` with the same assembled matrix.
 Target: at least 100x faster than real time.  The cost is set by the
 stiffest mode (attachment yaw, 116 Hz): about 2500 steps per second of
 simulated time at these tolerances, 5900 at rtol 1e-8 (pass ``--rtol``).
+
+Where the time goes (issue 9, item 10: the pre-block tree integrated ``x' = A x``): the
+same run with nothing watched (``watch=[]``), so the share of locating the turning
+points of the 18 watched signals (16 states, the side force and the aligning moment);
+and one call of the compiled block equations' right-hand side against one product
+``A x`` with the same matrix, each in a compiled loop.
 """
 
 from __future__ import annotations
@@ -60,6 +66,9 @@ def main(argv: list[str] | None = None) -> int:
     baseline_time, reference = best(lambda: solve_ivp(
         lambda t, x: matrix @ x, (0.0, T_END), x0, method="RK45", t_eval=times, rtol=rtol,
         atol=atol), 2)
+    unwatched_time, _ = best(lambda: simulate(model, SPEED, T_END, initial, samples=SAMPLES,
+                                              rtol=rtol, atol=atol, watch=[]), 5)
+    rhs_seconds, product_seconds = right_hand_side_costs(model, matrix)
     states = np.asarray(history.states).reshape(SAMPLES, -1)  # type: ignore[attr-defined]
     gap = np.abs(states - reference.y.T).max() / np.abs(reference.y).max()  # type: ignore[attr-defined]
     print(f"states {matrix.shape[0]}, status {history.status[()]}, "  # type: ignore[attr-defined]
@@ -68,7 +77,49 @@ def main(argv: list[str] | None = None) -> int:
           f"real time (target >= 100x)")
     print(f"solve_ivp RK45       {baseline_time * 1e3:8.2f} ms  -> ratio "
           f"{baseline_time / lgdyn_time:.1f}x; largest difference {gap:.1e} of the peak")
+    print(f"nothing watched      {unwatched_time * 1e3:8.2f} ms  -> the watched signals' "
+          f"turning points take {(lgdyn_time - unwatched_time) * 1e3:.2f} ms")
+    print(f"right-hand side      {rhs_seconds * 1e6:8.3f} us per call (the block equations, "
+          f"compiled); A x {product_seconds * 1e6:.3f} us: ratio "
+          f"{rhs_seconds / product_seconds:.0f}")
     return 0 if T_END / lgdyn_time >= 100.0 else 1
+
+
+def right_hand_side_costs(model, matrix: np.ndarray, calls: int = 100000) -> tuple[float, float]:
+    """Seconds per call of the compiled block equations' right-hand side at 60 m/s, and of
+    the product ``A x`` (what the pre-block tree integrated), each in a compiled loop."""
+    import numba
+
+    from lgdyn.system.time_domain import time_domain
+
+    domain = time_domain(model, np.asarray(SPEED))
+    parameters = np.ascontiguousarray(domain.parameters.reshape(-1))
+    n = matrix.shape[0]
+
+    @numba.njit
+    def loop(function, x, p, out, count):  # pragma: no cover - compiled
+        for i in range(count):
+            x[0] = 1e-3 * (i % 7)
+            function(0.1, x.ctypes, p.ctypes, out.ctypes, x.size, p.size)
+        return out[0]
+
+    @numba.njit
+    def products(a, x, out, count):  # pragma: no cover - compiled
+        for i in range(count):
+            x[0] = 1e-3 * (i % 7)
+            for r in range(x.size):
+                total = 0.0
+                for c in range(x.size):
+                    total += a[r, c] * x[c]
+                out[r] = total
+        return out[0]
+
+    x, out = np.full(n, 1e-3), np.zeros(n)
+    loop(domain.compiled.rhs, x, parameters, out, 10)
+    products(matrix, x, out, 10)
+    rhs_seconds = best(lambda: loop(domain.compiled.rhs, x, parameters, out, calls), 3)[0]
+    product_seconds = best(lambda: products(np.ascontiguousarray(matrix), x, out, calls), 3)[0]
+    return rhs_seconds / calls, product_seconds / calls
 
 
 if __name__ == "__main__":
