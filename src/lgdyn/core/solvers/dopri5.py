@@ -94,15 +94,9 @@ def attempt(rhs, t, h, x, p, k, xs, xn, error, record, rtol, atol,
 
 
 @numba.njit(cache=True)
-def dense_entry(record, theta, i):
-    """Entry ``i`` of :func:`dense` alone (the same operations, so the same value)."""
-    one = 1.0 - theta
-    return record[0, i] + theta * (record[1, i] + one * (
-        record[2, i] + theta * (record[3, i] + one * record[4, i])))
-
-
-@numba.njit(cache=True)
 def dense(record, theta, out):
     """The continuous extension at ``t + theta h`` (``0 <= theta <= 1``)."""
+    one = 1.0 - theta
     for i in range(out.size):
-        out[i] = dense_entry(record, theta, i)
+        out[i] = record[0, i] + theta * (record[1, i] + one * (
+            record[2, i] + theta * (record[3, i] + one * record[4, i])))

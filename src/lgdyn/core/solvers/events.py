@@ -45,14 +45,6 @@ def dense(method, record, theta, out):
 
 
 @numba.njit(cache=True)
-def dense_entry(method, record, theta, i):
-    """Entry ``i`` of :func:`dense` alone (a watched state's value: one entry's work)."""
-    if method == DOPRI5:
-        return dopri5.dense_entry(record, theta, i)
-    return radau5.dense_entry(record, theta, i)
-
-
-@numba.njit(cache=True)
 def crossed(before, after, direction):
     """Whether an event value went from ``before`` to ``after`` across zero in ``direction``."""
     if direction == RISING:
@@ -114,10 +106,9 @@ def watched(method, outputs, records, slot_t0, slot_h, slots, time, p, watch_sta
             continue
         t0, h, end = slot_t0[slot], slot_h[slot], slot_h[slot + 3]
         if h > 0.0 and t0 <= time <= end:
-            if signal < watch_states.size:
-                return dense_entry(method, records[slot], (time - t0) / h,
-                                   watch_states[signal])
             dense(method, records[slot], (time - t0) / h, xs)
+            if signal < watch_states.size:
+                return xs[watch_states[signal]]
             outputs(time, xs.ctypes, p.ctypes, ys.ctypes, xs.size, p.size)
             return ys[signal - watch_states.size]
     return math.nan

@@ -123,17 +123,11 @@ def factor(matrix, h, lu_real, lu_complex, pivots, stats):
 
 
 @numba.njit(cache=True)
-def dense_entry(record, theta, i):
-    """Entry ``i`` of :func:`dense` alone (the same operations, so the same value)."""
-    return record[0, i] + theta * (record[1, i] + theta * (record[2, i]
-                                                           + theta * record[3, i]))
-
-
-@numba.njit(cache=True)
 def dense(record, theta, out):
     """The collocation polynomial at ``t + theta h``."""
     for i in range(out.size):
-        out[i] = dense_entry(record, theta, i)
+        out[i] = record[0, i] + theta * (record[1, i] + theta * (record[2, i]
+                                                                + theta * record[3, i]))
 
 
 @numba.njit(cache=True)
