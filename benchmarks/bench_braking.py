@@ -290,7 +290,7 @@ def accuracy(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
 def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: int,
                   t_end: float) -> None:
     """The (k_p, f_B) map by batched linear analysis against simulating each point."""
-    from lgdyn.analysis.parameter_map import batched_points, parameter_map
+    from lgdyn.analysis.parameter_map import grid_points, parameter_map
     from lgdyn.analysis.sweep import Sweep
 
     gain = f"{roles.antiskid}.proportional_gain"
@@ -304,14 +304,18 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
     linear = parameter_map(braking, x, y, speed)
     linear_seconds = clock.stop()
     # Each simulation starts from its point's braking equilibrium; Newton from the example's
-    # guess fails at some points (a singular Jacobian), so the guesses are the batched
-    # points, solved here outside the clock: the simulations' time is a lower bound.
+    # guess fails at some points (a singular Jacobian), so the guesses are the map's own
+    # points (grid_points), solved here outside the clock: the simulations' time is a lower
+    # bound.  A point the map did not solve is not simulated (counted as stable).
     gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
-    starts, _, names = batched_points(braking, {gain: gx.ravel(), bandwidth: gy.ravel()},
-                                      braking.operating_point(speed).states)
+    points = grid_points(braking, x, y, speed)
+    starts, names, solved = points.states, points.state_names, points.solved
     clock = Seconds.start()
     verdicts = []
     for index, (px, py) in enumerate(zip(gx.ravel(), gy.ravel(), strict=True)):
+        if not solved[index]:
+            verdicts.append(False)
+            continue
         point = braking.with_values({gain: float(px), bandwidth: float(py)})
         guess = dict(zip(names, (float(v) for v in starts[:, index]), strict=True))
         point = dataclasses.replace(point, operating=dataclasses.replace(
@@ -327,14 +331,15 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
         verdicts.append(bool(late.size and early.size and late.mean() > early.mean()))
     simulated_seconds = clock.stop()
     simulated = np.array(verdicts).reshape(size, size)
-    agree = float(np.mean(simulated == linear.unstable))
+    mask = solved.reshape(size, size)
+    agree = float(np.mean(simulated[mask] == linear.unstable[mask]))
     print(f"(k_p, f_B) map, {size} x {size} points at {speed:g} m/s: batched linear analysis "
           f"{linear_seconds}, one {t_end:g} s simulation per point {simulated_seconds}: "
           f"{simulated_seconds.cpu / linear_seconds.cpu:.3g}x in CPU, "
           f"{simulated_seconds.wall / linear_seconds.wall:.3g}x in wall; verdicts agree on "
-          f"{100 * agree:.0f} % of the points (growing swings against a root in the right "
-          f"half-plane; unstable: linear {int(linear.unstable.sum())}, simulated "
-          f"{int(simulated.sum())})")
+          f"{100 * agree:.0f} % of the {int(mask.sum())} solved points (growing swings "
+          f"against a root in the right half-plane; unstable: linear "
+          f"{int(linear.unstable.sum())}, simulated {int(simulated.sum())})")
 
 
 def main() -> None:

@@ -207,6 +207,22 @@ def before_braking(model: BlockModel, antiskid: str, wheel: str, speed: float,
     return dataclasses.replace(model, operating=Operating(hold=hold, guess=guess))
 
 
+def solved_start(model: BlockModel, roles: BrakingRoles, speed: float) -> BlockModel:
+    """The model a braking run integrates (:func:`before_braking`'s, its adjusted
+    parameters set) with its starting point at ``speed`` solved once and then held: every
+    state held at the solved value, so that reading the point again (``simulate``'s
+    linearisation and start, the histories) evaluates it and does not solve it again."""
+    from lgdyn.system.model import Operating
+
+    prepared = before_braking(model, roles.antiskid, roles.wheel, speed,
+                              (roles.tire, roles.brake))
+    integrated, start = prepared.starting_point(speed)
+    names = integrated.state_names
+    point = np.asarray(start, dtype=float).reshape(-1)
+    return dataclasses.replace(integrated, operating=Operating(
+        hold=tuple(names), guess=dict(zip(names, (float(v) for v in point), strict=True))))
+
+
 def _walk_state(model: BlockModel, axle: str, speed: float) -> str:
     """The structure's state whose unit change moves the axle fore and aft most (its
     displacement coordinates only: ``d(port x)/dq`` at the starting point), among its
@@ -518,7 +534,8 @@ _DIRECTIONS = {"rising": 1.0, "falling": -1.0, "either": 0.0}
 
 
 def integrate(model: BlockModel, roles: BrakingRoles, *, speed: float, t_end: float,
-              samples: int, rtol: float, atol: float) -> Integration:
+              samples: int, rtol: float, atol: float,
+              solved: BlockModel | None = None) -> Integration:
     """Touchdown at ``speed`` (the wheel not turning, the rest at the model's starting
     point) to ``t_end``: lgdyn's compiled Radau IIA (``core.solvers``, order 5, the exact
     compiled Jacobian) through :func:`~lgdyn.simulation.simulate`, with the
@@ -530,11 +547,13 @@ def integrate(model: BlockModel, roles: BrakingRoles, *, speed: float, t_end: fl
     points are located by the solver on its dense solution (never from the output
     samples).  A run the solver cannot finish ends ``"failed"``, one that blows up
     ``"diverged"``, each with its time and reason.
+
+    ``solved``: :func:`solved_start` of the same ``model``, ``roles`` and ``speed``, for a
+    caller that reads the starting point again (it is then solved once, not twice).
     """
     from lgdyn.simulation import simulate
 
-    prepared = before_braking(model, roles.antiskid, roles.wheel, speed,
-                              (roles.tire, roles.brake))
+    prepared = solved or solved_start(model, roles, speed)
     history = simulate(prepared, speed, t_end, {f"{roles.wheel}.spin_rate": 0.0},
                        samples=samples, rtol=rtol, atol=atol, solver="radau5",
                        watch=[roles.walk_state], forces=False,
@@ -666,13 +685,12 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
     onset = float(np.asarray(model.blocks[roles.antiskid].brake_onset))  # type: ignore[attr-defined]
     pulse_end = _disturbance_end(model, roles)
     samples = int(min(max(RATE * t_end, 2001), 200_001))
+    integrated = solved_start(model, roles, speed)
     run = integrate(model, roles, speed=speed, t_end=t_end, samples=samples, rtol=rtol,
-                    atol=atol)
+                    atol=atol, solved=integrated)
     times = run.times
     states = run.states
     finite = np.all(np.isfinite(states), axis=1)
-    integrated, _ = before_braking(model, roles.antiskid, roles.wheel, speed,
-                                   (roles.tire, roles.brake)).starting_point(speed)
     histories = _histories(integrated, roles, times[finite], states[finite], onset)
     full = {key: np.full(times.size, np.nan) for key in histories}
     for key, values in histories.items():
