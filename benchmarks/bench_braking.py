@@ -288,8 +288,11 @@ def accuracy(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
 
 
 def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: int,
-                  t_end: float) -> None:
-    """The (k_p, f_B) map by batched linear analysis against simulating each point."""
+                  t_end: float, every: int = 1) -> None:
+    """The (k_p, f_B) map by batched linear analysis against simulating each point; with
+    ``every`` > 1 only every ``every``-th solved point is simulated, and the simulations'
+    time for all of them is that sample's mean a point times their count (printed as an
+    extrapolation, beside the sample's own time)."""
     from lgdyn.analysis.parameter_map import grid_points, parameter_map
     from lgdyn.analysis.sweep import Sweep
 
@@ -310,10 +313,12 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
     gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
     points = grid_points(braking, x, y, speed)
     starts, names, solved = points.states, points.state_names, points.solved
+    sample = np.zeros(solved.size, dtype=bool)
+    sample[np.flatnonzero(solved)[::every]] = True
     clock = Seconds.start()
     verdicts = []
     for index, (px, py) in enumerate(zip(gx.ravel(), gy.ravel(), strict=True)):
-        if not solved[index]:
+        if not sample[index]:
             verdicts.append(False)
             continue
         point = braking.with_values({gain: float(px), bandwidth: float(py)})
@@ -330,14 +335,20 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
         early = swings[:len(swings) // 2]
         verdicts.append(bool(late.size and early.size and late.mean() > early.mean()))
     simulated_seconds = clock.stop()
+    if every > 1:
+        scale = int(solved.sum()) / int(sample.sum())
+        print(f"  simulated {int(sample.sum())} of the {int(solved.sum())} solved points (every "
+              f"{every}th): {simulated_seconds}; the times below are that sample's times "
+              f"{scale:.4g}x (an extrapolation)")
+        simulated_seconds = Seconds(simulated_seconds.wall * scale, simulated_seconds.cpu * scale)
     simulated = np.array(verdicts).reshape(size, size)
-    mask = solved.reshape(size, size)
+    mask = sample.reshape(size, size)
     agree = float(np.mean(simulated[mask] == linear.unstable[mask]))
     print(f"(k_p, f_B) map, {size} x {size} points at {speed:g} m/s: batched linear analysis "
           f"{linear_seconds}, one {t_end:g} s simulation per point {simulated_seconds}: "
           f"{simulated_seconds.cpu / linear_seconds.cpu:.3g}x in CPU, "
           f"{simulated_seconds.wall / linear_seconds.wall:.3g}x in wall; verdicts agree on "
-          f"{100 * agree:.0f} % of the {int(mask.sum())} solved points (growing swings "
+          f"{100 * agree:.0f} % of the {int(mask.sum())} simulated points (growing swings "
           f"against a root in the right half-plane; unstable: linear "
           f"{int(linear.unstable.sum())}, simulated {int(simulated.sum())})")
 
@@ -354,6 +365,9 @@ def main() -> None:
     parser.add_argument("--map", type=int, default=0,
                         help="also time the (k_p, f_B) stability map on N x N points")
     parser.add_argument("--map-t-end", type=float, default=1.0)
+    parser.add_argument("--map-every", type=int, default=1,
+                        help="simulate every Nth solved point of the map only (the "
+                             "simulations' time extrapolated to all of them)")
     parser.add_argument("--skip-scipy", action="store_true")
     parser.add_argument("--map-only", action="store_true",
                         help="only the (k_p, f_B) map against simulation (with --map N)")
@@ -381,7 +395,7 @@ def main() -> None:
     if args.quick:
         args.methods, args.rtols, args.map = "Radau", "1e-8,1e-9", args.map or 3
     if args.map_only:
-        stability_map(model, roles, speed, args.map or 3, args.map_t_end)
+        stability_map(model, roles, speed, args.map or 3, args.map_t_end, args.map_every)
         return
 
     def ours(rtol: float) -> tuple[Seconds, Integration]:
@@ -419,7 +433,7 @@ def main() -> None:
           "wall")
 
     if args.map:
-        stability_map(model, roles, speed, args.map, args.map_t_end)
+        stability_map(model, roles, speed, args.map, args.map_t_end, args.map_every)
     if args.skip_scipy:
         return
     compiled = CompiledModel(before_braking(model, roles.antiskid, roles.wheel, speed,
