@@ -5,7 +5,9 @@ returns and reads its histories through the same model, so the operating point's
 iterations run once a run, not three times (``simulate`` linearises the model and takes
 its start, the histories read it once more).  Checked here in NumPy, against the point
 that ``before_braking(...).starting_point`` solves: the held model gives the same states
-bit for bit without a Newton iteration, and the same linearisation.
+bit for bit without a Newton iteration, and the same linearisation.  The histories' axle
+acceleration is the complex step of the axle's velocity through the structure's kinematics
+alone (``_axle_kinematics``), not the whole diagram in complex arithmetic: the same numbers.
 """
 
 from __future__ import annotations
@@ -45,3 +47,25 @@ def test_the_held_start_is_the_solved_point_without_a_newton_iteration(case) -> 
     assert again.blocks == integrated.blocks
     # simulate's linearisation about the held point is the one about the solved point
     assert np.array_equal(held.linearise(speed).matrix, integrated.linearise(speed).matrix)
+
+
+def test_the_axle_acceleration_from_its_kinematics_alone_is_the_whole_diagrams(
+        case, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """The histories' axle acceleration (the complex step of the axle's velocity along
+    ``x'``) from the structure and aircraft alone equals, bit for bit, the one from the
+    whole diagram evaluated in complex, at states off the operating point."""
+    from lgdyn.analysis import braking
+
+    model, roles, speed = case
+    held = solved_start(model, roles, speed)
+    assert braking._axle_kinematics(held, roles) is not None
+    start = np.asarray(held.starting_point(speed)[1]).reshape(-1)
+    rng = np.random.default_rng(0)
+    states = start + 1e-3 * rng.normal(size=(40, start.size)) * (np.abs(start) + 1e-2)
+    times = np.linspace(0.0, 4.0, 40)
+    alone = braking._histories(held, roles, times, states, 1.0)
+    monkeypatch.setattr(braking, "_axle_kinematics", lambda model, roles: None)
+    whole = braking._histories(held, roles, times, states, 1.0)
+    assert np.any(alone["axle_acceleration"] != 0.0)
+    for key, values in whole.items():
+        assert np.array_equal(alone[key], values), key

@@ -761,6 +761,25 @@ def _distance(times: FloatArray, speed: FloatArray, onset: float, end: int) -> f
     return float(np.trapezoid(speed[pick], times[pick])) if np.count_nonzero(pick) > 1 else 0.0
 
 
+def _axle_kinematics(model: BlockModel, roles: BrakingRoles) -> Evaluator | None:
+    """The evaluator of the blocks the axle's velocity reads, alone: the structure and
+    the aircraft that drives its frame (the port's velocity is the structure's
+    kinematics of its states and the speed).  The axle's acceleration is the complex step
+    of that velocity along ``x'``, so the rest of the diagram (the tires' quadratures in
+    complex arithmetic: most of the histories' cost) need not be evaluated again.  None
+    (evaluate the whole diagram) where the structure's kinematics read anything else: a
+    connected kinematic input, a mount or a carried inertia."""
+    structure = model.blocks[roles.structure]
+    if not isinstance(structure, Structure) or model.mounts or model.carriers:
+        return None
+    kinematic = {f"{roles.structure}.{s.name}" for s in structure.kinematic_inputs()}
+    if any(target in kinematic for _, target in model.connections):
+        return None
+    blocks = {name: block for name, block in model.blocks.items()
+              if name in (roles.aircraft, roles.structure)}
+    return Evaluator(BlockModel(blocks=blocks).diagram())
+
+
 def _histories(model: BlockModel, roles: BrakingRoles, times: FloatArray,
                states: FloatArray, onset: float) -> dict[str, FloatArray]:
     """Figs 6-7's signals at the output times, from the block equations of the model
@@ -771,8 +790,15 @@ def _histories(model: BlockModel, roles: BrakingRoles, times: FloatArray,
     result = evaluator.evaluate(times, x)
     signals = result.signals
     step = 1e-30
-    moved = evaluator.evaluate(times + 1j * step, x + 1j * step * result.derivatives)
     vx = (roles.structure, f"{roles.port}.vx")
+    moving = _axle_kinematics(model, roles)
+    if moving is None:
+        moved = evaluator.evaluate(times + 1j * step, x + 1j * step * result.derivatives)
+    else:  # the same kinematics on the same complex states: the same numbers, bit for bit
+        names = evaluator.state_names
+        rows = [names.index(name) for name in moving.state_names]
+        moved = moving.evaluate(times + 1j * step,
+                                x[rows] + 1j * step * result.derivatives[rows])
     acceleration = np.imag(moved.signals[vx]) / step
     position = np.asarray(signals[(roles.structure, f"{roles.port}.x")], dtype=float)
     distance = signals.get((roles.structure, "distance"))
