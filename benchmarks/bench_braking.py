@@ -28,7 +28,10 @@ at rtol 1e-8 and 1e-9 only (the two that bracket lgdyn's accuracy) and a 3 x 3 m
 ``--diagnose`` prints what sets the step per phase of the stop (the solver's step trace,
 ``solve(..., trace_steps=N)``), ``--accuracy RTOLS`` the JSON's figures at each rtol
 against rtol 1e-10 (docs/time_domain.md, "What sets the step" and "The accuracy a user
-needs"), ``--map-only`` the map alone.
+needs"), ``--map-only`` the map alone (``--map-every K``: every K-th point simulated, the
+simulations' time extrapolated and said so), ``--tire-rule`` a one-dimensional rule for
+the tire's volume against ``torus.py``'s (a sketch; docs/time_domain.md, "Where a stop's
+time goes").
 
 Also printed: where lgdyn's work goes (accepted and rejected steps, right-hand sides,
 Jacobians, LU factorisations, events; the integrator's loop alone, ``solve_seconds``,
