@@ -4,6 +4,12 @@ The kills are real: ``kill -9`` of the client's process group (the client
 and its embedded cluster) mid-run, then ``--resume``, compared bit for bit
 with an uninterrupted in-process run; and ``kill -9`` of one worker mid-run,
 which the sweep must survive with the same bits.
+
+The uninterrupted run and a two-worker cluster are made once for both kill tests
+(module fixtures): a cluster takes about 18 s to start, import lgdyn on its
+workers and stop on a loaded 2-core machine, a fresh ``python -m lgdyn.cli.main``
+about 7 s more.  Only the killed client is a process of its own; the resumes
+are this process's command line sent to the shared cluster by its address.
 """
 
 from __future__ import annotations
@@ -15,7 +21,9 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -152,6 +160,19 @@ def _sweep_command(config: Path, spec: Path, out: Path, *extra: str) -> list[str
             "--out", str(out), "--workers", "2", "--json", *extra]
 
 
+@pytest.fixture(scope="module")
+def kill_reference(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """KILL_SPEC's uninterrupted in-process run, which both kill tests compare with."""
+    return reference(tmp_path_factory.mktemp("kill_reference"), KILL_SPEC)
+
+
+@pytest.fixture(scope="module")
+def shared_cluster() -> Iterator[Any]:
+    """A client of an embedded cluster of two single-threaded worker processes."""
+    with cluster(None, 2) as (client, _):
+        yield client
+
+
 def _done(out: Path) -> np.ndarray:
     try:
         return np.asarray(zarr.open_group(str(out), mode="r")[DONE][:]).astype(bool)
@@ -167,8 +188,9 @@ def _wait_for(condition, limit: float, what: str) -> None:
         time.sleep(0.02)
 
 
-def test_kill_9_of_the_client_then_resume_loses_and_repeats_nothing(tmp_path: Path) -> None:
-    expected = reference(tmp_path, KILL_SPEC)
+def test_kill_9_of_the_client_then_resume_loses_and_repeats_nothing(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], kill_reference: Path,
+        shared_cluster: Any) -> None:
     spec = _files(tmp_path, KILL_SPEC)
     out = tmp_path / "killed.zarr"
     process = subprocess.Popen(_sweep_command(GEAR, spec, out), start_new_session=True,
@@ -184,22 +206,22 @@ def test_kill_9_of_the_client_then_resume_loses_and_repeats_nothing(tmp_path: Pa
     written = arrays(out)
     # nothing was written past the done-mask except tasks in flight, and those are redone
     assert main(["sweep", str(GEAR), "--spec", str(spec), "--out", str(out)]) == 2  # exists
-    resumed = subprocess.run(_sweep_command(GEAR, spec, out, "--resume"), capture_output=True,
-                             text=True, timeout=600, check=False)
-    assert resumed.returncode == 0, resumed.stderr[-2000:]
-    summary = json.loads(resumed.stdout)
+    capsys.readouterr()
+    resume = ["sweep", str(GEAR), "--spec", str(spec), "--out", str(out), "--resume",
+              "--scheduler", shared_cluster.scheduler.address, "--json"]
+    assert main(resume) == 0
+    summary = json.loads(capsys.readouterr().out)
     assert summary["tasks_skipped"] == int(done_at_kill.sum())
     assert summary["tasks_computed"] == done_at_kill.size - int(done_at_kill.sum())
     assert summary["points_done"] == 240
-    assert_same_bits(out, expected)
+    assert_same_bits(out, kill_reference)
     # the tasks done before the kill kept their bytes (not rewritten with other values)
     after = arrays(out)
     rows = np.repeat(done_at_kill, 2)[:240]
     assert after["max_growth_rate"][rows].tobytes() == written["max_growth_rate"][rows].tobytes()
     # a second resume finds nothing to do
-    again = subprocess.run(_sweep_command(GEAR, spec, out, "--resume"), capture_output=True,
-                           text=True, timeout=600, check=False)
-    assert json.loads(again.stdout)["tasks_computed"] == 0
+    assert main(resume) == 0
+    assert json.loads(capsys.readouterr().out)["tasks_computed"] == 0
     # xarray opens the store with units, long names and provenance
     with xr.open_zarr(str(out)) as data:
         assert data["max_growth_rate"].attrs["units"] == "1/s"
@@ -228,46 +250,46 @@ def _threads_after_a_task(job: object, values: np.ndarray) -> tuple[int, int]:
     return numba.get_num_threads(), int(numba.config.NUMBA_NUM_THREADS)
 
 
-def test_kill_9_of_a_worker_mid_run_changes_no_bit(tmp_path: Path) -> None:
-    expected = reference(tmp_path, KILL_SPEC)
+def test_kill_9_of_a_worker_mid_run_changes_no_bit(tmp_path: Path, kill_reference: Path,
+                                                   shared_cluster: Any) -> None:
     plan = plan_sweep(GEAR, (), _files(tmp_path, KILL_SPEC), tmp_path / "w.zarr", False)
     store, tasks = open_result(plan, "worker kill test")
-    with cluster(None, 2) as (client, _):
-        pids = list(client.run(os.getpid).values())
-        result: list[int] = []
-        errors: list[BaseException] = []
+    client = shared_cluster
+    pids = list(client.run(os.getpid).values())
+    result: list[int] = []
+    errors: list[BaseException] = []
 
-        def sweep() -> None:
-            try:
-                result.append(run_distributed(client, plan.job, plan.spec.design.values,
-                                              store, tasks))
-            except BaseException as error:  # re-raised in the test's thread
-                errors.append(error)
+    def sweep() -> None:
+        try:
+            result.append(run_distributed(client, plan.job, plan.spec.design.values,
+                                          store, tasks))
+        except BaseException as error:  # re-raised in the test's thread
+            errors.append(error)
 
-        thread = threading.Thread(target=sweep)
-        thread.start()
-        _wait_for(lambda: store.done().sum() >= 3, 300, "three tasks done")
-        os.kill(pids[0], signal.SIGKILL)
-        killed_at = int(store.done().sum())
-        thread.join(600)
-        assert not errors, errors
-        assert killed_at < len(tasks)  # the worker died mid-run
-        assert pids[0] not in client.run(os.getpid).values()  # it really died
-        # the same sweep sent, unchanged, to a running cluster by its address
-        small = 'analysis = "eig"\n[grid]\n"gear.caster" = "0.05:0.2:5"\n"speed" = "20:90:3"\n'
-        spec = _files(tmp_path, small, "small.toml")
-        assert main(["sweep", str(GEAR), "--spec", str(spec), "--out",
-                     str(tmp_path / "remote.zarr"), "--scheduler",
-                     client.scheduler.address, "--json"]) == 0
-        # each task runs on one numba thread, whatever the pool (two workers, two cores)
-        for address in client.nthreads():
-            threads, pool = client.submit(_threads_after_a_task, plan.job,
-                                          plan.spec.design.values[:1], workers=[address],
-                                          pure=False).result()
-            assert threads == 1 and pool >= 1
+    thread = threading.Thread(target=sweep)
+    thread.start()
+    _wait_for(lambda: store.done().sum() >= 3, 300, "three tasks done")
+    os.kill(pids[0], signal.SIGKILL)
+    killed_at = int(store.done().sum())
+    thread.join(600)
+    assert not errors, errors
+    assert killed_at < len(tasks)  # the worker died mid-run
+    assert pids[0] not in client.run(os.getpid).values()  # it really died
+    # the same sweep sent, unchanged, to a running cluster by its address
+    small = 'analysis = "eig"\n[grid]\n"gear.caster" = "0.05:0.2:5"\n"speed" = "20:90:3"\n'
+    spec = _files(tmp_path, small, "small.toml")
+    assert main(["sweep", str(GEAR), "--spec", str(spec), "--out",
+                 str(tmp_path / "remote.zarr"), "--scheduler",
+                 client.scheduler.address, "--json"]) == 0
+    # each task runs on one numba thread, whatever the pool (two workers, two cores)
+    for address in client.nthreads():
+        threads, pool = client.submit(_threads_after_a_task, plan.job,
+                                      plan.spec.design.values[:1], workers=[address],
+                                      pure=False).result()
+        assert threads == 1 and pool >= 1
     assert result == [len(tasks)]
     assert bool(store.done().all())
-    assert_same_bits(tmp_path / "w.zarr", expected)
+    assert_same_bits(tmp_path / "w.zarr", kill_reference)
     assert_same_bits(tmp_path / "remote.zarr", reference(tmp_path, small, "small_ref.zarr"))
 
 
