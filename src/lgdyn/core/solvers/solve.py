@@ -221,9 +221,11 @@ def solve(
         what sets the step size.
     """
     no_function = signatures.no_function  # made on first use (no_reset only where needed)
-    x0 = np.ascontiguousarray(initial, dtype=float)
-    p = np.ascontiguousarray(params, dtype=float)
-    t = np.ascontiguousarray(times, dtype=float)
+    # Writable copies: numba types a read-only array apart, and would compile the whole
+    # driver a second time for callers that pass one (simulate's states and parameters).
+    x0 = np.array(initial, dtype=float, order="C")
+    p = np.array(params, dtype=float, order="C")
+    t = np.array(times, dtype=float, order="C")
     if x0.ndim != 2 or p.ndim != 2 or p.shape[0] != x0.shape[0] or x0.shape[1] == 0:
         raise ValueError("initial must be (B, N) and params (B, P)")
     if t.ndim != 1 or t.size == 0 or t[0] < 0.0 or np.any(np.diff(t) <= 0.0):
@@ -261,7 +263,7 @@ def solve(
             raise ValueError("sample periods must be finite and > 0")
     else:
         update, periods = no_function, np.zeros(count)
-    marks = np.ascontiguousarray(breakpoints, dtype=float).reshape(-1)
+    marks = np.array(breakpoints, dtype=float, order="C").reshape(-1)
     if not np.all(np.isfinite(marks)):
         raise ValueError("breakpoints must be finite")
     if time_events is not None and int(time_events.count) > 0:
