@@ -54,6 +54,23 @@ def test_error_follows_tolerance_like_a_4_5_pair() -> None:
         assert 0.85 < exponent < 1.15
 
 
+def test_simulate_and_integrate_share_one_compiled_driver() -> None:
+    # numba types a read-only array apart from a writable one: when simulate passed its
+    # read-only states and parameters and integrate() writable ones, the suite compiled
+    # the whole solver driver twice (measured 180 s against 109 s of CPU for a cold
+    # simulate and integrate in one process).  solve() now copies them.
+    from lgdyn.core.solvers import driver
+
+    model = somieski()
+    simulate(model, 60.0, 0.01, {"gear.yaw": YAW})
+    after_simulate = set(driver.run_batch.signatures)
+    a = model.linearise(60.0).matrix.reshape(1, -1)
+    out, status, _ = integrate(linear_rhs, np.array([[YAW, 0.0, 0.0]]), a,
+                               np.linspace(0.0, 0.01, 3))
+    assert status[0] == 0 and np.isfinite(out).all()
+    assert set(driver.run_batch.signatures) == after_simulate
+
+
 def test_batch_equals_single_runs() -> None:
     model = somieski()
     speeds = np.array([20.0, 50.0, 80.0])
