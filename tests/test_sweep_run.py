@@ -7,7 +7,7 @@ which the sweep must survive with the same bits.
 
 The uninterrupted run and a two-worker cluster are made once for both kill tests
 (module fixtures): a cluster takes about 18 s to start, import lgdyn on its
-workers and stop on a loaded 2-core machine, a fresh ``python -m lgdyn.cli.main``
+workers and stop on a 2-core machine at load 9, a fresh ``python -m lgdyn.cli.main``
 about 7 s more.  Only the killed client is a process of its own; the resumes
 are this process's command line sent to the shared cluster by its address.
 """
