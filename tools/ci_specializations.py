@@ -54,7 +54,8 @@ def main(argv: list[str] | None = None) -> int:
         for index in sorted(folder.rglob("*.nbi")):
             try:
                 found = signatures(index)
-            except (OSError, pickle.UnpicklingError, EOFError, ValueError, TypeError) as error:
+            except (OSError, pickle.UnpicklingError, EOFError, ValueError, TypeError,
+                    ImportError) as error:  # a generated module not importable here
                 print(f"{index}: unreadable ({error})", file=sys.stderr)
                 continue
             if len(found) > 1:
