@@ -27,19 +27,31 @@ established together with the margin of stability of each mode."  For a
   sign change by Brent's method to ``1e-10``; it can miss a loss and recovery of
   stability between two samples, and no dense-scan check of it is run for the truck
   (each slope costs an operating point; ``docs/bogie_chatter.md``).
+* :func:`chatter_orbit` and :func:`orbit_floquet` test a parametric (Mathieu) resonance
+  of the sideways modes driven by the chatter: the linearisation about the periodic
+  orbit ``x(t) = x_0 + A Re(v e^{i omega t})`` (the chatter mode ``v`` at the operating
+  point, fore-aft half amplitude ``A``, the speed held), its monodromy matrix by
+  :func:`magnus_monodromy`, and each Floquet multiplier named by the kinetic energy of
+  its eigenvector as :func:`bogie_modes` names a mode.  The orbit is the linear mode, so
+  the Jacobian along it is right to first order in ``A`` (the principal tongue's width);
+  the ``A^2`` terms it misses set the widths of the higher tongues.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 from lgdyn.components.brakes.lining import BrakeLining
 from lgdyn.components.excitation import TorquePulse
 from lgdyn.components.tires.moreland_braking import MorelandBrakingTire
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.roots import bracketed_root
+from lgdyn.core.types import FloatArray
+from lgdyn.system.evaluation import Evaluator
 from lgdyn.system.linear import LinearSystem
 from lgdyn.system.model import BlockModel, Operating
 
@@ -137,6 +149,20 @@ def _name(shares: dict[str, float], shape: dict[str, complex]) -> str:
     return top
 
 
+def _energy_shares(rate: np.ndarray, weights: dict[str, float]) -> dict[str, float]:
+    """Each group's share of the kinetic energy of the coordinates' rates ``rate`` (in
+    :data:`COORDINATES`' order), the stators on their absolute rotation."""
+    velocity = dict(zip(COORDINATES, rate, strict=True))
+    absolute = {"fore-aft": velocity["fore_aft"], "lateral": velocity["lateral"],
+                "roll": velocity["roll"], "end bending": velocity["end_bending"],
+                "yaw": velocity["yaw"],
+                "forward brake": velocity["end_bending"] + velocity["forward_wind_up"],
+                "aft brake": velocity["end_bending"] + velocity["aft_wind_up"]}
+    energy = {g: weights[g] * abs(absolute[g]) ** 2 for g in GROUPS}
+    total = sum(energy.values())
+    return {g: float(e / total) if total > 0.0 else 0.0 for g, e in energy.items()}
+
+
 def bogie_modes(system: LinearSystem, model: BlockModel,
                 parts: BogieParts = BogieParts()) -> tuple[BogieMode, ...]:
     """Every oscillatory root of ``system`` (positive imaginary part), by frequency."""
@@ -155,16 +181,7 @@ def bogie_modes(system: LinearSystem, model: BlockModel,
         if not value.imag > 1e-9 * abs(value):
             continue
         position = vectors[positions, k]
-        rate = vectors[rates, k]
-        velocity = dict(zip(COORDINATES, rate, strict=True))
-        absolute = {"fore-aft": velocity["fore_aft"], "lateral": velocity["lateral"],
-                    "roll": velocity["roll"], "end bending": velocity["end_bending"],
-                    "yaw": velocity["yaw"],
-                    "forward brake": velocity["end_bending"] + velocity["forward_wind_up"],
-                    "aft brake": velocity["end_bending"] + velocity["aft_wind_up"]}
-        energy = {g: weights[g] * abs(absolute[g]) ** 2 for g in GROUPS}
-        total = sum(energy.values())
-        shares = {g: float(e / total) for g, e in energy.items()}
+        shares = _energy_shares(vectors[rates, k], weights)
         reference = position[int(np.argmax(np.abs(position)))]
         shape = {c: complex(v / reference) for c, v in zip(COORDINATES, position, strict=True)}
         modes.append(BogieMode(eigenvalue=value, name=_name(shares, shape), shares=shares,
@@ -349,3 +366,159 @@ def halved_damping(model: BlockModel, slope: float, parts: BogieParts = BogiePar
     values |= {f"{parts.forward_lining}.friction_slope": slope,
                f"{parts.aft_lining}.friction_slope": slope}
     return model.with_values(values)
+
+
+#: The groups that reflection in the truck's x-z plane reverses: a symmetric truck's
+#: sideways motion.
+SIDEWAYS = ("lateral", "roll", "yaw")
+
+
+def magnus_monodromy(jacobians: Callable[[FloatArray], FloatArray], period: float,
+                     steps: int) -> FloatArray:
+    """The monodromy matrix ``Phi(T)`` of ``y' = J(t) y`` with ``J`` of period ``T``.
+
+    The fourth-order Magnus integrator (Blanes, Casas, Oteo & Ros 2009, "The Magnus
+    expansion and some of its applications", Phys. Rep. 470, sec. 5.2; Iserles & Norsett
+    1999): on each of ``steps`` equal steps ``h``, ``J`` at the two Gauss-Legendre nodes
+    ``t_1,2 = t_n + (1/2 -+ sqrt(3)/6) h`` and
+    ``Phi_{n+1} = expm(h/2 (J_1 + J_2) + sqrt(3)/12 h^2 [J_2, J_1]) Phi_n``.  Exact for a
+    constant ``J``; the exponential keeps it stable on stiff decaying roots.
+    ``jacobians(times)`` gives ``J`` at an array of times, shape ``(len(times), n, n)``.
+    """
+    if not (np.isfinite(period) and period > 0.0):
+        raise ParameterError("period", "need a finite period > 0 [s]")
+    if steps < 1:
+        raise ParameterError("steps", "need at least one step")
+    h = period / steps
+    starts = h * np.arange(steps)
+    offset = np.sqrt(3.0) / 6.0
+    nodes = np.column_stack((starts + (0.5 - offset) * h, starts + (0.5 + offset) * h))
+    matrices = np.asarray(jacobians(nodes.ravel()), dtype=float)
+    first, second = matrices[0::2], matrices[1::2]
+    exponents = (0.5 * h * (first + second)
+                 + np.sqrt(3.0) / 12.0 * h * h * (second @ first - first @ second))
+    phi = np.eye(matrices.shape[-1])
+    for step in scipy.linalg.expm(exponents):
+        phi = step @ phi
+    return phi
+
+
+@dataclass(frozen=True)
+class ChatterOrbit:
+    """The chatter mode at an operating point, the speed held: the orbit's centre
+    ``states`` (the full state), the kept states' indices ``free`` (all but the speed),
+    the mode's ``eigenvalue`` and its eigenvector ``vector`` over the kept states, scaled
+    to a fore-aft component of 1."""
+
+    model: BlockModel
+    speed: float
+    states: np.ndarray
+    free: np.ndarray
+    state_names: tuple[str, ...]
+    eigenvalue: complex
+    vector: np.ndarray
+    matrix: FloatArray
+    evaluator: Evaluator
+    parts: BogieParts
+
+    @property
+    def period(self) -> float:
+        """The chatter's period ``2 pi / Im s`` [s]."""
+        return float(2.0 * np.pi / abs(self.eigenvalue.imag))
+
+    def orbit(self, amplitude: float, times: FloatArray) -> np.ndarray:
+        """The full state at ``times`` on the orbit of fore-aft half amplitude
+        ``amplitude`` [m], shape ``(N, len(times))``; the speed held."""
+        ring = np.real(self.vector[:, None] * np.exp(1j * abs(self.eigenvalue.imag) * times))
+        states = np.repeat(self.states[:, None], len(times), axis=1)
+        states[self.free] += amplitude * ring
+        return states
+
+    def jacobians(self, amplitude: float, times: FloatArray) -> FloatArray:
+        """The Jacobian over the kept states along the orbit, ``(len(times), n, n)``."""
+        full = self.evaluator.linearise(self.orbit(amplitude, times)).matrix
+        return np.asarray(full[:, self.free][:, :, self.free])
+
+
+def chatter_orbit(model: BlockModel, speed: float, band: tuple[float, float] = (5.0, 10.0),
+                  parts: BogieParts = BogieParts()) -> ChatterOrbit:
+    """The fore-aft chatter mode of ``band`` [Hz] at the operating point at ``speed``
+    [m/s], the speed held (the quasi-steady braking point: the deceleration's load on the
+    strut kept, its change of speed left out)."""
+    point = model.operating_point(speed)
+    adjusted = model.with_values(point.parameters)
+    evaluator = Evaluator(adjusted.diagram())
+    names = evaluator.state_names
+    held = names.index(f"{model.speed_block}.speed")
+    free = np.array([k for k in range(len(names)) if k != held])
+    states = np.asarray(point.states, dtype=float)
+    full = np.asarray(evaluator.linearise(states).matrix)
+    matrix = full[np.ix_(free, free)]
+    kept = tuple(names[k] for k in free)
+    system = LinearSystem(matrix=matrix, state_names=kept, constraint_count=0,
+                          deflation_rate=np.zeros(()))
+    chatter = [m for m in bogie_modes(system, adjusted, parts)
+               if band[0] <= m.frequency_hz < band[1] and m.name == "fore-aft"]
+    if not chatter:
+        raise ParameterError("band", f"no fore-aft chatter mode between {band[0]} and "
+                                     f"{band[1]} Hz at {speed} m/s")
+    values, vectors = np.linalg.eig(matrix)
+    k = int(np.argmin(np.abs(values - chatter[0].eigenvalue)))
+    vector = vectors[:, k] / vectors[kept.index(f"{parts.gear}.fore_aft"), k]
+    return ChatterOrbit(model=adjusted, speed=float(speed), states=states, free=free,
+                        state_names=kept, eigenvalue=complex(values[k]), vector=vector,
+                        matrix=matrix, evaluator=evaluator, parts=parts)
+
+
+@dataclass(frozen=True)
+class OrbitFloquet:
+    """The Floquet multipliers about a chatter orbit of fore-aft half amplitude
+    ``amplitude`` [m], by decreasing modulus; ``depth`` is the modulation depth of the
+    tires' forward speed, the pivot's peak fore-aft velocity over the speed; each
+    multiplier's ``names`` (its eigenvector's largest kinetic-energy group, as
+    :func:`bogie_modes`) and ``sideways`` share (lateral, roll and yaw)."""
+
+    amplitude: float
+    depth: float
+    period: float
+    multipliers: np.ndarray
+    names: tuple[str, ...]
+    sideways: np.ndarray
+
+    @property
+    def growth_rates(self) -> FloatArray:
+        """``ln|mu| / T`` [1/s] of each multiplier."""
+        with np.errstate(divide="ignore"):
+            return np.log(np.abs(self.multipliers)) / self.period
+
+    def least_stable(self, sideways: bool = True) -> int:
+        """Index of the largest multiplier whose eigenvector is mostly sideways (or mostly
+        not)."""
+        chosen = np.flatnonzero((self.sideways > 0.5) == sideways)
+        if chosen.size == 0:
+            raise ParameterError("sideways", "no multiplier of that kind")
+        return int(chosen[np.argmax(np.abs(self.multipliers[chosen]))])
+
+
+def orbit_floquet(orbit: ChatterOrbit, amplitude: float, steps: int = 128) -> OrbitFloquet:
+    """The monodromy about ``orbit`` at fore-aft half amplitude ``amplitude`` [m] over one
+    chatter period (``steps`` Magnus steps, two Jacobians each, one batched NumPy
+    linearisation) and its multipliers, named."""
+    period = orbit.period
+    phi = magnus_monodromy(lambda times: orbit.jacobians(amplitude, times), period, steps)
+    values, vectors = np.linalg.eig(phi)
+    order = np.argsort(-np.abs(values))
+    values, vectors = values[order], vectors[:, order]
+    names = orbit.state_names
+    gear = orbit.parts.gear
+    rates = [names.index(f"{gear}.{c}_rate") for c in COORDINATES]
+    weights = group_inertias(orbit.model, orbit.parts)
+    labels, sideways = [], []
+    for k in range(len(values)):
+        shares = _energy_shares(vectors[rates, k], weights)
+        labels.append(_name(shares, {c: complex(v) for c, v in
+                                     zip(COORDINATES, vectors[rates, k], strict=True)}))
+        sideways.append(sum(shares[g] for g in SIDEWAYS))
+    depth = abs(amplitude * orbit.eigenvalue.imag) / orbit.speed
+    return OrbitFloquet(amplitude=float(amplitude), depth=float(depth), period=period,
+                        multipliers=values, names=tuple(labels), sideways=np.array(sideways))
