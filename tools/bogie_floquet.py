@@ -8,7 +8,8 @@ the tires' footprint spring ``K_1`` and, to sweep the sideways mode through the 
 tongue, the strut's lateral stiffness; the orbit's fore-aft amplitude from 0 to 40 mm (the
 Fig 11 run's is 2.92 mm).  Writes ``docs/bogie_floquet.png``.  ``check``: the monodromy
 by Magnus steps against scipy's Radau on the variational equation, and its step
-convergence.  ``runs`` (compiled, the first run compiles the footprint model, several
+convergence (the Radau step is slow: unfinished after 16 minutes on the loaded machine).
+``runs`` (compiled, the first run compiles the footprint model, several
 minutes): the nonlinear Fig 11 stop with ``K_1`` over its plausible range, the truck
 symmetric and seeded with 1 um of lateral deflection, and a long run at the stop's
 midpoint speed (the aircraft made heavy) from the chatter orbit, against the Floquet
@@ -386,9 +387,8 @@ def steady() -> None:
 
 
 def main(parts: list[str]) -> None:
-    """``python tools/bogie_floquet.py [chart] [check] [runs]`` (chart and check by
-    default)."""
-    chosen = set(parts) or {"chart", "check"}
+    """``python tools/bogie_floquet.py [chart] [check] [runs]`` (the chart by default)."""
+    chosen = set(parts) or {"chart"}
     if "check" in chosen:
         check()
     if "chart" in chosen:
