@@ -28,7 +28,10 @@ at rtol 1e-8 and 1e-9 only (the two that bracket lgdyn's accuracy) and a 3 x 3 m
 ``--diagnose`` prints what sets the step per phase of the stop (the solver's step trace,
 ``solve(..., trace_steps=N)``), ``--accuracy RTOLS`` the JSON's figures at each rtol
 against rtol 1e-10 (docs/time_domain.md, "What sets the step" and "The accuracy a user
-needs"), ``--map-only`` the map alone.
+needs"), ``--map-only`` the map alone (``--map-every K``: every K-th point simulated, the
+simulations' time extrapolated and said so), ``--tire-rule`` a one-dimensional rule for
+the tire's volume against ``torus.py``'s (a sketch; docs/time_domain.md, "Where a stop's
+time goes").
 
 Also printed: where lgdyn's work goes (accepted and rejected steps, right-hand sides,
 Jacobians, LU factorisations, events; the integrator's loop alone, ``solve_seconds``,
@@ -288,9 +291,12 @@ def accuracy(model: BlockModel, roles: BrakingRoles, speed: float, t_end: float,
 
 
 def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: int,
-                  t_end: float) -> None:
-    """The (k_p, f_B) map by batched linear analysis against simulating each point."""
-    from lgdyn.analysis.parameter_map import batched_points, parameter_map
+                  t_end: float, every: int = 1) -> None:
+    """The (k_p, f_B) map by batched linear analysis against simulating each point; with
+    ``every`` > 1 only every ``every``-th solved point is simulated, and the simulations'
+    time for all of them is that sample's mean a point times their count (printed as an
+    extrapolation, beside the sample's own time)."""
+    from lgdyn.analysis.parameter_map import grid_points, parameter_map
     from lgdyn.analysis.sweep import Sweep
 
     gain = f"{roles.antiskid}.proportional_gain"
@@ -304,14 +310,20 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
     linear = parameter_map(braking, x, y, speed)
     linear_seconds = clock.stop()
     # Each simulation starts from its point's braking equilibrium; Newton from the example's
-    # guess fails at some points (a singular Jacobian), so the guesses are the batched
-    # points, solved here outside the clock: the simulations' time is a lower bound.
+    # guess fails at some points (a singular Jacobian), so the guesses are the map's own
+    # points (grid_points), solved here outside the clock: the simulations' time is a lower
+    # bound.  A point the map did not solve is not simulated (counted as stable).
     gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
-    starts, _, names = batched_points(braking, {gain: gx.ravel(), bandwidth: gy.ravel()},
-                                      braking.operating_point(speed).states)
+    points = grid_points(braking, x, y, speed)
+    starts, names, solved = points.states, points.state_names, points.solved
+    sample = np.zeros(solved.size, dtype=bool)
+    sample[np.flatnonzero(solved)[::every]] = True
     clock = Seconds.start()
     verdicts = []
     for index, (px, py) in enumerate(zip(gx.ravel(), gy.ravel(), strict=True)):
+        if not sample[index]:
+            verdicts.append(False)
+            continue
         point = braking.with_values({gain: float(px), bandwidth: float(py)})
         guess = dict(zip(names, (float(v) for v in starts[:, index]), strict=True))
         point = dataclasses.replace(point, operating=dataclasses.replace(
@@ -326,15 +338,86 @@ def stability_map(model: BlockModel, roles: BrakingRoles, speed: float, size: in
         early = swings[:len(swings) // 2]
         verdicts.append(bool(late.size and early.size and late.mean() > early.mean()))
     simulated_seconds = clock.stop()
+    if every > 1:
+        scale = int(solved.sum()) / int(sample.sum())
+        print(f"  simulated {int(sample.sum())} of the {int(solved.sum())} solved points (every "
+              f"{every}th): {simulated_seconds}; the times below are that sample's times "
+              f"{scale:.4g}x (an extrapolation)")
+        simulated_seconds = Seconds(simulated_seconds.wall * scale, simulated_seconds.cpu * scale)
     simulated = np.array(verdicts).reshape(size, size)
-    agree = float(np.mean(simulated == linear.unstable))
+    mask = sample.reshape(size, size)
+    agree = float(np.mean(simulated[mask] == linear.unstable[mask]))
     print(f"(k_p, f_B) map, {size} x {size} points at {speed:g} m/s: batched linear analysis "
           f"{linear_seconds}, one {t_end:g} s simulation per point {simulated_seconds}: "
           f"{simulated_seconds.cpu / linear_seconds.cpu:.3g}x in CPU, "
           f"{simulated_seconds.wall / linear_seconds.wall:.3g}x in wall; verdicts agree on "
-          f"{100 * agree:.0f} % of the points (growing swings against a root in the right "
-          f"half-plane; unstable: linear {int(linear.unstable.sum())}, simulated "
-          f"{int(simulated.sum())})")
+          f"{100 * agree:.0f} % of the {int(mask.sum())} simulated points (growing swings "
+          f"against a root in the right half-plane; unstable: linear "
+          f"{int(linear.unstable.sum())}, simulated {int(simulated.sum())})")
+
+
+def tire_rule(outer_radius: float = 0.5, tube_radius: float = 0.15, nodes: int = 16) -> None:
+    """A sketch for ``components/tires/torus.py`` (not used by lgdyn): the penetrated
+    volume by a one-dimensional rule against the module's 16 x 16 one, in value and in
+    compiled cost (the tires' quadrature is 43 % of a braked stop's loop,
+    docs/time_domain.md).  Across the tube (axial ``y``) each slice of the torus is an
+    annulus of radii ``c +- sqrt(r^2 - y^2)`` (``c = R - r``) whose part beyond the ground,
+    at ``h = R - d`` from the axle, is a circular segment ``rho^2 acos(h/rho) - h
+    sqrt(rho^2 - h^2)`` of the outer circle where ``d <= r`` (the inner one is above the
+    ground); on ``y = Y sin(phi)``, ``Y = sqrt(d (2r - d))``, the integrand is analytic,
+    so Gauss-Legendre converges geometrically.  ``d <= r`` only."""
+    import numba
+    from numpy.polynomial.legendre import leggauss
+
+    from lgdyn.components.tires import torus
+    from lgdyn.core import ops_numba  # noqa: F401  (the ops' compiled implementations)
+
+    x, w = leggauss(nodes)
+    phi = 0.25 * np.pi * (x + 1.0)
+    sines, cosines, weights = np.sin(phi), np.cos(phi), 0.25 * np.pi * w
+
+    @numba.njit(error_model="numpy")
+    def volume(d: float, big: float, small: float) -> float:
+        h, centre = big - d, big - small
+        reach = math.sqrt(d * (2.0 * small - d))
+        total = 0.0
+        for k in range(sines.size):
+            y = reach * sines[k]
+            rho = centre + math.sqrt(small * small - y * y)
+            segment = (rho * rho * math.acos(min(h / rho, 1.0))
+                       - h * math.sqrt(max(rho * rho - h * h, 0.0)))
+            total += weights[k] * segment * reach * cosines[k]
+        return 2.0 * total
+
+    @numba.njit
+    def calls(count: int, d: float, big: float, small: float, one_d: bool) -> float:
+        total = 0.0
+        for i in range(count):
+            at = d + 1e-12 * i
+            total += volume(at, big, small) if one_d else \
+                torus.penetrated_volume(at, big, small)
+        return total
+
+    worst = 0.0
+    for fraction in (0.02, 0.1, 0.3, 0.5, 0.8, 0.95):
+        d = fraction * tube_radius
+        exact = float(torus.penetrated_volume(d, outer_radius, tube_radius))
+        difference = abs(volume(d, outer_radius, tube_radius) - exact) / exact
+        worst = max(worst, difference)
+        print(f"  d = {fraction:g} r: the {nodes}-node rule differs from the 16 x 16 one by "
+              f"{difference:.1e} (relative)")
+    count = 30_000
+    for one_d in (True, False):
+        calls(10, 0.05, outer_radius, tube_radius, one_d)
+    cost = {}
+    for one_d in (True, False, True, False):
+        clock = time.process_time()
+        calls(count, 0.05, outer_radius, tube_radius, one_d)
+        seconds = (time.process_time() - clock) / count
+        cost[one_d] = min(cost.get(one_d, math.inf), seconds)
+    print(f"tire volume: the {nodes}-node rule {1e6 * cost[True]:.2f} us CPU a call, the "
+          f"16 x 16 rule {1e6 * cost[False]:.2f} us ({cost[False] / cost[True]:.2g}x); "
+          f"largest difference {worst:.1e} for d up to 0.95 r")
 
 
 def main() -> None:
@@ -349,6 +432,9 @@ def main() -> None:
     parser.add_argument("--map", type=int, default=0,
                         help="also time the (k_p, f_B) stability map on N x N points")
     parser.add_argument("--map-t-end", type=float, default=1.0)
+    parser.add_argument("--map-every", type=int, default=1,
+                        help="simulate every Nth solved point of the map only (the "
+                             "simulations' time extrapolated to all of them)")
     parser.add_argument("--skip-scipy", action="store_true")
     parser.add_argument("--map-only", action="store_true",
                         help="only the (k_p, f_B) map against simulation (with --map N)")
@@ -357,9 +443,15 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true",
                         help="the short mode: scipy's Radau at rtol 1e-8 and 1e-9 only (the two "
                              "that bracket lgdyn's accuracy) and a 3 x 3 map")
+    parser.add_argument("--tire-rule", action="store_true",
+                        help="only the sketch of a one-dimensional rule for the tire's "
+                             "volume against torus.py's 16 x 16 one (value and cost)")
     parser.add_argument("--diagnose", action="store_true",
                         help="only the step diagnosis: per phase, what sets the step size")
     args = parser.parse_args()
+    if args.tire_rule:
+        tire_rule()
+        return
     config = load_config(args.config, args.set)
     speed = float(config.speed)  # type: ignore[arg-type]
     roles = find_roles(config.model, speed)  # type: ignore[arg-type]
@@ -376,7 +468,7 @@ def main() -> None:
     if args.quick:
         args.methods, args.rtols, args.map = "Radau", "1e-8,1e-9", args.map or 3
     if args.map_only:
-        stability_map(model, roles, speed, args.map or 3, args.map_t_end)
+        stability_map(model, roles, speed, args.map or 3, args.map_t_end, args.map_every)
         return
 
     def ours(rtol: float) -> tuple[Seconds, Integration]:
@@ -414,7 +506,7 @@ def main() -> None:
           "wall")
 
     if args.map:
-        stability_map(model, roles, speed, args.map, args.map_t_end)
+        stability_map(model, roles, speed, args.map, args.map_t_end, args.map_every)
     if args.skip_scipy:
         return
     compiled = CompiledModel(before_braking(model, roles.antiskid, roles.wheel, speed,
