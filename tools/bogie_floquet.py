@@ -4,9 +4,9 @@
 ``python tools/bogie_floquet.py chart`` (NumPy, a few minutes): the Floquet multipliers of
 the linearisation about the near-neutral chatter orbit at the stop's midpoint (Fig 11's
 conditions, the speed held), for the symmetric truck (``bending_coupling = 0``), against
-the tires' footprint spring ``K_1`` and, to sweep the sideways mode through the principal
-tongue, the strut's lateral stiffness; the orbit's fore-aft amplitude from 0 to 40 mm (the
-Fig 11 run's is 2.92 mm).  Writes ``docs/bogie_floquet.png``.  ``check``: the monodromy
+the tires' footprint spring ``K_1`` and, to bring the sideways mode toward the principal
+tongue (it stops at 5.9 Hz), the strut's lateral stiffness; the orbit's fore-aft
+amplitude from 0 to 40 mm (the Fig 11 run's is 2.92 mm).  Writes ``docs/bogie_floquet.png``.  ``check``: the monodromy
 by Magnus steps against scipy's Radau on the variational equation, and its step
 convergence (the Radau step is slow: unfinished after 16 minutes on the loaded machine).
 ``runs`` (compiled, the first run compiles the footprint model, several
