@@ -1,19 +1,21 @@
 """A parametric (Mathieu) resonance of the truck's sideways modes, driven by the chatter
 (issue 11 item 1, Fig 11's lateral mix; docs/bogie_chatter.md, "A parametric resonance?").
 
-``python tools/bogie_floquet.py chart`` (NumPy, a few minutes): the Floquet multipliers of
-the linearisation about the near-neutral chatter orbit at the stop's midpoint (Fig 11's
-conditions, the speed held), for the symmetric truck (``bending_coupling = 0``), against
-the tires' footprint spring ``K_1`` and, to bring the sideways mode toward the principal
-tongue (it stops at 5.9 Hz), the strut's lateral stiffness; the orbit's fore-aft
-amplitude from 0 to 40 mm (the Fig 11 run's is 2.92 mm).  Writes
-``docs/bogie_floquet.png``.  ``check``: the monodromy by Magnus steps against scipy's
-Radau on the variational equation, and its step convergence (the Radau step is slow:
-unfinished after 16 minutes on the loaded machine).  ``runs`` (compiled, the first run
-compiles the footprint model, several minutes): the nonlinear Fig 11 stop with ``K_1`` over its plausible range, the truck
-symmetric and seeded with 1 um of lateral deflection, and a long run at the stop's
-midpoint speed (the aircraft made heavy) from the chatter orbit, against the Floquet
-growth rates.
+``python tools/bogie_floquet.py chart`` (NumPy, a few minutes): the Floquet multipliers
+of the linearisation about the near-neutral chatter orbit at the stop's midpoint (Fig
+11's conditions, the speed held), for the symmetric truck (``bending_coupling = 0``),
+against the tires' footprint spring ``K_1`` and, to bring the sideways mode toward the
+principal tongue (it stops at 5.9 Hz), the strut's lateral stiffness; the orbit's
+fore-aft amplitude from 0 to 40 mm (the Fig 11 run's is 2.92 mm).  Writes
+``docs/bogie_floquet.png``.
+
+``check``: the monodromy's step convergence, and against scipy's Radau on the
+variational equation (slow: unfinished after 16 minutes on the loaded machine).
+
+``runs`` (compiled; the first run compiles the footprint model, several minutes): the
+nonlinear Fig 11 stop with ``K_1`` over its plausible range, the truck symmetric and
+seeded with 1 um of lateral deflection, and a long run at the stop's midpoint speed
+(the aircraft made heavy) from the chatter orbit, against the Floquet growth rates.
 """
 
 from __future__ import annotations
