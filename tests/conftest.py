@@ -2,10 +2,24 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 from hypothesis import Phase, settings
+from threadpoolctl import threadpool_limits
 
 from lgdyn import GearModel, Relaxation, Rigid, Swivel, Torsion
+
+# pytest-xdist runs one worker per core; OpenBLAS's own threads on top of them only spin on
+# this suite's small matrices.  Measured (stop 20, a loaded 2-core machine): scipy's expm on
+# 200 2 x 2 matrices 0.65 s of CPU threaded against 0.004 s on one thread; the dense-scan
+# tests of tests/test_tracking.py 101.9 s against 90.6 s wall; tests/test_bogie_floquet.py
+# 13.0 s against 3.7 s.  NumPy is loaded before this
+# file (pytest imports it for the ComplexWarning filter), so the limit is set at run time;
+# the environment variable carries it to the CLI subprocesses.  A value the caller set wins.
+if "OPENBLAS_NUM_THREADS" not in os.environ:
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    threadpool_limits(1, user_api="blas")
 
 # Hypothesis traces every line it runs (sys.settrace before Python 3.12) to explain a
 # failure; that slows the property tests several times over.  A failure is still shrunk
