@@ -1,6 +1,6 @@
 """The first cycle from a Hopf point on a badly scaled field (issue 12 item 8, gear walk).
 
-examples/gear_walk.toml's Hopf point in the anti-skid's proportional gain (26716 N) has a
+examples/gear_walk.toml's Hopf point in the anti-skid's proportional gain (24653 N) has a
 critical eigenvector dominated by the brake force's rate (N/s): the first arclength step
 of 0.3 in the SI norm is an oscillation of 3 mN in a 2.5 kN brake force, and the cycle's
 parameter, which departs from the Hopf point's as the amplitude squared and is fixed by
@@ -22,7 +22,7 @@ import pytest
 from lgdyn.analysis.continuation import periodic
 from lgdyn.analysis.continuation.periodic import START_FAILED, CycleOptions, continue_cycles
 
-#: The normal form's frequency [rad/s] (the gear walk's 22.5 Hz).
+#: The normal form's frequency [rad/s] (the gear walk's 22.2-22.5 Hz).
 OMEGA = 141.0
 #: Scales: the second state's unit, the parameter's, and the Hopf point's parameter.
 STATE_SCALE, PARAMETER_SCALE, HOPF = 1e6, 1e4, 3e4

@@ -42,7 +42,9 @@ def growth_table(gains: str, t_end: float, nudge: float) -> list[dict[str, float
     """Per window: its span, mid speed, the time domain's and the eigenvalue's growth
     rate [1/s] and frequency [Hz]."""
     model = load_config(ROOT / "examples/gear_walk.toml", [f"antiskid.gains={gains}"]).model
-    roles = find_roles(model, SPEED)
+    # The roles from the roll before braking (an onset after the start: the free-rolling
+    # point; the example brakes from 0 s, so its own start would be a braked one).
+    roles = find_roles(model.with_values({"antiskid.brake_onset": 1.0}), SPEED)
     prepared = with_disturbance(model, roles)
     history = simulate(prepared, SPEED, t_end, {"airframe.bending_rate": nudge},
                        samples=int(RATE * t_end) + 1, rtol=1e-8, atol=1e-10,

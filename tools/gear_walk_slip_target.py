@@ -46,9 +46,13 @@ CONFIG = ROOT / "examples/gear_walk.toml"
 #: The cases: the Magic Formula's stiffness B and shape C (peak slip tan(pi / 2C) / B;
 #: the example's C = 1.6 unless given).
 CASES: dict[str, tuple[float, float]] = {
-    "example (peak 0.60)": (2.5, 1.6), "peak 0.30 (seed's dry asphalt)": (4.99, 1.6),
-    "peak 0.15 (below the target)": (9.98, 1.6),
+    "example (peak 0.30, seed's dry asphalt)": (4.99, 1.6),
+    "peak 0.45 (above the target: condition 2)": (3.326, 1.6),
+    "peak 0.60 (the curve before stop 20)": (2.5, 1.6),
+    "peak 0.15 (below the target: condition 1)": (9.98, 1.6),
     "peak 0.15, steep fall (C = 1.9)": (7.28, 1.9)}
+#: The case ``time`` runs unless told (seed 004's condition 1).
+CONDITION_1 = "peak 0.15 (below the target: condition 1)"
 
 
 def _curve(case: tuple[float, float]) -> list[str]:
@@ -162,13 +166,17 @@ def time_run(label: str, speed: float, kick: float, t_end: float, out: str | Non
         dataset.to_netcdf(partial)
         partial.replace(out)
     late = times > 0.5 * t_end
+    speed = x[:, names.index("aircraft.speed")]
+    braked = times >= (ONSET if kick < 0.0 else 0.0)
+    mean_deceleration = (speed[braked][0] - speed[-1]) / (
+        9.80665 * (times[-1] - times[braked][0]))
     return {"case": label, "kick": kick, "status": str(np.asarray(history.status).ravel()[0]),
             "cpu_s": cpu, "slip_max": float(np.nanmax(relaxed)),
             "estimated_slip_max": float(np.nanmax(estimated)),
             "estimated_slip_late_range": [float(np.nanmin(estimated[late])),
                                           float(np.nanmax(estimated[late]))],
             "relaxed_slip_end": float(relaxed[-1]),
-            "speed_end": float(x[-1, names.index("aircraft.speed")])}
+            "speed_end": float(speed[-1]), "mean_deceleration_g": float(mean_deceleration)}
 
 
 def figure(files: list[str], path: str) -> None:
@@ -213,7 +221,7 @@ def main() -> None:
     parser.add_argument("--load", nargs="*", default=[], help="figure: NetCDF files of runs")
     parser.add_argument("--png", help="figure: the file to draw")
     parser.add_argument("--speed", type=float, default=55.0, help="braking point [m/s]")
-    parser.add_argument("--case", choices=tuple(CASES), default="peak 0.15 (below the target)")
+    parser.add_argument("--case", choices=tuple(CASES), default=CONDITION_1)
     parser.add_argument("--kick", type=float, default=0.1,
                         help="fraction of spin cut at the braking point; negative: brake "
                              "from free rolling at 0.05 s")

@@ -25,7 +25,8 @@ from pathlib import Path
 import numpy as np
 
 from lgdyn.analysis.braking import STUDIES, find_roles, with_changes
-from lgdyn.analysis.loop import SpeedScan, changed_operating_points, gear_walk_over_speed
+from lgdyn.analysis.loop import (SpeedScan, changed_operating_points, controller_block,
+                                 gear_walk_over_speed)
 from lgdyn.io.config import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,7 +37,10 @@ LINEAR_STUDIES = ("bandwidth", "slip_target", "gains")
 def scans(config: Path, study: str, speeds: np.ndarray) -> dict[str, SpeedScan]:
     """Each case's scan over ``speeds`` [m/s]."""
     model = load_config(config).model
-    roles = find_roles(model, float(speeds.max()))
+    # The roles from the roll before braking: an onset after the start, so that the point
+    # found there is the free-rolling one (the example brakes from 0 s).
+    rolling = model.with_values({f"{controller_block(model)}.brake_onset": 1.0})
+    roles = find_roles(rolling, float(speeds.max()))
     results = {}
     for case in STUDIES[study](model, roles):
         changed = with_changes(model, roles, case.changes)
