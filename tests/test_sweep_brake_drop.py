@@ -2,7 +2,7 @@
 
 * ``brake`` with ``method = "linear"``: a two-draw Monte Carlo of the probability of gear
   walk on seed 004's gear (``examples/gear_walk.toml`` with Table 2's NoFlex gains, whose
-  gear-walk root at 60 m/s is +0.725 1/s at 22.57 Hz, docs/gear_walk.md) over a lognormal
+  gear-walk root at 60 m/s is +1.97 1/s at 22.32 Hz, docs/gear_walk.md) over a lognormal
   scatter of the attachment stiffness.  The walking point's gear-walk root is checked
   against the full eigenvalue analysis of ``lgdyn eig`` at the same values (the speed a
   state there: within 1e-3 of |s|, the tolerance by which ``lgdyn eig`` names the root),
@@ -38,10 +38,11 @@ ROOT = Path(__file__).resolve().parents[1]
 WALK = ROOT / "examples/gear_walk.toml"
 DROP = ROOT / "examples/drop_test.toml"
 NOFLEX = ("antiskid.gains=noflex",)
-#: Draws 5.30e6 and 2.66e6 N m/rad (seed 3): both sides of the NoFlex boundary.
+#: Draws 4.34e6 and 5.53e6 N m/rad (seed 63): both sides of the NoFlex boundary (the
+#: recalibrated example's, docs/gear_walk.md: walking at 4.34e6, decaying at 5.53e6).
 WALK_SPEC = ('analysis = "brake"\npoints_per_task = 2\n[options]\nmethod = "linear"\n'
              'speed = "60 m/s"\nroles = { walk_state = "airframe.bending" }\n'
-             '[monte_carlo]\nsamples = 2\nseed = 3\n'
+             '[monte_carlo]\nsamples = 2\nseed = 63\n'
              '[monte_carlo.parameters."airframe.attachment_stiffness"]\n'
              'distribution = "lognormal"\nrelative_std = 0.15\n')
 
@@ -61,11 +62,11 @@ def test_the_gear_walk_root_is_lgdyn_eigs(walk_sweep: tuple[object, dict]) -> No
     data, _ = walk_sweep
     target = Target(WALK.read_text(), NOFLEX)
     stiffness = np.asarray(data["airframe.attachment_stiffness"])
-    assert stiffness == pytest.approx([5.297e6, 2.658e6], rel=1e-3)
+    assert stiffness == pytest.approx([4.340e6, 5.526e6], rel=1e-3)
     assert str(data["gear_walk_growth_rate"].attrs["units"]) == "1/s"
     growth = np.asarray(data["gear_walk_growth_rate"])
     frequency = np.asarray(data["gear_walk_frequency"])
-    # the stiffer trunnion: the docs' +0.725 1/s at 22.57 Hz (3.9e6 N m/rad) moved by it
+    # the walking draw: the docs' +1.97 1/s at 22.32 Hz (3.9e6 N m/rad) moved by it
     k = 0
     roots = eigen_analysis(target.model({"airframe.attachment_stiffness": stiffness[k]}),
                            60.0).eigenvalues

@@ -1,6 +1,7 @@
 """Spin-up peaks of seed 004's representative gear against the touchdown's sink speed.
 
     python tools/gear_walk_spin_up.py [--sinks 1,2,3] [--t-end 0.3] [--json]
+    python tools/gear_walk_spin_up.py --table1 [--t-end 0.3] [--json]
 
 Seed 004 sec. 3: the axle's fore-aft acceleration during the wheel's spin-up, +/-7 g at
 34 Hz with a rigid gear-fuselage attachment and +/-21 g at 23 Hz with the flexible one.
@@ -12,7 +13,10 @@ for its stiff limit (the attachment 1000x stiffer: the rigid case, as the test r
 and prints the frequency and the largest |reading| of the accelerometer (its extrema
 located on the solver's dense solution) and the time the wheel takes to spin up (its
 speed at the 0.33 m rolling radius first above 0.9 of the forward speed).  Quoted in
-docs/gear_walk.md ("Spin-up: the sink speed").
+docs/gear_walk.md ("Spin-up: the sink speed").  ``--table1``: seed 004's Table 1 on the
+flexible gear at a 1 m/s sink, the peak reading's change [%] for +/-5 % of each stiffness
+(:data:`TABLE_1`; the tire's longitudinal stiffness ``C_s / sigma`` through the relaxation
+length).
 """
 
 from __future__ import annotations
@@ -146,12 +150,45 @@ def collapse_ratio(tau: float, rigid: tuple[float, float], flexible: tuple[float
     return collapse_peak(tau, *flexible) / collapse_peak(tau, *rigid)
 
 
+#: Table 1's rows: (label, key, its value in examples/gear_walk.toml, whether the
+#: stiffness goes as the value's reciprocal).
+TABLE_1 = (("tire longitudinal (C_s / sigma)", "tire.relaxation_length", 0.2, True),
+           ("MLG structural (k_x)", "airframe.bending_stiffness", 4.6e6, False),
+           ("MLG-fuselage attachment (k_phi)", "airframe.attachment_stiffness", 3.9e6, False))
+
+
+def table_1(t_end: float) -> dict[str, Any]:
+    """The flexible gear's 1 m/s spin-up, and each stiffness of :data:`TABLE_1` at +5 %
+    and -5 %: the peak reading [g] and its change [%]."""
+    base = touchdown(1.0, (), t_end)
+    rows: dict[str, Any] = {"base": base}
+    for label, key, value, reciprocal in TABLE_1:
+        for change in (0.05, -0.05):
+            factor = 1.0 / (1.0 + change) if reciprocal else 1.0 + change
+            run = touchdown(1.0, (f"{key}={value * factor!r}",), t_end)
+            rows[f"{label} {change:+.0%}"] = {
+                **run, "peak_change_percent": 100.0 * (run["peak_g"] / base["peak_g"] - 1.0)}
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sinks", default="1,2,3", help="sink speeds [m/s], comma-separated")
     parser.add_argument("--t-end", type=float, default=0.3, help="run length [s]")
     parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--table1", action="store_true",
+                        help="seed 004's Table 1: +/-5 %% of each stiffness, 1 m/s sink")
     args = parser.parse_args()
+    if args.table1:
+        rows = table_1(args.t_end)
+        if args.json:
+            print(json.dumps(rows, indent=1))
+            return
+        for label, r in rows.items():
+            change = r.get("peak_change_percent")
+            print(f"{label:40s} {r['frequency_hz']:6.2f} Hz, peak {r['peak_g']:7.3f} g"
+                  + ("" if change is None else f"  ({change:+.2f} %)"), flush=True)
+        return
     results = {}
     for sink in (float(s) for s in args.sinks.split(",")):
         for label, overrides in (("rigid limit", (RIGID_LIMIT,)), ("flexible", ())):

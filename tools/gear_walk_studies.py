@@ -25,8 +25,12 @@ from pathlib import Path
 import numpy as np
 
 from lgdyn.analysis.braking import STUDIES, find_roles, with_changes
-from lgdyn.analysis.loop import (SpeedScan, changed_operating_points, controller_block,
-                                 gear_walk_over_speed)
+from lgdyn.analysis.loop import (
+    SpeedScan,
+    changed_operating_points,
+    controller_block,
+    gear_walk_over_speed,
+)
 from lgdyn.io.config import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
