@@ -65,6 +65,18 @@ def case_model(case: tuple[float, float]) -> BlockModel:
     return model
 
 
+def _for_kernel(model: BlockModel, brake_kernel: bool) -> BlockModel:
+    """With ``brake_kernel`` (``--brake-kernel``) ``lgdyn brake``'s disturbance block added
+    (seed 004's 600 N pulse at 2.5 s: it acts only in runs longer than that), so that the
+    run uses the kernel ``lgdyn brake`` compiled for the example."""
+    if not brake_kernel:
+        return model
+    from lgdyn.analysis.braking import find_roles, with_disturbance
+
+    return with_disturbance(model, find_roles(model.with_values(
+        {"antiskid.brake_onset": 10.0}), 60.0))
+
+
 def braking_point(case: tuple[float, float], speed: float) -> tuple[BlockModel, Any]:
     base = load_config(CONFIG).model
     model = case_model(case)
@@ -130,8 +142,8 @@ def free_rolling(case: tuple[float, float], speed: float
     return model, dict(zip(point.state_names, point.states, strict=True))
 
 
-def time_run(label: str, speed: float, kick: float, t_end: float, out: str | None
-             ) -> dict[str, Any]:
+def time_run(label: str, speed: float, kick: float, t_end: float, out: str | None,
+             brake_kernel: bool = False) -> dict[str, Any]:
     """From the braking point with the spin cut by ``kick``; ``kick < 0``: from free
     rolling, the pilot braking from :data:`ONSET` (the seed's brake application)."""
     from lgdyn.simulation.simulate import simulate
@@ -142,10 +154,12 @@ def time_run(label: str, speed: float, kick: float, t_end: float, out: str | Non
         model, point = braking_point(CASES[label], speed)
         states = dict(zip(point.state_names, point.states, strict=True))
         states["wheel.spin_rate"] *= 1.0 - kick
-    start = dataclasses.replace(model, operating=Operating(hold=tuple(states), guess=states))
+    start = dataclasses.replace(_for_kernel(model, brake_kernel),
+                                operating=Operating(hold=tuple(states), guess=states))
     began = time.process_time()
     history = simulate(start, speed, t_end, {}, samples=int(1000 * t_end) + 1,
-                       solver="radau5", rtol=1e-7, atol=1e-9, watch=["airframe.bending"])
+                       solver="radau5", rtol=1e-7, atol=1e-9, watch=["airframe.bending"],
+                       forces=not brake_kernel)
     cpu = time.process_time() - began
     names = history.state_names
     x = np.asarray(history.states).reshape(-1, len(names))
@@ -166,9 +180,9 @@ def time_run(label: str, speed: float, kick: float, t_end: float, out: str | Non
         dataset.to_netcdf(partial)
         partial.replace(out)
     late = times > 0.5 * t_end
-    speed = x[:, names.index("aircraft.speed")]
+    forward = x[:, names.index("aircraft.speed")]
     braked = times >= (ONSET if kick < 0.0 else 0.0)
-    mean_deceleration = (speed[braked][0] - speed[-1]) / (
+    mean_deceleration = (forward[braked][0] - forward[-1]) / (
         9.80665 * (times[-1] - times[braked][0]))
     return {"case": label, "kick": kick, "status": str(np.asarray(history.status).ravel()[0]),
             "cpu_s": cpu, "slip_max": float(np.nanmax(relaxed)),
@@ -176,7 +190,7 @@ def time_run(label: str, speed: float, kick: float, t_end: float, out: str | Non
             "estimated_slip_late_range": [float(np.nanmin(estimated[late])),
                                           float(np.nanmax(estimated[late]))],
             "relaxed_slip_end": float(relaxed[-1]),
-            "speed_end": float(speed[-1]), "mean_deceleration_g": float(mean_deceleration)}
+            "speed_end": float(forward[-1]), "mean_deceleration_g": float(mean_deceleration)}
 
 
 def figure(files: list[str], path: str) -> None:
@@ -228,6 +242,9 @@ def main() -> None:
     parser.add_argument("--t-end", type=float, default=1.5, help="run length [s]")
     parser.add_argument("--out", help="NetCDF file of the time run")
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--brake-kernel", action="store_true",
+                        help="time: run on lgdyn brake's compiled kernel (its disturbance "
+                             "block added, acting at 2.5 s)")
     args = parser.parse_args()
     if args.out and not Path(args.out).parent.is_dir():
         parser.error(f"--out: no directory {Path(args.out).parent}")
@@ -238,7 +255,7 @@ def main() -> None:
         return
     result: Any = linear(args.speed, args.cases or list(CASES)) if args.mode == "linear" \
         else time_run(
-        args.case, args.speed, args.kick, args.t_end, args.out)
+        args.case, args.speed, args.kick, args.t_end, args.out, args.brake_kernel)
     print(json.dumps(result, indent=1))
 
 

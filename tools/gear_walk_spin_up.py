@@ -42,10 +42,26 @@ GRAVITY = 9.80665
 RIGID_LIMIT = "airframe.attachment_stiffness=3.9e9"
 
 
-def touchdown(sink: float, overrides: tuple[str, ...], t_end: float) -> dict[str, float]:
+def example_model(overrides: tuple[str, ...], brake_kernel: bool = False) -> Any:
+    """``examples/gear_walk.toml`` with ``overrides``; with ``brake_kernel`` (``--brake-kernel``)
+    ``lgdyn brake``'s disturbance block added (seed 004's 600 N pulse at 2.5 s, after any
+    spin-up run ends: it never acts), so that the runs use the kernel ``lgdyn brake`` has
+    already compiled for the example: one compile fewer on a loaded machine."""
+    model = load_config(ROOT / "examples/gear_walk.toml", list(overrides)).model
+    if not brake_kernel:
+        return model
+    from lgdyn.analysis.braking import find_roles, with_disturbance
+    from lgdyn.system.model import BlockModel
+
+    assert isinstance(model, BlockModel)
+    return with_disturbance(model, find_roles(model.with_values(
+        {"antiskid.brake_onset": 10.0}), 60.0))
+
+
+def touchdown(sink: float, overrides: tuple[str, ...], t_end: float,
+              brake_kernel: bool = False) -> dict[str, float]:
     """The spin-up at ``sink`` [m/s]: frequency [Hz], peak readings [g], spin-up time [s]."""
-    model = load_config(ROOT / "examples/gear_walk.toml",
-                        ["antiskid.brake_onset=10", *overrides]).model
+    model = example_model(("antiskid.brake_onset=10", *overrides), brake_kernel)
     free = dataclasses.replace(model.operating, hold=("antiskid.engaged", "antiskid.integral"),
                                guess={**model.operating.guess, "antiskid.engaged": 0.0,
                                       "antiskid.integral": 0.0, "antiskid.brake_force": 0.0,
@@ -61,7 +77,8 @@ def touchdown(sink: float, overrides: tuple[str, ...], t_end: float) -> dict[str
         states["airframe.attachment"] = 0.0
     start = dataclasses.replace(model, operating=Operating(hold=tuple(states), guess=states))
     history = simulate(start, 60.0, t_end, {}, samples=int(5000 * t_end) + 1,
-                       solver="radau5", rtol=1e-7, atol=1e-9, watch=["accelerometer.reading"])
+                       solver="radau5", rtol=1e-7, atol=1e-9, watch=["accelerometer.reading"],
+                       forces=not brake_kernel)
     status = str(np.asarray(history.status).reshape(-1)[0])
     if status != "ok":
         raise RuntimeError(f"sink {sink} m/s: the run ended {status}")
@@ -157,15 +174,15 @@ TABLE_1 = (("tire longitudinal (C_s / sigma)", "tire.relaxation_length", 0.2, Tr
            ("MLG-fuselage attachment (k_phi)", "airframe.attachment_stiffness", 3.9e6, False))
 
 
-def table_1(t_end: float) -> dict[str, Any]:
+def table_1(t_end: float, brake_kernel: bool = False) -> dict[str, Any]:
     """The flexible gear's 1 m/s spin-up, and each stiffness of :data:`TABLE_1` at +5 %
     and -5 %: the peak reading [g] and its change [%]."""
-    base = touchdown(1.0, (), t_end)
+    base = touchdown(1.0, (), t_end, brake_kernel)
     rows: dict[str, Any] = {"base": base}
     for label, key, value, reciprocal in TABLE_1:
         for change in (0.05, -0.05):
             factor = 1.0 / (1.0 + change) if reciprocal else 1.0 + change
-            run = touchdown(1.0, (f"{key}={value * factor!r}",), t_end)
+            run = touchdown(1.0, (f"{key}={value * factor!r}",), t_end, brake_kernel)
             rows[f"{label} {change:+.0%}"] = {
                 **run, "peak_change_percent": 100.0 * (run["peak_g"] / base["peak_g"] - 1.0)}
     return rows
@@ -178,9 +195,12 @@ def main() -> None:
     parser.add_argument("--json", action="store_true", help="print JSON")
     parser.add_argument("--table1", action="store_true",
                         help="seed 004's Table 1: +/-5 %% of each stiffness, 1 m/s sink")
+    parser.add_argument("--brake-kernel", action="store_true",
+                        help="run on lgdyn brake's compiled kernel (its disturbance block "
+                             "added, acting at 2.5 s)")
     args = parser.parse_args()
     if args.table1:
-        rows = table_1(args.t_end)
+        rows = table_1(args.t_end, args.brake_kernel)
         if args.json:
             print(json.dumps(rows, indent=1))
             return
@@ -192,7 +212,8 @@ def main() -> None:
     results = {}
     for sink in (float(s) for s in args.sinks.split(",")):
         for label, overrides in (("rigid limit", (RIGID_LIMIT,)), ("flexible", ())):
-            results[f"{label}, sink {sink:g} m/s"] = touchdown(sink, overrides, args.t_end)
+            results[f"{label}, sink {sink:g} m/s"] = touchdown(sink, overrides, args.t_end,
+                                                               args.brake_kernel)
             if not args.json:
                 r = results[f"{label}, sink {sink:g} m/s"]
                 print(f"{label:12s} sink {sink:4.2f} m/s: {r['frequency_hz']:6.2f} Hz, peak "
