@@ -183,6 +183,10 @@ def find_roles(model: BlockModel, speed: float,
                         wheel=wheel, axle=axle, walk_state=walk)
 
 
+#: The pilot's onset [s] while the roll before braking is solved: later than any run.
+_RELEASED_ONSET = 1.0e9
+
+
 def before_braking(model: BlockModel, antiskid: str, wheel: str, speed: float,
                    braking: Sequence[str] = ()) -> BlockModel:
     """The model whose operating point is the ground roll before the brakes act (where a
@@ -204,7 +208,20 @@ def before_braking(model: BlockModel, antiskid: str, wheel: str, speed: float,
     guess[f"{wheel}.spin_rate"] = speed / radius
     hold = tuple(dict.fromkeys((*(h for h in model.operating.hold
                                   if not h.startswith(f"{antiskid}.")), *held)))
-    return dataclasses.replace(model, operating=Operating(hold=hold, guess=guess))
+    rolling = dataclasses.replace(model, operating=Operating(hold=hold, guess=guess))
+    if not hasattr(block, "brake_onset"):
+        return rolling
+    # The roll before the brakes act is solved with the pilot's onset moved past the
+    # solve's time 0, so that a configuration braking from its start (``brake_onset =
+    # 0``, which its own operating point needs) still has one; the point is then held,
+    # every state, on the model with its own onset.  An onset after 0 solves the same
+    # equations, so the point is the same to the bit.
+    released = rolling.with_values({f"{antiskid}.brake_onset": _RELEASED_ONSET})
+    _, start = released.starting_point(speed)
+    names = rolling.state_names
+    point = np.asarray(start, dtype=float).reshape(-1)
+    return dataclasses.replace(rolling, operating=Operating(
+        hold=tuple(names), guess=dict(zip(names, (float(v) for v in point), strict=True))))
 
 
 def solved_start(model: BlockModel, roles: BrakingRoles, speed: float) -> BlockModel:
