@@ -57,6 +57,7 @@ from lgdyn.components.mechanics import FRAME_ACCELERATION, Structure
 from lgdyn.core import ops_numba  # noqa: F401  (registers the kernels with numba)
 from lgdyn.core.errors import ParameterError
 from lgdyn.core.kernel import kernel_modules, registered
+from lgdyn.core.solvers import native
 from lgdyn.core.solvers import signatures as solver_codes
 from lgdyn.core.solvers.solve import Events, TimeEvents
 from lgdyn.system.diagram import Diagram
@@ -938,7 +939,7 @@ class CompiledSystem:
         count, samples, _ = states.shape
         out = np.empty((count, samples, self.watched_count))
         if self.watched_count:
-            function = self.module.watched_history
+            function = native.dispatcher(self.module.watched_history)  # native.py's hook
             # its first call compiles it (or loads it from the cache): under the lock
             fresh = not getattr(function, "signatures", [None])
             with build_lock(self.module) if fresh else nullcontext():

@@ -676,3 +676,12 @@ def run_batch(method, controller, rhs, jac, has_jacobian, event_function, direct
         for j in range(reached, times.size):
             for i in range(x0.shape[1]):
                 out[b, j, i] = np.nan
+
+
+# The hook of lgdyn's native loader (core/solvers/native.py, issue 8 section 6): numba's
+# dispatcher stays ``compiled_batch``; ``run_batch``, what solve calls, runs it through the
+# natively loaded machine code where every check passes, else calls the dispatcher.
+compiled_batch = run_batch
+from lgdyn.core.solvers.native import dispatcher  # noqa: E402
+
+run_batch = dispatcher(compiled_batch)

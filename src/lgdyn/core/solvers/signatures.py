@@ -210,12 +210,27 @@ light_cache_loads()
 def callback(signature: Any, **options: Any) -> Callable[[Callable[..., Any]], Any]:
     """``numba.cfunc(signature, **options)``; with the JIT disabled, :class:`PythonCallback`.
 
+    A cached callback (``cache=True``) found in numba's disk cache is loaded by lgdyn's own
+    loader where it can (:func:`lgdyn.core.solvers.native.load_callback`: a
+    :class:`~lgdyn.core.solvers.native.NativeCallback`, which numba's dispatchers take as they
+    take a ``cfunc``), without setting up numba's compilation target; else numba compiles or
+    loads it.
+
     The choice is made once, when the callback is made (numba reads
     ``NUMBA_DISABLE_JIT`` when it is imported).
     """
     if numba.config.DISABLE_JIT:  # type: ignore[attr-defined]
         return PythonCallback
-    return numba.cfunc(signature, **options)
+    if not options.get("cache", False):
+        return numba.cfunc(signature, **options)
+
+    def cached(function: Callable[..., Any]) -> Any:
+        from lgdyn.core.solvers import native
+
+        loaded = native.load_callback(function, signature)
+        return loaded if loaded is not None else numba.cfunc(signature, **options)(function)
+
+    return cached
 
 
 def _no_function(t, x_ptr, p_ptr, out_ptr, n, n_p):

@@ -1,0 +1,155 @@
+"""What a warm first ``simulate`` adds, span by span (issue 8, section 6).
+
+In one fresh process per repetition (kernels cached): the eig-style work first (the
+configuration loaded, ``lgdyn eig FILE`` run in the process), then ``lgdyn simulate FILE
+--t-end T --json`` twice; the first simulate's time includes ``import lgdyn.simulation``
+(which ``eig`` does not import), timed on its own too.  numba's and lgdyn's steps are
+wrapped so that each reports its inclusive wall time (``time.perf_counter``) and its
+count, separately for the first and the second simulate.  Spans nest (each includes what
+it calls), so they do not add up; ``simulate (the command)`` is the whole command (wall
+and CPU time), and *adds* is the first command's time minus the second's.
+
+The spans, outermost first:
+
+* ``pointer (C callback)``: ``codegen._pointer``, a model's C callback made (numba's
+  ``cfunc``, loaded from its cache) or taken from the process's table;
+* ``native loads``: lgdyn's own loader of cached machine code
+  (:mod:`lgdyn.core.solvers.native`), where it is used;
+* ``numba CPU context init``: ``CPUContext.__init__`` (numba's target context: its
+  code generator, an LLVM target machine and an MCJIT engine);
+* ``numba codegen init``: ``JITCPUCodegen.__init__`` alone;
+* ``numba NRT init``: ``rtsys.initialize`` (numba's runtime: its symbols, and its atomic
+  reference counts compiled by LLVM);
+* ``numba cache load``: ``Cache._load_overload``, and inside it ``index read``
+  (``_load_index``), ``data read + unpickle`` (``_load_data``) and ``rebuild``
+  (``CompileResult._rebuild``: ``unserialize_library``, the object code added to the
+  engine, and ``get_executable``);
+* ``driver dispatch (run_batch)``: the call of numba's dispatcher of the driver, and
+  inside it ``dispatcher type resolution`` (``_compile_for_args``: the arguments' types
+  and the overload's look-up, its cache load included) and ``typeof`` (numba's
+  ``typeof`` of one argument);
+* ``watched history``: the compiled watched sums along the history (its dispatcher).
+
+    python tools/startup_breakdown.py examples/somieski_nlg_nonlinear.toml [--repeat 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+
+PROBE = r'''
+import contextlib, functools, io, json, sys, time
+path, t_end = sys.argv[1], sys.argv[2]
+SPANS = {}
+PHASE = ["before"]
+
+def wrap(owner, attribute, name):
+    original = getattr(owner, attribute)
+    @functools.wraps(original)
+    def timed(*args, **kwargs):
+        start = time.perf_counter()
+        try:
+            return original(*args, **kwargs)
+        finally:
+            key = (PHASE[0], name)
+            spent, count = SPANS.get(key, (0.0, 0))
+            SPANS[key] = (spent + time.perf_counter() - start, count + 1)
+    setattr(owner, attribute, timed)
+
+import numba
+import numba.core.caching as caching
+import numba.core.codegen as codegen_module
+import numba.core.compiler as compiler
+import numba.core.cpu as cpu
+import numba.core.dispatcher as dispatcher
+import numba.core.typing.typeof as typeof_module
+from numba.core.runtime import nrt
+wrap(cpu.CPUContext, "__init__", "numba CPU context init")
+wrap(codegen_module.JITCPUCodegen, "__init__", "numba codegen init")
+wrap(type(nrt.rtsys), "initialize", "numba NRT init")
+wrap(caching.Cache, "_load_overload", "numba cache load")
+wrap(caching.IndexDataCacheFile, "_load_index", "  index read")
+wrap(caching.IndexDataCacheFile, "_load_data", "  data read + unpickle")
+wrap(compiler.CompileResult, "_rebuild", "  rebuild (unserialize, executable)")
+wrap(codegen_module.CPUCodeLibrary, "_unserialize", "    unserialize_library")
+wrap(dispatcher._DispatcherBase, "_compile_for_args", "dispatcher type resolution")
+wrap(typeof_module, "typeof", "typeof (one argument)")
+wrap(compiler, "compile_extra", "numba compile")
+from lgdyn.cli.main import main
+with contextlib.redirect_stdout(io.StringIO()):
+    main(["eig", path])
+PHASE[0] = "first"
+start, cpu = time.perf_counter(), time.process_time()
+import lgdyn.simulation  # the first simulate imports it: part of what it adds
+imported = (time.perf_counter() - start, time.process_time() - cpu)
+SPANS[("first", "import lgdyn.simulation")] = (imported[0], 1)
+from lgdyn.core.solvers import driver
+from lgdyn.system import codegen
+wrap(codegen, "_pointer", "pointer (C callback)")
+wrap(driver, "run_batch", "driver dispatch (run_batch)")
+try:
+    from lgdyn.core.solvers import native
+except ImportError:
+    native = None
+if native is not None:
+    for name in getattr(native, "TIMED", ()):
+        wrap(native, name, "native: " + name)
+from lgdyn.system import codegen as _codegen
+wrap(_codegen.CompiledSystem, "watched_history", "watched history")
+outputs = []
+for phase in ("first", "second"):
+    PHASE[0] = phase
+    printed = io.StringIO()
+    start, cpu = time.perf_counter(), time.process_time()
+    with contextlib.redirect_stdout(printed):
+        main(["simulate", path, "--t-end", t_end, "--json"])
+    spent, cpu = time.perf_counter() - start, time.process_time() - cpu
+    if phase == "first":
+        spent, cpu = spent + imported[0], cpu + imported[1]
+    SPANS[(phase, "simulate (the command)")] = (spent, 1)
+    SPANS[(phase, "simulate (the command), CPU time")] = (cpu, 1)
+    outputs.append(printed.getvalue())
+assert outputs[0] == outputs[1]
+print(json.dumps([[phase, name, spent, count] for (phase, name), (spent, count) in SPANS.items()
+                  if phase != "before"]))
+'''
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("config")
+    parser.add_argument("--t-end", default="0.01")
+    parser.add_argument("--repeat", type=int, default=3)
+    options = parser.parse_args()
+    runs: list[dict[tuple[str, str], tuple[float, int]]] = []
+    for _ in range(options.repeat + 1):  # the first fills the caches, not counted
+        done = subprocess.run([sys.executable, "-c", PROBE, options.config, options.t_end],
+                              capture_output=True, text=True, check=False)
+        if done.returncode:
+            raise SystemExit(done.stderr[-3000:])
+        rows = json.loads(done.stdout.splitlines()[-1])
+        runs.append({(phase, name): (spent, count) for phase, name, spent, count in rows})
+    runs = runs[1:]
+    names = list(dict.fromkeys(name for run in runs for _, name in run))
+    print(f"{options.config}, --t-end {options.t_end}: medians of {options.repeat} fresh "
+          "processes (spans nest; wall time)")
+    print(f"{'span':40s} {'first [s]':>10s} {'n':>3s} {'second [s]':>10s} {'n':>3s}")
+    for name in names:
+        cells = []
+        for phase in ("first", "second"):
+            values = [run.get((phase, name), (0.0, 0)) for run in runs]
+            cells.append(f"{statistics.median(v[0] for v in values):10.4f} "
+                         f"{max(v[1] for v in values):3d}")
+        print(f"{name:40s} {cells[0]} {cells[1]}")
+    for suffix in ("", ", CPU time"):
+        adds = [run[("first", "simulate (the command)" + suffix)][0]
+                - run[("second", "simulate (the command)" + suffix)][0] for run in runs]
+        print(f"{'adds (first - second)' + suffix:40s} {statistics.median(adds):10.4f}")
+
+
+if __name__ == "__main__":
+    main()
