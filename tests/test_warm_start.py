@@ -1,4 +1,5 @@
-"""A warm ``lgdyn simulate`` compiles nothing and loads its machine code the light way (issue 8, 6).
+"""A warm ``lgdyn simulate`` compiles nothing and loads its machine code without numba's target
+(issue 8, 6).
 
 A fresh process runs ``lgdyn simulate examples/somieski_nlg.toml --t-end 0.01 --json``
 on the same kernel cache (the suite's; ``tests/test_simulate_general.py`` simulates the
@@ -12,7 +13,10 @@ First this process runs the same command (compiling the kernel if the cache lack
 else loading it, as the suite's other simulates of the file do).  The fresh process,
 warm, must then load every function from the cache (hits, no miss), compile nothing,
 never refresh numba's registries (:func:`lgdyn.core.solvers.signatures.light_cache_loads`),
-and print the same JSON to the last bit.  A kernel whose generated source or cache key
+and print the same JSON to the last bit, on numba's path (``LGDYN_NATIVE_LOAD=0``); by
+default (:mod:`lgdyn.core.solvers.native`) it must also never set up numba's CPU context,
+load nothing by numba's path, run the loops through lgdyn's loader (no fallback) and print
+the same JSON.  A kernel whose generated source or cache key
 changed between processes, a callback made anew in every process, a load that falls back
 to numba's path, or loaded code that computes something else, each fails it.  (The
 light path against numba's own, ``LGDYN_NUMBA_FULL_LOAD=1``: the same JSON, checked by
@@ -56,20 +60,33 @@ def counted_refresh(self):
     counts["refreshes"] += 1
     return refresh(self)
 
+import numba.core.cpu as cpu
+contexts, context_init = [0], cpu.CPUContext.__init__
+
+def counted_context(self, *args, **kwargs):
+    contexts[0] += 1
+    return context_init(self, *args, **kwargs)
+
 caching.Cache._load_overload = counted_load
 compiler.compile_extra = counted_compile
 base.BaseContext.refresh = counted_refresh
+cpu.CPUContext.__init__ = counted_context
 from lgdyn.cli.main import main
+from lgdyn.core.solvers import native
 printed = io.StringIO()
 with contextlib.redirect_stdout(printed):
     status = main(["simulate", sys.argv[1], "--t-end", "0.01", "--json"])
+counts["contexts"] = contexts[0]
+counts.update({"native " + key: value for key, value in native.COUNTS.items()})
 print(json.dumps({"status": status, "counts": counts, "printed": printed.getvalue()}))
 """
 
 
-def _warm_process() -> dict[str, object]:
+def _warm_process(**variables: str) -> dict[str, object]:
     environment = dict(os.environ)
     environment.pop("LGDYN_NUMBA_FULL_LOAD", None)
+    environment.pop("LGDYN_NATIVE_LOAD", None)
+    environment.update(variables)
     done = subprocess.run([sys.executable, "-c", PROBE, str(EXAMPLE)], capture_output=True,
                           text=True, check=False, env=environment, timeout=1200)
     assert done.returncode == 0, done.stderr[-3000:]
@@ -80,13 +97,28 @@ def test_a_warm_second_process_loads_everything_from_the_cache_and_compiles_noth
         capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["simulate", str(EXAMPLE), "--t-end", "0.01", "--json"]) == 0
     here = capsys.readouterr().out
-    warm = _warm_process()
-    counts = warm["counts"]
+    assert json.loads(here)["status"] == "ok"
+    # numba's own path (lgdyn's loader off): every function a hit, no registry refreshed
+    light = _warm_process(LGDYN_NATIVE_LOAD="0")
+    counts = light["counts"]
     assert isinstance(counts, dict)
-    assert warm["status"] == 0
+    assert light["status"] == 0
     assert counts["misses"] == 0 and counts["compiles"] == 0, counts
     # the model's C callbacks, the watched history and the driver at least
     assert counts["hits"] >= 4, counts
     assert counts["refreshes"] == 0, counts  # numba's registries never loaded
-    assert warm["printed"] == here  # the same numbers, to the last bit
-    assert json.loads(here)["status"] == "ok"
+    assert counts["native callbacks"] == counts["native loops"] == 0, counts
+    assert light["printed"] == here  # the same numbers, to the last bit
+    # the default, lgdyn's loader (core/solvers/native.py): numba's target never set up
+    # (the first run of the suite on this kernel compiles the loop's C entry, once; the
+    # probe, after it, must find everything cached)
+    native = _warm_process()
+    counts = native["counts"]
+    assert isinstance(counts, dict)
+    assert native["status"] == 0
+    assert counts["compiles"] == 0 and counts["contexts"] == 0, counts
+    assert counts["hits"] == counts["misses"] == 0, counts  # nothing by numba's path
+    # the model's callbacks, the do-nothing callbacks and the loops (driver, watched sums)
+    assert counts["native callbacks"] >= 4 and counts["native loops"] >= 2, counts
+    assert counts["native fallbacks"] == 0, counts
+    assert native["printed"] == here  # the same numbers, to the last bit

@@ -102,6 +102,18 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
         if not math.isfinite(result):
             raise ParameterError(key, f"must be finite (got {value!r})")
         return result
+    result = CONVERSIONS.get(number_text, unit_text, unit)
+    if result is None:
+        result = _convert(number_text, unit_text, unit, value, key)
+        CONVERSIONS.put(number_text, unit_text, unit, result)
+    if not math.isfinite(result):
+        raise ParameterError(key, f"must be finite (got {value!r})")
+    return result
+
+
+def _convert(number_text: str, unit_text: str, unit: str, value: str, key: str) -> float:
+    """pint's conversion of ``number_text unit_text`` to ``unit``."""
+    example = f"'1 {unit}'"
     ureg = registry()
     import pint
 
@@ -115,10 +127,102 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
     except pint.errors.DimensionalityError:
         raise ParameterError(key, f"unit {unit_text!r} cannot be converted to {unit}; "
                                   f"write it like {example}") from None
-    result = float(converted)
-    if not math.isfinite(result):
-        raise ParameterError(key, f"must be finite (got {value!r})")
-    return result
+    return float(converted)
+
+
+class ConversionCache:
+    """pint's conversions already made on this machine, kept on disk (issue 8, section 6).
+
+    Importing pint and building its registry takes about 1.3 s of CPU (0.8 s the import,
+    0.5 s the registry; its own ``cache_folder`` saves nothing measurable: 0.50-0.59 s
+    with it, 0.47-0.49 s without), which every command that loads a configuration paid.
+    Each conversion ``(number text, unit text, target unit) -> float`` that pint makes is
+    kept, as pint's own float (JSON keeps a float to the last bit), in
+    ``<lgdyn cache>/quantities-pint-<pint's version>.json``; a configuration whose every
+    quantity is there is read without pint.  The key is the exact text, so nothing is
+    recomputed or rounded here; another pint release has its own file; what pint refuses
+    is never kept (it is refused again, by pint, with the same message).  The file is
+    written atomically; one that cannot be read or written is ignored (pint is used).
+    ``$LGDYN_QUANTITY_CACHE=0`` turns it off.
+    """
+
+    VARIABLE = "LGDYN_QUANTITY_CACHE"
+
+    def __init__(self) -> None:
+        self._table: dict[str, float] | None = None
+
+    def _path(self) -> Any:
+        import importlib.metadata
+        import os
+        from pathlib import Path
+
+        if os.environ.get(self.VARIABLE, "1") in ("0", ""):
+            return None
+        try:
+            version = importlib.metadata.version("pint")
+        except importlib.metadata.PackageNotFoundError:
+            return None
+        if os.environ.get("LGDYN_CACHE_DIR"):
+            base = Path(os.environ["LGDYN_CACHE_DIR"])
+        else:
+            base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "lgdyn"
+        return base / f"quantities-pint-{version}.json"
+
+    def _load(self) -> dict[str, float]:
+        if self._table is None:
+            import json
+
+            self._table = {}
+            path = self._path()
+            if path is not None:
+                try:
+                    table = json.loads(path.read_text())
+                except (OSError, ValueError):
+                    table = {}
+                if isinstance(table, dict):
+                    self._table = {k: float(v) for k, v in table.items()
+                                   if isinstance(k, str) and isinstance(v, float)}
+        return self._table
+
+    @staticmethod
+    def _key(number_text: str, unit_text: str, unit: str) -> str:
+        return "\x1f".join((number_text, unit_text, unit))
+
+    def get(self, number_text: str, unit_text: str, unit: str) -> float | None:
+        """The kept conversion, or ``None``."""
+        return self._load().get(self._key(number_text, unit_text, unit))
+
+    def put(self, number_text: str, unit_text: str, unit: str, result: float) -> None:
+        """Keep a conversion pint made (written through to the file)."""
+        import json
+        import os
+        import tempfile
+
+        table = self._load()
+        table[self._key(number_text, unit_text, unit)] = result
+        path = self._path()
+        if path is None:
+            return
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            try:  # merge what other processes kept meanwhile
+                kept = json.loads(path.read_text())
+            except (OSError, ValueError):
+                kept = {}
+            if isinstance(kept, dict):
+                for name, number in kept.items():
+                    if isinstance(name, str) and isinstance(number, float):
+                        table.setdefault(name, number)
+            handle, temporary = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+            with os.fdopen(handle, "w") as stream:
+                json.dump(table, stream)
+            os.replace(temporary, path)
+        except OSError:
+            return
+
+
+#: The process's conversion cache (:class:`ConversionCache`).
+CONVERSIONS = ConversionCache()
 
 
 def _same_unit(written: str, declared: str) -> bool:

@@ -1,0 +1,157 @@
+"""lgdyn's own loader of cached machine code (core/solvers/native.py): its checks and fallbacks.
+
+Cheap: no model is compiled here.  The objects come from LLVM itself (llvmlite's target
+machine emits them from a few lines of IR), the cached callback is the solver's do-nothing
+``no_function`` (which the suite compiles anyway), and the fallback is driven through a
+stand-in entry.  The end-to-end check (a fresh process loads a whole ``simulate`` this way,
+compiles nothing, never sets up numba's target and prints the same JSON as numba's path)
+is ``tests/test_warm_start.py``.
+"""
+
+from __future__ import annotations
+
+import ctypes
+
+import numba
+import numpy as np
+import pytest
+
+from lgdyn.core.solvers import native, signatures
+
+pytestmark = pytest.mark.skipif(numba.config.DISABLE_JIT or not native.enabled(),
+                                reason="lgdyn's loader is off here (JIT disabled, or "
+                                       "another platform or numba release)")
+
+HYPOTENUSE = """
+declare double @hypot(double, double)
+define double @lgdyn_test_hypotenuse(double %x) {
+  %r = call double @hypot(double %x, double 4.0)
+  ret double %r
+}
+"""
+UNRESOLVED = """
+declare double @lgdyn_no_such_symbol_anywhere(double)
+define double @lgdyn_test_unresolved(double %x) {
+  %r = call double @lgdyn_no_such_symbol_anywhere(double %x)
+  ret double %r
+}
+"""
+
+
+def _object(text: str) -> bytes:
+    """The host's object code of an LLVM IR module (the engine's own target machine)."""
+    engine = native._engine()
+    assert engine is not None
+    llvm = engine.llvm
+    machine = llvm.Target.from_triple(llvm.get_process_triple()).create_target_machine(
+        reloc="static", codemodel="jitdefault", jit=True)
+    module = llvm.parse_assembly(text)
+    module.triple = llvm.get_process_triple()
+    return bytes(machine.emit_object(module))
+
+
+def test_the_elf_symbol_table_names_what_an_object_needs_and_defines() -> None:
+    undefined, defined = native._symbols(_object(HYPOTENUSE))
+    assert undefined == {"hypot"}
+    assert "lgdyn_test_hypotenuse" in defined
+    with pytest.raises(ValueError):
+        native._symbols(b"\x7fELF\x01\x01" + bytes(64))  # 32-bit: not read
+
+
+def test_an_object_is_added_only_when_every_symbol_resolves() -> None:
+    engine = native._engine()
+    assert engine is not None
+    # an unknown symbol: refused before the engine sees it (it would abort the process)
+    assert not native._add_object(engine, "unresolved", _object(UNRESOLVED))
+    assert "lgdyn_test_unresolved" not in engine.defined
+    # libm's hypot resolves: added, and the code runs (3-4-5)
+    assert native._add_object(engine, "hypotenuse", _object(HYPOTENUSE))
+    address = engine.engine.get_function_address("lgdyn_test_hypotenuse")
+    function = ctypes.CFUNCTYPE(ctypes.c_double, ctypes.c_double)(address)
+    assert function(3.0) == 5.0
+
+
+def test_a_cached_callback_loads_natively_and_a_foreign_host_misses(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    signatures.no_function  # noqa: B018  (compiled, or loaded, and so in numba's cache)
+    loaded = native.load_callback(signatures._no_function, signatures.RHS_SIGNATURE)
+    assert isinstance(loaded, native.NativeCallback)
+    x, out, p = np.arange(3.0), np.full(3, 7.0), np.zeros(1)
+    pointer = ctypes.POINTER(ctypes.c_double)
+    loaded.ctypes(0.0, x.ctypes.data_as(pointer), p.ctypes.data_as(pointer),
+                  out.ctypes.data_as(pointer), 3, 1)
+    assert np.array_equal(out, [7.0, 7.0, 7.0])  # it writes nothing, and returns
+    # numba types it as it types a cfunc of the signature (so numba's path takes it too)
+    from numba.core import types
+
+    assert numba.typeof(loaded) == types.FunctionType(signatures.RHS_SIGNATURE)
+    engine = native._engine()
+    assert engine is not None
+    # another CPU's entry (the index key holds the CPU and its features): a miss
+    monkeypatch.setattr(engine, "cpu", "a-foreign-cpu")
+    assert native.load_callback(signatures._no_function, signatures.RHS_SIGNATURE) is None
+    # another signature: a miss
+    monkeypatch.undo()
+    assert native.load_callback(signatures._no_function, signatures.RESET_SIGNATURE) is None
+
+
+def test_switches_and_unchecked_releases_keep_numbas_path(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv(native.NATIVE_VARIABLE, "0")
+    assert not native.enabled()
+    monkeypatch.delenv(native.NATIVE_VARIABLE)
+    monkeypatch.setenv(signatures.FULL_LOAD_VARIABLE, "1")
+    assert not native.enabled()
+    monkeypatch.delenv(signatures.FULL_LOAD_VARIABLE)
+    monkeypatch.setattr(signatures, "LIGHT_LOAD_RELEASES", ((0, 1),))
+    assert not native.enabled()
+    assert native.load_callback(signatures._no_function, signatures.RHS_SIGNATURE) is None
+
+
+def test_arguments_the_entry_does_not_pass_keep_numbas_path() -> None:
+    from numba.core import types
+
+    assert native._argument_types((np.zeros(2), 1, 0.5, True)) == (
+        types.Array(types.float64, 1, "C"), types.int64, types.float64, types.boolean)
+    assert native._argument_types((np.float64(1.0),)) is None  # a NumPy scalar
+    assert native._argument_types((signatures._no_function,)) is None  # not a loaded callback
+    assert native._entry_source((types.Array(types.float64, 2, "A"),)) is None
+    assert native._entry_source((types.Array(types.float32, 1, "C"),)) is None
+    text = native._entry_source((types.Array(types.float64, 2, "C", readonly=True),
+                                 types.int64, types.FunctionType(signatures.RHS_SIGNATURE)))
+    assert text is not None and "_readonly(v0)" in text and "_rhs_at(a[2])" in text
+    for name, digest in native._digests():  # a changed loader makes another entry
+        assert f"# {name}: {digest}" in text
+
+
+def test_an_exception_in_the_loaded_code_reruns_the_batch_by_numbas_path_from_the_start() -> None:
+    """The stand-in entry scribbles on the output and reports an exception (status 1):
+    numba's dispatcher then runs with the outputs as they were before the call."""
+    seen: list[np.ndarray] = []
+
+    def dispatcher(values: np.ndarray, count: int, out: np.ndarray) -> None:
+        seen.append(out.copy())
+        out[:] = values * count
+
+    def failing(address_pointer: int, size_pointer: int, real_pointer: int) -> int:
+        addresses = np.ctypeslib.as_array(ctypes.cast(address_pointer,
+                                                      ctypes.POINTER(ctypes.c_ssize_t)), (3,))
+        written = np.ctypeslib.as_array(ctypes.cast(int(addresses[2]),
+                                                    ctypes.POINTER(ctypes.c_double)), (3,))
+        written[:] = -99.0
+        return 1
+
+    loop = native.NativeDispatcher(dispatcher)
+    values, out = np.arange(3.0), np.full(3, 0.5)
+    argument_types = native._argument_types((values, 2, out))
+    assert argument_types is not None
+    loop._entries[argument_types] = native._Entry(None, failing, 0)
+    before = dict(native.COUNTS)
+    loop(values, 2, out)
+    assert np.array_equal(seen[0], np.full(3, 0.5))  # restored before numba's path ran
+    assert np.array_equal(out, [0.0, 2.0, 4.0])
+    assert native.COUNTS["fallbacks"] == before["fallbacks"] + 1
+    # and an entry that succeeds is numba's path no more
+    loop._entries[argument_types] = native._Entry(None, lambda *pointers: 0, 0)
+    loop(values, 3, out)
+    assert len(seen) == 1 and native.COUNTS["loops"] == before["loops"] + 1
