@@ -102,13 +102,13 @@ def parse_quantity(value: Any, unit: str, key: str) -> float:
         if not math.isfinite(result):
             raise ParameterError(key, f"must be finite (got {value!r})")
         return result
-    result = CONVERSIONS.get(number_text, unit_text, unit)
-    if result is None:
-        result = _convert(number_text, unit_text, unit, value, key)
-        CONVERSIONS.put(number_text, unit_text, unit, result)
-    if not math.isfinite(result):
+    kept = CONVERSIONS.get(number_text, unit_text, unit)
+    if kept is None:
+        kept = _convert(number_text, unit_text, unit, value, key)
+        CONVERSIONS.put(number_text, unit_text, unit, kept)
+    if not math.isfinite(kept):
         raise ParameterError(key, f"must be finite (got {value!r})")
-    return result
+    return kept
 
 
 def _convert(number_text: str, unit_text: str, unit: str, value: str, key: str) -> float:
