@@ -16,7 +16,10 @@ Three parts, each with its baseline timed in the same run:
    --t-end 0.01`` twice.  *Adds* is the first simulate's wall time (the simulation
    package's imports, its kernels loaded from the cache, the run, its output) minus
    the second's (the same run with everything loaded): the cost of being the first
-   simulate in a process.  Goal (issue 8, section 6): under 0.1 s.
+   simulate in a process.  Goal (issue 8, section 6): under 0.1 s.  Wall and CPU time
+   (``time.process_time``, steadier on a loaded machine), for lgdyn's loader of its cached
+   machine code (the default, :mod:`lgdyn.core.solvers.native`) and for numba's path
+   with the light loads (``LGDYN_NATIVE_LOAD=0``), interleaved.
 3. **The one-time compile**: ``lgdyn simulate FILE --t-end 0.01`` with empty kernel
    caches (a new ``LGDYN_CACHE_DIR`` and ``NUMBA_CACHE_DIR``: the generated model's
    kernels and the solver both compile), once per ``--compile-runs``, beside the warm
@@ -56,13 +59,17 @@ path, t_end = sys.argv[1], sys.argv[2]
 spans = []
 for argv in (["eig", path], ["simulate", path, "--t-end", t_end],
              ["simulate", path, "--t-end", t_end]):
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     with contextlib.redirect_stdout(io.StringIO()):
         status = main(argv)
-    spans.append(time.perf_counter() - start)
+    spans += [time.perf_counter() - start, time.process_time() - cpu]
     assert status == 0, argv
 print(*spans)
 """
+#: Part 2's variants, each in its own processes, interleaved: lgdyn's loader of its cached
+#: machine code (the default, core/solvers/native.py) and numba's path with the light loads.
+PATHS = {"lgdyn's loader (default)": {},
+         "numba's path, light loads (LGDYN_NATIVE_LOAD=0)": {"LGDYN_NATIVE_LOAD": "0"}}
 
 
 def lgdyn_command() -> list[str]:
@@ -93,12 +100,13 @@ def wall_time(command: list[str], environment: dict[str, str] | None = None) -> 
     return time.perf_counter() - start
 
 
-def in_process() -> tuple[float, float, float]:
-    """Part 2: wall times of the eig, the first and the second simulate in one process."""
+def in_process(variables: dict[str, str] | None = None) -> list[float]:
+    """Part 2: wall and CPU times of the eig, the first and the second simulate in one
+    process (six numbers: wall, CPU of each in turn)."""
     done = subprocess.run([sys.executable, "-c", IN_PROCESS, str(NONLINEAR), T_END],
-                          check=True, capture_output=True, text=True)
-    eig, first, second = map(float, done.stdout.split())
-    return eig, first, second
+                          check=True, capture_output=True, text=True,
+                          env=dict(os.environ, **(variables or {})))
+    return [float(value) for value in done.stdout.split()]
 
 
 def one_time_compile() -> float:
@@ -125,13 +133,16 @@ def main() -> None:
     runs = commands()
     for command in runs.values():  # warm-up: byte code, pint's cache, kernel caches
         wall_time(command)
-    in_process()
+    for variables in PATHS.values():
+        in_process(variables)
+    print(f"load average at the start: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     times: dict[str, list[float]] = {name: [] for name in runs}
-    spans: list[tuple[float, float, float]] = []
+    spans: dict[str, list[list[float]]] = {name: [] for name in PATHS}
     for _ in range(repeat):
         for name, command in runs.items():
             times[name].append(wall_time(command))
-        spans.append(in_process())
+        for name, variables in PATHS.items():
+            spans[name].append(in_process(variables))
     baseline = statistics.median(times[BASELINE])
     goals = {"lgdyn --help": 4.0, "lgdyn eig somieski_nlg.toml --speed 80": 8.0}
     print(f"1. commands, median of {repeat} interleaved runs each ({sys.executable})")
@@ -144,14 +155,19 @@ def main() -> None:
           f"{statistics.median(differences):10.3f} {min(differences):8.3f} "
           f"{max(differences):8.3f}")
     print(f"\n2. a warm first simulate in a process that ran the eig-style work first "
-          f"(median of {repeat} processes)")
-    eig, first, second = ([row[k] for row in spans] for k in range(3))
-    adds = [f - s for f, s in zip(first, second, strict=True)]
-    for name, values in (("eig-style work (lgdyn eig, in the process)", eig),
-                         ("first simulate", first), ("second simulate", second),
-                         ("adds: first - second (goal < 0.1 s)", adds)):
-        print(f"{name:48s} {statistics.median(values):10.3f} {min(values):8.3f} "
-              f"{max(values):8.3f}")
+          f"(median of {repeat} processes each; wall, then CPU time)")
+    for path, rows in spans.items():
+        print(f"  {path}")
+        for clock, offset in (("wall", 0), ("CPU", 1)):
+            eig, first, second = ([row[2 * k + offset] for row in rows] for k in range(3))
+            adds = [f - s for f, s in zip(first, second, strict=True)]
+            for name, values in ((f"eig-style work (lgdyn eig, in the process), {clock}", eig),
+                                 (f"first simulate, {clock}", first),
+                                 (f"second simulate, {clock}", second),
+                                 (f"adds: first - second, {clock} (goal < 0.1 s)", adds)):
+                print(f"{name:48s} {statistics.median(values):10.3f} {min(values):8.3f} "
+                      f"{max(values):8.3f}")
+    print(f"load average at the end: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     if options.compile_runs > 0:
         compiles = [one_time_compile() for _ in range(options.compile_runs)]
         warm = statistics.median(times[SIMULATE])

@@ -49,6 +49,7 @@ from lgdyn.core.solvers import (
 )
 from lgdyn.core.solvers.control import step_factor
 from lgdyn.core.solvers.linalg import solve as lu_solve_dense
+from lgdyn.core.solvers.native import NativeCallback
 from lgdyn.core.solvers.signatures import (
     INTEGRAL,
     PI,
@@ -500,7 +501,9 @@ def test_callbacks_are_cfuncs_with_the_jit_and_their_python_source_without() -> 
         assert all(isinstance(c, PythonCallback) for c in made)
         assert carray is not numba.carray
     else:
-        assert all(isinstance(c, CFunc) for c in made)
+        # a cached one found in numba's cache may be loaded by lgdyn's own loader
+        # (core/solvers/native.py): the same machine code, typed by numba as a cfunc
+        assert all(isinstance(c, CFunc | NativeCallback) for c in made)
         assert carray is numba.carray
 
 

@@ -15,6 +15,9 @@ cache, and times one step inside it with ``time.perf_counter``:
   (:func:`lgdyn.core.solvers.signatures.light_cache_loads`: the CPU context, its codegen
   and numba's runtime, without the registries); the function called and its result
   checked;
+* ``first cached cfunc, lgdyn's loader``: :func:`lgdyn.core.solvers.native.load_callback`
+  (numba's index and key, the ELF's symbols checked, one MCJIT engine with numba's
+  symbols), called and checked;
 * ``llvmlite, numba's object code``: no numba target at all: the cached object code of
   ``no_reset`` read from numba's cache file, added to an llvmlite MCJIT engine, and
   called through ctypes; the result checked.
@@ -58,6 +61,8 @@ signatures.no_function
 result = time.perf_counter() - start
 """,
     "first cached cfunc, light path": """
+import os
+os.environ["LGDYN_NATIVE_LOAD"] = "0"
 from lgdyn.core.solvers import signatures
 start = time.perf_counter()
 function = signatures.no_reset
@@ -67,6 +72,17 @@ function.ctypes(0.0, x.ctypes.data_as(double_p), p.ctypes.data_as(double_p), 0,
                 out.ctypes.data_as(double_p), 4, 1)
 result = time.perf_counter() - start
 assert function.cache_hits == 1 and np.array_equal(out, x), (function.cache_hits, out)
+""",
+    "first cached cfunc, lgdyn's loader": """
+from lgdyn.core.solvers import native, signatures
+start = time.perf_counter()
+function = native.load_callback(signatures._no_reset, signatures.RESET_SIGNATURE)
+x = np.arange(4.0); out = np.zeros(4); p = np.zeros(1)
+double_p = ctypes.POINTER(ctypes.c_double)
+function.ctypes(0.0, x.ctypes.data_as(double_p), p.ctypes.data_as(double_p), 0,
+                out.ctypes.data_as(double_p), 4, 1)
+result = time.perf_counter() - start
+assert np.array_equal(out, x), out
 """,
     "llvmlite, numba's object code": """
 import ctypes, pathlib, pickle
