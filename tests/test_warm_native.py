@@ -51,9 +51,9 @@ def _object(text: str) -> bytes:
 
 
 def test_the_elf_symbol_table_names_what_an_object_needs_and_defines() -> None:
-    undefined, defined = native._symbols(_object(HYPOTENUSE))
+    undefined, defined, strong = native._symbols(_object(HYPOTENUSE))
     assert undefined == {"hypot"}
-    assert "lgdyn_test_hypotenuse" in defined
+    assert "lgdyn_test_hypotenuse" in defined and "lgdyn_test_hypotenuse" in strong
     with pytest.raises(ValueError):
         native._symbols(b"\x7fELF\x01\x01" + bytes(64))  # 32-bit: not read
 
@@ -68,6 +68,9 @@ def test_an_object_is_added_only_when_every_symbol_resolves() -> None:
     assert native._add_object(engine, "hypotenuse", _object(HYPOTENUSE))
     address = engine.engine.get_function_address("lgdyn_test_hypotenuse")
     function = ctypes.CFUNCTYPE(ctypes.c_double, ctypes.c_double)(address)
+    assert function(3.0) == 5.0
+    # another object defining the same function: refused (the engine would see it twice)
+    assert not native._add_object(engine, "again", _object(HYPOTENUSE.replace("4.0", "5.0")))
     assert function(3.0) == 5.0
 
 

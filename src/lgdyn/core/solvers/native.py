@@ -26,7 +26,8 @@ name or features overridden, the JIT disabled, ``$LGDYN_NATIVE_LOAD`` set to ``0
 version, the source file's time stamp and size, the function's byte code), an entry for
 another CPU, one that needs numba's runtime initialisers or object mode; any symbol the
 object code needs that the process cannot resolve (checked in the ELF symbol table before
-the code is added, so the engine never meets an unresolved symbol); an argument whose numba
+the code is added, so the engine never meets an unresolved symbol) or that another loaded
+object already defines (a strong symbol defined twice); an argument whose numba
 type is not one the entry handles; and any exception raised inside the compiled loop (the
 entry catches it and the dispatcher runs the batch again from a copy of its outputs, so
 that the exception, or the result, is numba's own).
@@ -110,7 +111,14 @@ class _Engine:
         base._load_global_helpers()
         for name, address in _nrt_python.c_helpers.items():
             llvm.add_symbol(name if name.startswith("_") else "NRT_" + name, address)
+        # the C math functions bound to CPython's C runtime (externals.c_math_functions)
+        from numba import _helperlib
+        from numba.core import intrinsics
+
+        for name in intrinsics.INTR_MATH:
+            llvm.add_symbol(name, _helperlib.c_helpers[name])  # type: ignore[attr-defined]
         self.defined: set[str] = set()
+        self.strong: set[str] = set()
         self.loaded: dict[str, Any] = {}
         self.llvm = llvm
 
@@ -188,8 +196,9 @@ def _payload(function: Any, signature: Any, engine: _Engine) -> Any:
     return data[0], fndesc, cached_signature
 
 
-def _symbols(image: bytes) -> tuple[set[str], set[str]]:
-    """The undefined and the defined symbol names of an ELF64 little-endian object."""
+def _symbols(image: bytes) -> tuple[set[str], set[str], set[str]]:
+    """The undefined, the defined and the strongly defined (global, not weak) symbol names
+    of an ELF64 little-endian object."""
     if image[:6] != b"\x7fELF\x02\x01":
         raise ValueError("not an ELF64 little-endian object")
     (section_offset,) = struct.unpack_from("<Q", image, 0x28)
@@ -198,6 +207,7 @@ def _symbols(image: bytes) -> tuple[set[str], set[str]]:
                 for k in range(count)]
     undefined: set[str] = set()
     defined: set[str] = set()
+    strong: set[str] = set()
     for section in sections:
         if section[1] != 2:  # SHT_SYMTAB
             continue
@@ -213,7 +223,9 @@ def _symbols(image: bytes) -> tuple[set[str], set[str]]:
                 undefined.add(text)
             elif binding in (1, 2):  # global, weak
                 defined.add(text)
-    return undefined, defined
+                if binding == 1:
+                    strong.add(text)
+    return undefined, defined, strong
 
 
 def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
@@ -221,15 +233,16 @@ def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
     digest = hashlib.sha256(image).hexdigest()
     if digest in engine.loaded:
         return True
-    undefined, defined = _symbols(image)
+    undefined, defined, strong = _symbols(image)
     llvm = engine.llvm
     missing = [name for name in undefined - engine.defined
                if not llvm.address_of_symbol(name)]
-    if missing:
+    if missing or strong & engine.strong:  # unresolved, or defined twice: refused
         return False
     engine.engine.add_object_file(llvm.ObjectFileRef.from_data(image))
     engine.engine.finalize_object()
     engine.defined |= defined
+    engine.strong |= strong
     engine.loaded[digest] = library
     return True
 
