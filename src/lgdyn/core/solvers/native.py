@@ -60,6 +60,8 @@ COUNTS: dict[str, int] = {"callbacks": 0, "loops": 0, "fallbacks": 0}
 TIMED = ("load_callback", "_engine", "_payload", "_add_object", "_entry")
 
 _LOCK = threading.RLock()
+#: The names of numba's environment globals.
+ENVIRONMENT_PREFIX = "_ZN08NumbaEnv"
 
 
 def enabled() -> bool:
@@ -237,7 +239,12 @@ def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
     llvm = engine.llvm
     missing = [name for name in undefined - engine.defined
                if not llvm.address_of_symbol(name)]
-    if missing or strong & engine.strong:  # unresolved, or defined twice: refused
+    # numba's environment globals (``_ZN08NumbaEnv...``, one per function, left null here)
+    # are defined again by every library that links the function: the loader treats them
+    # as numba's engine does (RuntimeDyld keeps one); any other symbol defined twice, or an
+    # unresolved one, refuses the object
+    strong = {name for name in strong if not name.startswith(ENVIRONMENT_PREFIX)}
+    if missing or strong & engine.strong:
         return False
     engine.engine.add_object_file(llvm.ObjectFileRef.from_data(image))
     engine.engine.finalize_object()
