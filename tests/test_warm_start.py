@@ -14,7 +14,7 @@ else loading it, as the suite's other simulates of the file do).  The fresh proc
 warm, must then load every function from the cache (hits, no miss), compile nothing,
 never refresh numba's registries (:func:`lgdyn.core.solvers.signatures.light_cache_loads`),
 and print the same JSON to the last bit, on numba's path (``LGDYN_NATIVE_LOAD=0``); by
-default (:mod:`lgdyn.core.solvers.native`) it must also never set up numba's CPU context,
+default (:mod:`lgdyn.core.solvers.native`) it must also never set up numba's runtime,
 load nothing by numba's path, run the loops through lgdyn's loader (no fallback) and print
 the same JSON.  A kernel whose generated source or cache key
 changed between processes, a callback made anew in every process, a load that falls back
@@ -60,23 +60,23 @@ def counted_refresh(self):
     counts["refreshes"] += 1
     return refresh(self)
 
-import numba.core.cpu as cpu
-contexts, context_init = [0], cpu.CPUContext.__init__
+from numba.core.runtime import nrt
+runtimes, runtime_init = [0], type(nrt.rtsys).initialize
 
-def counted_context(self, *args, **kwargs):
-    contexts[0] += 1
-    return context_init(self, *args, **kwargs)
+def counted_runtime(self, *args, **kwargs):
+    runtimes[0] += 1
+    return runtime_init(self, *args, **kwargs)
 
 caching.Cache._load_overload = counted_load
 compiler.compile_extra = counted_compile
 base.BaseContext.refresh = counted_refresh
-cpu.CPUContext.__init__ = counted_context
+type(nrt.rtsys).initialize = counted_runtime
 from lgdyn.cli.main import main
 from lgdyn.core.solvers import native
 printed = io.StringIO()
 with contextlib.redirect_stdout(printed):
     status = main(["simulate", sys.argv[1], "--t-end", "0.01", "--json"])
-counts["contexts"] = contexts[0]
+counts["runtime inits"] = runtimes[0]
 counts.update({"native " + key: value for key, value in native.COUNTS.items()})
 print(json.dumps({"status": status, "counts": counts, "printed": printed.getvalue()}))
 """
@@ -109,14 +109,15 @@ def test_a_warm_second_process_loads_everything_from_the_cache_and_compiles_noth
     assert counts["refreshes"] == 0, counts  # numba's registries never loaded
     assert counts["native callbacks"] == counts["native loops"] == 0, counts
     assert light["printed"] == here  # the same numbers, to the last bit
-    # the default, lgdyn's loader (core/solvers/native.py): numba's target never set up
+    # the default, lgdyn's loader (core/solvers/native.py): numba's cache loads skipped
     # (the first run of the suite on this kernel compiles the loop's C entry, once; the
     # probe, after it, must find everything cached)
     native = _warm_process()
     counts = native["counts"]
     assert isinstance(counts, dict)
     assert native["status"] == 0
-    assert counts["compiles"] == 0 and counts["contexts"] == 0, counts
+    # numba's runtime never set up (its LLVM module compiled), nothing compiled
+    assert counts["compiles"] == 0 and counts["runtime inits"] == 0, counts
     assert counts["hits"] == counts["misses"] == 0, counts  # nothing by numba's path
     # the model's callbacks, the do-nothing callbacks and the loops (driver, watched sums)
     assert counts["native callbacks"] >= 4 and counts["native loops"] >= 2, counts
