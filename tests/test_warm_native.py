@@ -117,7 +117,7 @@ def test_arguments_the_entry_does_not_pass_keep_numbas_path() -> None:
     assert native._argument_types((np.zeros(2), 1, 0.5, True)) == (
         types.Array(types.float64, 1, "C"), types.int64, types.float64, types.boolean)
     assert native._argument_types((np.float64(1.0),)) is None  # a NumPy scalar
-    assert native._argument_types((signatures._no_function,)) is None  # not a loaded callback
+    assert native._argument_types((signatures._no_function,)) is None  # not a callback
     assert native._entry_source((types.Array(types.float64, 2, "A"),)) is None
     assert native._entry_source((types.Array(types.float32, 1, "C"),)) is None
     text = native._entry_source((types.Array(types.float64, 2, "C", readonly=True),

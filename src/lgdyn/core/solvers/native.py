@@ -524,6 +524,7 @@ class NativeDispatcher:
     def __init__(self, compiled: Any) -> None:
         self.compiled = compiled
         self._entries: dict[tuple[Any, ...], _Entry | None] = {}
+        self._retried: set[tuple[Any, ...]] = set()
 
     @property
     def signatures(self) -> Any:
@@ -534,6 +535,24 @@ class NativeDispatcher:
         if not self._native(arguments):
             COUNTS["fallbacks"] += 1
             self.compiled(*arguments)
+            self._retry(arguments)
+
+    def _retry(self, arguments: tuple[Any, ...]) -> None:
+        """After numba's path ran: once per argument types, make the entry again (numba has
+        just compiled and cached an overload that was missing: the first run on a machine
+        then also compiles the entry, so that the next process finds everything)."""
+        if not enabled():
+            return
+        try:
+            argument_types = _argument_types(arguments)
+            with _LOCK:
+                if argument_types is None or argument_types in self._retried or \
+                        self._entries.get(argument_types) is not None:
+                    return
+                self._retried.add(argument_types)
+                self._entries[argument_types] = _entry(self.compiled, argument_types)
+        except Exception:  # numba's path stays
+            return
 
     def _native(self, arguments: tuple[Any, ...]) -> bool:
         import numpy as np
@@ -601,17 +620,20 @@ def dispatcher(compiled: Any) -> Any:
 
 
 def _argument_types(arguments: tuple[Any, ...]) -> tuple[Any, ...] | None:
-    """numba's types of the loop's arguments, or ``None`` if a callback is not native or a
-    value is of a kind the entry does not pass (numba's path)."""
+    """numba's types of the loop's arguments, or ``None`` if a value is of a kind the entry
+    does not pass (numba's path).  A callback, loaded here or numba's own ``cfunc``, goes
+    by its C wrapper's address, as numba's dispatcher passes a ``cfunc``."""
     import numba
     import numpy as np
+    from numba.core import types
+    from numba.core.ccallback import CFunc
 
     found = []
     for value in arguments:
         if isinstance(value, NativeCallback):
-            from numba.core import types
-
             found.append(types.FunctionType(value.signature()))
+        elif isinstance(value, CFunc):  # numba's own: passed by its address, as numba does
+            found.append(types.FunctionType(value._sig))  # type: ignore[attr-defined]
         elif isinstance(value, np.ndarray | bool | int | float) and \
                 not isinstance(value, np.generic):
             found.append(numba.typeof(value))
