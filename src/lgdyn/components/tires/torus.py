@@ -30,16 +30,50 @@ analytic in ``theta`` and ``d`` for ``0 <= d < 2 r`` (the ground below the rim:
 ``rho - R + 2 r > 0``), so the rule converges exponentially; at ``d = 2 r`` the ground
 reaches the tube's inner side (the rim) and the model ends.
 
-The volume.  The torus below the plane is the stack of its sections by the planes
-below the ground: ``V(d) = int_0^d A(d') dd' = d int_0^1 A(d s) ds``, the same
-analytic integrand on a tensor rule.
+The volume.  In cylindrical coordinates about the axle (``rho`` from it, ``theta``
+from the downward vertical, ``y`` along it) the torus is ``(rho - R_c)^2 + y^2 <= r^2``
+and the ground is ``rho cos(theta) = h``: in the meridian plane ``theta`` the part
+below the ground is the tube's circle beyond the chord ``u = rho - R_c > u_0 =
+h / cos(theta) - R_c``, a circular segment, and ``dV = rho d(rho) dy d(theta)``
+(Pappus) gives, in closed form,
+
+    V = 2 int_0^{theta_m} (R_c S + M) d(theta),   S = r^2 (alpha - sin(alpha) cos(alpha)),
+    M = int u dS = (2/3) r^3 sin^3(alpha),   cos(alpha) = u_0 / r ,
+
+``cos(theta_m) = h / R`` (the footprint's ends).  ``S`` is the small segment while
+``d < r`` and the large one (``alpha > pi/2``: the circle's far side below the ground)
+beyond; the one formula holds for every ``u_0`` in ``(-r, r]``, so the rule has no
+switch at ``d = r``.  With ``tau = tan(theta / 2)``, ``tau_m^2 = d / (2 R - d)``, the
+segment's two sides are rational without cancellation,
+
+    (r - u_0)(1 - tau^2) = (R + h) (tau_m^2 - tau^2),
+    (r + u_0)(1 - tau^2) = (2 r - d) + (2 R - 2 r - d) tau^2 ,
+
+``t = tan(alpha / 2) = sqrt((r - u_0) / (r + u_0))``, ``r sin(alpha) = sqrt((r - u_0)
+(r + u_0))`` and ``alpha = 2 atan(t)``; ``tau = tau_m sin(psi)`` makes ``tau_m^2 - tau^2 =
+tau_m^2 cos^2(psi)`` a square, so the integrand, ``4 tau_m cos(psi) (R_c S + M) /
+(1 + tau^2)`` over ``psi`` in ``[0, pi/2]``, is analytic and one Gauss-Legendre rule of
+:data:`ORDER` nodes converges geometrically: one square root and one arctangent a node
+(the tensor rule it replaced, ``V = d int_0^1 A(d s) ds`` on 16 x 16 nodes, took 256
+square roots and four times the compiled time).  Where the segment is small
+(``t < 0.2``) the closed form ``alpha - sin(alpha) cos(alpha)`` cancels (it loses
+``1.5 / alpha^2`` ulps), so :func:`segment_series` sums its Taylor series in ``t``.
+Beyond the axle (``d > R``, reachable only for a spindle torus, ``R < 2 r``) the torus's
+symmetry about the axle's level gives ``V(d) = V_torus - V(2 R - d)``.
 
 Small deflections: ``A -> pi sqrt(2 R d) sqrt(2 r d)`` (an ellipse of semi-axes
 ``sqrt(2 R d)`` and ``sqrt(2 r d)``) and ``V -> A d / 2``.
 
-Accuracy (``tests/test_torus.py``): against adaptive quadrature of the slice
-integrals, the rules of :data:`ORDER` points agree to 1e-12 relative up to
-``d = 0.8 (2 r)``, and to 1e-8 at ``d = 0.97 (2 r)``.
+Accuracy (``tools/torus_reference.py``, against tanh-sinh quadrature in 30 digits of
+lateral slices of the torus; ``tests/test_torus.py`` checks a few points with scipy):
+for ``R / r`` from 2.5 to 10 and ``d`` from ``1e-6 r`` to ``1.5 r`` the volume agrees to
+``1e-15`` relative (the tensor rule: to ``2e-13``), its complex-step derivative to the
+reference's central difference to ``6e-14``, the footprint to ``5e-14``.  Near the rim
+(``d -> 2 r``) the integrands' square root nears its branch point and the rules
+converge slowly (at ``1.9 r``, ``R = 3.33 r``: ``1e-13``).  For a spindle torus the ground
+near the axle is the weak spot (``R = 1.2 r``, ``d`` within ``0.3 r`` of ``R``: the volume
+to 5e-11, its derivative to 2e-9, and at ``d = R`` exactly the derivative is wrong); no
+tire has that shape (aircraft tires have ``R / r`` near 3).
 """
 
 from __future__ import annotations
@@ -50,10 +84,10 @@ import numpy as np
 from numpy.polynomial.legendre import leggauss
 
 from lgdyn.core.kernel import kernel
-from lgdyn.core.ops import dot, outer, real, select
+from lgdyn.core.ops import dot, maximum, minimum, outer, real, select
 
-#: Gauss-Legendre points per integral (the footprint's ``theta``; the volume's depth and
-#: ``theta``); chosen by the convergence study in the module docstring.
+#: Gauss-Legendre points per integral (the footprint's ``theta``, the volume's ``psi``);
+#: chosen by the convergence study in the module docstring.
 ORDER = 16
 
 
@@ -64,15 +98,22 @@ def _rule(start: float, stop: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 _THETA, _THETA_WEIGHTS = _rule(0.0, 0.5 * np.pi)
-_DEPTH, _DEPTH_WEIGHTS = _rule(0.0, 1.0)
 #: The footprint rule: ``sin^2(theta)`` at its nodes and ``4 w cos^2(theta)``.
 AREA_SIN2 = np.sin(_THETA) ** 2
 AREA_WEIGHTS = 4.0 * _THETA_WEIGHTS * np.cos(_THETA) ** 2
-#: The volume's tensor rule, flattened: the depth fraction ``s``, ``sin^2(theta)`` and
-#: the weights, one entry per (depth, theta) node.
-VOLUME_DEPTH = np.repeat(_DEPTH, ORDER)
-VOLUME_SIN2 = np.tile(AREA_SIN2, ORDER)
-VOLUME_WEIGHTS = np.outer(_DEPTH_WEIGHTS, AREA_WEIGHTS).ravel()
+#: The volume's rule, on the same nodes ``psi``: ``sin(psi)``, ``cos^2(psi)`` and
+#: ``2 w cos(psi)`` (the even integrand's two halves, ``tau = tau_m sin(psi)``).
+VOLUME_SIN = np.sin(_THETA)
+VOLUME_COS2 = np.cos(_THETA) ** 2
+VOLUME_WEIGHTS = 2.0 * _THETA_WEIGHTS * np.cos(_THETA)
+#: Below this ``t = tan(alpha / 2)`` a segment's area is its Taylor series (the closed
+#: form ``r^2 (alpha - sin(alpha) cos(alpha))`` loses ``1.5 / alpha^2`` ulps there).
+SERIES_BELOW = 0.2
+#: ``(alpha - sin(alpha) cos(alpha)) / t^3 = sum_k c_k t^(2 (k - 1))``,
+#: ``c_k = (-1)^(k+1) 8 k (k + 1) / (2 k + 1)``, ``k = 1 .. 13``: the first term left out
+#: is below 1e-17 of the sum for ``t < 0.2``.
+SEGMENT_SERIES = tuple((-1.0) ** (k + 1) * 8.0 * k * (k + 1) / (2 * k + 1)
+                       for k in range(1, 14))
 
 
 @kernel
@@ -96,11 +137,63 @@ def footprint_area(deflection: Any, outer_radius: Any, tube_radius: Any) -> Any:
 
 
 @kernel
+def segment_series(t: Any) -> Any:
+    """``(alpha - sin(alpha) cos(alpha)) / t^3`` at ``t = tan(alpha / 2)`` by its Taylor
+    series (:data:`SEGMENT_SERIES`, Horner's rule in ``t^2``); for ``|t| < 0.2``."""
+    t2 = t * t
+    total = 0.0 * t2 + SEGMENT_SERIES[-1]
+    for k in range(len(SEGMENT_SERIES) - 2, -1, -1):
+        total = total * t2 + SEGMENT_SERIES[k]
+    return total
+
+
+@kernel
+def volume_to_axle(deflection: Any, outer_radius: Any, tube_radius: Any) -> Any:
+    """``V(d)`` [m^3] for ``0 <= d <= R`` (the ground at or below the axle): one
+    Gauss-Legendre rule over the meridian planes, each plane's part of the tube below the
+    ground a circular segment in closed form (module docstring).  A loop over the nodes:
+    scalars when compiled (no temporary arrays), the batch's arrays in NumPy."""
+    d = deflection
+    height = outer_radius - d
+    reach = np.sqrt(d / (2.0 * outer_radius - d))  # tau_m = tan(theta_m / 2)
+    far_scale = (outer_radius + height) * reach * reach
+    near_slope = height + outer_radius - 2.0 * tube_radius
+    r2 = tube_radius * tube_radius
+    total = 0.0 * reach
+    for k in range(VOLUME_SIN.shape[0]):
+        tau2 = (VOLUME_SIN[k] * reach) ** 2
+        far = far_scale * VOLUME_COS2[k]  # (r - u) (1 - tau^2)
+        near = 2.0 * tube_radius - d + near_slope * tau2  # (r + u) (1 - tau^2)
+        root = np.sqrt(far * near)
+        t = root / near  # tan(alpha / 2)
+        half_chord = root / (1.0 - tau2)  # sqrt(r^2 - u^2)
+        segment = select(real(t) < SERIES_BELOW, r2 * t * t * t * segment_series(t),
+                         2.0 * r2 * np.arctan(t)
+                         - (tube_radius - far / (1.0 - tau2)) * half_chord)
+        total = total + VOLUME_WEIGHTS[k] / (1.0 + tau2) * (
+            (outer_radius - tube_radius) * segment + half_chord**3 * (2.0 / 3.0))
+    return 2.0 * reach * total
+
+
+@kernel
+def whole_volume(outer_radius: Any, tube_radius: Any) -> Any:
+    """The torus's volume [m^3], ``2 pi^2 R_c r^2`` for a ring torus (``R_c >= r``); for a
+    spindle torus (``R_c < r``) the meridian section is the tube's circle less its part
+    beyond the axle, ``2 pi (R_c S(-R_c) + M(-R_c))`` (module docstring)."""
+    centre = outer_radius - tube_radius
+    inside = minimum(centre, tube_radius)  # the axle's offset from the circle's centre
+    root = np.sqrt(maximum(tube_radius * tube_radius - inside * inside, 0.0 * inside))
+    segment = tube_radius * tube_radius * np.arccos(-inside / tube_radius) + inside * root
+    return 2.0 * np.pi * (centre * segment + (2.0 / 3.0) * root**3)
+
+
+@kernel
 def penetrated_volume(deflection: Any, outer_radius: Any, tube_radius: Any) -> Any:
-    """``V(d)`` [m^3]: the volume of torus below the ground; 0 where ``d <= 0``."""
+    """``V(d)`` [m^3]: the volume of torus below the ground; 0 where ``d <= 0``.  Beyond
+    the axle (``d > R``, reachable where ``2 r > R``) the torus's symmetry about the
+    axle's level gives ``V(d) = V_torus - V(2 R - d)``."""
     d = select(real(deflection) > 0.0, deflection, 0.0 * deflection)
-    depth = outer(VOLUME_DEPTH, d)
-    chord_squared = depth * (2.0 * outer_radius - depth)
-    root = section_root(chord_squared, outer(VOLUME_SIN2, 0.0 * d + 1.0), depth,
-                        outer_radius, tube_radius)
-    return d * dot(VOLUME_WEIGHTS, chord_squared * root)
+    above = real(d) > real(outer_radius)
+    lower = volume_to_axle(select(above, 2.0 * outer_radius - d, d), outer_radius,
+                           tube_radius)
+    return select(above, whole_volume(outer_radius, tube_radius) - lower, lower)
