@@ -33,30 +33,87 @@ def area_by_quad(d: float) -> float:
     return 2.0 * integrate.quad(width, 0.0, reach, epsabs=0.0, epsrel=1e-13, limit=400)[0]
 
 
-def volume_by_quad(d: float) -> float:
+def volume_by_quad(d: float, outer: float = OUTER, tube: float = TUBE) -> float:
     """The volume in y-slices: the segments below the ground of the tube's outer circle
-    (radius R_c + s) less those of its inner circle (R_c - s), s = sqrt(r^2 - y^2)."""
-    h, centre = OUTER - d, OUTER - TUBE
+    (radius R_c + s) less those of its inner circle (max(R_c - s, 0)), s = sqrt(r^2 -
+    y^2), split where a segment begins or ends.  (The segment's closed form cancels for
+    small segments: good to 1e-12 for d >= 0.01 r only.)"""
+    h, centre = outer - d, outer - tube
 
     def segment(rho: float) -> float:
-        return 0.0 if rho <= h else rho**2 * np.arccos(h / rho) - h * np.sqrt(rho**2 - h**2)
+        if rho <= abs(h):
+            return np.pi * rho**2 if h < 0 else 0.0
+        return rho**2 * np.arccos(h / rho) - h * np.sqrt(rho**2 - h**2)
 
     def slice_area(y: float) -> float:
-        s = np.sqrt(TUBE**2 - y**2)
-        return segment(centre + s) - segment(centre - s)
+        s = np.sqrt(max(tube**2 - y**2, 0.0))
+        return segment(centre + s) - segment(max(centre - s, 0.0))
 
-    return 2.0 * integrate.quad(slice_area, 0.0, TUBE, epsabs=0.0, epsrel=1e-12,
-                                limit=400)[0]
+    levels = (abs(h - centre), abs(h + centre), centre)
+    cuts = sorted({float(np.sqrt(tube**2 - c**2)) for c in levels if 0.0 < c < tube})
+    return 2.0 * sum(integrate.quad(slice_area, low, high, epsabs=0.0, epsrel=1e-13,
+                                    limit=400)[0]
+                     for low, high in itertools.pairwise([0.0, *cuts, tube]))
 
 
 @pytest.mark.parametrize("fraction", [0.01, 0.1, 0.3, 0.5, 0.65, 0.8])
 def test_area_and_volume_against_adaptive_quadrature(fraction: float) -> None:
-    """1e-10 relative up to 80 % of the section width (the rules' error is below 1e-12
-    there, the module's convergence study; scipy's quad, with its square-root end
-    singularities, is the looser of the two)."""
+    """The footprint to 1e-10 relative up to 80 % of the section width (scipy's quad,
+    with its square-root end singularities, is the looser of the two); the volume to
+    1e-12 (the rule's error is below 1e-15 there against a 30-digit reference,
+    tools/torus_reference.py; the split quadrature's below 2e-15 for d >= 0.1 r)."""
     d = fraction * 2.0 * TUBE
     assert footprint_area(d, OUTER, TUBE) == pytest.approx(area_by_quad(d), rel=1e-10)
-    assert penetrated_volume(d, OUTER, TUBE) == pytest.approx(volume_by_quad(d), rel=1e-9)
+    assert penetrated_volume(d, OUTER, TUBE) == pytest.approx(volume_by_quad(d), rel=1e-12)
+
+
+@pytest.mark.parametrize("ratio", [10.0, 2.5])
+@pytest.mark.parametrize("fraction", [0.1, 0.5, 1.0, 1.3])
+def test_volume_to_1e_13_below_and_beyond_the_tube_centre(ratio: float,
+                                                          fraction: float) -> None:
+    """d = f r on both sides of d = r (the segments turn from the circle's near side to
+    its far side: the sketch's limit), for a slim and a fat tire."""
+    outer, d = ratio * TUBE, fraction * TUBE
+    assert penetrated_volume(d, outer, TUBE) == pytest.approx(
+        volume_by_quad(d, outer, TUBE), rel=1e-13)
+
+
+@pytest.mark.parametrize(("fraction", "tolerance"), [(0.1, 1e-13), (0.5, 1e-13),
+                                                     (1.5, 1e-10)])
+def test_spindle_torus_and_the_ground_past_the_axle(fraction: float,
+                                                    tolerance: float) -> None:
+    """R = 1.2 r (a spindle torus: the block accepts a section up to 2 R wide): the
+    ground passes the axle at d = 1.2 r, beyond which V = V_torus - V(2 R - d).  Near the
+    axle the rule converges slowly (the meridian planes' cut runs to infinity: at d =
+    1.5 r, 2 R - d = 0.9 r, 2e-12 against the 30-digit reference; within 0.01 r of the
+    axle 2e-5, the module docstring), hence 1e-10 there."""
+    outer, d = 1.2 * TUBE, fraction * TUBE
+    assert penetrated_volume(d, outer, TUBE) == pytest.approx(
+        volume_by_quad(d, outer, TUBE), rel=tolerance)
+
+
+@pytest.mark.parametrize("fraction", [1e-6, 1e-3, 0.1, 0.6, 1.0, 1.5])
+def test_volume_is_the_integral_of_the_footprint(fraction: float) -> None:
+    """V(d) = int_0^d A (Cavalieri), A by the footprint's own rule (fore-aft slices, no
+    segment formula), integrated by scipy's quad: 1e-13 relative, at small deflections
+    too, where the segments' Taylor series is used (d = 1e-6 r: every node's)."""
+    d = fraction * TUBE
+    integral = integrate.quad(lambda s: float(footprint_area(s, OUTER, TUBE)), 0.0, d,
+                              epsabs=0.0, epsrel=1e-13)[0]
+    assert penetrated_volume(d, OUTER, TUBE) == pytest.approx(integral, rel=1e-13)
+
+
+@pytest.mark.parametrize("t", [0.1, 0.15, 0.2])
+def test_segment_series_meets_the_closed_form(t: float) -> None:
+    """Below the switch t = 0.2 the Taylor series of (alpha - sin(alpha) cos(alpha)) / t^3
+    agrees with the closed form to the closed form's rounding (1.5 / alpha^2 ulps: 40 at
+    t = 0.1), so the volume is continuous across the switch; a wrong coefficient among
+    the first six would be seen."""
+    from lgdyn.components.tires.torus import SERIES_BELOW, segment_series
+    assert t <= SERIES_BELOW
+    alpha = 2.0 * np.arctan(t)
+    closed = (alpha - np.sin(alpha) * np.cos(alpha)) / t**3
+    assert segment_series(t) == pytest.approx(closed, rel=1e-14)
 
 
 def test_small_deflection_limits() -> None:
@@ -80,7 +137,7 @@ def test_no_contact_no_area() -> None:
     assert np.array_equal(penetrated_volume(d, OUTER, TUBE), [0.0, 0.0])
 
 
-@pytest.mark.parametrize("d", [1e-4, 0.02, 0.1, 0.2])
+@pytest.mark.parametrize("d", [1e-4, 0.02, 0.1, 0.15, 0.2, 0.25])
 def test_complex_step_gives_dv_dd_equal_to_the_area(d: float) -> None:
     """V = int_0^d A: the complex step of V is A to rounding (the rules are analytic)."""
     step = 1e-30
