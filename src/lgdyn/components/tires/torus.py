@@ -70,10 +70,12 @@ for ``R / r`` from 2.5 to 10 and ``d`` from ``1e-6 r`` to ``1.5 r`` the volume a
 ``1e-15`` relative (the tensor rule: to ``2e-13``), its complex-step derivative to the
 reference's central difference to ``6e-14``, the footprint to ``5e-14``.  Near the rim
 (``d -> 2 r``) the integrands' square root nears its branch point and the rules
-converge slowly (at ``1.9 r``, ``R = 3.33 r``: ``1e-13``).  For a spindle torus the ground
-near the axle is the weak spot (``R = 1.2 r``, ``d`` within ``0.3 r`` of ``R``: the volume
-to 5e-11, its derivative to 2e-9, and at ``d = R`` exactly the derivative is wrong); no
-tire has that shape (aircraft tires have ``R / r`` near 3).
+converge slowly: at ``1.99 r`` (``R = 3.33 r``) the volume to ``4e-11`` (the tensor rule:
+``3e-7``), at the rim itself ``2e-16`` (``2e-6``).  A spindle torus (``R < 2 r``, a section
+wider than the outer radius: no tire's shape) with the ground near the axle is the weak
+spot: the branch point of ``sqrt(r + u_0)`` nears the rule's end, so within ``0.01 r``
+of the axle the volume is good to ``2e-5`` only (the tensor rule: ``3e-7``), ``2e-12``
+at ``0.3 r`` from it, and at ``d = R`` exactly its complex-step derivative is wrong.
 """
 
 from __future__ import annotations
