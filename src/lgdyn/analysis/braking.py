@@ -194,7 +194,9 @@ def before_braking(model: BlockModel, antiskid: str, wheel: str, speed: float,
     anti-skid's latch and integral held at zero, its filter at rest, the wheel rolling
     free (guessed at ``V / R`` of eq 7's static radius), no adjusted parameters; the
     configuration's guesses kept but those of the ``braking`` blocks (the tire and brake:
-    their guesses describe steady braking) and of the anti-skid and wheel."""
+    their guesses describe steady braking) and of the anti-skid and wheel.  The point at
+    ``speed`` is solved here, once, and held (every state), so that reading it again
+    (``simulate``'s linearisation and start, the histories) evaluates it."""
     from lgdyn.system.model import Operating
 
     block = model.blocks[antiskid]
@@ -209,14 +211,13 @@ def before_braking(model: BlockModel, antiskid: str, wheel: str, speed: float,
     hold = tuple(dict.fromkeys((*(h for h in model.operating.hold
                                   if not h.startswith(f"{antiskid}.")), *held)))
     rolling = dataclasses.replace(model, operating=Operating(hold=hold, guess=guess))
-    if not hasattr(block, "brake_onset"):
-        return rolling
     # The roll before the brakes act is solved with the pilot's onset moved past the
     # solve's time 0, so that a configuration braking from its start (``brake_onset =
-    # 0``, which its own operating point needs) still has one; the point is then held,
-    # every state, on the model with its own onset.  An onset after 0 solves the same
-    # equations, so the point is the same to the bit.
-    released = rolling.with_values({f"{antiskid}.brake_onset": _RELEASED_ONSET})
+    # 0``, which its own operating point needs) still has one; the point is then held
+    # on the model with its own onset.  An onset after 0 solves the same equations, so
+    # the point is the same to the bit.
+    released = (rolling.with_values({f"{antiskid}.brake_onset": _RELEASED_ONSET})
+                if hasattr(block, "brake_onset") else rolling)
     _, start = released.starting_point(speed)
     names = rolling.state_names
     point = np.asarray(start, dtype=float).reshape(-1)
@@ -225,19 +226,10 @@ def before_braking(model: BlockModel, antiskid: str, wheel: str, speed: float,
 
 
 def solved_start(model: BlockModel, roles: BrakingRoles, speed: float) -> BlockModel:
-    """The model a braking run integrates (:func:`before_braking`'s, its adjusted
-    parameters set) with its starting point at ``speed`` solved once and then held: every
-    state held at the solved value, so that reading the point again (``simulate``'s
-    linearisation and start, the histories) evaluates it and does not solve it again."""
-    from lgdyn.system.model import Operating
-
-    prepared = before_braking(model, roles.antiskid, roles.wheel, speed,
-                              (roles.tire, roles.brake))
-    integrated, start = prepared.starting_point(speed)
-    names = integrated.state_names
-    point = np.asarray(start, dtype=float).reshape(-1)
-    return dataclasses.replace(integrated, operating=Operating(
-        hold=tuple(names), guess=dict(zip(names, (float(v) for v in point), strict=True))))
+    """The model a braking run integrates: :func:`before_braking`'s, its starting point
+    at ``speed`` solved once and held."""
+    return before_braking(model, roles.antiskid, roles.wheel, speed,
+                          (roles.tire, roles.brake))
 
 
 def _walk_state(model: BlockModel, axle: str, speed: float) -> str:
