@@ -154,7 +154,6 @@ class ConversionCache:
     def _path(self) -> Any:
         import importlib.metadata
         import os
-        from pathlib import Path
 
         if os.environ.get(self.VARIABLE, "1") in ("0", ""):
             return None
@@ -162,11 +161,9 @@ class ConversionCache:
             version = importlib.metadata.version("pint")
         except importlib.metadata.PackageNotFoundError:
             return None
-        if os.environ.get("LGDYN_CACHE_DIR"):
-            base = Path(os.environ["LGDYN_CACHE_DIR"])
-        else:
-            base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "lgdyn"
-        return base / f"quantities-pint-{version}.json"
+        from lgdyn.core.generated import cache_directory
+
+        return cache_directory() / f"quantities-pint-{version}.json"
 
     def _load(self) -> dict[str, float]:
         if self._table is None:

@@ -41,7 +41,6 @@ import importlib.util
 import inspect
 import os
 import sys
-import tempfile
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager, nullcontext
@@ -56,6 +55,7 @@ from lgdyn.components.block import FALLING, RISING, Block, Event
 from lgdyn.components.mechanics import FRAME_ACCELERATION, Structure
 from lgdyn.core import ops_numba  # noqa: F401  (registers the kernels with numba)
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.generated import cache_directory, load_source
 from lgdyn.core.kernel import kernel_modules, registered
 from lgdyn.core.solvers import native
 from lgdyn.core.solvers import signatures as solver_codes
@@ -73,14 +73,6 @@ LOCK_SECONDS = 1800.0
 LOCK_VARIABLE = "LGDYN_LOCK_SECONDS"
 LOCK_POLL_SECONDS = 0.1
 _LOADED: dict[str, ModuleType] = {}
-
-
-def cache_directory() -> Path:
-    """Where generated kernel modules are kept (see the module docstring)."""
-    if os.environ.get("LGDYN_CACHE_DIR"):
-        return Path(os.environ["LGDYN_CACHE_DIR"])
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "lgdyn"
 
 
 @dataclass
@@ -1063,18 +1055,6 @@ def _load(text: str) -> ModuleType:
     """The generated module of source ``text``, written once into the cache directory."""
     key = hashlib.sha256(text.encode()).hexdigest()[:20]
     if key not in _LOADED:
-        directory = cache_directory()
-        path = directory / f"lgdyn_system_{key}.py"
-        if not path.exists():
-            directory.mkdir(parents=True, exist_ok=True)
-            handle, temporary = tempfile.mkstemp(dir=directory, suffix=".tmp")
-            with os.fdopen(handle, "w") as stream:
-                stream.write(text)
-            os.replace(temporary, path)
-        spec = importlib.util.spec_from_file_location(f"lgdyn_system_{key}", path)
-        assert spec is not None and spec.loader is not None
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[spec.name] = module
-        spec.loader.exec_module(module)
-        _LOADED[key] = module
+        name = f"lgdyn_system_{key}"
+        _LOADED[key] = load_source(text, name, cache_directory() / f"{name}.py")
     return _LOADED[key]

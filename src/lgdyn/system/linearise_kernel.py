@@ -48,10 +48,8 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
-import importlib.util
 import os
 import sys
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -62,6 +60,7 @@ import numpy as np
 
 from lgdyn.core import dual
 from lgdyn.core.errors import ParameterError
+from lgdyn.core.generated import cache_directory, load_source
 from lgdyn.system.diagram import Diagram
 from lgdyn.system.layout import parameter_layout
 from lgdyn.system.records import record
@@ -178,8 +177,6 @@ class LinearKernel:
 
     @property
     def path(self) -> Path:
-        from lgdyn.system.codegen import cache_directory
-
         return cache_directory() / f"lgdyn_linear_{self.key}.py"
 
     def cached(self) -> bool:
@@ -216,17 +213,7 @@ class LinearKernel:
 
 
 def _load(text: str, path: Path, key: str) -> ModuleType:
-    if not path.exists():
-        path.parent.mkdir(parents=True, exist_ok=True)
-        handle, temporary = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    spec = importlib.util.spec_from_file_location(f"lgdyn_linear_{key}", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
+    module = load_source(text, f"lgdyn_linear_{key}", path)
     _LOADED[key] = module
     return module
 

@@ -51,6 +51,8 @@ import threading
 from pathlib import Path
 from typing import Any
 
+from lgdyn.core.generated import cache_directory, load_source
+
 #: Set to ``0`` to load every cached function by numba's own path.
 NATIVE_VARIABLE = "LGDYN_NATIVE_LOAD"
 #: Counts of this process's loads (``callbacks``, ``loops``) and fallbacks (``fallbacks``:
@@ -437,38 +439,13 @@ def _digests() -> list[tuple[str, str]]:
              .hexdigest()[:16]) for module in (sys.modules[__name__], signatures)]
 
 
-def _cache_directory() -> Path:
-    """Where the generated entries are kept: lgdyn's kernel cache
-    (``lgdyn.system.codegen.cache_directory``, which this layer may not import)."""
-    if os.environ.get("LGDYN_CACHE_DIR"):
-        return Path(os.environ["LGDYN_CACHE_DIR"])
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "lgdyn"
-
-
 def _entry_module(text: str) -> Any:
     """The generated entry module of ``text``, written once (atomically) and imported."""
-    import importlib.util
-    import tempfile
-
     key = hashlib.sha256(text.encode()).hexdigest()[:20]
     name = f"lgdyn_native_entry_{key}"
     if name in sys.modules:
         return sys.modules[name]
-    directory = _cache_directory()
-    path = directory / f"{name}.py"
-    if not path.exists():
-        directory.mkdir(parents=True, exist_ok=True)
-        handle, temporary = tempfile.mkstemp(dir=directory, suffix=".tmp")
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    spec = importlib.util.spec_from_file_location(name, path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
+    return load_source(text, name, cache_directory() / f"{name}.py")
 
 
 #: ``status(address*, size*, real*)``: the C entry's signature.
