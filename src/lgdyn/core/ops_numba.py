@@ -14,6 +14,7 @@ import numba
 import numpy as np
 from numba.extending import overload
 
+from lgdyn.core import numba_cache as _numba_cache  # noqa: F401  (before the decorations)
 from lgdyn.core import ops
 from lgdyn.core.kernel import activate
 

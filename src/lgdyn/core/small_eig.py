@@ -28,6 +28,7 @@ import math
 import numba
 import numpy as np
 
+from lgdyn.core import numba_cache as _numba_cache  # noqa: F401  (before the decorations)
 from lgdyn.core.types import ComplexArray, FloatArray
 
 #: Below this many matrices, numpy's LAPACK call is as fast and needs no compilation.

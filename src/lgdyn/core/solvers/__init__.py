@@ -40,6 +40,8 @@ parameters; pointers to float64):
 these from jitted functions on arrays.
 """
 
+# first: numba must know lgdyn's cache locators before any cached function is decorated
+from lgdyn.core import numba_cache as _numba_cache  # noqa: F401
 from lgdyn.core.solvers.signatures import (
     ACTION_NAMES,
     DIVERGED,
