@@ -344,6 +344,28 @@ class Outputs:
         if not temporary.exists():
             raise ParameterError(option, "nothing was written")
 
+    def write_tables_result(self, args: argparse.Namespace, data: Any, title: str,
+                            analysis: str, dataset: Callable[[], Any],
+                            figure: Callable[[str], Any]) -> None:
+        """``--out`` and ``--png``, where asked, for a command that reads its own tables
+        (``data``, kept as the file's provenance): the NetCDF of ``dataset()`` marked as
+        ``analysis``, and the figure ``figure(case label)``."""
+        if "--out" in self:
+            import json
+
+            from lgdyn.io.files import write_netcdf
+
+            attrs = file_attributes(
+                args, json.dumps(data, sort_keys=True, ensure_ascii=True, default=str), title)
+            frame = dataset()
+            self.write("--out", lambda path: write_netcdf(frame, path, attrs,
+                                                          analysis=analysis))
+        if "--png" in self:
+            from lgdyn.plotting import format_case_label
+
+            self.write("--png", figure_writer(figure(format_case_label(title,
+                                                                       args.set or ()))))
+
     def commit(self) -> list[str]:
         """Move every written file into place; return their paths."""
         for temporary, path in self._staged:

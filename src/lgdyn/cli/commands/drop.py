@@ -51,8 +51,6 @@ def _read(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    import json
-
     from lgdyn.analysis.drop import drop_test
     from lgdyn.io.drop_file import drop_case
 
@@ -65,21 +63,13 @@ def run(args: argparse.Namespace) -> int:
         except ParameterError as error:
             raise error.within("drop") from None
         title = case.title
-        if "--out" in outputs:
-            from lgdyn.io.files import write_netcdf
 
-            attrs = arguments.file_attributes(
-                args, json.dumps(data, sort_keys=True, ensure_ascii=True, default=str), title)
-            dataset = result.to_xarray()
-            outputs.write("--out", lambda path: write_netcdf(dataset, path, attrs,
-                                                             analysis="drop"))
-        if "--png" in outputs:
-            from lgdyn.plotting import format_case_label
+        def figure(label: str) -> Any:
             from lgdyn.plotting.drop import drop_test_plot
 
-            label = format_case_label(title, args.set or ())
-            outputs.write("--png", arguments.figure_writer(drop_test_plot(result,
-                                                                         case_label=label)))
+            return drop_test_plot(result, case_label=label)
+
+        outputs.write_tables_result(args, data, title, "drop", result.to_xarray, figure)
         files = outputs.commit()
     summary = result.to_dict()
     if result.status != "ok":

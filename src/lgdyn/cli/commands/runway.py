@@ -269,8 +269,6 @@ def _braked(args: argparse.Namespace) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    import json
-
     import numpy as np
 
     if _general_form(args):
@@ -304,21 +302,13 @@ def run(args: argparse.Namespace) -> int:
             raise (error.within(section) if section else error) from None
         analysis = RunwayAnalysis(run=result, study=study)
         title = str(data.get("title", ""))
-        if "--out" in outputs:
-            from lgdyn.io.files import write_netcdf
 
-            attrs = arguments.file_attributes(
-                args, json.dumps(data, sort_keys=True, ensure_ascii=True, default=str), title)
-            dataset = analysis.to_xarray()
-            outputs.write("--out", lambda path: write_netcdf(dataset, path, attrs,
-                                                             analysis="runway"))
-        if "--png" in outputs:
-            from lgdyn.plotting import format_case_label
+        def figure(label: str) -> Any:
             from lgdyn.plotting.runway import runway_plot
 
-            label = format_case_label(title, args.set or ())
-            outputs.write("--png", arguments.figure_writer(runway_plot(analysis,
-                                                                       case_label=label)))
+            return runway_plot(analysis, case_label=label)
+
+        outputs.write_tables_result(args, data, title, "runway", analysis.to_xarray, figure)
         files = outputs.commit()
     summary = analysis.to_dict()
     if result.status != "ok":
