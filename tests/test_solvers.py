@@ -388,6 +388,37 @@ def test_a_switch_ends_the_step_at_the_kink_of_the_right_hand_side(method: str) 
     assert np.max(np.abs(sol.states[0, :, 0] - exact)) < 1e-8
 
 
+def test_a_switch_crossed_at_a_steps_start_does_not_stall_the_run() -> None:
+    # Seed 004's anti-windup integral held on its clamp (x2 = 0 while e < 0) with the
+    # Jacobian of the integrating side kept across the clamp, as the driver keeps it: the
+    # Newton iterations leave x2 a rounding below zero, so the step's own dense output
+    # crosses the switch x2 at once.  Cut back there, the step ended at its start and the
+    # same crossing was found again from the same instant: issue 10's saturated NoFlex
+    # stop, and this run, used up 50000 steps by t = 0.011 s (15365 events at one
+    # instant) before driver.AT_START's rule; measured now 2997 steps and 106 events.
+    omega, level = 2 * np.pi * 22.0, 0.7
+    sol = solve(array_cfunc(problems.clamped_integral), np.array([[1.0, 0.0, 0.0]]),
+                np.array([[omega, level]]), np.linspace(0.0, 1.0, 11), method="radau5",
+                jacobian=array_cfunc(problems.clamped_integral_jacobian, rows=-1),
+                rtol=1e-6, atol=1e-8, max_steps=20_000,
+                events=Events(function=array_cfunc(problems.clamped_integral_switches,
+                                                   rows=2),
+                              directions=[EITHER, EITHER], actions=[SWITCH, SWITCH]))
+    assert sol.status_names == ["ok"]
+    # 22 cycles, each with its two error crossings and the clamp: about 70 switches
+    # besides those at a step's start; a stall counts thousands.
+    assert int(sol.steps[0]) < 6000 and int(sol.events[0]) < 300
+    # Closed form: each cycle the integral falls from 0 while e = cos(wt) - c > 0, rises
+    # back and is held at 0 (c > 0); at t = 1 (a whole number of cycles) it has fallen
+    # over the last arccos(c) / w: x2 = (c arccos c - sqrt(1 - c^2)) / w = -1.13842e-3.
+    exact = (level * math.acos(level) - math.sqrt(1.0 - level**2)) / omega
+    # Measured 2.9e-8 off at rtol 1e-6, and x2 held up to 2.9e-8 above its clamp (each
+    # step cut back 1e-6 of itself past the crossing, the Newton iterations on the wrong
+    # side's Jacobian): both within 1e-7, 1e-4 of the integral's swing.
+    assert sol.states[0, -1, 2] == pytest.approx(exact, abs=1e-7)
+    assert np.all(sol.states[0, :, 2] <= 1e-7)
+
+
 def test_a_terminal_event_acts_only_in_its_direction() -> None:
     # The ball's height only falls through zero: a rising terminal event never acts.
     times = np.linspace(0.0, 1.0, 11)

@@ -12,7 +12,9 @@ trajectories one after another, without the GIL, so that
    the trial's dense output, and retried (so no step straddles a kink);
    a step ends at the float below each time event (the model's
    ``TimeEvents`` and the run's breakpoints), so that none straddles one;
-2. an accepted step is used up to its first acting event only; the
+2. an accepted step is used up to its first acting event only (switches crossed
+   within :data:`AT_START` of its start excepted: they are recorded there and the step
+   goes on, :func:`_switches_at_start`); the
    output times and the watched signals' extrema up to there come from its
    dense output; locate-only events are recorded on the way, in time order;
 3. every acting event that has crossed at that instant acts there, ties
@@ -59,9 +61,14 @@ from lgdyn.core.solvers.signatures import (
     REASON_TERMINAL_EVENT,
     RESET,
     STOPPED,
+    SWITCH,
     TERMINATE,
 )
 
+#: A crossing located within this fraction of ``1 + |t|`` of a step's start is at its start:
+#: a trial step is not cut back to it, and an accepted step is not ended there where it is a
+#: switch's (:func:`_switches_at_start`).
+AT_START = 1e-12
 #: Decades of the step size followed for a blow-up (:func:`_blown_up`), from 10^DECADE_TOP.
 DECADES, DECADE_TOP = 400, 30
 #: A blow-up: the norm grew this many times while the step fell 10^BLOW_UP_DECADES times.
@@ -126,6 +133,32 @@ def _record(event_t, event_i, counters, t, j):
         event_i[counters[1]] = j
     counters[1] += 1
     counters[0] += 1
+
+
+@numba.njit(cache=True)
+def _switches_at_start(g_old, g_mid, directions, actions, event_t, event_i, counters, t):
+    """Where every acting event crossed between ``g_old`` and ``g_mid`` (the values just past
+    a crossing located within :data:`AT_START` of a step's start) is a switch: records each
+    at ``t``, takes its sign from ``g_mid`` and returns ``True``; else (a reset or a terminal
+    event among them, which must act) changes nothing and returns ``False``.
+
+    Such a crossing is one whose sign at the step's start (:func:`_restart_signs`, the sign
+    along ``f`` just after an instant) the step's own dense output contradicts at once: a
+    switching function that is zero there and stays so to rounding (a state held on its
+    clamp, such as the anti-skid's integral at zero), whose sign rounding decides.  Cutting
+    the step there would not advance the time, and the same crossing would be found again
+    from the same instant without end (the stall of issue 10's saturated NoFlex stop,
+    docs/time_domain.md "Switches at a step's start").
+    """
+    for j in range(directions.size):
+        if actions[j] != 0 and events.crossed(g_old[j], g_mid[j], directions[j]) \
+                and actions[j] != SWITCH:
+            return False
+    for j in range(directions.size):
+        if actions[j] == SWITCH and events.crossed(g_old[j], g_mid[j], directions[j]):
+            _record(event_t, event_i, counters, t, j)
+            g_old[j] = g_mid[j]
+    return True
 
 
 @numba.njit(cache=True)
@@ -436,7 +469,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
                 if events.any_crossed(g_old, g_new, directions, actions, True):
                     theta = events.locate(method, event_function, records[trial], t, h, 1.0, p,
                                           g_old, directions, actions, True, -1, xs, g_mid)
-                    if theta < 1.0 and theta * h > 1e-12 * (1.0 + abs(t)):
+                    if theta < 1.0 and theta * h > AT_START * (1.0 + abs(t)):
                         traced = _trace(trace, traced, t, h, err, TRACE_CUT_AT_EVENT,
                                         vectors[2] if implicit else error, x, xn, rtol, atol,
                                         newton)
@@ -471,18 +504,30 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
             if k_events:
                 if located:  # else g_new holds the values at (t_new, xn) already
                     event_function(t_new, xn.ctypes, p.ctypes, g_new.ctypes, n, n_p)
-                if events.any_crossed(g_old, g_new, directions, actions, True):
+                for _ in range(k_events + 1):
+                    if not events.any_crossed(g_old, g_new, directions, actions, True):
+                        break
                     theta_cut = events.locate(method, event_function, records[trial], t, h, 1.0,
                                               p, g_old, directions, actions, True, -1, xs,
                                               g_mid)
                     events.dense(method, records[trial], theta_cut, xs)
                     event_function(t + theta_cut * h, xs.ctypes, p.ctypes, g_mid.ctypes, n, n_p)
+                    acting = -1
                     for j in range(k_events):
                         if actions[j] != 0 and events.crossed(g_old[j], g_mid[j], directions[j]):
                             acting = j
                             break
                     if acting < 0:
                         theta_cut = 1.0
+                        break
+                    if theta_cut * h > AT_START * (1.0 + abs(t)) or not _switches_at_start(
+                            g_old, g_mid, directions, actions, event_t, event_i, counters, t):
+                        break
+                    # Only switches crossed within rounding of the step's start: the whole
+                    # step was taken on their new side (recorded at ``t``, their signs taken
+                    # from there); look for the next crossing in the rest of the step.
+                    acting = -1
+                    theta_cut = 1.0
             t_cut = t_new if acting < 0 or theta_cut >= 1.0 else t + theta_cut * h
             if k_events and events.any_crossed(g_old, g_new, directions, actions, False):
                 first = counters[1]

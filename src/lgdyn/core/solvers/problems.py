@@ -27,7 +27,9 @@ a test never checks a problem against itself.
   (``x = sqrt(1 - t)`` from ``x(0) = 1``);
 * a ramp ``x' = 1`` whose slope overflows to ``inf`` from ``x = 1`` on;
 * a ``2 x 2`` Jacobian of zeros: a wrong Jacobian, for the implicit method's
-  Newton iterations to fail on.
+  Newton iterations to fail on;
+* an oscillator's error ``x0 - c`` integrated with seed 004's anti-windup (sec. 2.4): the
+  integral held at zero while the error is negative, a state on its own switch.
 """
 
 from __future__ import annotations
@@ -159,3 +161,42 @@ def zero_jacobian(t, x, p, jac):
     for i in range(2):
         for j in range(2):
             jac[i, j] = 0.0
+
+
+@numba.njit
+def clamped_integral(t, x, p, dx):
+    """An oscillator ``x0'' = -w^2 x0`` and the anti-windup integral of seed 004 sec. 2.4 on
+    the error ``e = x0 - c``: ``x2' = -e`` while ``e > 0`` or ``x2 < 0``, else 0 (the
+    integral rises to zero while ``e < 0`` and is held there), ``p = (w, c)``."""
+    dx[0] = x[1]
+    dx[1] = -p[0] * p[0] * x[0]
+    error = x[0] - p[1]
+    dx[2] = -error if (error > 0.0 or x[2] < 0.0) else 0.0
+
+
+@numba.njit
+def clamped_integral_switches(t, x, p, g):
+    """The switches of :func:`clamped_integral`: the error and the integral."""
+    g[0] = x[0] - p[1]
+    g[1] = x[2]
+
+
+@numba.njit
+def clamp_at_zero(t, x, p, index, x_new):
+    """The reset of :func:`clamped_integral`'s clamp: the integral exactly zero."""
+    x_new[0] = x[0]
+    x_new[1] = x[1]
+    x_new[2] = 0.0
+
+
+@numba.njit
+def clamped_integral_jacobian(t, x, p, jac):
+    """:func:`clamped_integral`'s Jacobian on the integrating side (``x2' = -e``) wherever
+    the state is: the Jacobian a solver keeps across the clamp, where the held side's row
+    of ``x2`` is zero."""
+    for i in range(3):
+        for j in range(3):
+            jac[i, j] = 0.0
+    jac[0, 1] = 1.0
+    jac[1, 0] = -p[0] * p[0]
+    jac[2, 0] = -1.0
