@@ -269,6 +269,12 @@ def test_the_verdict_reads_only_what_the_turning_points_resolve() -> None:
     assert mixed.growth_rate is None
     assert verdict("ok", mixed) is None
     assert verdict("failed", Oscillation(20.0, -5.0, 1.0, 10)) is False
+    # A brake released fully twice after the disturbance is the single-acting anti-skid's
+    # saturated cycle, even where the envelope shrinks over the walk window (NoFlex on
+    # the recalibrated example: 10 releases, -1.67 1/s over its window); once is not.
+    assert verdict("ok", decaying, releases=2) is False
+    assert verdict("ok", mixed, releases=2) is False
+    assert verdict("ok", decaying, releases=1) is True
 
 
 def _braked_walk(sigma: float, walk: float = 1e-4, rate: float = 5000.0

@@ -6,18 +6,24 @@ item 6): the gear walk's growth rate and frequency, Flex and NoFlex gains.
 Each gain set on the flexible gear (examples/gear_walk.toml): the nonlinear model
 integrated from its steady braking point at 60 m/s (the example's [run] speed; the speed
 free, so the aircraft decelerates) with the axle's bending rate nudged by ``--nudge``
-m/s (a walk of about 0.04 mm: small beside the limit cycle's 17 mm, so the growth is the
-linear one; NoFlex at +0.7 1/s grows about 5x in 2.4 s), by lgdyn's compiled Radau IIA
+m/s (a walk of about 0.04 mm: small beside the limit cycle's 35 mm, so the growth is the
+linear one until NoFlex, at +2.5 to +4.7 1/s, saturates after about 1.7 s), by lgdyn's
+compiled Radau IIA
 (rtol 1e-8, atol 1e-10).  The walk coordinate (the leg's bending) is read band-limited
 above 5 Hz (:func:`lgdyn.analysis.braking.band_limited_walk`, as ``lgdyn brake`` reads
 it) in 0.5 s windows; each window's growth rate and frequency are set against the
 frozen-speed loop's gear-walk root at the speed the aircraft has in the window's middle
-(:func:`lgdyn.analysis.loop.gear_walk_over_speed`).
+(:func:`lgdyn.analysis.loop.gear_walk_over_speed`), and against its least stable root
+(the one a nudged run's growth follows where it is the walk: NoFlex's loop has a second
+root near 22 Hz, the controller's, which the gear-walk naming picks below 60 m/s;
+docs/gear_walk_studies.md section 5).  A window where the walk has grown to the
+saturation of the single-acting brake (millimetres) measures the limit cycle, not the
+linear root.
 
 The model integrated is the one ``lgdyn brake`` integrates (seed 004's disturbance block
 on the axle, here after the run's end; the walk coordinate watched, no force outputs),
 so the compiled kernel of ``lgdyn brake examples/gear_walk.toml`` serves.  Quoted in
-docs/gear_walk_linear.md ("Eigen-analysis against the time domain").
+docs/gear_walk_studies.md (section 5, "Eigen-analysis against the time domain").
 """
 
 from __future__ import annotations
@@ -68,6 +74,8 @@ def growth_table(gains: str, t_end: float, nudge: float) -> list[dict[str, float
                      else measured.frequency_hz,
                      "eigen_growth": float(scan.gear_walk_growth_rate[i]),
                      "eigen_frequency_hz": float(scan.gear_walk_frequency_hz[i]),
+                     "least_stable_growth": float(scan.max_growth_rate[i]),
+                     "least_stable_frequency_hz": float(scan.max_growth_frequency_hz[i]),
                      "peak_to_peak": measured.peak_to_peak})
     return rows
 
@@ -84,14 +92,19 @@ def main() -> None:
         return
     for gains, rows in tables.items():
         print(gains)
-        print("  window [s]   speed [m/s]  time: growth [1/s], f [Hz]   eigen: growth, f"
-              "      growth difference   p-p [mm]")
+        print("  window [s]   speed [m/s]  time: growth [1/s], f [Hz]   gear-walk root: "
+              "growth, f   difference   least stable root: growth, f   difference   "
+              "p-p [mm]")
         for r in rows:
             difference = (r["time_growth"] - r["eigen_growth"]) / abs(r["eigen_growth"])
+            least = ((r["time_growth"] - r["least_stable_growth"])
+                     / abs(r["least_stable_growth"]))
             print(f"  {r['start']:.1f}-{r['stop']:.1f}    {r['speed']:8.2f}     "
                   f"{r['time_growth']:9.4f}, {r['time_frequency_hz']:8.4f}      "
                   f"{r['eigen_growth']:9.4f}, {r['eigen_frequency_hz']:8.4f}   "
-                  f"{100 * difference:+8.2f} %   {1e3 * r['peak_to_peak']:.4f}")
+                  f"{100 * difference:+8.2f} %   "
+                  f"{r['least_stable_growth']:9.4f}, {r['least_stable_frequency_hz']:8.4f}   "
+                  f"{100 * least:+8.2f} %   {1e3 * r['peak_to_peak']:.4f}")
 
 
 if __name__ == "__main__":

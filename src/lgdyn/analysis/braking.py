@@ -29,8 +29,10 @@ damped sinusoid ``A exp(sigma t) sin(omega t + phi)`` on a constant, whose extre
 ``pi / omega`` apart and whose swings grow by ``exp(sigma pi / omega)`` per half period,
 and kept exactly by the linear, time-invariant filter.  The run is ``stable`` where it
 finished and the walk after the disturbance decays with a damping ratio above 1 %
-(:func:`verdict`); a sustained or growing walk, and a run that diverged or failed, are
-unstable; where the turning points do not resolve one oscillation (irregular
+(:func:`verdict`); a sustained or growing walk, a walk that releases the brake fully
+again and again after the disturbance (the single-acting anti-skid's saturated cycle,
+whose beating envelope can shrink over the walk window), and a run that diverged or
+failed, are unstable; where the turning points do not resolve one oscillation (irregular
 half-periods, fewer than four extrema, or fewer than
 :data:`SAMPLES_PER_HALF_PERIOD` samples a half period) the verdict is ``None``, said so,
 never guessed.
@@ -72,6 +74,12 @@ IRREGULAR = 1.5
 #: The least damping ratio of the walk after the disturbance for a stable stop: below it the
 #: oscillation is sustained (a limit cycle the single-acting brake saturates) or growing.
 STABLE_DAMPING = 0.01
+#: Times the brake is released fully (its torque exactly zero: the pads' clamp ``max(0, F)``
+#: at zero) after the disturbance, from which a run is a saturated limit cycle: the
+#: anti-skid's single-acting output (seed 004 eq 6) releases the brake each cycle of the
+#: walk.  Two: one release can be a transient's; a stable stop on seed 004's gear never
+#: releases the brake after the onset (docs/braking.md, "How gear walk is detected").
+CYCLE_RELEASES = 2
 #: Output points per second of the histories (figures, files, peaks of the acceleration).
 RATE = 5000
 #: The cut-off [Hz] of the high-pass filter the walk is judged through: between the
@@ -358,13 +366,19 @@ def band_limited_walk(times: FloatArray, values: FloatArray, start: float, stop:
     return walk
 
 
-def verdict(status: str, walk: Oscillation) -> bool | None:
-    """Whether a run is a stable stop: ``False`` where it failed or diverged, or where the
-    walk after the disturbance decays with a damping ratio ``-sigma / |s|`` below
-    :data:`STABLE_DAMPING` (growing, or sustained: a limit cycle); ``True`` where it decays
-    faster; ``None`` (undetermined, said so) where the turning points do not resolve one
-    oscillation.  Never a verdict the turning points cannot support."""
+def verdict(status: str, walk: Oscillation, releases: int = 0) -> bool | None:
+    """Whether a run is a stable stop: ``False`` where it failed or diverged, where the
+    single-acting brake was released fully ``releases`` >= :data:`CYCLE_RELEASES` times
+    after the disturbance (the walk saturated into the limit cycle of seed 004's
+    single-acting anti-skid, whatever its envelope does over the walk window: a beating
+    cycle's envelope can shrink there), or where the walk after the disturbance decays
+    with a damping ratio ``-sigma / |s|`` below :data:`STABLE_DAMPING` (growing, or
+    sustained); ``True`` where it decays faster; ``None`` (undetermined, said so) where
+    the turning points do not resolve one oscillation.  Never a verdict the turning
+    points cannot support."""
     if status not in ("ok", "stopped"):
+        return False
+    if releases >= CYCLE_RELEASES:
         return False
     if walk.growth_rate is None or walk.frequency_hz is None:
         return None
@@ -406,6 +420,8 @@ class BrakingRun:
     brake_onset: float
     disturbance_end: float
     steps: int
+    #: Times the brake was released fully after the disturbance (:func:`verdict`).
+    brake_releases: int = 0
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON summary (SI; ``None`` where not measured)."""
@@ -416,7 +432,8 @@ class BrakingRun:
                               "peak_to_peak_axle_displacement": self.walk.peak_to_peak,
                               "peak_axle_acceleration_g": self.peak_axle_acceleration_g,
                               "extrema": self.walk.extrema,
-                              "high_pass_hz": WALK_HIGH_PASS},
+                              "high_pass_hz": WALK_HIGH_PASS,
+                              "brake_releases": self.brake_releases},
                 "mean_deceleration_g": self.mean_deceleration_g,
                 "stopping_distance": self.stopping_distance, "stopped": self.stopped,
                 "slip_ratio": {"mean": self.slip_mean, "max": self.slip_max},
@@ -734,7 +751,13 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
     peak_acc = float(np.max(np.abs(acceleration[after]))) / GRAVITY if np.any(after) else 0.0
     settled = braking & (times >= onset + 0.3)
     estimated = full["estimated_slip"]
-    stable = verdict(status, walk)
+    # The brake released fully (torque exactly zero) after the disturbance: each episode's
+    # start among the finite output times from the walk window's start to the run's end.
+    span = finite & braking & (times >= walk_start)
+    released = full["brake_torque"][span] <= 0.0
+    releases = int(np.count_nonzero(np.diff(released.astype(np.int8)) == 1)
+                   + (1 if released.size and released[0] else 0))
+    stable = verdict(status, walk, releases)
     return BrakingRun(
         label=label, status=status, message=message, stable=stable, times=times,
         histories=full, walk=walk, peak_axle_acceleration_g=peak_acc,
@@ -746,7 +769,7 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
         estimated_slip_max=float(np.max(estimated[braking])) if np.any(braking)
         else float("nan"),
         events=tuple(sorted(events, key=lambda e: e.time)), brake_onset=onset,
-        disturbance_end=pulse_end, steps=run.steps)
+        disturbance_end=pulse_end, steps=run.steps, brake_releases=releases)
 
 
 def _disturbance_end(model: BlockModel, roles: BrakingRoles) -> float:
