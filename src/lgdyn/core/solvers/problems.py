@@ -182,14 +182,6 @@ def clamped_integral_switches(t, x, p, g):
 
 
 @numba.njit
-def clamp_at_zero(t, x, p, index, x_new):
-    """The reset of :func:`clamped_integral`'s clamp: the integral exactly zero."""
-    x_new[0] = x[0]
-    x_new[1] = x[1]
-    x_new[2] = 0.0
-
-
-@numba.njit
 def clamped_integral_jacobian(t, x, p, jac):
     """:func:`clamped_integral`'s Jacobian on the integrating side (``x2' = -e``) wherever
     the state is: the Jacobian a solver keeps across the clamp, where the held side's row
