@@ -277,6 +277,30 @@ def test_the_verdict_reads_only_what_the_turning_points_resolve() -> None:
     assert verdict("ok", decaying, releases=1) is True
 
 
+def test_a_walk_that_decays_below_the_margin_is_lightly_damped_not_unstable() -> None:
+    """The words of the verdict: a walk decaying at 0.36 % damping is no stable stop (under
+    the 1 % margin) but decays, so it reads "lightly damped", never "unstable" (the Flex
+    stop of the recalibrated example: -1.227 1/s at 22.33 Hz, 0.87 %); a growing walk, a
+    saturated cycle and a failed run read "unstable"."""
+    from lgdyn.analysis.braking import Oscillation, damping_ratio, walk_verdict
+
+    omega = 2 * np.pi * 22.0
+    t = np.arange(12) * np.pi / omega
+    words = {}
+    for name, sigma in (("decaying", -5.0), ("light", -0.5), ("growing", 0.5)):
+        walk = oscillation(t, 0.01 * (-1.0) ** np.arange(12) * np.exp(sigma * t), 0.0, 1.0)
+        assert damping_ratio(walk) == pytest.approx(-sigma / np.hypot(sigma, omega),
+                                                    rel=1e-6)
+        words[name] = walk_verdict("ok", walk)
+        words[name + ", released twice"] = walk_verdict("ok", walk, releases=2)
+    assert words == {"decaying": "stable", "light": "lightly damped", "growing": "unstable",
+                     "decaying, released twice": "unstable",
+                     "light, released twice": "unstable",
+                     "growing, released twice": "unstable"}
+    assert walk_verdict("failed", Oscillation(20.0, -0.5, 1.0, 10)) == "unstable"
+    assert walk_verdict("ok", Oscillation(None, None, 1.0, 2)) == "not resolved"
+
+
 def _braked_walk(sigma: float, walk: float = 1e-4, rate: float = 5000.0
                  ) -> tuple[np.ndarray, np.ndarray]:
     """The gear-walk coordinate of a braked run as the representative gear gives it: a

@@ -366,6 +366,39 @@ def band_limited_walk(times: FloatArray, values: FloatArray, start: float, stop:
     return walk
 
 
+#: The words of :func:`walk_verdict`.
+STABLE, LIGHTLY_DAMPED, UNSTABLE, NOT_RESOLVED = ("stable", "lightly damped", "unstable",
+                                                  "not resolved")
+
+
+def damping_ratio(walk: Oscillation) -> float | None:
+    """The walk's damping ratio ``-sigma / |s|`` after the disturbance, or ``None``."""
+    if walk.growth_rate is None or walk.frequency_hz is None:
+        return None
+    omega = 2.0 * np.pi * walk.frequency_hz
+    return -walk.growth_rate / float(np.hypot(walk.growth_rate, omega))
+
+
+def walk_verdict(status: str, walk: Oscillation, releases: int = 0) -> str:
+    """:func:`verdict` in words, telling apart the two ways of not being a stable stop
+    that decay differs between: :data:`UNSTABLE` (failed, saturated into the brake's
+    limit cycle, or a walk that does not decay) and :data:`LIGHTLY_DAMPED` (a walk that
+    decays, but with a damping ratio at most :data:`STABLE_DAMPING`: not the margin of a
+    stable stop, and within it of a sustained cycle; never called unstable, since it
+    decays); :data:`STABLE` and :data:`NOT_RESOLVED` as :func:`verdict`'s true and
+    ``None``."""
+    stable = verdict(status, walk, releases)
+    if stable is None:
+        return NOT_RESOLVED
+    if stable:
+        return STABLE
+    if status in ("ok", "stopped") and releases < CYCLE_RELEASES:
+        damping = damping_ratio(walk)
+        if damping is not None and damping > 0.0:
+            return LIGHTLY_DAMPED
+    return UNSTABLE
+
+
 def verdict(status: str, walk: Oscillation, releases: int = 0) -> bool | None:
     """Whether a run is a stable stop: ``False`` where it failed or diverged, where the
     single-acting brake was released fully ``releases`` >= :data:`CYCLE_RELEASES` times
@@ -380,10 +413,9 @@ def verdict(status: str, walk: Oscillation, releases: int = 0) -> bool | None:
         return False
     if releases >= CYCLE_RELEASES:
         return False
-    if walk.growth_rate is None or walk.frequency_hz is None:
+    damping = damping_ratio(walk)
+    if damping is None:
         return None
-    omega = 2.0 * np.pi * walk.frequency_hz
-    damping = -walk.growth_rate / float(np.hypot(walk.growth_rate, omega))
     return bool(damping > STABLE_DAMPING)
 
 
@@ -423,12 +455,19 @@ class BrakingRun:
     #: Times the brake was released fully after the disturbance (:func:`verdict`).
     brake_releases: int = 0
 
+    @property
+    def verdict(self) -> str:
+        """:func:`walk_verdict` of this run: ``stable``, ``lightly damped``, ``unstable`` or
+        ``not resolved``."""
+        return walk_verdict(self.status, self.walk, self.brake_releases)
+
     def to_dict(self) -> dict[str, Any]:
         """The JSON summary (SI; ``None`` where not measured)."""
         return _json_ready({"label": self.label, "status": self.status, "message": self.message,
-                "stable": self.stable,
+                "stable": self.stable, "verdict": self.verdict,
                 "gear_walk": {"frequency_hz": self.walk.frequency_hz,
                               "growth_rate": self.walk.growth_rate,
+                              "damping_ratio": damping_ratio(self.walk),
                               "peak_to_peak_axle_displacement": self.walk.peak_to_peak,
                               "peak_axle_acceleration_g": self.peak_axle_acceleration_g,
                               "extrema": self.walk.extrema,

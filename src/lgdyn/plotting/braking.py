@@ -15,8 +15,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 
-from lgdyn.analysis.braking import GRAVITY, BrakingRun, BrakingStudy
-from lgdyn.plotting.style import UNSTABLE_COLOUR, line_style
+from lgdyn.analysis.braking import GRAVITY, BrakingRun, BrakingStudy, damping_ratio
+from lgdyn.plotting.style import LIGHTLY_DAMPED_COLOUR, UNSTABLE_COLOUR, line_style
 
 KILO = 1e-3
 MILLI = 1e3
@@ -36,11 +36,15 @@ PANELS = (
 
 
 def verdict(run: BrakingRun) -> str:
-    """``label: stable/UNSTABLE (f Hz, sigma 1/s)`` or how the run ended."""
+    """``label: stable/lightly damped/UNSTABLE (f Hz, sigma 1/s)`` or how the run ended."""
     walk = run.walk
     measured = ("" if walk.frequency_hz is None else
                 f" ({walk.frequency_hz:.3g} Hz, {walk.growth_rate:+.3g} 1/s)")
-    state = {True: "stable", False: "UNSTABLE", None: "walk not resolved"}[run.stable]
+    state = {"unstable": "UNSTABLE", "not resolved": "walk not resolved"}.get(run.verdict,
+                                                                              run.verdict)
+    damping = damping_ratio(walk)
+    if run.verdict == "lightly damped" and damping is not None:
+        state += f", damping {100.0 * damping:.2g} %"
     if run.status not in ("ok", "stopped"):
         state = f"UNSTABLE, {run.message.split(':')[0]}"
     return f"{run.label}: {state}{measured}"
@@ -52,7 +56,7 @@ def braking_plot(study: BrakingStudy, case_label: str | None = None) -> Axes:
     axes = list(grid.ravel())
     for index, run in enumerate(study.runs):
         style = line_style(index)
-        width = 1.6 if run.stable is False else 1.0
+        width = 1.6 if run.verdict == "unstable" else 1.0
         t = run.times
         for ax, (key, scale, _, _) in zip(axes, PANELS, strict=True):
             ax.plot(t, run.histories[key] * scale, color=style.colour,
@@ -82,8 +86,10 @@ def braking_plot(study: BrakingStudy, case_label: str | None = None) -> Axes:
         ax.set_xlabel("time [s]  (dotted: brake onset; dashed: end of the disturbance)")
     legend = axes[0].legend(fontsize=8, loc="upper right")
     for text, run in zip(legend.get_texts(), study.runs, strict=True):
-        if run.stable is False:
+        if run.verdict == "unstable":
             text.set_color(UNSTABLE_COLOUR)
+        elif run.verdict == "lightly damped":
+            text.set_color(LIGHTLY_DAMPED_COLOUR)
     heading = f"lgdyn brake: {study.name}"
     if case_label:
         heading += f"\n{case_label}"

@@ -35,6 +35,8 @@ CASE_LABEL_WIDTH = 72
 
 UNSTABLE_COLOUR = "tab:red"
 MARGINAL_COLOUR = "gold"
+#: Text of a response that decays, but with less than the damping margin asked of it.
+LIGHTLY_DAMPED_COLOUR = "darkorange"
 
 
 def new_axes(ax: Axes | None, figsize: tuple[float, float] = (7.0, 5.0)) -> Axes:

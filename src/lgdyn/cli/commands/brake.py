@@ -20,8 +20,9 @@ from lgdyn.io.quantities import parse_option
 
 #: The optional table of this command in the configuration.
 TABLE = "brake_study"
-#: How a run's verdict reads (``analysis.braking.verdict``).
-VERDICTS = {True: "stable", False: "UNSTABLE", None: "gear walk not resolved"}
+#: How a run's verdict reads (``analysis.braking.walk_verdict``).
+VERDICTS = {"stable": "stable", "lightly damped": "lightly damped (decays, under the damping margin)",
+            "unstable": "UNSTABLE", "not resolved": "gear walk not resolved"}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -85,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     for case in study.runs:
         walk = case.walk
         lines.append(
-            f"{case.label}: {case.status}, {VERDICTS[case.stable]}; gear walk "
+            f"{case.label}: {case.status}, {VERDICTS[case.verdict]}; gear walk "
             + ("not measured" if walk.frequency_hz is None else
                f"{walk.frequency_hz:.4g} Hz, growth {walk.growth_rate:+.4g} 1/s")
             + f"; mean deceleration {case.mean_deceleration_g:.3g} g, stopping distance "
