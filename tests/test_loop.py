@@ -25,7 +25,8 @@ import pytest
 from scipy import optimize
 
 from lgdyn.analysis import loop
-from lgdyn.analysis.parameter_map import gain_set_points, parameter_map
+from lgdyn.analysis import parameter_map as parameter_map_module
+from lgdyn.analysis.parameter_map import gain_set_points, grid_points, parameter_map, shared_point
 from lgdyn.analysis.sweep import Sweep
 from lgdyn.cli.main import main
 from lgdyn.io.config import load_config
@@ -322,6 +323,38 @@ def test_the_map_boundary_is_where_single_solves_cross(model: BlockModel,
             assert x[i] < crossing < x[i + 1]
             assert abs(growth(crossing)) < 1e-3
     assert np.any(np.sign(result.max_growth_rate[:-1]) != np.sign(result.max_growth_rate[1:]))  # type: ignore[attr-defined]
+
+
+def test_a_map_of_controller_parameters_reuses_the_braking_point(
+        model: BlockModel, monkeypatch: pytest.MonkeyPatch) -> None:
+    # k_p and f_B drop out of the steady state (zero slip error, settled filter): the
+    # model's own point is every grid point's, checked by its residual at each; the map
+    # equals the one whose every point is continued by Newton (grid_points)
+    x = Sweep.linspace("antiskid.proportional_gain", 5.0e4, 4.0e5, 4)
+    y = Sweep("antiskid.filter_frequency", np.array([4.0, 8.0, 21.0]))  # across the tongue
+    start = np.asarray(model.operating_point(SPEED).states)
+    shared = shared_point(model, x, y, start)
+    assert shared is not None
+    continued = grid_points(model, x, y, SPEED, start)
+    assert continued.solved.all() and shared[0].solved.all()
+    assert np.allclose(shared[0].states, continued.states, rtol=1e-9, atol=1e-12)
+    fast = parameter_map(model, x, y, SPEED)
+    monkeypatch.setattr(parameter_map_module, "shared_point", lambda *_: None)
+    slow = parameter_map(model, x, y, SPEED)
+    assert np.allclose(fast.max_growth_rate, slow.max_growth_rate, rtol=1e-8, atol=1e-8)
+    assert np.array_equal(fast.unstable, slow.unstable)
+    assert 0 < int(fast.unstable.sum()) < fast.unstable.size
+
+
+@pytest.mark.parametrize("path, values", [("antiskid.integral_gain", (2.0e5, 2.0e6)),
+                                          ("strut.bending_stiffness", (4.0e5, 1.6e6))])
+def test_a_parameter_that_moves_the_braking_point_is_not_shared(
+        model: BlockModel, path: str, values: tuple[float, float]) -> None:
+    # the integral carries the brake force as 1 / k_i; a softer strut deflects more
+    start = np.asarray(model.operating_point(SPEED).states)
+    x = Sweep(path, np.array(values))
+    y = Sweep.linspace("antiskid.proportional_gain", 5.0e4, 4.0e5, 2)
+    assert shared_point(model, x, y, start) is None
 
 
 def test_table_2_points_on_the_map(model: BlockModel, gains_map: object) -> None:

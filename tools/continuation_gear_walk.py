@@ -1,11 +1,11 @@
 """The gear-walk limit cycles against the anti-skid's proportional gain (issue 12 item 8).
 
     python tools/continuation_gear_walk.py [--points 30] [--max-step 300] [--first-step 0.3]
-                                           [--check 1]
+                                           [--check 1] [--png FILE]
 
 examples/gear_walk.toml at its steady braking point at 60 m/s (the speed and the latch
 frozen, as ``lgdyn continue --param antiskid.proportional_gain`` freezes them): the Hopf
-point in k_p is located on the equilibrium branch from 26000 to 27500 N, the branch of
+point in k_p is located on the equilibrium branch from 24000 to 25500 N, the branch of
 cycles is followed from it (NumPy field, 40 intervals of degree 4, the command's first
 step 0.3 in the SI norm, grown where the first cycle does not converge), and one cycle
 of the branch (``--check``) is checked against a time simulation of the same frozen
@@ -15,6 +15,8 @@ subcritical), so the check integrates one period, where the unstable multiplier
 (1 + 2e-6 there) does not grow a departure beyond the integrator's error.  Prints the
 Hopf point, a table of the branch, and per state the cycle's peak-to-peak against the
 simulation's with the simulation's return to its start, relative to the peak-to-peak.
+``--png`` draws the branch: the brake force's peak-to-peak against k_p, the equilibria
+(amplitude 0) stable or unstable, the Hopf point, and each cycle stable or unstable.
 Slow: about 11 s a cycle on the shared 2-core machine, 9 to 13 min for the Radau
 period.  Exit status 1 where the check exceeds its tolerance (TOLERANCE).
 """
@@ -30,16 +32,25 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from lgdyn.analysis.continuation.arclength import ArclengthOptions
+from lgdyn.analysis.continuation.branch import Bifurcation, ContinuationResult
 from lgdyn.analysis.continuation.collocation import Orbit
 from lgdyn.analysis.continuation.equilibria import continue_equilibria
 from lgdyn.analysis.continuation.field import VectorField, model_field
-from lgdyn.analysis.continuation.periodic import CycleOptions, continue_cycles
+from lgdyn.analysis.continuation.periodic import (
+    CycleBranch,
+    CycleOptions,
+    CyclePoint,
+    continue_cycles,
+)
+from lgdyn.analysis.loop import require_braking
 from lgdyn.io.config import load_config
+from lgdyn.system.evaluation import Evaluator
 
 ROOT = Path(__file__).resolve().parents[1]
 GAIN = "antiskid.proportional_gain"
 SPEED = 60.0                         # [m/s], the example's [run] speed
-LOW, HIGH = 26000.0, 27500.0         # [N], the equilibrium range around the Hopf point
+LOW, HIGH = 24000.0, 25500.0         # [N], the equilibrium range around the Hopf point
+                                     # (24653.25 N since stop 20's recalibration)
 #: The check's tolerance on the peak-to-peak amplitudes and the return, relative to the
 #: peak-to-peak: the collocation's error on 40 intervals of this smooth cycle (the
 #: integrator's, at rtol 1e-10, is far below).
@@ -58,6 +69,7 @@ def main() -> None:
                         help="first arclength step, SI norm (the command's: 0.3)")
     parser.add_argument("--check", type=int, default=1,
                         help="index of the cycle checked by Radau (-1: none)")
+    parser.add_argument("--png", type=Path, default=None, help="draw the branch to FILE")
     args = parser.parse_args()
     started = time.perf_counter()
     model = load_config(ROOT / "examples" / "gear_walk.toml").model
@@ -84,11 +96,78 @@ def main() -> None:
               f"  {point.floquet.trivial_error:.2e}")
     for bifurcation in branch.bifurcations:
         print(f"{bifurcation.type} at k_p = {bifurcation.parameter:.8f}")
+    _regime(branch.points[-1], names)
+    if args.png is not None:
+        _draw(args.png, equilibria, hopf, branch, names.index(SHOWN[0]))
+        print(f"figure: {args.png}")
     if 0 <= args.check < len(branch.points):
         worst = _check(field, branch.points[args.check].orbit, names)
         print(f"worst relative difference {worst:.2e} (tolerance {TOLERANCE:g})")
         if not worst <= TOLERANCE:
             sys.exit(1)
+
+
+def _regime(point: CyclePoint, names: tuple[str, ...]) -> None:
+    """The anti-skid's switches on a cycle, read off its nodes: the PID force ``F_ABS``
+    (the single-acting ``min(0, F_ABS)`` acts where it reaches 0) and the integral (the
+    anti-windup switches where it reaches 0 with the slip below its target)."""
+    model = require_braking(load_config(ROOT / "examples" / "gear_walk.toml").model)
+    model = model.with_values({GAIN: point.parameter})
+    steady = model.operating_point(SPEED)     # the frozen states' values (speed, latch)
+    evaluator = Evaluator(model.diagram())
+    full = np.empty((len(evaluator.state_names), point.orbit.nodes.shape[1]))
+    for i, name in enumerate(evaluator.state_names):
+        full[i] = point.orbit.nodes[names.index(name)] if name in names else \
+            steady.states[steady.state_names.index(name)]
+    signals = evaluator.evaluate(0.0, full).signals
+    force = np.real(np.asarray(signals[("antiskid", "antiskid_force")]))
+    integral = point.orbit.nodes[names.index("antiskid.integral")]
+    print(f"on the last cycle (k_p = {point.parameter:.6f} N): F_ABS from {force.min():.2f} "
+          f"to {force.max():.2f} N, the integral from {integral.min():.6e} to "
+          f"{integral.max():.6e}")
+
+
+def _draw(path: Path, equilibria: ContinuationResult, hopf: Bifurcation,
+          branch: CycleBranch, column: int) -> None:
+    """The bifurcation diagram: the brake force's peak-to-peak [N] against k_p [N]."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
+    points = equilibria.branches[0].points
+    gains = np.array([p.parameter for p in points], dtype=float)
+    steady = np.array([p.stable for p in points])
+    gain = float(np.ravel(hopf.parameter)[0])
+    # one loss of stability, at the Hopf point: the line is drawn stable up to it and
+    # unstable beyond (the branch's points are too sparse to show where it changes)
+    if not (np.all(steady[gains < gain]) and not np.any(steady[gains > gain])):
+        raise SystemExit("the equilibria change stability elsewhere than at the Hopf point")
+    axes.plot([gains.min(), gain], [0.0, 0.0], "-", color="tab:blue", lw=2.5,
+              label="straight braking, stable")
+    axes.plot([gain, gains.max()], [0.0, 0.0], "--", color="tab:red", lw=2.5,
+              label="straight braking, unstable (gear walk grows)")
+    cycles = np.array([p.parameter for p in branch.points])
+    ptp = np.array([p.orbit.peak_to_peak[column] for p in branch.points])
+    stable = np.array([p.stable for p in branch.points])
+    if np.any(stable):
+        axes.plot(cycles[stable], ptp[stable], "o", color="tab:green", ms=5,
+                  label="limit cycle, stable")
+    if np.any(~stable):
+        axes.plot(cycles[~stable], ptp[~stable], "o--", color="tab:red", mfc="white", ms=5,
+                  label="limit cycle, unstable (one Floquet multiplier > 1)")
+    axes.plot([gain], [0.0], "k*", ms=14, zorder=5,
+              label=f"Hopf point, k_p = {gain:.2f} N, {hopf.frequency_hz or np.nan:.2f} Hz")
+    axes.set_xlim(cycles.min() - 0.3 * (gain - cycles.min()),
+                  gain + 0.6 * (gain - cycles.min()))
+    axes.set_xlabel("anti-skid proportional gain k_p [N]")
+    axes.set_ylabel("brake force, peak to peak [N]")
+    axes.set_title("Gear walk at 60 m/s (examples/gear_walk.toml, speed frozen):\n"
+                   "cycles born at the Hopf point")
+    axes.grid(True, alpha=0.3)
+    axes.legend(loc="best", fontsize=8)
+    figure.savefig(path, dpi=130)
+    plt.close(figure)
 
 
 def _check(field: VectorField, orbit: Orbit, names: tuple[str, ...]) -> float:

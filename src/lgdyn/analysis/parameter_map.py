@@ -445,6 +445,48 @@ def grid_points(model: BlockModel, x: Sweep, y: Sweep, speed: float,
                       reached=np.where(flat_reason == SOLVED, 1.0, reached.ravel()))
 
 
+def shared_point(model: BlockModel, x: Sweep, y: Sweep, start: FloatArray
+                 ) -> tuple[GridPoints, FloatArray] | None:
+    """The model's own braking point ``start`` as every grid point's, where the map's two
+    parameters do not move it (the anti-skid's ``k_p``, ``k_d`` and filter cut-offs: at
+    the steady state the slip error, its derivative and the filters' transients are
+    zero, so they drop out), with the linearisations ``(B, N, N)`` at it; ``None`` where
+    they move it.
+
+    Not assumed but checked, at every grid point: the free states' equations at
+    ``start`` with the point's parameters (one batched evaluation), scaled as
+    :func:`_newton` scales them (by the point's own Jacobian, from the batched
+    linearisation the map needs anyway), must be below :data:`TOLERANCE`, the
+    criterion by which :func:`grid_points` accepts a point.  Newton's method from
+    ``start`` then moves it by rounding only, so the map equals :func:`grid_points`'
+    to rounding (tested).  The controller's regime is checked as there
+    (:func:`_reasons`)."""
+    gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
+    count = gx.size
+    evaluator = Evaluator(model.with_values({x.path: gx.ravel(), y.path: gy.ravel()}
+                                            ).diagram())
+    names = evaluator.state_names
+    free = _free(model, names)
+    states = np.repeat(start[:, None], count, axis=1)
+    with np.errstate(all="ignore"):
+        f = np.real(np.asarray(evaluator.evaluate(0.0, states).derivatives))
+    f = np.broadcast_to(f, states.shape)[free]
+    if not np.all(np.isfinite(f)):
+        return None
+    matrices = np.broadcast_to(np.asarray(evaluator.linearise(states).matrix),
+                               (count, len(names), len(names)))
+    jacobian = matrices[:, free][:, :, free]
+    scale = np.maximum(np.einsum("bij,jb->ib", np.abs(jacobian),
+                                 np.maximum(np.abs(states[free]), 1.0)), 1e-300)
+    if not np.all(np.max(np.abs(f) / scale, axis=0) < TOLERANCE):
+        return None
+    reason = _reasons(model, x.path, y.path, states, np.stack([gx.ravel(), gy.ravel()]),
+                      np.ones(count, dtype=bool))
+    states[:, reason != SOLVED] = np.nan
+    return GridPoints(states=states, state_names=names, reason=reason,
+                      reached=np.where(reason == SOLVED, 1.0, 0.0)), matrices
+
+
 def _reasons(model: BlockModel, x_path: str, y_path: str, states: FloatArray,
              values: FloatArray, where: np.ndarray) -> np.ndarray:
     """Why the points ``states`` ``(N, B)`` (at the parameters ``values`` ``(2, B)``) are
@@ -483,19 +525,26 @@ def parameter_map(model: BlockModel, x: Sweep, y: Sweep, speed: float,
                                              "two parameters")
         model.spec(sweep.path)
     name = controller_block(model, controller)
-    start = model.operating_point(speed).states
-    points = grid_points(model, x, y, speed, start)
+    start = np.asarray(model.operating_point(speed).states, dtype=float)
+    gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
+    shared = shared_point(model, x, y, start)
+    if shared is None:
+        points = grid_points(model, x, y, speed, start)
+    else:
+        points, every = shared
     solved = points.solved
     if not solved.any():
         raise EquilibriumError("equilibrium", "no point of the map has a braking point: "
                                               + REASONS[int(np.max(points.reason))])
-    gx, gy = np.meshgrid(x.values, y.values, indexing="ij")
     values = {x.path: gx.ravel()[solved], y.path: gy.ravel()[solved]}
     states = points.states[:, solved]
     names = points.state_names
-    evaluator = Evaluator(model.with_values(values).diagram())
-    matrices = np.broadcast_to(np.asarray(evaluator.linearise(states).matrix),
-                               (int(solved.sum()), len(names), len(names)))
+    if shared is None:
+        evaluator = Evaluator(model.with_values(values).diagram())
+        matrices = np.broadcast_to(np.asarray(evaluator.linearise(states).matrix),
+                                   (int(solved.sum()), len(names), len(names)))
+    else:
+        matrices = every[solved]
     frozen = set(held_states(model))
     kept = [i for i, n in enumerate(names) if n not in frozen]
     closed = np.array(matrices[:, kept][:, :, kept])
