@@ -23,6 +23,13 @@ point, so a second branch of braking points, or one beyond a fold, is not looked
 A model whose ``[operating_point]`` adjusts parameters to targets is refused (its
 adjusted parameters are solved one point at a time by ``lgdyn eig``).
 
+Where the map's two parameters do not move the braking point at all (the anti-skid's
+``k_p``, ``k_d`` and filter cut-offs: at the steady state the slip error, its derivative
+and the filters' transients are zero), :func:`shared_point` gives every grid point the
+model's own point, after checking at every one of them that its scaled residual with
+that point's parameters is below the same ``1e-10``; otherwise :func:`grid_points`
+continues the grid.
+
 The closed loops (held states frozen, :mod:`lgdyn.analysis.loop`) are then solved by one
 batched eigenvalue call; each point gives the largest growth rate of all its roots and
 the growth rate and frequency of its gear-walk root
