@@ -13,7 +13,9 @@ field: scipy's Radau (rtol 1e-10, atol 1e-12, the field's exact Jacobian) from t
 cycle's first node over one period.  The cycles are unstable (the Hopf point is
 subcritical), so the check integrates one period, where the unstable multiplier
 (1 + 2e-6 there) does not grow a departure beyond the integrator's error.  Prints the
-Hopf point, a table of the branch, and per state the cycle's peak-to-peak against the
+Hopf point, a table of the branch (with the PID force ``F_ABS``'s range over each cycle:
+the single-acting brake's ``min(0, F_ABS)`` acts where it reaches 0, and a cycle that
+reaches it is not smooth), and per state the cycle's peak-to-peak against the
 simulation's with the simulation's return to its start, relative to the peak-to-peak.
 ``--png`` draws the branch: the brake force's peak-to-peak against k_p, the equilibria
 (amplitude 0) stable or unstable, the Hopf point, and each cycle stable or unstable.
@@ -44,7 +46,9 @@ from lgdyn.analysis.continuation.periodic import (
 )
 from lgdyn.analysis.loop import require_braking
 from lgdyn.io.config import load_config
+from lgdyn.system.equilibrium import OperatingPoint
 from lgdyn.system.evaluation import Evaluator
+from lgdyn.system.model import BlockModel
 
 ROOT = Path(__file__).resolve().parents[1]
 GAIN = "antiskid.proportional_gain"
@@ -72,7 +76,7 @@ def main() -> None:
     parser.add_argument("--png", type=Path, default=None, help="draw the branch to FILE")
     args = parser.parse_args()
     started = time.perf_counter()
-    model = load_config(ROOT / "examples" / "gear_walk.toml").model
+    model = require_braking(load_config(ROOT / "examples" / "gear_walk.toml").model)
     field = model_field(model, [GAIN], speed=SPEED, values={GAIN: LOW})
     equilibria = continue_equilibria(field, LOW, HIGH,
                                      options=ArclengthOptions(step=0.1, max_step=0.5))
@@ -86,17 +90,22 @@ def main() -> None:
           f"({time.perf_counter() - started:.0f} s)")
     names = field.state_names
     columns = [names.index(name) for name in SHOWN]
+    steady = model.operating_point(SPEED)      # the frozen states' values (speed, latch)
     print("k_p [N]          period [s]     " + "  ".join(f"ptp {n:>22s}" for n in SHOWN)
-          + "  stable  max|mu|      |mu_trivial-1|")
+          + "  stable  max|mu|      |mu_trivial-1|  F_ABS min, max [N]")
     for point in branch.points:
         ptp = point.orbit.peak_to_peak
+        low, high = _pid_force(model, steady, point, names)
         print(f"{point.parameter:.6f}  {point.orbit.period:.9e}  "
               + "  ".join(f"{ptp[i]:26.6e}" for i in columns)
               + f"  {point.stable!s:6s}  {np.max(np.abs(point.floquet.multipliers)):.9f}"
-              f"  {point.floquet.trivial_error:.2e}")
+              f"  {point.floquet.trivial_error:.2e}  {low:10.2f} {high:10.2f}")
     for bifurcation in branch.bifurcations:
         print(f"{bifurcation.type} at k_p = {bifurcation.parameter:.8f}")
-    _regime(branch.points[-1], names)
+    integral = np.concatenate([p.orbit.nodes[names.index("antiskid.integral")]
+                               for p in branch.points])
+    print(f"the anti-skid's integral over the branch: {integral.min():.6e} to "
+          f"{integral.max():.6e} (the anti-windup switches at 0)")
     if args.png is not None:
         _draw(args.png, equilibria, hopf, branch, names.index(SHOWN[0]))
         print(f"figure: {args.png}")
@@ -107,24 +116,20 @@ def main() -> None:
             sys.exit(1)
 
 
-def _regime(point: CyclePoint, names: tuple[str, ...]) -> None:
-    """The anti-skid's switches on a cycle, read off its nodes: the PID force ``F_ABS``
-    (the single-acting ``min(0, F_ABS)`` acts where it reaches 0) and the integral (the
-    anti-windup switches where it reaches 0 with the slip below its target)."""
-    model = require_braking(load_config(ROOT / "examples" / "gear_walk.toml").model)
-    model = model.with_values({GAIN: point.parameter})
-    steady = model.operating_point(SPEED)     # the frozen states' values (speed, latch)
-    evaluator = Evaluator(model.diagram())
+def _pid_force(model: BlockModel, steady: OperatingPoint, point: CyclePoint,
+               names: tuple[str, ...]) -> tuple[float, float]:
+    """The least and largest PID force ``F_ABS`` [N] over a cycle's nodes: the
+    single-acting ``min(0, F_ABS)`` acts where it reaches 0.  The frozen states (the
+    speed and the latch) at the braking point ``steady``'s values (``k_p`` does not move
+    them)."""
+    evaluator = Evaluator(model.with_values({GAIN: point.parameter}).diagram())
     full = np.empty((len(evaluator.state_names), point.orbit.nodes.shape[1]))
     for i, name in enumerate(evaluator.state_names):
         full[i] = point.orbit.nodes[names.index(name)] if name in names else \
             steady.states[steady.state_names.index(name)]
     signals = evaluator.evaluate(0.0, full).signals
     force = np.real(np.asarray(signals[("antiskid", "antiskid_force")]))
-    integral = point.orbit.nodes[names.index("antiskid.integral")]
-    print(f"on the last cycle (k_p = {point.parameter:.6f} N): F_ABS from {force.min():.2f} "
-          f"to {force.max():.2f} N, the integral from {integral.min():.6e} to "
-          f"{integral.max():.6e}")
+    return float(force.min()), float(force.max())
 
 
 def _draw(path: Path, equilibria: ContinuationResult, hopf: Bifurcation,
@@ -158,8 +163,8 @@ def _draw(path: Path, equilibria: ContinuationResult, hopf: Bifurcation,
                   label="limit cycle, unstable (one Floquet multiplier > 1)")
     axes.plot([gain], [0.0], "k*", ms=14, zorder=5,
               label=f"Hopf point, k_p = {gain:.2f} N, {hopf.frequency_hz or np.nan:.2f} Hz")
-    axes.set_xlim(cycles.min() - 0.3 * (gain - cycles.min()),
-                  gain + 0.6 * (gain - cycles.min()))
+    span = max(cycles.max(), gain) - cycles.min()
+    axes.set_xlim(cycles.min() - 0.3 * span, max(cycles.max(), gain) + 0.6 * span)
     axes.set_xlabel("anti-skid proportional gain k_p [N]")
     axes.set_ylabel("brake force, peak to peak [N]")
     axes.set_title("Gear walk at 60 m/s (examples/gear_walk.toml, speed frozen):\n"
