@@ -19,6 +19,7 @@ from lgdyn.plotting.style import (
     legend_below,
     new_axes,
     set_title,
+    stability_colourbar,
     stability_colours,
     stability_norm,
 )
@@ -95,7 +96,7 @@ def parameter_map_plot(result: ParameterMap, ax: Axes | None = None,
     data = np.asarray(getattr(result, variable)).T
     cells = _draw_cells(ax, x, y, data, norm=stability_norm(data),
                         cmap=stability_colours(unstable_below=False))
-    ax.figure.colorbar(cells, ax=ax, label=MAP_VARIABLES[variable])
+    stability_colourbar(ax, cells, MAP_VARIABLES[variable])
     handles: list[Any] = []
     unsolved = ~np.asarray(result.solved).T
     if unsolved.any():

@@ -23,6 +23,7 @@ from lgdyn.plotting.style import (
     legend_below,
     new_axes,
     set_title,
+    stability_colourbar,
     stability_colours,
     stability_norm,
     theory_styles,
@@ -103,13 +104,10 @@ def stability_map_plot(
     else:
         cells = _draw_cells(ax, x, y, data, norm=stability_norm(data),
                             cmap=stability_colours(unstable_below=variable != "max_growth_rate"))
-    colourbar = ax.figure.colorbar(cells, ax=ax, label=_VARIABLES[variable])
-    if variable != "least_damped_frequency_hz":
-        norm = cells.norm
-        colourbar.set_ticks([float(t) for t in np.unique(
-            [norm.vmin, 0.5 * norm.vmin, 0.0, 0.5 * norm.vmax, norm.vmax])])
-        colourbar.ax.set_ylim(norm.vmin, norm.vmax)
-        colourbar.ax.yaxis.set_major_formatter("{x:.3g}")
+    if variable == "least_damped_frequency_hz":
+        ax.figure.colorbar(cells, ax=ax, label=_VARIABLES[variable])
+    else:
+        stability_colourbar(ax, cells, _VARIABLES[variable])
     marginal = _marginal_cells(result)
     if marginal is not None:
         _draw_cells(ax, x, y, np.ma.masked_where(~marginal.T, np.ones_like(data)),

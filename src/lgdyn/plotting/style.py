@@ -181,6 +181,19 @@ def stability_norm(data: np.ndarray) -> TwoSlopeNorm:
     return TwoSlopeNorm(vcenter=0.0, vmin=low, vmax=high)
 
 
+def stability_colourbar(ax: Axes, cells: Any, label: str) -> Any:
+    """The colour bar of cells drawn with :func:`stability_norm`, ticked on both halves
+    (the most negative value, half of it, zero, half the most positive, the most
+    positive): matplotlib's own ticks on a two-slope norm fall on the longer half only."""
+    colourbar = ax.figure.colorbar(cells, ax=ax, label=label)
+    norm = cells.norm
+    colourbar.set_ticks([float(t) for t in np.unique(
+        [norm.vmin, 0.5 * norm.vmin, 0.0, 0.5 * norm.vmax, norm.vmax])])
+    colourbar.ax.set_ylim(norm.vmin, norm.vmax)
+    colourbar.ax.yaxis.set_major_formatter("{x:.3g}")
+    return colourbar
+
+
 def uniform(values: np.ndarray) -> bool:
     """Whether ``values`` are evenly spaced (an image can then stand for a mesh)."""
     steps = np.diff(values)

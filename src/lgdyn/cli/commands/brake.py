@@ -21,7 +21,8 @@ from lgdyn.io.quantities import parse_option
 #: The optional table of this command in the configuration.
 TABLE = "brake_study"
 #: How a run's verdict reads (``analysis.braking.walk_verdict``).
-VERDICTS = {"stable": "stable", "lightly damped": "lightly damped (decays, under the damping margin)",
+VERDICTS = {"stable": "stable",
+            "lightly damped": "lightly damped (decays, under the damping margin)",
             "unstable": "UNSTABLE", "not resolved": "gear walk not resolved"}
 
 
