@@ -420,20 +420,49 @@ def test_eigen_growth_rate_agrees_with_the_time_domain(model: BlockModel,
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
-@pytest.mark.parametrize("name", ["gear_walk.toml", "gear_walk_rigid.toml"])
-def test_the_example_gears_gear_walk_mode_moves_the_axle_most(name: str) -> None:
-    """On seed 004's representative gear the named root is, of all oscillatory roots, the
-    one whose energy lies most in the axle's fore-aft motion, and the controller takes
-    part in it."""
-    example = load_config(EXAMPLES / name).model
-    linear = loop.braking_linearisation(example, 60.0)     # their [run] speed
+@pytest.mark.parametrize("name, gains, speed", [("gear_walk.toml", "flex", 60.0),
+                                               ("gear_walk.toml", "noflex", 50.0),
+                                               ("gear_walk_rigid.toml", "noflex", 60.0)])
+def test_the_example_gears_gear_walk_mode_is_the_least_stable_that_moves_the_axle(
+        name: str, gains: str, speed: float) -> None:
+    """On seed 004's representative gear the named root is, of the oscillatory roots
+    with at least a tenth of their energy in the axle's fore-aft motion, the least
+    stable, and the controller takes part in it.  NoFlex on the flexible gear at 50 m/s
+    is the case that tells the rule from "the largest share": the slip loop and the
+    gear's bending mix into two 22-23 Hz roots (shares 0.39 and 0.60); the one that
+    grows (+4.6 1/s, the walk the stop shows in time) has the smaller share."""
+    example = load_config(EXAMPLES / name, [f"antiskid.gains={gains}"]).model
+    linear = loop.braking_linearisation(example, speed)
     shares = loop.mode_shares(example, linear, "antiskid")
     root = loop.gear_walk_root(shares)
     assert root is not None
-    oscillatory = shares.eigenvalues.imag > 0.0
-    best = shares.eigenvalues[oscillatory][np.argmax(shares.structural_share[oscillatory])]
-    assert root == best
+    walking = (shares.eigenvalues.imag > 0.0) & (shares.structural_share >= loop.WALK_SHARE)
+    assert root == shares.eigenvalues[walking][np.argmax(shares.eigenvalues[walking].real)]
+    index = int(np.argmin(np.abs(shares.eigenvalues - root)))
+    assert shares.controller_participation[index] >= loop.CONTROLLER_PARTICIPATION
     assert 15.0 < root.imag / (2 * np.pi) < 40.0
+    if gains == "noflex" and name == "gear_walk.toml":
+        assert root.real > 1.0
+        largest = shares.eigenvalues[walking][np.argmax(shares.structural_share[walking])]
+        assert largest.real < 0.0 and abs(largest.imag - root.imag) < 2 * np.pi * 2.0
+
+
+def test_the_gear_walk_choice_takes_the_least_stable_root_that_moves_the_axle() -> None:
+    """The rule on made-up shares, batched: a mixed pair (0.47, 0.55) gives the growing
+    one; a growing root with 5 % at the axle (the rigid gear's slip loop) is not the
+    walk beside a 99 % one; without any root reaching a tenth, the largest share; a set
+    the controller takes no part in has none."""
+    roots = np.array([[3.3 + 142.0j, -11.5 + 140.0j, -40.0 + 30.0j],
+                      [6.7 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
+                      [6.7 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
+                      [1.0 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j]])
+    controller = np.array([[0.47, 0.39, 0.9], [0.69, 0.01, 0.9], [0.69, 0.01, 0.9],
+                           [0.0, 0.0, 0.0]])
+    structural = np.array([[0.47, 0.55, 0.0], [0.05, 0.99, 0.0], [0.05, 0.08, 0.0],
+                           [0.5, 0.5, 0.0]])
+    has, pick = loop.gear_walk_choice(roots, controller, structural)
+    assert has.tolist() == [True, True, True, False]
+    assert pick[:3].tolist() == [0, 1, 1]
 
 
 def test_the_attachment_lowers_the_example_gears_gear_walk_frequency() -> None:

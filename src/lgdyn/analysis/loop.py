@@ -31,13 +31,20 @@ controller's integral solved for, the latch held engaged):
 
 The gear-walk mode (:func:`name_modes`): among the oscillatory roots in which
 the controller takes part (the participation factors of its states sum to at
-least :data:`CONTROLLER_PARTICIPATION`), the one whose kinetic energy lies
-most in the axle's fore-aft motion (:func:`kinetic_energies`: the apparent
-mass of the structure at the axle times the axle's fore-aft speed squared,
-against the whole kinetic energy of the structures, ``v^H M v``, and of the
-wheels' spin, ``(I_p + I_w) |Omega|^2``).  The gear's fore-aft bending and its
-attachment's rotation move the axle fore-aft; the body's heave and pitch, the
-wheel's spin and the brake's wind-up carry their energy elsewhere.  The chatter
+least :data:`CONTROLLER_PARTICIPATION`) and whose kinetic energy lies at least
+:data:`WALK_SHARE` in the axle's fore-aft motion (:func:`kinetic_energies`: the
+apparent mass of the structure at the axle times the axle's fore-aft speed
+squared, against the whole kinetic energy of the structures, ``v^H M v``, and
+of the wheels' spin, ``(I_p + I_w) |Omega|^2``), the least stable one.  The
+gear's fore-aft bending and its attachment's rotation move the axle fore-aft;
+the body's heave and pitch, the wheel's spin and the brake's wind-up carry
+their energy elsewhere.  Where the slip loop's own oscillation and the gear's
+fore-aft bending lie close in frequency they mix (NoFlex on the flexible gear of
+``examples/gear_walk.toml`` below 60 m/s: two 22-25 Hz roots with 20-67 % of
+their energy at the axle each, one growing); the one that grows is the walk the
+axle shows in time (``tools/gear_walk_growth.py``), so the rule takes the least
+stable of them, not the larger share.  Where no root reaches :data:`WALK_SHARE`,
+the one with the largest share is named.  The chatter
 study of :mod:`lgdyn.analysis.brake` names its modes by the same kind of
 kinetic-energy share.
 """
@@ -76,6 +83,11 @@ SOURCES: dict[str, tuple[type[Block], str]] = {
 }
 #: A mode involves the controller where its states' participation factors sum to this.
 CONTROLLER_PARTICIPATION = 1e-4
+#: Least share of a mode's kinetic energy in the axles' fore-aft motion for it to be a
+#: gear-walk candidate: a tenth.  On examples/gear_walk.toml the gear's own fore-aft
+#: modes carry 15-99 % (0.99 on the rigid attachment); the slip loop's oscillation on the
+#: rigid attachment 2-5 %, and the body's pitch and heave none.
+WALK_SHARE = 0.1
 #: The name given to the gear-walk mode.
 GEAR_WALK = "gear_walk"
 #: Gains of a PID controller block, by role.
@@ -497,15 +509,25 @@ def kinetic_energies(model: BlockModel, vectors: ComplexArray, state_names: Sequ
 
 
 def gear_walk_root(shares: ModeShares) -> complex | None:
-    """The gear-walk root of :func:`mode_shares`' roots (``Im s > 0``), ``None`` if no
-    oscillatory root involves the controller."""
-    s = shares.eigenvalues
-    candidates = np.flatnonzero((s.imag > 1e-9 * np.abs(s))
-                                & (shares.controller_participation
-                                   >= CONTROLLER_PARTICIPATION))
-    if candidates.size == 0:
-        return None
-    return complex(s[candidates[np.argmax(shares.structural_share[candidates])]])
+    """The gear-walk root of :func:`mode_shares`' roots (``Im s > 0``; the module
+    docstring's rule), ``None`` if no oscillatory root involves the controller."""
+    has, pick = gear_walk_choice(shares.eigenvalues, shares.controller_participation,
+                                 shares.structural_share)
+    return complex(shares.eigenvalues[pick]) if has else None
+
+
+def gear_walk_choice(roots: ComplexArray, controller_share: FloatArray,
+                     structural_share: FloatArray) -> tuple[Any, Any]:
+    """Whether each set of ``roots`` (the last axis; batched over the leading ones) has a
+    gear-walk root, and its index there: the module docstring's rule, with the
+    controller's participation and the axles' fore-aft share of each root."""
+    candidate = (roots.imag > 1e-9 * np.abs(roots)) \
+        & (controller_share >= CONTROLLER_PARTICIPATION)
+    walking = candidate & (structural_share >= WALK_SHARE)
+    least_stable = np.argmax(np.where(walking, roots.real, -np.inf), axis=-1)
+    largest_share = np.argmax(np.where(candidate, structural_share, -np.inf), axis=-1)
+    pick = np.where(np.any(walking, axis=-1), least_stable, largest_share)
+    return np.any(candidate, axis=-1), pick
 
 
 def name_modes(model: BlockModel, speed: float, eigenvalues: Sequence[complex],

@@ -48,8 +48,8 @@ import numpy as np
 import xarray as xr
 
 from lgdyn.analysis.loop import (
-    CONTROLLER_PARTICIPATION,
     controller_block,
+    gear_walk_choice,
     held_states,
     kinetic_energies,
     require_braking,
@@ -564,12 +564,8 @@ def parameter_map(model: BlockModel, x: Sweep, y: Sweep, speed: float,
     controller_share = participation[:, own].sum(axis=1)
     fore_aft, total = kinetic_energies(model.with_values(values), right, kept_names, start)
     share = fore_aft / np.maximum(total, 1e-300)
-    candidate = (roots.imag > 1e-9 * np.abs(roots)) \
-        & (controller_share >= CONTROLLER_PARTICIPATION)
-    masked = np.where(candidate, share, -np.inf)
-    pick = np.argmax(masked, axis=-1)
+    has, pick = gear_walk_choice(roots, controller_share, share)
     chosen = np.take_along_axis(roots, pick[:, None], axis=-1)[:, 0]
-    has = np.any(candidate, axis=-1)
     growth = np.max(roots.real, axis=-1)
     size = np.max(np.abs(roots), axis=-1)
     shape = (x.values.size, y.values.size)
