@@ -230,4 +230,4 @@ def _evaluate(prepared: Prepared, target: Target, paths: tuple[str, ...],
 #: The registry entry (:data:`lgdyn.sweeps.analyses.ANALYSES`).
 BRAKE = SweepAnalysis("brake", "seed 004's landing and stop (lgdyn brake), or with "
                       "options.method = \"linear\" its braking point's gear-walk root", 1,
-                      _prepare, _evaluate)
+                      _prepare, _evaluate, outcome="gear walk (an unstable point)")

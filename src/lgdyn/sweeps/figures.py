@@ -55,10 +55,15 @@ def sweep_figure(store: ResultStore, case_label: str | None = None) -> Any:
     layout = store.layout
     check_figure(kind, tuple(f.name for f in layout.fields))
     if kind == MONTE_CARLO:
+        from lgdyn.sweeps.analyses import ANALYSES
+
         result = convergence(outcomes(store))
+        analysis = ANALYSES.get(str(group.attrs.get("analysis")))
         return probability_convergence_plot(result.trials, result.estimate,
                                             result.clopper_pearson, result.wilson,
                                             confidence=result.confidence,
+                                            outcome=(analysis.outcome if analysis else
+                                                     "an unstable point"),
                                             case_label=case_label)
     records = {f.name: np.asarray(array(group, f.name)[:]) for f in layout.fields}
     reasons = []

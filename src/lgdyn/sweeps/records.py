@@ -64,9 +64,10 @@ class Prepared:
 @dataclass(frozen=True)
 class SweepAnalysis:
     """An analysis a sweep can run: its name (the command's), its default task size,
-    its option reader, its evaluation of a task's points, and the kind of file it reads
+    its option reader, its evaluation of a task's points, the kind of file it reads
     (``target``: a model configuration, :class:`~lgdyn.sweeps.target.Target`, or a drop
-    file, made from the file's text and its ``--set`` overrides)."""
+    file, made from the file's text and its ``--set`` overrides), and what its unstable
+    points are."""
 
     name: str
     description: str
@@ -74,6 +75,8 @@ class SweepAnalysis:
     prepare: Callable[[Mapping[str, Any], Any, Design], Prepared]
     evaluate: Callable[[Prepared, Any, tuple[str, ...], FloatArray], dict[str, np.ndarray]]
     target: Callable[[str, tuple[str, ...]], SweepTarget] = Target
+    #: What an unstable point is, for a Monte Carlo's probability ("the probability of ...").
+    outcome: str = "shimmy (an unstable point)"
 
 
 def check_options(options: Mapping[str, Any], valid: tuple[str, ...], analysis: str) -> None:
