@@ -36,10 +36,7 @@ STATE = {"aircraft.speed": 58.0, "airframe.heave": 1.633, "airframe.pitch": 0.02
 @pytest.fixture(scope="module")
 def models() -> tuple[Evaluator, Evaluator]:
     rough = load_config(EXAMPLES / "rough_runway_braking.toml", []).model
-    # gear_walk.toml's tire curve as rough_runway_braking.toml still has it (before the
-    # recalibration of docs/gear_walk.md, "The recalibration of stop 20")
-    level = load_config(EXAMPLES / "gear_walk.toml", ["tire.magic_stiffness=2.5",
-                                                      "tire.magic_peak=0.9"]).model
+    level = load_config(EXAMPLES / "gear_walk.toml", []).model
     return Evaluator(rough.diagram(SPEED, None)), Evaluator(level.diagram(SPEED, None))
 
 
