@@ -30,6 +30,7 @@ from lgdyn.analysis.parameter_map import gain_set_points, grid_points, parameter
 from lgdyn.analysis.sweep import Sweep
 from lgdyn.cli.main import main
 from lgdyn.io.config import load_config
+from lgdyn.system.equilibrium import EquilibriumError
 from lgdyn.system.model import BlockModel
 
 SPEED = 50.0
@@ -474,3 +475,30 @@ def test_the_attachment_lowers_the_example_gears_gear_walk_frequency() -> None:
     flexible, rigid = roots
     assert flexible is not None and rigid is not None
     assert flexible.imag < 0.8 * rigid.imag
+
+
+def test_eig_carries_the_braking_point_over_where_newton_from_the_guess_fails(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """At k_p = 40 kN, f_B = 40 Hz Newton from examples/gear_walk.toml's guess meets the
+    single-acting brake clamped ("the Jacobian is singular"), though the map solves the
+    point there: lgdyn eig carries the file's own point over to the overrides, as the map
+    does.  Controller parameters leave the braking point where it was: the structure's,
+    wheel's and integral's states agree with the file's point to 1e-9."""
+    path = str(EXAMPLES / "gear_walk.toml")
+    overrides = ["antiskid.proportional_gain=40000", "antiskid.filter_frequency=40"]
+    model = load_config(path, overrides).model
+    with pytest.raises(EquilibriumError, match="singular"):
+        model.operating_point(55.0)
+    argv = ["eig", path, "--speed", "55", "--json"]
+    for item in overrides:
+        argv += ["--set", item]
+    assert main(argv) in (0, None)
+    data = json.loads(capsys.readouterr().out)
+    assert [m for m in data["modes"] if m.get("name") == "gear_walk"]
+    point = data["operating_point"]
+    base = load_config(path).model.operating_point(55.0)
+    states = point["states"]
+    for name in ("airframe.bending", "airframe.attachment", "wheel.spin_rate",
+                 "antiskid.integral", "tire.longitudinal_deflection"):
+        value = base.states[base.state_names.index(name)]
+        assert states[name] == pytest.approx(value, rel=1e-9, abs=1e-12)

@@ -25,6 +25,45 @@ def point_at(config: Config, speed: float) -> OperatingPoint | None:
     return model.operating_point(speed)
 
 
+def settled(config: Config, speed: float) -> Config:
+    """``config``, or, where Newton from its guess finds no operating point at ``speed``
+    under ``--set`` overrides, ``config`` with its guess moved to the point carried over
+    from the configuration as its file gives it (a homotopy in the overridden parameters,
+    as the maps do: :func:`lgdyn.analysis.loop.changed_operating_points`).  A high
+    proportional gain or a wide filter leaves the braking point where it was, but Newton
+    from the guess can meet the single-acting brake clamped on the way ("the Jacobian is
+    singular").  If the homotopy fails too, or the model is no braking model, Newton's
+    failure is reported."""
+    from dataclasses import replace
+
+    from lgdyn.core.errors import ParameterError
+    from lgdyn.system.equilibrium import EquilibriumError
+    from lgdyn.system.model import BlockModel
+
+    model = config.model
+    if not isinstance(model, BlockModel) or not model.speed_is_state:
+        return config
+    try:
+        model.operating_point(speed)
+        return config
+    except EquilibriumError as failure:
+        if config.unmodified is None:
+            raise
+        from lgdyn.analysis.loop import changed_operating_points
+
+        try:
+            base = config.unmodified().model
+            if not isinstance(base, BlockModel):
+                raise failure from None
+            point = changed_operating_points(base, model, [float(speed)])[0]
+        except ParameterError:  # an EquilibriumError too, or no braking model
+            raise failure from None
+    moved = model.with_values(point.parameters) if point.parameters else model
+    guess = dict(zip(point.state_names, (float(v) for v in point.states), strict=True))
+    return replace(config, model=replace(moved, operating=replace(model.operating,
+                                                                  guess=guess)))
+
+
 def describe(point: OperatingPoint, config: Config) -> list[str]:
     """The operating point as text: states, adjusted parameters, targeted signals, residual."""
     from lgdyn.system.model import BlockModel

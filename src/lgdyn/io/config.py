@@ -28,7 +28,7 @@ from __future__ import annotations
 import json
 import tomllib
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -74,6 +74,11 @@ class Config:
     title: str
     si: dict[str, Any]
     checks: tuple[CheckCase, ...] = ()
+    #: The configuration as its file gives it, before the ``--set`` overrides (``None``
+    #: where there were none), made on demand: a braking point that Newton cannot reach
+    #: from the guess under the overrides is carried over from that one's
+    #: (:func:`lgdyn.cli.operating.point_at`).
+    unmodified: Callable[[], Config] | None = field(default=None, compare=False, repr=False)
 
     def as_json(self) -> str:
         """The SI configuration as one ASCII JSON string (for file attributes)."""
@@ -116,7 +121,10 @@ def load_config(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -
     data = read_toml(path)
     for item in overrides:
         apply_override(data, item)
-    return parse_config(data, Path(path).parent)
+    config = parse_config(data, Path(path).parent)
+    if overrides:
+        config = replace(config, unmodified=lambda: load_config(path))
+    return config
 
 
 def apply_override(data: dict[str, Any], item: str) -> None:

@@ -29,6 +29,7 @@ def run(args: argparse.Namespace) -> None:
 
     config = arguments.load(args)
     speed = arguments.speed(args, config)
+    config = operating.settled(config, speed)
     result = eigen_analysis(arguments.model(config), speed)
     data = result.to_dict()
     names = _mode_names(config.model, speed, [mode.eigenvalue for mode in result.modes])
