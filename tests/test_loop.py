@@ -437,7 +437,8 @@ def test_the_example_gears_gear_walk_mode_is_the_least_stable_that_moves_the_axl
     shares = loop.mode_shares(example, linear, "antiskid")
     root = loop.gear_walk_root(shares)
     assert root is not None
-    walking = (shares.eigenvalues.imag > 0.0) & (shares.structural_share >= loop.WALK_SHARE)
+    walking = ((shares.eigenvalues.imag >= 2 * np.pi * loop.WALK_LOWEST_HZ)
+               & (shares.structural_share >= loop.WALK_SHARE))
     assert root == shares.eigenvalues[walking][np.argmax(shares.eigenvalues[walking].real)]
     index = int(np.argmin(np.abs(shares.eigenvalues - root)))
     assert shares.controller_participation[index] >= loop.CONTROLLER_PARTICIPATION
@@ -452,18 +453,21 @@ def test_the_gear_walk_choice_takes_the_least_stable_root_that_moves_the_axle() 
     """The rule on made-up shares, batched: a mixed pair (0.47, 0.55) gives the growing
     one; a growing root with 5 % at the axle (the rigid gear's slip loop) is not the
     walk beside a 99 % one; without any root reaching a tenth, the largest share; a set
-    the controller takes no part in has none."""
+    the controller takes no part in has none; the aircraft's pitch swing is no walk."""
     roots = np.array([[3.3 + 142.0j, -11.5 + 140.0j, -40.0 + 30.0j],
                       [6.7 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
                       [6.7 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
-                      [1.0 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j]])
+                      [1.0 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
+                      [-0.4 + 7.0j, -1.2 + 140.0j, -40.0 + 30.0j]])
     controller = np.array([[0.47, 0.39, 0.9], [0.69, 0.01, 0.9], [0.69, 0.01, 0.9],
-                           [0.0, 0.0, 0.0]])
+                           [0.0, 0.0, 0.0], [0.3, 0.2, 0.9]])
     structural = np.array([[0.47, 0.55, 0.0], [0.05, 0.99, 0.0], [0.05, 0.08, 0.0],
-                           [0.5, 0.5, 0.0]])
+                           [0.5, 0.5, 0.0], [0.3, 0.6, 0.0]])
     has, pick = loop.gear_walk_choice(roots, controller, structural)
-    assert has.tolist() == [True, True, True, False]
-    assert pick[:3].tolist() == [0, 1, 1]
+    assert has.tolist() == [True, True, True, False, True]
+    # the last: the aircraft's 1.1 Hz pitch swing, less damped and moving the axle, is
+    # below the walk's band (WALK_LOWEST_HZ): the 22 Hz bending is the walk
+    assert pick[[0, 1, 2, 4]].tolist() == [0, 1, 1, 1]
 
 
 def test_the_attachment_lowers_the_example_gears_gear_walk_frequency() -> None:

@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from lgdyn.analysis.loop import WALK_LOWEST_HZ
 from lgdyn.components.block import Block
 from lgdyn.components.mechanics import Structure
 from lgdyn.components.motion import ForwardMotion
@@ -87,7 +88,7 @@ RATE = 5000
 #: fore-aft modes (9-35 Hz).  A 2nd-order Butterworth run forwards and backwards: gain
 #: ``(f/fc)^4 / (1 + (f/fc)^4)``, 3.3e-3 at 1.2 Hz, 0.997 at 22 Hz, 0.93 at 9.4 Hz, no
 #: phase; an exponentially growing or decaying sinusoid keeps its growth rate exactly.
-WALK_HIGH_PASS = 5.0
+WALK_HIGH_PASS = WALK_LOWEST_HZ
 #: How long the filter's start and end transients last, in time constants of its poles
 #: (``1 / (2 pi fc / sqrt 2)``, 45 ms): the walk window keeps clear of the run's end by it.
 FILTER_EDGE = 3.0

@@ -29,22 +29,23 @@ controller's integral solved for, the latch held engaged):
   Brent's method on the exact frequency response ``L(j w)`` (solved from the
   state space, never from a polynomial fit), and the Nyquist curve.
 
-The gear-walk mode (:func:`name_modes`): among the oscillatory roots in which
-the controller takes part (the participation factors of its states sum to at
-least :data:`CONTROLLER_PARTICIPATION`) and whose kinetic energy lies at least
-:data:`WALK_SHARE` in the axle's fore-aft motion (:func:`kinetic_energies`: the
-apparent mass of the structure at the axle times the axle's fore-aft speed
-squared, against the whole kinetic energy of the structures, ``v^H M v``, and
-of the wheels' spin, ``(I_p + I_w) |Omega|^2``), the least stable one.  The
-gear's fore-aft bending and its attachment's rotation move the axle fore-aft;
-the body's heave and pitch, the wheel's spin and the brake's wind-up carry
-their energy elsewhere.  Where the slip loop's own oscillation and the gear's
-fore-aft bending lie close in frequency they mix (NoFlex on the flexible gear of
-``examples/gear_walk.toml`` below 60 m/s: two 22-25 Hz roots with 20-67 % of
-their energy at the axle each, one growing); the one that grows is the walk the
-axle shows in time (``tools/gear_walk_growth.py``), so the rule takes the least
-stable of them, not the larger share.  Where no root reaches :data:`WALK_SHARE`,
-the one with the largest share is named.  The chatter
+The gear-walk mode (:func:`name_modes`): among the oscillatory roots in which the
+controller takes part (the participation factors of its states sum to at least
+:data:`CONTROLLER_PARTICIPATION`), at :data:`WALK_LOWEST_HZ` or above, and whose kinetic
+energy lies at least :data:`WALK_SHARE` in the axle's fore-aft motion
+(:func:`kinetic_energies`: the apparent mass of the structure at the axle times the
+axle's fore-aft speed squared, against the whole kinetic energy of the structures,
+``v^H M v``, and of the wheels' spin, ``(I_p + I_w) |Omega|^2``), the least stable one.
+The gear's fore-aft bending and its attachment's rotation move the axle fore-aft; the
+body's heave and pitch, the wheel's spin and the brake's wind-up carry their energy
+elsewhere (the pitch swing at 1.1 Hz moves the axle too, hence the frequency bound, the
+time domain's high-pass).  Where the slip loop's own oscillation and the gear's fore-aft
+bending lie close in frequency they mix (NoFlex on the flexible gear of
+``examples/gear_walk.toml`` below 60 m/s: two 22-25 Hz roots with 20-67 % of their
+energy at the axle each, one growing); the one that grows is the walk the axle shows in
+time (``tools/gear_walk_growth.py``), so the rule takes the least stable of them, not
+the larger share.  Where no root qualifies, the one with the largest share is named.
+The chatter
 study of :mod:`lgdyn.analysis.brake` names its modes by the same kind of
 kinetic-energy share.
 """
@@ -88,6 +89,11 @@ CONTROLLER_PARTICIPATION = 1e-4
 #: modes carry 15-99 % (0.99 on the rigid attachment); the slip loop's oscillation on the
 #: rigid attachment 2-5 %, and the body's pitch and heave none.
 WALK_SHARE = 0.1
+#: Lowest frequency [Hz] of a gear-walk candidate: the cut-off through which the time
+#: domain judges the walk (``analysis.braking.WALK_HIGH_PASS``), between the aircraft's
+#: pitch and load-transfer swing (1.0-1.5 Hz on the examples, which moves the axle fore
+#: and aft too: its share reaches a tenth) and the gear's fore-aft modes (9-35 Hz).
+WALK_LOWEST_HZ = 5.0
 #: The name given to the gear-walk mode.
 GEAR_WALK = "gear_walk"
 #: Gains of a PID controller block, by role.
@@ -523,7 +529,8 @@ def gear_walk_choice(roots: ComplexArray, controller_share: FloatArray,
     controller's participation and the axles' fore-aft share of each root."""
     candidate = (roots.imag > 1e-9 * np.abs(roots)) \
         & (controller_share >= CONTROLLER_PARTICIPATION)
-    walking = candidate & (structural_share >= WALK_SHARE)
+    walking = candidate & (structural_share >= WALK_SHARE) \
+        & (roots.imag >= 2.0 * np.pi * WALK_LOWEST_HZ)
     least_stable = np.argmax(np.where(walking, roots.real, -np.inf), axis=-1)
     largest_share = np.argmax(np.where(candidate, structural_share, -np.inf), axis=-1)
     pick = np.where(np.any(walking, axis=-1), least_stable, largest_share)
