@@ -261,7 +261,7 @@ def tire_records(tire: Block, heading: float, forward: float, lateral: float, ra
 
 def evaluate_tire(tire: Block, *args: Any) -> np.ndarray:
     x, u, p = tire_records(tire, *args)
-    equations = type(tire).equations
+    equations = tire.equation_set()
     values: list[Any] = []
     if equations.derivatives is not None and tire.state_signals():
         values.extend(equations.derivatives(0.0, x, u, p))
@@ -319,9 +319,13 @@ COMPILED = ("moreland", "modified_moreland", "improved_moreland", "curvature", "
 
 def compiled_diagram(rng: np.random.Generator, speed: float, kinematics: str,
                      angle: str = "linear", law: str = "linear", mass: bool = True) -> Diagram:
+    """Every compiled tire on a torsion gear, and a slip tire on a swivel.  A slip tire's
+    side-force law is chosen when it is built (its equations evaluate that law only), so a
+    kernel serves one law: beside the linear law's diagram of every tire, another law's
+    holds the slip tires only (a compile each, kept small)."""
     blocks: dict[str, Block] = {"run": ConstantSpeed(speed=speed)}
     connections = []
-    for name in COMPILED:
+    for name in (COMPILED if law == "linear" else ("slip",)):
         options = {"angle": angle, "law": law} if name == "slip" else {}
         blocks[f"gear_{name}"] = with_kinematics(torsion(rng, None), kinematics)
         blocks[f"tire_{name}"] = with_kinematics(TIRES[name](rng, None, mass, **options),
@@ -403,20 +407,33 @@ def _tire_of(diagram: Diagram, gear: str) -> str:
 
 
 @pytest.fixture(scope="module")
-def compiled() -> Any:
+def compiled() -> Callable[[str], Any]:
+    """The compiled kernel of :func:`compiled_diagram`'s diagrams of each side-force law
+    (compiled when first asked for; the values travel in the parameter vectors)."""
     from lgdyn.system.codegen import compile_diagram
 
-    rng = np.random.default_rng(19)
-    return compile_diagram(compiled_diagram(rng, 30.0, "small_angle"))
+    kernels: dict[str, Any] = {}
+
+    def kernel(law: str) -> Any:
+        if law not in kernels:
+            rng = np.random.default_rng(19)
+            kernels[law] = compile_diagram(compiled_diagram(rng, 30.0, "small_angle", law=law))
+        return kernels[law]
+
+    return kernel
 
 
-def evaluate_compiled(system: Any, diagram: Diagram, x: np.ndarray) -> np.ndarray:
+def evaluate_compiled(compiled: Callable[[str], Any], diagram: Diagram,
+                      x: np.ndarray) -> np.ndarray:
+    """The compiled right-hand side of ``diagram`` (its slip tires' law's kernel) at ``x``."""
+    law = diagram.blocks["swivel_slip"].side_force_law  # type: ignore[attr-defined]
+    system = compiled(law)
     dx = np.empty_like(x)
     system.evaluate(0.0, x, system.layout.vectors(diagram.blocks), dx)
     return dx
 
 
-def test_numpy_and_compiled_evaluations_agree(compiled: Any) -> None:
+def test_numpy_and_compiled_evaluations_agree(compiled: Callable[[str], Any]) -> None:
     rng = np.random.default_rng(23)
     worst = 0.0
     for case in range(60):
@@ -432,7 +449,7 @@ def test_numpy_and_compiled_evaluations_agree(compiled: Any) -> None:
     assert worst < 1e-13
 
 
-def test_slip_block_kernel_is_the_legacy_kernel(compiled: Any) -> None:
+def test_slip_block_kernel_is_the_legacy_kernel(compiled: Callable[[str], Any]) -> None:
     from tests.oracles.dynamics import array_right_hand_side, parameter_vectors
 
     rng = np.random.default_rng(29)
@@ -461,7 +478,8 @@ def test_slip_block_kernel_is_the_legacy_kernel(compiled: Any) -> None:
     assert worst < 1e-13
 
 
-def test_small_angle_kernels_are_the_legacy_linear_models(compiled: Any) -> None:
+def test_small_angle_kernels_are_the_legacy_linear_models(
+        compiled: Callable[[str], Any]) -> None:
     # With small angles and the linear laws these tires' equations are linear: the compiled
     # right-hand side at any state (not only its slope at rest) is the legacy x' = A x,
     # to the rounding of the terms of A x.

@@ -6,6 +6,7 @@ bad input (the assembled gear's field: tests/test_continuation_smoothing_tire.py
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -15,7 +16,7 @@ from lgdyn.components.nonlinear.tire_forces import (
     saturated_side_force,
     seed001_cubic_side_force,
 )
-from lgdyn.components.tires._force_law import CUBIC, LINEAR, side_force_law
+from lgdyn.components.tires._force_law import SIDE_FORCE_LAWS
 from lgdyn.components.tires._smoothing import smooth_clip, smooth_plus
 from lgdyn.components.tires.relaxation import Relaxation
 from lgdyn.core.errors import ParameterError
@@ -31,9 +32,12 @@ WIDTHS = (2e-2, 5e-3, 1e-3, 1e-4)
 LN2 = math.log(2.0)
 
 
-def law(alpha, law_code, smoothing, normal=9000.0, friction=0.8):
-    return side_force_law(alpha, C_FALPHA, DELTA if law_code == LINEAR else 0.0, law_code,
-                          normal, friction, 1.3, 0.0, smoothing)
+def law(alpha, name, smoothing, normal=9000.0, friction=0.8):
+    """The side-force law ``name`` of the registry, the linear one saturated at DELTA."""
+    p = SimpleNamespace(cornering_stiffness=C_FALPHA, normal_force=normal,
+                        friction_coefficient=friction, shape_factor=1.3, curvature_factor=0.0,
+                        saturation_smoothing=smoothing)
+    return SIDE_FORCE_LAWS[name](alpha, DELTA if name == "linear" else 0.0, p)
 
 
 @pytest.mark.parametrize("width", WIDTHS)
@@ -64,9 +68,9 @@ def test_smooth_plus_bound_and_its_far_tail():
 
 @pytest.mark.parametrize("width", WIDTHS)
 def test_smoothed_laws_are_within_their_bound_of_the_exact_laws(width):
-    linear = law(SLIPS, LINEAR, width) - saturated_side_force(SLIPS, C_FALPHA, DELTA)
+    linear = law(SLIPS, "linear", width) - saturated_side_force(SLIPS, C_FALPHA, DELTA)
     assert np.max(np.abs(linear)) <= C_FALPHA * width * LN2 * (1.0 + 1e-12)
-    cubic = law(SLIPS, CUBIC, width) - seed001_cubic_side_force(SLIPS, C_FALPHA, 9000.0, 0.8)
+    cubic = law(SLIPS, "cubic", width) - seed001_cubic_side_force(SLIPS, C_FALPHA, 9000.0, 0.8)
     # the cubic's slope on [0, alpha_n] is at most C_Falpha (mu = 0.8 < 5/3)
     assert np.max(np.abs(cubic)) <= C_FALPHA * width * LN2 * (1.0 + 1e-12)
     clipped = smooth_clip(SLIPS, ALPHA_G, width)
@@ -78,10 +82,9 @@ def test_smoothed_laws_are_within_their_bound_of_the_exact_laws(width):
 
 
 def test_zero_smoothing_is_the_exact_law_bit_for_bit():
-    for code in (LINEAR, CUBIC):
-        exact = side_force_law(SLIPS, C_FALPHA, DELTA if code == LINEAR else 0.0, code,
-                               9000.0, 0.8, 1.3, 0.0, 0.0)
-        reference = (saturated_side_force(SLIPS, C_FALPHA, DELTA) if code == LINEAR
+    for name in ("linear", "cubic"):
+        exact = law(SLIPS, name, 0.0)
+        reference = (saturated_side_force(SLIPS, C_FALPHA, DELTA) if name == "linear"
                      else seed001_cubic_side_force(SLIPS, C_FALPHA, 9000.0, 0.8))
         assert np.array_equal(exact, reference)
 
@@ -89,7 +92,7 @@ def test_zero_smoothing_is_the_exact_law_bit_for_bit():
 def test_complex_step_slope_is_the_sigmoid_form():
     width = 1e-2
     x = np.linspace(-0.3, 0.3, 601)
-    slope = np.imag(law(x + 1e-30j, LINEAR, width)) / 1e-30
+    slope = np.imag(law(x + 1e-30j, "linear", width)) / 1e-30
     sigmoid = 1.0 / (1.0 + np.exp(-(x - DELTA) / width)) + 1.0 / (
         1.0 + np.exp(-(-x - DELTA) / width))
     np.testing.assert_allclose(slope, C_FALPHA * (1.0 - sigmoid), rtol=1e-12, atol=1e-9)

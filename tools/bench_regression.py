@@ -11,7 +11,9 @@ machine loads both alike.  Inside a process a workload runs once to warm up
 (compilation, caches: its time is printed as "first"), then ``--inner``
 times; the best counts.  The figure is the median over repetitions of that
 best, and the ratio is this tree's over the old one's (above 1.10: slower
-than the goal allows).
+than the goal allows).  The CPU time of the same best run (the process's, or
+the child processes' for the whole-process workloads) is printed beside it,
+its median and ratio likewise: on a loaded machine it is the fairer figure.
 
 The workloads use only API that both trees have:
 
@@ -127,12 +129,14 @@ def run_worker(args: argparse.Namespace) -> None:
     start = time.perf_counter()
     function()
     first = time.perf_counter() - start
-    times = []
+    times, cpus = [], []
     for _ in range(args.inner):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         function()
         times.append(time.perf_counter() - start)
-    print(json.dumps({"first": first, "best": min(times)}))
+        cpus.append(time.process_time() - cpu)
+    best = min(range(len(times)), key=times.__getitem__)
+    print(json.dumps({"first": first, "best": times[best], "cpu": cpus[best]}))
 
 
 def _environment(tree: Path) -> dict[str, str]:
@@ -157,13 +161,17 @@ def _in_process(tree: Path, name: str, args: argparse.Namespace) -> dict[str, fl
 def _whole_process(tree: Path, name: str, args: argparse.Namespace) -> dict[str, float]:
     command = [sys.executable, "-c", "import sys; from lgdyn.cli.main import main; "
                "sys.exit(main())", *PROCESS_WORKLOADS[name]]
-    times = []
+    times, cpus = [], []
     for _ in range(args.inner + 1):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), os.times()
         subprocess.run(command, env=_environment(tree), capture_output=True, cwd=tree,
                        check=True)
         times.append(time.perf_counter() - start)
-    return {"first": times[0], "best": min(times[1:])}
+        end = os.times()
+        cpus.append(end.children_user + end.children_system
+                    - cpu.children_user - cpu.children_system)
+    best = 1 + min(range(args.inner), key=times[1:].__getitem__)
+    return {"first": times[0], "best": times[best], "cpu": cpus[best]}
 
 
 def main() -> int:
@@ -195,6 +203,7 @@ def main() -> int:
     trees = {"old": args.old.resolve(), "new": ROOT}
     figures: dict[str, Any] = {}
     print(f"{'workload':20s} {'old [s]':>9s} {'new [s]':>9s} {'new/old':>8s}  "
+          f"{'cpu old':>9s} {'cpu new':>9s} {'cpu n/o':>8s}  "
           f"{'first old':>9s} {'first new':>9s}", flush=True)
     worst = 0.0
     for name in names:
@@ -205,13 +214,17 @@ def main() -> int:
                 runs[label].append(measure(tree, name, args))
         best = {label: statistics.median(r["best"] for r in runs[label]) for label in runs}
         first = {label: max(r["first"] for r in runs[label]) for label in runs}
+        cpu = {label: statistics.median(r["cpu"] for r in runs[label]) for label in runs}
         ratio = best["new"] / best["old"]
         worst = max(worst, ratio)
         figures[name] = {"old_seconds": best["old"], "new_seconds": best["new"],
-                         "ratio": ratio, "first_old_seconds": first["old"],
+                         "ratio": ratio, "old_cpu_seconds": cpu["old"],
+                         "new_cpu_seconds": cpu["new"], "cpu_ratio": cpu["new"] / cpu["old"],
+                         "first_old_seconds": first["old"],
                          "first_new_seconds": first["new"]}
         flag = "" if ratio <= 1.10 else "  SLOWER than the 10 % goal"
         print(f"{name:20s} {best['old']:9.4f} {best['new']:9.4f} {ratio:8.2f}  "
+              f"{cpu['old']:9.4f} {cpu['new']:9.4f} {cpu['new'] / cpu['old']:8.2f}  "
               f"{first['old']:9.3f} {first['new']:9.3f}{flag}", flush=True)
     if args.json:
         args.json.write_text(json.dumps(figures, indent=2) + "\n")

@@ -73,6 +73,8 @@ class ParameterSpec:
         """
         if value is None and self.optional:
             return None
+        if type(value) is float and _accepts(self.bound, value):
+            return value  # a plain float in range: what the checks below return for it
         if isinstance(value, bool) or value is None:
             raise ParameterError(self.name, f"must be a number in [{self.unit}] (got {value!r})")
         try:
@@ -102,6 +104,18 @@ class ParameterSpec:
                 f"(got {_show(array)})",
             )
         return float(array) if array.ndim == 0 else array
+
+
+def _accepts(bound: Bound, value: float) -> bool:
+    """Whether :meth:`ParameterSpec.check` accepts the plain float ``value`` (finite,
+    within :data:`MAX_MAGNITUDE`, and by ``bound``: ``> 0`` and at least
+    :data:`MIN_MAGNITUDE`, ``>= 0``, or either sign), decided without NumPy: a speed search
+    checks its speed hundreds of times (about 15 us each through arrays, under 1 us here)."""
+    if not (math.isfinite(value) and abs(value) <= MAX_MAGNITUDE):
+        return False
+    if bound is Bound.POSITIVE:
+        return value >= MIN_MAGNITUDE
+    return bound is Bound.SIGNED or value >= 0.0
 
 
 def _show(array: np.ndarray) -> str:

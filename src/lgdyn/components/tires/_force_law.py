@@ -1,18 +1,27 @@
 """The side-force law shared by the tires with a slip angle (relaxation, slip).
 
-One declaration of the law's fields and checks, one parameter layout, one
-compiled evaluation: ``"linear"`` (``C_Falpha alpha``, saturated beyond an
-optional angle where the tire offers one), seed 001's ``"cubic"`` (eqs 4, 6,
-7) and Pacejka's ``"magic_formula"``, both through ``mu F_z``.  The linear law's
+One declaration of the law's fields and checks, one parameter layout, and one
+kernel per law: ``"linear"`` (``C_Falpha alpha``, saturated beyond an optional
+angle where the tire offers one), seed 001's ``"cubic"`` (eqs 4, 6, 7) and
+Pacejka's ``"magic_formula"``, both through ``mu F_z``.  The linear law's
 saturation and the cubic's knee are rounded over ``saturation_smoothing`` [rad] when it
 is positive (:mod:`lgdyn.components.tires._smoothing`: the exact law at a smoothly
 clipped slip angle, within ``C_Falpha w ln 2``); the Magic Formula is smooth already.
+
+The law is chosen when the tire is built, not evaluated three times and selected:
+:data:`SIDE_FORCE_LAWS` maps each law's name to its kernel, and each tire keys its
+equations by the law (:func:`by_law`), so a block's compiled and NumPy equations
+evaluate its own law only.  Every law kernel has the signature
+``law(alpha, saturation, p)``: the slip angle [rad], the linear law's saturation angle
+[rad] (``<= 0``: none; the others ignore it) and the tire's parameter record, whose
+:class:`SideForceLaw` fields and ``cornering_stiffness`` it reads.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 from lgdyn.components.nonlinear.tire_forces import (
     magic_formula_side_force,
@@ -80,18 +89,48 @@ def smoothed_slip(alpha: Any, corner: Any, smoothing: Any) -> Any:
 
 
 @kernel
-def side_force_law(alpha: Any, cornering_stiffness: Any, saturation: Any, law: Any,
-                   normal: Any, friction: Any, shape: Any, curvature: Any,
-                   smoothing: Any) -> Any:
-    """Side force [N] at slip ``alpha`` [rad] by the law of code ``law`` (:data:`LAWS`),
-    its corner rounded over ``smoothing`` [rad] (0: exact)."""
-    knee = cubic_knee(cornering_stiffness, normal)
-    cubic = seed001_cubic_side_force(smoothed_slip(alpha, knee, smoothing),
-                                     cornering_stiffness, normal, friction)
-    formula = magic_formula_side_force(alpha, cornering_stiffness, friction * normal, shape,
-                                       curvature)
-    linear = saturated_side_force(smoothed_slip(alpha, saturation, smoothing),
-                                  cornering_stiffness, saturation)
-    return select(law == CUBIC, cubic, select(law == MAGIC_FORMULA, formula, linear))
+def linear_side_force(alpha: Any, saturation: Any, p: Any) -> Any:
+    """``C_Falpha alpha``, constant beyond ``saturation`` where it is positive (Somieski
+    1997), the corner rounded over ``p.saturation_smoothing`` [rad] (0: exact) [N]."""
+    return saturated_side_force(smoothed_slip(alpha, saturation, p.saturation_smoothing),
+                                p.cornering_stiffness, saturation)
 
 
+@kernel
+def cubic_side_force(alpha: Any, saturation: Any, p: Any) -> Any:
+    """Seed 001's cubic through ``mu F_z`` (eqs 4, 6, 7), its knee rounded over
+    ``p.saturation_smoothing`` [rad] (0: exact) [N]; ``saturation`` is not read."""
+    knee = cubic_knee(p.cornering_stiffness, p.normal_force)
+    return seed001_cubic_side_force(smoothed_slip(alpha, knee, p.saturation_smoothing),
+                                    p.cornering_stiffness, p.normal_force,
+                                    p.friction_coefficient)
+
+
+@kernel
+def magic_formula_law(alpha: Any, saturation: Any, p: Any) -> Any:
+    """Pacejka's Magic Formula with peak ``mu F_z`` [N]; ``saturation`` is not read."""
+    return magic_formula_side_force(alpha, p.cornering_stiffness,
+                                    p.friction_coefficient * p.normal_force, p.shape_factor,
+                                    p.curvature_factor)
+
+
+#: The registry of side-force laws: each law's kernel by its name (the ``side_force_law``
+#: option's choices, in order).
+SIDE_FORCE_LAWS: dict[str, Callable[[Any, Any, Any], Any]] = {
+    "linear": linear_side_force,
+    "cubic": cubic_side_force,
+    "magic_formula": magic_formula_law,
+}
+if tuple(SIDE_FORCE_LAWS) != LAWS:  # pragma: no cover - a registry that lost a law
+    raise RuntimeError("SIDE_FORCE_LAWS must hold exactly the laws of LAWS, in order")
+
+E = TypeVar("E")
+
+
+def by_law(entries: Mapping[str, E]) -> dict[str, E]:
+    """A tire's entries (its equations) keyed by law, checked to cover every law of
+    :data:`SIDE_FORCE_LAWS` and no other: a tire's table of equations cannot miss one."""
+    if set(entries) != set(SIDE_FORCE_LAWS):
+        raise RuntimeError(f"equations by law must cover {', '.join(SIDE_FORCE_LAWS)} "
+                           f"exactly (got {', '.join(entries)})")
+    return dict(entries)

@@ -59,7 +59,10 @@ from lgdyn.components.structures.torsion import KINEMATICS, LARGE_ANGLE
 from lgdyn.components.tires._force_law import (
     LINEAR,
     SideForceLaw,
-    side_force_law,
+    by_law,
+    cubic_side_force,
+    linear_side_force,
+    magic_formula_law,
     smoothed_slip,
 )
 from lgdyn.components.tires._inertia import TireInertia
@@ -91,30 +94,63 @@ def relaxation_derivatives(t: Any, x: Any, u: Any, p: Any) -> tuple[Any]:
 
 
 @kernel
-def relaxation_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
-    """``(F_y, M_z)`` from the slip angle ``w/sigma`` (or ``atan``), by the force laws."""
+def relaxation_slip_angle(x: Any, p: Any) -> Any:
+    """The slip angle [rad]: ``w/sigma``, or ``atan(w/sigma)`` by ``slip_kinematics``."""
     ratio = x.deflection / p.relaxation_length
-    alpha = select(p.slip_kinematics == SLIP_ATAN, np.arctan(ratio), ratio)
-    force = side_force_law(alpha, p.cornering_stiffness, p.saturation_angle,
-                           p.side_force_law, p.normal_force, p.friction_coefficient,
-                           p.shape_factor, p.curvature_factor, p.saturation_smoothing)
+    return select(p.slip_kinematics == SLIP_ATAN, np.arctan(ratio), ratio)
+
+
+@kernel
+def relaxation_moment(alpha: Any, u: Any, p: Any) -> Any:
+    """``M_z`` [N m]: the aligning half sine (its cut-off rounded over
+    ``saturation_smoothing``) and the tread-width moment ``-kappa/V psi'``."""
     cut = smoothed_slip(alpha, p.aligning_cutoff_angle, p.saturation_smoothing)
-    moment = (aligning_half_sine(cut, p.aligning_stiffness, p.aligning_cutoff_angle)
-              - p.tread_width_moment / u.speed * u.contact_yaw_rate)
-    return force, moment
+    return (aligning_half_sine(cut, p.aligning_stiffness, p.aligning_cutoff_angle)
+            - p.tread_width_moment / u.speed * u.contact_yaw_rate)
+
+
+@kernel
+def relaxation_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z)`` by the linear side-force law (saturated beyond ``delta``)."""
+    alpha = relaxation_slip_angle(x, p)
+    return linear_side_force(alpha, p.saturation_angle, p), relaxation_moment(alpha, u, p)
+
+
+@kernel
+def relaxation_outputs_cubic(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z)`` by seed 001's cubic side-force law."""
+    alpha = relaxation_slip_angle(x, p)
+    return cubic_side_force(alpha, 0.0, p), relaxation_moment(alpha, u, p)
+
+
+@kernel
+def relaxation_outputs_magic_formula(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z)`` by the Magic Formula side-force law."""
+    alpha = relaxation_slip_angle(x, p)
+    return magic_formula_law(alpha, 0.0, p), relaxation_moment(alpha, u, p)
 
 
 @kernel
 def relaxation_switches_block(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
     """The saturation knee of the linear law and the aligning cutoff, ``|alpha| - angle``
     (1.0 where absent, or rounded by ``saturation_smoothing``: a smooth law has no switch)."""
-    ratio = x.deflection / p.relaxation_length
-    size = absolute(select(p.slip_kinematics == SLIP_ATAN, np.arctan(ratio), ratio))
+    size = absolute(relaxation_slip_angle(x, p))
     exact = real(p.saturation_smoothing) <= 0.0
     knee = (real(p.saturation_angle) > 0.0) & (p.side_force_law == LINEAR) & exact
     cutoff = (real(p.aligning_cutoff_angle) > 0.0) & exact
     return (select(knee, size - p.saturation_angle, 1.0),
             select(cutoff, size - p.aligning_cutoff_angle, 1.0))
+
+
+#: The equations of each side-force law (the registry :data:`~lgdyn.components.tires.
+#: _force_law.SIDE_FORCE_LAWS`' names): a tire evaluates its own law only.  The kinematics
+#: stay a parameter the equations select on, as the structures' do, so that one compiled
+#: kernel serves both (a law is a choice of the model; the kinematics, of the run).
+RELAXATION_EQUATIONS = by_law({
+    law: Equations(derivatives=relaxation_derivatives, outputs=outputs,
+                   switches=relaxation_switches_block, switch_count=2)
+    for law, outputs in (("linear", relaxation_outputs), ("cubic", relaxation_outputs_cubic),
+                         ("magic_formula", relaxation_outputs_magic_formula))})
 
 
 @TIRES.register("relaxation")
@@ -128,8 +164,8 @@ class Relaxation(TireInertia, SideForceLaw, Block, Tire):
                                                      "contact point, positive left"),)
     input_declarations = (*LATERAL_INPUTS, SPEED)
     output_declarations = LATERAL_LOADS
-    equations = Equations(derivatives=relaxation_derivatives, outputs=relaxation_outputs,
-                          switches=relaxation_switches_block, switch_count=2)
+    #: The default law's equations; :meth:`equation_set` gives the block's own.
+    equations = RELAXATION_EQUATIONS["linear"]
     source = "Pacejka, Tyre and Vehicle Dynamics, sec. 5.3; Somieski (1997); seed 001 eqs 4-7"
     nonlinear_settings = ("saturation_angle", "aligning_cutoff_angle", "slip_kinematics",
                           "side_force_law")
@@ -167,4 +203,8 @@ class Relaxation(TireInertia, SideForceLaw, Block, Tire):
         self.check_law()
         if self.side_force_law != "linear" and self.saturation_angle is not None:
             raise ParameterError("saturation_angle", "belongs to the 'linear' side-force law")
+
+    def equation_set(self) -> Equations:
+        """The equations of this tire's side-force law."""
+        return RELAXATION_EQUATIONS[self.side_force_law]
 

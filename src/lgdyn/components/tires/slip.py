@@ -38,7 +38,13 @@ from lgdyn.components.contact import SPEED, contact_inputs
 from lgdyn.components.nonlinear.tire_forces import seed001_slip_angle
 from lgdyn.components.parameters import option, parameter, setting
 from lgdyn.components.structures.torsion import KINEMATICS
-from lgdyn.components.tires._force_law import SideForceLaw, side_force_law
+from lgdyn.components.tires._force_law import (
+    SideForceLaw,
+    by_law,
+    cubic_side_force,
+    linear_side_force,
+    magic_formula_law,
+)
 from lgdyn.components.tires._inertia import TireInertia
 from lgdyn.components.tires.moreland import LATERAL_LOADS, wheel_frame_velocities
 from lgdyn.core.kernel import kernel
@@ -65,12 +71,31 @@ def slip_angle(u: Any, p: Any) -> Any:
 
 @kernel
 def slip_outputs(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
-    """``(F_y, M_z)``: the side-force law at the slip angle, and ``-C_Malpha alpha``."""
+    """``(F_y, M_z)``: the linear side-force law at the slip angle, and ``-C_Malpha alpha``."""
     alpha = slip_angle(u, p)
-    force = side_force_law(alpha, p.cornering_stiffness, 0.0, p.side_force_law,
-                           p.normal_force, p.friction_coefficient, p.shape_factor,
-                           p.curvature_factor, p.saturation_smoothing)
-    return force, -p.aligning_stiffness * alpha
+    return linear_side_force(alpha, 0.0, p), -p.aligning_stiffness * alpha
+
+
+@kernel
+def slip_outputs_cubic(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z)``: seed 001's cubic at the slip angle, and ``-C_Malpha alpha``."""
+    alpha = slip_angle(u, p)
+    return cubic_side_force(alpha, 0.0, p), -p.aligning_stiffness * alpha
+
+
+@kernel
+def slip_outputs_magic_formula(t: Any, x: Any, u: Any, p: Any) -> tuple[Any, Any]:
+    """``(F_y, M_z)``: the Magic Formula at the slip angle, and ``-C_Malpha alpha``."""
+    alpha = slip_angle(u, p)
+    return magic_formula_law(alpha, 0.0, p), -p.aligning_stiffness * alpha
+
+
+#: The equations of each side-force law (:data:`~lgdyn.components.tires._force_law.
+#: SIDE_FORCE_LAWS`' names): a tire evaluates its own law only.
+SLIP_EQUATIONS = by_law({
+    "linear": Equations(outputs=slip_outputs),
+    "cubic": Equations(outputs=slip_outputs_cubic),
+    "magic_formula": Equations(outputs=slip_outputs_magic_formula)})
 
 
 @TIRES.register("slip")
@@ -82,7 +107,8 @@ class Slip(TireInertia, SideForceLaw, Block, Tire):
     state_units = ()
     input_declarations = (*contact_inputs("contact", ("vx", "vy", "yaw")), SPEED)
     output_declarations = LATERAL_LOADS
-    equations = Equations(outputs=slip_outputs)
+    #: The default law's equations; :meth:`equation_set` gives the block's own.
+    equations = SLIP_EQUATIONS["linear"]
     source = "Sperling, seed 003 theory 1; seed 001 eqs 4-7 (slip angle eq 5)"
     nonlinear_settings = ("slip_kinematics", "side_force_law")
 
@@ -100,4 +126,8 @@ class Slip(TireInertia, SideForceLaw, Block, Tire):
     def __post_init__(self) -> None:
         super().__post_init__()
         self.check_law()
+
+    def equation_set(self) -> Equations:
+        """The equations of this tire's side-force law."""
+        return SLIP_EQUATIONS[self.side_force_law]
 
