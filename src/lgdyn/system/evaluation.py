@@ -29,7 +29,7 @@ from lgdyn.core.types import FloatArray
 from lgdyn.system import blockwise, linearise_kernel
 from lgdyn.system.diagram import Diagram
 from lgdyn.system.linear import LinearSystem, eliminate_constraints, eliminated_derivative
-from lgdyn.system.records import record
+from lgdyn.system.records import record, record_type
 
 #: The complex step (Martins, Sturdza & Alonso 2003: any h below ~1e-8 of the scale works).
 STEP = 1e-20
@@ -93,6 +93,18 @@ class Evaluator:
         self._coordinate_count: dict[str, int] = {}
         self._mount: dict[str, Any] = {}
         self._group: dict[str, tuple[str, ...]] = {}
+        # each block's input record type and plan, by the inputs asked for (made when first
+        # asked: all of them, or a structure's kinematic ones)
+        self._input_records: dict[tuple[str, tuple[str, ...] | None], tuple[Any, Any]] = {}
+        # each block's state record: its type and the rows (a vector state's slice) of x
+        self._state_plan: dict[str, tuple[Any, tuple[tuple[int, int | None], ...]]] = {}
+        for name in diagram.blocks:
+            start, rows = self.offsets[name], []
+            for s in self._state_signals[name]:
+                rows.append((start, start + s.size if s.is_vector else None))
+                start += s.size
+            self._state_plan[name] = (
+                record_type(tuple(s.field for s in self._state_signals[name])), tuple(rows))
         for name, block in diagram.blocks.items():
             self._input_plan[name] = tuple(
                 (s.name, s.field, tuple(diagram.drivers[name][s.name]),
@@ -111,6 +123,11 @@ class Evaluator:
                 s.name for s in block.output_signals()
                 if s.name not in type(block).multiplier_outputs
                 and s.name not in dict(type(block).rate_outputs)]
+        # where each mount's matrices are not exactly zero (their products with zero add
+        # nothing but a zero's sign)
+        self._mount_terms: dict[str, _MountTerms] = {
+            name: _MountTerms.of(mount) for name, mount in self._mount.items()
+            if mount is not None}
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -132,33 +149,32 @@ class Evaluator:
         return out
 
     def _states(self, name: str, block: Block, x: Any) -> Any:
-        start = self.offsets[name]
-        fields, values = [], []
-        for s in self._state_signals[name]:
-            fields.append(s.field)
-            values.append(x[start:start + s.size] if s.is_vector else x[start])
-            start += s.size
-        return record(tuple(fields), values)
+        make, rows = self._state_plan[name]
+        return make(*[x[start] if stop is None else x[start:stop] for start, stop in rows])
 
     def _inputs(self, name: str, block: Block, signals: dict[tuple[str, str], Any],
                 only: tuple[str, ...] | None = None) -> Any:
-        fields, values = [], []
-        for signal, field, sources, default in self._input_plan[name]:
-            if only is not None and signal not in only:
-                continue
+        key = (name, only)
+        if key not in self._input_records:
+            plan = tuple(entry for entry in self._input_plan[name]
+                         if only is None or entry[0] in only)
+            fields = [field for _, field, _, _ in plan]
+            if only is None:  # its own constraint multipliers (a state driven by its reaction)
+                fields.extend(field for field, _ in self._multiplier_fields[name])
+            self._input_records[key] = (record_type(tuple(fields)), plan)
+        make, plan = self._input_records[key]
+        values = []
+        for _, _, sources, default in plan:
             if sources:
                 value = signals[sources[0]]
                 for source in sources[1:]:
                     value = value + signals[source]
             else:
                 value = default
-            fields.append(field)
             values.append(value)
-        if only is None:  # its own constraint multipliers (a state driven by its reaction)
-            for field, key in self._multiplier_fields[name]:
-                fields.append(field)
-                values.append(signals[key])
-        return record(tuple(fields), values)
+        if only is None:
+            values.extend(signals[multiplier] for _, multiplier in self._multiplier_fields[name])
+        return make(*values)
 
     def evaluate(self, t: Any, x: Any, parameters: dict[str, Any] | None = None,
                  multipliers: Any = None) -> Evaluation:
@@ -251,12 +267,13 @@ class Evaluator:
             return states
         q = self._coordinates(mount.parent, x)
         rates = self._coordinates(mount.parent, x, rates=True)
+        terms = self._mount_terms[name]
         values = list(states)
         n = len(values) // 2
         for i in range(n):
-            values[i] = values[i] + sum(mount.influence[i, j] * q[j] for j in range(len(q)))
+            values[i] = values[i] + sum(mount.influence[i, j] * q[j] for j in terms.rows[i])
             values[n + i] = values[n + i] + sum(mount.influence[i, j] * rates[j]
-                                                for j in range(len(q)))
+                                                for j in terms.rows[i])
         return record(states._fields, values)
 
     def _motions(self, name: str, t: Any, x: Any, signals: dict[tuple[str, str], Any],
@@ -271,21 +288,23 @@ class Evaluator:
         if mount is None:
             return tuple(motions)
         q = self._coordinates(mount.parent, x)
+        terms = self._mount_terms[name]
         extended = []
         for port, motion in zip(block.ports(), motions, strict=True):
             offset, turn = mount.translation[port], mount.rotation[port]
-            position = tuple(motion.position[r] + sum(offset[r, j] * q[j] for j in range(len(q)))
+            moved, turned = terms.translation[port], terms.rotation[port]
+            position = tuple(motion.position[r] + sum(offset[r, j] * q[j] for j in moved[r])
                              for r in range(3))
             def extend(rows: Any, extra: np.ndarray) -> Any:
                 return tuple(
-                    (*row, *(sum(row[i] * mount.influence[i, j] for i in range(len(row)))
+                    (*row, *(sum(row[i] * mount.influence[i, j] for i in terms.columns[j])
                              + extra[r, j] for j in range(len(q))))
                     for r, row in enumerate(rows))
 
             translation = extend(motion.translation, offset)
             rotation = extend(motion.rotation, turn)
-            yaw = motion.yaw + sum(turn[2, j] * q[j] for j in range(len(q)))
-            camber = motion.camber + sum(turn[0, j] * q[j] for j in range(len(q)))
+            yaw = motion.yaw + sum(turn[2, j] * q[j] for j in turned[2])
+            camber = motion.camber + sum(turn[0, j] * q[j] for j in turned[0])
             extended.append(motion._replace(position=position, yaw=yaw, camber=camber,
                                             translation=translation, rotation=rotation))
         return tuple(extended)
@@ -580,6 +599,39 @@ class Evaluator:
         return np.moveaxis(np.linalg.solve(lb, -(rows @ f0[..., None]))[..., 0], -1, 0)
 
 
+@dataclass(frozen=True)
+class _MountTerms:
+    """The entries of a mount's matrices that are not exactly zero, by row or column: the
+    terms of its products over the parent's coordinates (``influence @ q`` by ``rows``, a
+    port Jacobian ``J @ influence`` by ``columns``, ``translation[port] @ q`` and
+    ``rotation[port] @ q`` by row).  A product with an exact zero adds only a zero (of
+    either sign) to the sum, so leaving it out gives the same values; the fuselage
+    example's gear moves with one of the five airframe coordinates, and its hub with two.
+    A mount whose matrices carry derivatives (duals: d/d attachment height) keeps every
+    term."""
+
+    rows: tuple[tuple[int, ...], ...]
+    columns: tuple[tuple[int, ...], ...]
+    translation: dict[str, tuple[tuple[int, ...], ...]]
+    rotation: dict[str, tuple[tuple[int, ...], ...]]
+
+    @staticmethod
+    def of(mount: Any) -> _MountTerms:
+        """The terms of ``mount`` (:class:`~lgdyn.system.diagram.Mount`)."""
+        arrays = (mount.influence, *mount.translation.values(), *mount.rotation.values())
+        plain = all(type(a) is np.ndarray and a.dtype == float for a in arrays)
+
+        def kept(matrix: Any) -> tuple[tuple[int, ...], ...]:
+            rows, columns = np.shape(matrix)
+            return tuple(tuple(j for j in range(columns) if not plain or matrix[i, j] != 0.0)
+                         for i in range(rows))
+
+        return _MountTerms(rows=kept(mount.influence), columns=kept(np.transpose(
+            mount.influence) if plain else np.empty(np.shape(mount.influence)[::-1])),
+            translation={port: kept(m) for port, m in mount.translation.items()},
+            rotation={port: kept(m) for port, m in mount.rotation.items()})
+
+
 def _contiguous(x: Any) -> Any:
     """A contiguous copy of an array, or of a dual's parts."""
     if isinstance(x, dual.Dual):
@@ -813,5 +865,7 @@ def _stack(parts: list[Any], shape: tuple[int, ...]) -> Any:
 
 def _dtype(values: list[Any]) -> Any:
     """The dtype ``np.array`` gives the values stacked (through their distinct dtypes:
-    NumPy 1's ``result_type`` takes at most 32 arguments)."""
-    return np.result_type(*{np.result_type(value) for value in values})
+    NumPy 1's ``result_type`` takes at most 32 arguments; an array's is its ``dtype``,
+    read without a call into NumPy)."""
+    return np.result_type(*{value.dtype if type(value) is np.ndarray else np.result_type(value)
+                            for value in values})
