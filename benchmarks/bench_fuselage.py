@@ -14,7 +14,9 @@ simulated time at these tolerances, 5900 at rtol 1e-8 (pass ``--rtol``).
 
 Where the time goes (issue 9, item 10: the pre-block tree integrated ``x' = A x``): the
 same run with nothing watched (``watch=[]``), so the share of locating the turning
-points of the 18 watched signals (16 states, the side force and the aligning moment);
+points of the 18 watched signals (16 states, the side force and the aligning moment), and
+with the two outputs watched alone (the solver evaluates the outputs kernel at each of its
+8 subsamples per step for them);
 and one call of the compiled block equations' right-hand side against one product
 ``A x`` with the same matrix, each in a compiled loop.
 """
@@ -68,6 +70,9 @@ def main(argv: list[str] | None = None) -> int:
         atol=atol), 2)
     unwatched_time, _ = best(lambda: simulate(model, SPEED, T_END, initial, samples=SAMPLES,
                                               rtol=rtol, atol=atol, watch=[]), 5)
+    outputs_time, _ = best(lambda: simulate(
+        model, SPEED, T_END, initial, samples=SAMPLES, rtol=rtol, atol=atol,
+        watch=list(history.FORCE_NAMES)), 5)  # type: ignore[attr-defined]
     rhs_seconds, product_seconds = right_hand_side_costs(model, matrix)
     states = np.asarray(history.states).reshape(SAMPLES, -1)  # type: ignore[attr-defined]
     gap = np.abs(states - reference.y.T).max() / np.abs(reference.y).max()  # type: ignore[attr-defined]
@@ -79,6 +84,8 @@ def main(argv: list[str] | None = None) -> int:
           f"{baseline_time / lgdyn_time:.1f}x; largest difference {gap:.1e} of the peak")
     print(f"nothing watched      {unwatched_time * 1e3:8.2f} ms  -> the watched signals' "
           f"turning points take {(lgdyn_time - unwatched_time) * 1e3:.2f} ms")
+    print(f"the 2 outputs only   {outputs_time * 1e3:8.2f} ms  -> their outputs kernel at "
+          f"every subsample: {(outputs_time - unwatched_time) * 1e3:.2f} ms")
     print(f"right-hand side      {rhs_seconds * 1e6:8.3f} us per call (the block equations, "
           f"compiled); A x {product_seconds * 1e6:.3f} us: ratio "
           f"{rhs_seconds / product_seconds:.0f}")
