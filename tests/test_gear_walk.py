@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from lgdyn.components.structures.derived import gear_walk_flexible, gear_walk_rigid
 from lgdyn.components.structures.gear_walk_accelerometer import accelerometer_derivatives
@@ -391,18 +392,28 @@ def test_the_collapse_peak_is_the_oscillators_free_amplitude(tau: float) -> None
     assert amplitude == pytest.approx(tool.collapse_peak(tau, 30.0), rel=1e-6)
 
 
-def test_the_measured_spin_up_ratio_is_a_slow_collapse_not_a_step() -> None:
-    """docs/gear_walk.md ("why the attachment does not triple the peak"): the flexible /
-    rigid ratio of the 1 m/s touchdown's peaks, 13.09 / 9.84 = 1.33 (32.79 and 23.65 Hz,
-    measured), is the slow-collapse limit ``p_f f_r / f_f`` (1.329) to 0.2 %; a drag
-    collapsing in ``sigma / V`` = 3.3 ms (a step to the gear) would give 1.04.  On this
-    gear no collapse time gives more than 1.33, against the seed's 3."""
+def test_the_measured_spin_up_ratio_is_bounded_by_the_slow_collapse() -> None:
+    """docs/gear_walk.md ("why the attachment does not triple the peak"): on the
+    recalibrated example the 1 m/s touchdown's peaks are 28.12 g (flexible, 21.10 Hz) and
+    21.22 g (the rigid limit, 31.72 Hz), measured by ``python tools/gear_walk_spin_up.py
+    --sinks 1``: a ratio of 1.325.  Over drags that collapse as ``exp(-t / tau)`` the
+    ratio rises monotonically from the step's ``p_f`` (0.96) to the slow limit ``p_f f_r /
+    f_f`` (1.44); the measured one lies between, at ``tau`` = 12.2 ms: the wheel's own
+    approach to rolling (``I V / (F_z R^2 dmu/dSR(0))`` = 7-10 ms at the 25-35 kN of the
+    end of spin-up, the curve's slope ``B C D`` = 6.39, plus ``sigma / V`` = 3.3 ms), not
+    ``sigma / V`` alone (which gives 1.05).  No collapse time on this gear gives the
+    seed's 3.  A model whose peaks left the (step, slow) interval, or whose ratio needed a
+    collapse time unlike the wheel's, fails."""
     tool = _spin_up_tool()
     _, shares, _ = tool.axle_modes(0.0)
-    rigid, flexible = (32.79, 1.0), (23.65, float(shares[0]))
+    rigid, flexible = (31.72, 1.0), (21.10, float(shares[0]))
     taus = np.geomspace(1e-4, 10.0, 60)
     ratios = np.array([tool.collapse_ratio(t, rigid, flexible) for t in taus])
     assert np.all(np.diff(ratios) > 0)
-    assert ratios.max() < 32.79 / 23.65 * shares[0] + 1e-9
-    assert pytest.approx(ratios[-1], rel=2e-3) == 13.09 / 9.84
-    assert tool.collapse_ratio(0.2 / 60.0, rigid, flexible) == pytest.approx(1.04, abs=0.01)
+    slow = 31.72 / 21.10 * shares[0]
+    assert ratios.max() < slow + 1e-9 < 3.0
+    measured = 28.12 / 21.22
+    assert shares[0] < measured < slow
+    tau = brentq(lambda t: tool.collapse_ratio(t, rigid, flexible) - measured, 1e-5, 1.0)
+    assert 0.008 < tau < 0.016
+    assert tool.collapse_ratio(0.2 / 60.0, rigid, flexible) == pytest.approx(1.05, abs=0.01)

@@ -3,20 +3,22 @@
     python tools/gear_walk_spin_up.py [--sinks 1,2,3] [--t-end 0.3] [--json]
     python tools/gear_walk_spin_up.py --table1 [--t-end 0.3] [--json]
 
-Seed 004 sec. 3: the axle's fore-aft acceleration during the wheel's spin-up, +/-7 g at
-34 Hz with a rigid gear-fuselage attachment and +/-21 g at 23 Hz with the flexible one.
-The model (docs/gear_walk.md, "Spin-up") gives 9.8 and 13.1 g at a 1 m/s sink speed.  The
-seed does not give its touchdown conditions; this tool runs the touchdown of
-``tests/test_gear_walk.py`` (the main tire just touching, oleo extended, level, the
-wheel at rest, brakes off, 60 m/s) at each sink speed, for the flexible attachment and
-for its stiff limit (the attachment 1000x stiffer: the rigid case, as the test runs it),
-and prints the frequency and the largest |reading| of the accelerometer (its extrema
-located on the solver's dense solution) and the time the wheel takes to spin up (its
-speed at the 0.33 m rolling radius first above 0.9 of the forward speed).  Quoted in
-docs/gear_walk.md ("Spin-up: the sink speed").  ``--table1``: seed 004's Table 1 on the
-flexible gear at a 1 m/s sink, the peak reading's change [%] for +/-5 % of each stiffness
+Seed 004 sec. 3: the axle's fore-aft acceleration during the wheel's spin-up, +/-7 g at 34
+Hz with a rigid gear-fuselage attachment and +/-21 g at 23 Hz with the flexible one.  On
+the recalibrated example (stop 20) the model gives 21.2 and 28.1 g at a 1 m/s sink speed
+(docs/gear_walk.md, "Spin-up").  The seed does not give its touchdown conditions; this tool
+runs the touchdown of ``tests/test_gear_walk.py`` (the main tire just touching, oleo
+extended, level, the wheel at rest, brakes off, 60 m/s) at each sink speed, for the
+flexible attachment and for its stiff limit (the attachment 1000x stiffer: the rigid case,
+as the test runs it), and prints the frequency and the largest |reading| of the
+accelerometer (its extrema located on the solver's dense solution) and the time the wheel
+takes to spin up (its speed at the 0.33 m rolling radius first above 0.9 of the forward
+speed).  Quoted in docs/gear_walk.md ("Spin-up: the sink speed").  ``--table1``: seed 004's
+Table 1 on the flexible gear at a 1 m/s sink, the change [%] of the peak reading and of the
+peak axle displacement in the aircraft's frame (:func:`axle_displacement`, during the
+spin-up: to two ringing periods after the wheel has spun up) for +/-5 % of each stiffness
 (:data:`TABLE_1`; the tire's longitudinal stiffness ``C_s / sigma`` through the relaxation
-length).
+length).  Seed 004 runs 0.5 s after touchdown: ``--t-end 0.5``.
 """
 
 from __future__ import annotations
@@ -58,6 +60,26 @@ def example_model(overrides: tuple[str, ...], brake_kernel: bool = False) -> Any
         {"antiskid.brake_onset": 10.0}), 60.0))
 
 
+#: The axle's port on the structure (seed 004's displacement is the axle's).
+AXLE = ("airframe", "contact")
+
+
+def axle_displacement(model: Any, times: np.ndarray, states: np.ndarray,
+                      names: tuple[str, ...]) -> np.ndarray:
+    """The axle's fore-aft displacement in the aircraft's frame (the CG's: the port's
+    ``x`` less the distance run), from its value at touchdown [m], at ``times``: seed 004
+    Table 1's ``x``, from the block equations on the run's sampled states."""
+    from lgdyn.system.evaluation import Evaluator
+
+    evaluator = Evaluator(model.diagram())
+    order = [names.index(name) for name in evaluator.state_names]
+    signals = evaluator.evaluate(times, states[:, order].T).signals
+    distance = signals.get((AXLE[0], "distance"))   # as lgdyn.analysis.braking reads it
+    relative = (np.real(np.asarray(signals[(AXLE[0], f"{AXLE[1]}.x")], dtype=complex))
+                - (0.0 if distance is None else np.real(np.asarray(distance, dtype=complex))))
+    return np.broadcast_to(relative, times.shape) - float(np.ravel(relative)[0])
+
+
 def touchdown(sink: float, overrides: tuple[str, ...], t_end: float,
               brake_kernel: bool = False) -> dict[str, float]:
     """The spin-up at ``sink`` [m/s]: frequency [Hz], peak readings [g], spin-up time [s]."""
@@ -88,11 +110,23 @@ def touchdown(sink: float, overrides: tuple[str, ...], t_end: float,
     spin = np.asarray(history.signal("wheel.spin_rate"), dtype=float).reshape(-1)
     speed = np.asarray(history.signal("aircraft.speed"), dtype=float).reshape(-1)
     spun = np.flatnonzero(spin * 0.33 > 0.9 * speed)
-    return {"frequency_hz": 0.5 / float(np.mean(np.diff(large[:8]))),
+    displacement = axle_displacement(start, t, np.asarray(history.states, dtype=float)
+                                     .reshape(t.size, -1), tuple(history.state_names))
+    frequency = 0.5 / float(np.mean(np.diff(large[:8])))
+    spun_at = float(t[spun[0]]) if spun.size else float("nan")
+    # Table 1's displacement "during spin-up": to two ringing periods after the wheel has
+    # spun up (later the body's heave and pitch move the axle against the CG more slowly).
+    window = t <= spun_at + 2.0 / frequency
+    return {"frequency_hz": frequency,
+            "peak_displacement_mm": 1e3 * float(np.abs(displacement[window]).max()),
+            "peak_displacement_time": float(t[window][int(np.argmax(np.abs(
+                displacement[window])))]),
+            "run_peak_displacement_mm": 1e3 * float(np.abs(displacement).max()),
+            "run_peak_displacement_time": float(t[int(np.argmax(np.abs(displacement)))]),
             "peak_g": float(np.abs(values).max()) / GRAVITY,
             "positive_g": float(values.max()) / GRAVITY,
             "negative_g": float(values.min()) / GRAVITY,
-            "spin_up_time": float(t[spun[0]]) if spun.size else float("nan")}
+            "spin_up_time": spun_at}
 
 
 #: The structure's coordinates (flexible attachment) and the two the axle moves by.
@@ -184,7 +218,9 @@ def table_1(t_end: float, brake_kernel: bool = False) -> dict[str, Any]:
             factor = 1.0 / (1.0 + change) if reciprocal else 1.0 + change
             run = touchdown(1.0, (f"{key}={value * factor!r}",), t_end, brake_kernel)
             rows[f"{label} {change:+.0%}"] = {
-                **run, "peak_change_percent": 100.0 * (run["peak_g"] / base["peak_g"] - 1.0)}
+                **run, "peak_change_percent": 100.0 * (run["peak_g"] / base["peak_g"] - 1.0),
+                "displacement_change_percent": 100.0 * (
+                    run["peak_displacement_mm"] / base["peak_displacement_mm"] - 1.0)}
     return rows
 
 
@@ -206,8 +242,11 @@ def main() -> None:
             return
         for label, r in rows.items():
             change = r.get("peak_change_percent")
+            moved = r.get("displacement_change_percent")
             print(f"{label:40s} {r['frequency_hz']:6.2f} Hz, peak {r['peak_g']:7.3f} g"
-                  + ("" if change is None else f"  ({change:+.2f} %)"), flush=True)
+                  + ("" if change is None else f" ({change:+.2f} %)")
+                  + f", peak axle displacement {r['peak_displacement_mm']:7.3f} mm"
+                  + ("" if moved is None else f" ({moved:+.2f} %)"), flush=True)
         return
     results = {}
     for sink in (float(s) for s in args.sinks.split(",")):
