@@ -176,6 +176,7 @@ def time_run(label: str, speed: float, kick: float, t_end: float, out: str | Non
         start_of = ("brakes applied at 0.05 s from free rolling" if kick < 0.0
                     else f"from the braking point, spin cut by {kick:g}")
         dataset.attrs["case"] = f"{label}: {start_of}, {speed:g} m/s"
+        dataset.attrs["magic_stiffness"], dataset.attrs["magic_shape"] = CASES[label]
         partial = Path(out).with_suffix(".partial.nc")
         dataset.to_netcdf(partial)
         partial.replace(out)
@@ -202,16 +203,34 @@ def figure(files: list[str], path: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(3, 1, figsize=(8.5, 9.0), sharex=True)
+    fig = plt.figure(figsize=(8.5, 12.0))
+    grid = fig.add_gridspec(4, 1, height_ratios=(1.1, 1.0, 1.0, 1.0))
+    curves = fig.add_subplot(grid[0])
+    axes = [fig.add_subplot(grid[1])]
+    axes += [fig.add_subplot(grid[k], sharex=axes[0]) for k in (2, 3)]
+    slips = np.linspace(0.0, 1.0, 501)
     styles = ("-", "--", "-.", ":")
     for k, name in enumerate(files):
         data = xr.open_dataset(name)
         label = str(data.attrs.get("case", Path(name).stem))
+        if "magic_stiffness" in data.attrs:
+            curve = Evaluator(case_model((float(data.attrs["magic_stiffness"]), float(
+                data.attrs["magic_shape"]))).diagram()).parameters()["tire"]
+            mu = np.asarray(friction_coefficient(slips, curve), dtype=float)
+            curves.plot(slips, mu, linestyle=styles[k % 4], color=f"C{k}",
+                        label=label.split(": brakes")[0].split(": from")[0])
         t = data["time"].values
         force = data["state_value"].sel(state="antiskid.brake_force").values.reshape(-1)
         axes[0].plot(t, data["estimated_slip"].values, linestyle=styles[k % 4], label=label)
         axes[1].plot(t, data["relaxed_slip"].values, linestyle=styles[k % 4], label=label)
         axes[2].plot(t, force / 1e3, linestyle=styles[k % 4], label=label)
+    curves.axvline(0.23, color="black", linewidth=0.8, linestyle=":")
+    curves.text(0.235, 0.05, "effective slip at the target\n(eq 7's 0.3 is about 0.23)",
+                fontsize=7)
+    curves.set_xlabel("effective slip ratio (eq 2)")
+    curves.set_ylabel("mu (the runway's curve)")
+    curves.grid(True, alpha=0.3)
+    curves.legend(fontsize=7, loc="lower right")
     axes[0].axhline(0.3, color="black", linewidth=0.8)
     axes[0].text(t[-1], 0.3, " target 0.3", va="bottom", ha="right", fontsize=7)
     axes[0].set_ylabel("estimated slip (eq 7)")
@@ -221,7 +240,7 @@ def figure(files: list[str], path: str) -> None:
     for axis in axes:
         axis.grid(True, alpha=0.3)
     axes[0].legend(fontsize=7)
-    axes[0].set_title("Seed 004 Fig. 9 cases: Flex gains, target 0.3, the runway's peak of mu "
+    curves.set_title("Seed 004 Fig. 9 cases: Flex gains, target 0.3, the runway's peak of mu "
                       "moved (tools/gear_walk_slip_target.py)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
