@@ -48,8 +48,9 @@ def test_a_wider_bandwidth_keeps_the_point_and_cures_noflex_walk(noflex: BlockMo
     40/50 Hz point (the single-acting clamp on the way: a singular Jacobian); carried over
     by the homotopy it is the 20/25 Hz point (a steady state does not depend on the
     filters' cut-offs: to rounding).  With NoFlex gains at 60 m/s the gear-walk root grows
-    at 20/25 Hz (+0.72 1/s measured) and decays at 40/50 Hz (-6.68 1/s), nothing else
-    growing there."""
+    at 20/25 Hz (+1.96 1/s measured on the recalibrated example, 22.32 Hz; +0.72 on the
+    earlier curve) and decays at 40/50 Hz (-4.67 1/s; -6.68 before), nothing else growing
+    there (least stable root -0.44 1/s)."""
     flex = load_config(FLEXIBLE).model
     wide_flex = load_config(FLEXIBLE, list(WIDE)).model
     assert parameter_changes(flex, wide_flex) == {"antiskid.filter_frequency": (20.0, 40.0),
@@ -67,7 +68,7 @@ def test_a_wider_bandwidth_keeps_the_point_and_cures_noflex_walk(noflex: BlockMo
     broad = gear_walk_over_speed(wide, [60.0],
                                  points=changed_operating_points(noflex, wide, [60.0],
                                                                  start=points[0]))
-    assert narrow.gear_walk_growth_rate[0] > 0.5
+    assert narrow.gear_walk_growth_rate[0] > 1.0    # the earlier curve: +0.72
     assert broad.gear_walk_growth_rate[0] < -3.0
     assert broad.max_growth_rate[0] < 0.0          # nothing else grows there either
     with pytest.raises(ParameterError, match="one operating point per speed"):
