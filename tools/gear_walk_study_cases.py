@@ -172,7 +172,8 @@ def main() -> None:
         json.dump({**study.to_dict(), "summary": {run.label: summary(run) for run in runs}},
                   sys.stdout, indent=1)
     for run in runs:
-        print(f"{run.label}: {run.status}, stable={run.stable}, walk "
+        print(f"{run.label}: {run.status}, {run.verdict} (brake released "
+              f"{run.brake_releases} times after the disturbance), walk "
               f"{dataclasses.asdict(run.walk)}, decel {run.mean_deceleration_g:.3f} g, "
               f"slip max {run.estimated_slip_max:.3f}, events "
               f"{[(e.name, round(e.time, 3)) for e in run.events]}; {summary(run)}",
