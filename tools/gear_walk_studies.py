@@ -86,7 +86,7 @@ def figure(results: dict[str, SpeedScan], path: str, title: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.5, 9.5), sharex=True)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(12.5, 9.5), sharex=True)
     for (label, scan), (colour, marker, line) in zip(results.items(), STYLES, strict=False):
         tag = verdict(scan)
         unstable = tag.startswith("UNSTABLE")
@@ -114,8 +114,8 @@ def figure(results: dict[str, SpeedScan], path: str, title: str) -> None:
     bottom.set_ylabel("largest growth rate of all roots [1/s]")
     bottom.set_xlabel("forward speed [m/s] (frozen; braking point continued in speed)")
     top.set_title(title, fontsize=10)
-    top.legend(fontsize=7, ncol=3, loc="upper left", bbox_to_anchor=(0.0, 0.93))
-    bottom.legend(fontsize=7, ncol=1, loc="upper right",
+    top.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    bottom.legend(fontsize=7, ncol=1, loc="upper left", bbox_to_anchor=(1.01, 1.0),
                   title=f"verdict over {SEED_STOP[0]:g}-{SEED_STOP[1]:g} m/s", title_fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
