@@ -452,8 +452,8 @@ def test_the_example_gears_gear_walk_mode_is_the_least_stable_that_moves_the_axl
 def test_the_gear_walk_choice_takes_the_least_stable_root_that_moves_the_axle() -> None:
     """The rule on made-up shares, batched: a mixed pair (0.47, 0.55) gives the growing
     one; a growing root with 5 % at the axle (the rigid gear's slip loop) is not the
-    walk beside a 99 % one; without any root reaching a tenth, the largest share; a set
-    the controller takes no part in has none; the aircraft's pitch swing is no walk."""
+    walk beside a 99 % one; without any root reaching a tenth, or without the controller,
+    the largest share in the band; the aircraft's pitch swing is no walk."""
     roots = np.array([[3.3 + 142.0j, -11.5 + 140.0j, -40.0 + 30.0j],
                       [6.7 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
                       [6.7 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
@@ -464,10 +464,13 @@ def test_the_gear_walk_choice_takes_the_least_stable_root_that_moves_the_axle() 
     structural = np.array([[0.47, 0.55, 0.0], [0.05, 0.99, 0.0], [0.05, 0.08, 0.0],
                            [0.5, 0.5, 0.0], [0.3, 0.6, 0.0]])
     has, pick = loop.gear_walk_choice(roots, controller, structural)
-    assert has.tolist() == [True, True, True, False, True]
-    # the last: the aircraft's 1.1 Hz pitch swing, less damped and moving the axle, is
-    # below the walk's band (WALK_LOWEST_HZ): the 22 Hz bending is the walk
-    assert pick[[0, 1, 2, 4]].tolist() == [0, 1, 1, 1]
+    # the fourth: no root the controller takes part in; the gear's own fore-aft mode (the
+    # largest share in the band) is named; the last: the aircraft's 1.1 Hz pitch swing,
+    # less damped and moving the axle, is below the walk's band (WALK_LOWEST_HZ)
+    assert has.tolist() == [True, True, True, True, True]
+    assert pick.tolist() == [0, 1, 1, 0, 1]
+    pitch_only = loop.gear_walk_choice(roots[4:, :1], controller[4:, :1], structural[4:, :1])
+    assert pitch_only[0].tolist() == [False]
 
 
 def test_the_attachment_lowers_the_example_gears_gear_walk_frequency() -> None:

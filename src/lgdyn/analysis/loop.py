@@ -44,7 +44,9 @@ bending lie close in frequency they mix (NoFlex on the flexible gear of
 ``examples/gear_walk.toml`` below 60 m/s: two 22-25 Hz roots with 20-67 % of their
 energy at the axle each, one growing); the one that grows is the walk the axle shows in
 time (``tools/gear_walk_growth.py``), so the rule takes the least stable of them, not
-the larger share.  Where no root qualifies, the one with the largest share is named.
+the larger share.  Where no root qualifies (a slow filter that leaves the controller out
+of the gear's modes), the oscillatory root at :data:`WALK_LOWEST_HZ` or above with the
+largest share is named: the gear's own fore-aft mode.
 The chatter
 study of :mod:`lgdyn.analysis.brake` names its modes by the same kind of
 kinetic-energy share.
@@ -516,7 +518,8 @@ def kinetic_energies(model: BlockModel, vectors: ComplexArray, state_names: Sequ
 
 def gear_walk_root(shares: ModeShares) -> complex | None:
     """The gear-walk root of :func:`mode_shares`' roots (``Im s > 0``; the module
-    docstring's rule), ``None`` if no oscillatory root involves the controller."""
+    docstring's rule), ``None`` if no root oscillates at :data:`WALK_LOWEST_HZ` or
+    above."""
     has, pick = gear_walk_choice(shares.eigenvalues, shares.controller_participation,
                                  shares.structural_share)
     return complex(shares.eigenvalues[pick]) if has else None
@@ -527,14 +530,14 @@ def gear_walk_choice(roots: ComplexArray, controller_share: FloatArray,
     """Whether each set of ``roots`` (the last axis; batched over the leading ones) has a
     gear-walk root, and its index there: the module docstring's rule, with the
     controller's participation and the axles' fore-aft share of each root."""
-    candidate = (roots.imag > 1e-9 * np.abs(roots)) \
-        & (controller_share >= CONTROLLER_PARTICIPATION)
-    walking = candidate & (structural_share >= WALK_SHARE) \
+    in_band = (roots.imag > 1e-9 * np.abs(roots)) \
         & (roots.imag >= 2.0 * np.pi * WALK_LOWEST_HZ)
+    walking = in_band & (controller_share >= CONTROLLER_PARTICIPATION) \
+        & (structural_share >= WALK_SHARE)
     least_stable = np.argmax(np.where(walking, roots.real, -np.inf), axis=-1)
-    largest_share = np.argmax(np.where(candidate, structural_share, -np.inf), axis=-1)
+    largest_share = np.argmax(np.where(in_band, structural_share, -np.inf), axis=-1)
     pick = np.where(np.any(walking, axis=-1), least_stable, largest_share)
-    return np.any(candidate, axis=-1), pick
+    return np.any(in_band, axis=-1), pick
 
 
 def name_modes(model: BlockModel, speed: float, eigenvalues: Sequence[complex],
