@@ -127,6 +127,23 @@ def test_arguments_the_entry_does_not_pass_keep_numbas_path() -> None:
         assert f"# {name}: {digest}" in text
 
 
+def test_arrays_are_typed_as_numbas_typeof_types_them_without_it() -> None:
+    """numba's ``typeof`` of an array imports ``numpy.ma`` (it asks whether the array is a
+    masked one); the loader types plain arrays itself, and must give numba's types: the
+    dtype, the dimensions, the layout and whether it is writable."""
+    frozen = np.zeros(3)
+    frozen.flags.writeable = False
+    grid = np.arange(12.0).reshape(3, 4)
+    arrays = [np.zeros(3), np.zeros((2, 3), dtype=np.int64), frozen, grid, grid.T,
+              grid[:, ::2], np.zeros((2, 2), dtype=np.complex128), np.zeros(4, dtype=bool),
+              np.zeros(0), np.zeros(()), np.zeros(3, dtype=np.float32)[::2]]
+    for array in arrays:
+        assert native._argument_types((array,)) == (numba.typeof(array),), array
+    # a subclass (a masked array, a matrix) is left to numba's own path
+    assert native._argument_types((np.ma.masked_array(np.zeros(3)),)) is None
+    assert native._argument_types((np.zeros(3).view(np.matrix),)) is None
+
+
 def test_an_exception_in_the_loaded_code_reruns_the_batch_by_numbas_path_from_the_start() -> None:
     """The stand-in entry scribbles on the output and reports an exception (status 1):
     numba's dispatcher then runs with the outputs as they were before the call."""

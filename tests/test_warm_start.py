@@ -15,8 +15,9 @@ warm, must then load every function from the cache (hits, no miss), compile noth
 never refresh numba's registries (:func:`lgdyn.core.solvers.signatures.light_cache_loads`),
 and print the same JSON to the last bit, on numba's path (``LGDYN_NATIVE_LOAD=0``); by
 default (:mod:`lgdyn.core.solvers.native`) it must also never set up numba's runtime,
-load nothing by numba's path, run the loops through lgdyn's loader (no fallback) and print
-the same JSON.  A kernel whose generated source or cache key
+load nothing by numba's path, run the loops through lgdyn's loader (no fallback), make
+none of numba's dispatchers (:mod:`lgdyn.core.lazy_jit`), never import ``numpy.ma`` and
+print the same JSON.  A kernel whose generated source or cache key
 changed between processes, a callback made anew in every process, a load that falls back
 to numba's path, or loaded code that computes something else, each fails it.  (The
 light path against numba's own, ``LGDYN_NUMBA_FULL_LOAD=1``: the same JSON, checked by
@@ -78,6 +79,13 @@ with contextlib.redirect_stdout(printed):
     status = main(["simulate", sys.argv[1], "--t-end", "0.01", "--json"])
 counts["runtime inits"] = runtimes[0]
 counts.update({"native " + key: value for key, value in native.COUNTS.items()})
+# the solver's and the model's numba dispatchers made (lgdyn.core.lazy_jit), and numpy.ma
+from lgdyn.core.lazy_jit import LazyDispatcher
+counts["dispatchers made"] = sum(
+    1 for name, module in list(sys.modules.items()) if name.startswith("lgdyn")
+    for value in list(vars(module).values())
+    if isinstance(value, LazyDispatcher) and value.made is not None)
+counts["numpy.ma imported"] = int("numpy.ma" in sys.modules)
 print(json.dumps({"status": status, "counts": counts, "printed": printed.getvalue()}))
 """
 
@@ -108,6 +116,7 @@ def test_a_warm_second_process_loads_everything_from_the_cache_and_compiles_noth
     assert counts["hits"] >= 4, counts
     assert counts["refreshes"] == 0, counts  # numba's registries never loaded
     assert counts["native callbacks"] == counts["native loops"] == 0, counts
+    assert counts["dispatchers made"] >= 2, counts  # numba's path makes the ones it calls
     assert light["printed"] == here  # the same numbers, to the last bit
     # the default, lgdyn's loader (core/solvers/native.py): numba's cache loads skipped
     # (the first run of the suite on this kernel compiles the loop's C entry, once; the
@@ -122,4 +131,8 @@ def test_a_warm_second_process_loads_everything_from_the_cache_and_compiles_noth
     # the model's callbacks, the do-nothing callbacks and the loops (driver, watched sums)
     assert counts["native callbacks"] >= 4 and counts["native loops"] >= 2, counts
     assert counts["native fallbacks"] == 0, counts
+    # start-up: no numba dispatcher made (the loaded code needs none), numpy.ma never
+    # imported (numba's typeof of an array imports it; the loader types arrays itself)
+    assert counts["dispatchers made"] == 0, counts
+    assert counts["numpy.ma imported"] == 0, counts
     assert native["printed"] == here  # the same numbers, to the last bit

@@ -4,10 +4,13 @@ In one fresh process per repetition (kernels cached): the eig-style work first (
 configuration loaded, ``lgdyn eig FILE`` run in the process), then ``lgdyn simulate FILE
 --t-end T --json`` twice; the first simulate's time includes ``import lgdyn.simulation``
 (which ``eig`` does not import), timed on its own too.  numba's and lgdyn's steps are
-wrapped so that each reports its inclusive wall time (``time.perf_counter``) and its
-count, separately for the first and the second simulate.  Spans nest (each includes what
-it calls), so they do not add up; ``simulate (the command)`` is the whole command (wall
-and CPU time), and *adds* is the first command's time minus the second's.
+wrapped so that each reports its inclusive wall time (``time.perf_counter``), its CPU
+time (``time.process_time``, the steadier figure on a loaded machine) and its count,
+separately for the first and the second simulate; Python's garbage collections are timed
+too (``gc.callbacks``), per generation.  Spans nest (each includes what it calls), so they
+do not add up; ``simulate (the command)`` is the whole command, and *adds* is the first
+command's time minus the second's (wall and CPU), each repetition's printed beside the
+median.  The load average is printed in the header.
 
 The spans, outermost first:
 
@@ -37,6 +40,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -47,18 +51,31 @@ path, t_end = sys.argv[1], sys.argv[2]
 SPANS = {}
 PHASE = ["before"]
 
+def record(name, wall, cpu):
+    key = (PHASE[0], name)
+    spent, used, count = SPANS.get(key, (0.0, 0.0, 0))
+    SPANS[key] = (spent + wall, used + cpu, count + 1)
+
 def wrap(owner, attribute, name):
     original = getattr(owner, attribute)
     @functools.wraps(original)
     def timed(*args, **kwargs):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         try:
             return original(*args, **kwargs)
         finally:
-            key = (PHASE[0], name)
-            spent, count = SPANS.get(key, (0.0, 0))
-            SPANS[key] = (spent + time.perf_counter() - start, count + 1)
+            record(name, time.perf_counter() - start, time.process_time() - cpu)
     setattr(owner, attribute, timed)
+
+import gc
+COLLECTING = []
+def collections(phase, info):
+    if phase == "start":
+        COLLECTING[:] = [time.perf_counter(), time.process_time()]
+    elif COLLECTING:
+        record(f"garbage collection (generation {info['generation']})",
+               time.perf_counter() - COLLECTING[0], time.process_time() - COLLECTING[1])
+gc.callbacks.append(collections)
 
 import numba
 import numba.core.caching as caching
@@ -86,7 +103,7 @@ PHASE[0] = "first"
 start, cpu = time.perf_counter(), time.process_time()
 import lgdyn.simulation  # the first simulate imports it: part of what it adds
 imported = (time.perf_counter() - start, time.process_time() - cpu)
-SPANS[("first", "import lgdyn.simulation")] = (imported[0], 1)
+SPANS[("first", "import lgdyn.simulation")] = (imported[0], imported[1], 1)
 from lgdyn.core.solvers import driver
 from lgdyn.system import codegen
 wrap(codegen, "_pointer", "pointer (C callback)")
@@ -110,11 +127,11 @@ for phase in ("first", "second"):
     spent, cpu = time.perf_counter() - start, time.process_time() - cpu
     if phase == "first":
         spent, cpu = spent + imported[0], cpu + imported[1]
-    SPANS[(phase, "simulate (the command)")] = (spent, 1)
-    SPANS[(phase, "simulate (the command), CPU time")] = (cpu, 1)
+    SPANS[(phase, "simulate (the command)")] = (spent, cpu, 1)
     outputs.append(printed.getvalue())
 assert outputs[0] == outputs[1]
-print(json.dumps([[phase, name, spent, count] for (phase, name), (spent, count) in SPANS.items()
+print(json.dumps([[phase, name, spent, used, count]
+                  for (phase, name), (spent, used, count) in SPANS.items()
                   if phase != "before"]))
 '''
 
@@ -125,30 +142,34 @@ def main() -> None:
     parser.add_argument("--t-end", default="0.01")
     parser.add_argument("--repeat", type=int, default=3)
     options = parser.parse_args()
-    runs: list[dict[tuple[str, str], tuple[float, int]]] = []
+    runs: list[dict[tuple[str, str], tuple[float, float, int]]] = []
     for _ in range(options.repeat + 1):  # the first fills the caches, not counted
         done = subprocess.run([sys.executable, "-c", PROBE, options.config, options.t_end],
                               capture_output=True, text=True, check=False)
         if done.returncode:
             raise SystemExit(done.stderr[-3000:])
         rows = json.loads(done.stdout.splitlines()[-1])
-        runs.append({(phase, name): (spent, count) for phase, name, spent, count in rows})
+        runs.append({(phase, name): (spent, used, count)
+                     for phase, name, spent, used, count in rows})
     runs = runs[1:]
     names = list(dict.fromkeys(name for run in runs for _, name in run))
     print(f"{options.config}, --t-end {options.t_end}: medians of {options.repeat} fresh "
-          "processes (spans nest; wall time)")
-    print(f"{'span':40s} {'first [s]':>10s} {'n':>3s} {'second [s]':>10s} {'n':>3s}")
+          f"processes (spans nest); load average {os.getloadavg()[0]:.2f}")
+    print(f"{'span':40s} {'first: wall':>11s} {'CPU [s]':>8s} {'n':>3s} "
+          f"{'second: wall':>12s} {'CPU [s]':>8s} {'n':>3s}")
     for name in names:
         cells = []
         for phase in ("first", "second"):
-            values = [run.get((phase, name), (0.0, 0)) for run in runs]
-            cells.append(f"{statistics.median(v[0] for v in values):10.4f} "
-                         f"{max(v[1] for v in values):3d}")
+            values = [run.get((phase, name), (0.0, 0.0, 0)) for run in runs]
+            cells.append(f"{statistics.median(v[0] for v in values):{11 + len(phase) - 5}.4f} "
+                         f"{statistics.median(v[1] for v in values):8.4f} "
+                         f"{max(v[2] for v in values):3d}")
         print(f"{name:40s} {cells[0]} {cells[1]}")
-    for suffix in ("", ", CPU time"):
-        adds = [run[("first", "simulate (the command)" + suffix)][0]
-                - run[("second", "simulate (the command)" + suffix)][0] for run in runs]
-        print(f"{'adds (first - second)' + suffix:40s} {statistics.median(adds):10.4f}")
+    for column, label in ((0, "wall"), (1, "CPU")):
+        adds = [run[("first", "simulate (the command)")][column]
+                - run[("second", "simulate (the command)")][column] for run in runs]
+        print(f"{'adds (first - second), ' + label + ' [s]':40s} {statistics.median(adds):11.4f}"
+              f"   (each: {', '.join(f'{value:.4f}' for value in adds)})")
 
 
 if __name__ == "__main__":

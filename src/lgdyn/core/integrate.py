@@ -15,9 +15,9 @@ import functools
 from collections.abc import Callable
 from typing import Any
 
-import numba
 import numpy as np
 
+from lgdyn.core.lazy_jit import njit as lazy_njit
 from lgdyn.core.solvers import EITHER, SWITCH, Events, solve
 from lgdyn.core.solvers.signatures import (
     DIVERGED,
@@ -89,7 +89,7 @@ def _no_switches(t, x_ptr, p_ptr, g_ptr, n, n_p):
     """No switching functions."""
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _linear(t: float, x: FloatArray, p: FloatArray, dx: FloatArray) -> None:
     n = x.size
     for i in range(n):

@@ -16,6 +16,7 @@ from numba.extending import overload
 
 from lgdyn.core import ops
 from lgdyn.core.kernel import activate
+from lgdyn.core.lazy_jit import njit as lazy_njit
 
 
 @overload(ops.real)
@@ -142,7 +143,7 @@ def _outer(vector, value):
     return impl
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def solve_small(matrix, rhs):
     """Solve ``matrix @ x = rhs`` in place by Gaussian elimination, partial pivoting on
     the real parts' moduli; returns ``x`` (overwrites ``rhs``).  For the mass matrices of

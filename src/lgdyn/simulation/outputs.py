@@ -10,12 +10,11 @@ from __future__ import annotations
 import functools
 from typing import Any
 
-import numba
-
+from lgdyn.core.lazy_jit import njit as lazy_njit
 from lgdyn.core.solvers import array_cfunc
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _linear(t, x, p, y):
     n = x.size
     start = n * n

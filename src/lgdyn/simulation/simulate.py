@@ -308,8 +308,15 @@ def simulate(
     limits = growth_limit * np.where(norms > 0.0, norms, 1e-3)
     grid = np.linspace(0.0, float(t_end), int(samples))
     tail = 0.9 * float(t_end)
-    times = np.union1d(grid, [tail])
-    on_grid = np.isin(times, grid)
+    # the grid with the tail's time added, as np.union1d gives it (which imports numpy.ma:
+    # 0.03 s of a first simulate's start-up)
+    position = int(np.searchsorted(grid, tail))
+    on_grid = np.ones(grid.size + 1, dtype=bool)
+    if position < grid.size and grid[position] == tail:
+        times, on_grid = grid, on_grid[1:]
+    else:
+        times = np.insert(grid, position, tail)
+        on_grid[position] = False
     started = time.perf_counter()
     solution = solve(rhs, flat, params, times, method=solver, jacobian=jacobian, rtol=rtol,
                      atol=atol, max_steps=max_steps, divergence_norm=limits,

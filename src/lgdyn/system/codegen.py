@@ -36,8 +36,6 @@ not once per process, and a changed component gives a new module.
 from __future__ import annotations
 
 import hashlib
-import importlib.metadata
-import importlib.util
 import inspect
 import os
 import sys
@@ -611,7 +609,7 @@ def _watched(writer: _Writer, source: _Source,
              watched: tuple[tuple[tuple[str, str], ...], ...]) -> list[str]:
     """``watched(t, x, p, y)``: each entry of ``watched`` a sum of block outputs."""
     start = len(source.lines)
-    source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+    source.lines.append("@lazy_njit(cache=True, error_model='numpy')")
     source.lines.append("def watched(t, x, p, y):")
     writer.records()
     writer.outputs()
@@ -634,14 +632,14 @@ def generate(diagram: Diagram, layout: ParameterLayout,
     """
     source = _Source()
     writer = _Writer(diagram, layout, source)
-    source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+    source.lines.append("@lazy_njit(cache=True, error_model='numpy')")
     source.lines.append("def evaluate(t, x, p, dx):")
     writer.records()
     writer.outputs()
     writer.derivatives()
     source.lines.append("")
     source.lines.append("")
-    source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+    source.lines.append("@lazy_njit(cache=True, error_model='numpy')")
     source.lines.append("def switches(t, x, p, g):")
     start = len(source.lines)
     writer.records()
@@ -652,7 +650,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         source.add("pass")
     source.lines.append("")
     source.lines.append("")
-    source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+    source.lines.append("@lazy_njit(cache=True, error_model='numpy')")
     source.lines.append("def update(t, x, p, x_new):")
     start = len(source.lines)
     source.add("x_new[:] = x")
@@ -665,7 +663,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
     for function in ("events", "declared"):
         source.lines.append("")
         source.lines.append("")
-        source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+        source.lines.append("@lazy_njit(cache=True, error_model='numpy')")
         source.lines.append(f"def {function}(t, x, p, g):")
         first = len(source.lines)
         writer.records()
@@ -677,7 +675,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
             source.add("pass")
     source.lines.append("")
     source.lines.append("")
-    source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+    source.lines.append("@lazy_njit(cache=True, error_model='numpy')")
     source.lines.append("def reset(t, x, p, index, x_new):")
     source.add("x_new[:] = x")
     if any(event.reset is not None for _, event in declared):
@@ -686,7 +684,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         writer.resets()
     source.lines.append("")
     source.lines.append("")
-    source.lines.append("@numba.njit(cache=True, error_model='numpy')")
+    source.lines.append("@lazy_njit(cache=True, error_model='numpy')")
     source.lines.append("def times(t, x, p, g):")
     first = len(source.lines)
     writer.records()
@@ -705,6 +703,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         "from collections import namedtuple",
         "import lgdyn.core.ops_numba",
         "from lgdyn.core.ops_numba import solve_small",
+        "from lgdyn.core.lazy_jit import njit as lazy_njit",
         "from lgdyn.core.solvers.signatures import RESET_SIGNATURE, RHS_SIGNATURE, callback",
     ]
     for (module, qualname), alias in source.imports.items():
@@ -718,7 +717,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         *watched_lines,
         "",
         "",
-        "@numba.njit(cache=True, error_model='numpy')",
+        "@lazy_njit(cache=True, error_model='numpy')",
         "def watched_history(t, x, p, y):",
         "    for b in range(x.shape[0]):",
         "        for k in range(t.size):",
@@ -748,7 +747,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         f"            numba.carray(y_ptr, ({max(len(watched), 1)},)))",
         "",
         "",
-        "@numba.njit(cache=True, error_model='numpy')",
+        "@lazy_njit(cache=True, error_model='numpy')",
         "def jacobian_rows(t, x0, p, out):",
         "    n = x0.size",
         "    x = np.empty(n, dtype=np.complex128)",
@@ -808,7 +807,7 @@ def generate(diagram: Diagram, layout: ParameterLayout,
         "    return callback(RHS_SIGNATURE, cache=True, error_model='numpy')(entry)",
         "",
         "",
-        "@numba.njit(cache=True, error_model='numpy', parallel=True)",
+        "@lazy_njit(cache=True, error_model='numpy', parallel=True)",
         "def jacobian(t, x0, p, out):",
         "    count, n = x0.shape",
         "    for b in numba.prange(count):",
@@ -827,11 +826,11 @@ def generate(diagram: Diagram, layout: ParameterLayout,
 
 
 def _version() -> str:
-    """The installed lgdyn's version (the package metadata; no import of the top package)."""
-    try:
-        return importlib.metadata.version("lgdyn")
-    except importlib.metadata.PackageNotFoundError:
-        return "unknown"
+    """lgdyn's version (``lgdyn._version``: the package metadata took 2 ms of a first
+    simulate's start-up)."""
+    from lgdyn._version import __version__
+
+    return __version__
 
 
 def _digests(source: _Source) -> list[str]:

@@ -26,14 +26,13 @@ from __future__ import annotations
 
 import math
 
-import numba
-
+from lgdyn.core.lazy_jit import njit as lazy_njit
 from lgdyn.core.solvers.signatures import INTEGRAL, PI
 
 PI_BETA = 0.04
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def error_norm(error, x, x_new, rtol, atol):
     """Weighted RMS norm of the error estimate ``error``."""
     n = error.size
@@ -44,7 +43,7 @@ def error_norm(error, x, x_new, rtol, atol):
     return math.sqrt(total / n)
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def step_factor(controller, err, err_old, h, h_old, exponent, safety, minimum,
                 maximum, accepted):
     """The factor on ``h`` after a step of error norm ``err`` (see the module docstring).
@@ -67,7 +66,7 @@ def step_factor(controller, err, err_old, h, h_old, exponent, safety, minimum,
     return factor
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def initial_step(x, f, rtol, atol, t_span):
     """A first step, ``0.01 |x| / |f|`` in the weighted norm (ibid. I, II.4), within the span."""
     n = x.size

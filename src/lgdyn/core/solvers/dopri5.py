@@ -18,8 +18,7 @@ from __future__ import annotations
 
 import math
 
-import numba
-
+from lgdyn.core.lazy_jit import njit as lazy_njit
 from lgdyn.core.solvers.control import error_norm
 
 #: Order of the error estimate; the controller's exponent is 1/(ORDER + 1).
@@ -46,7 +45,7 @@ _D6 = -1453857185 / 822651844
 _D7 = 69997945 / 29380423
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def attempt(rhs, t, h, x, p, k, xs, xn, error, record, rtol, atol,
             stats):
     """One trial step from ``(t, x)`` with ``k[0] = f(t, x)``.
@@ -93,7 +92,7 @@ def attempt(rhs, t, h, x, p, k, xs, xn, error, record, rtol, atol,
     return err if math.isfinite(err) else math.nan
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def dense(record, theta, out):
     """The continuous extension at ``t + theta h`` (``0 <= theta <= 1``)."""
     one = 1.0 - theta

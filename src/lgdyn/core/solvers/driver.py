@@ -39,9 +39,9 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from lgdyn.core.lazy_jit import njit as lazy_njit
 from lgdyn.core.solvers import dopri5, events, radau5
 from lgdyn.core.solvers.control import initial_step, step_factor
 from lgdyn.core.solvers.signatures import (
@@ -84,7 +84,7 @@ TRACE_COLUMNS = 8
 TRACE_ACCEPTED, TRACE_REJECTED, TRACE_NEWTON_FAILED, TRACE_CUT_AT_EVENT = 1, 0, -1, -2
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _norm(x):
     total = 0.0
     for v in x:
@@ -92,7 +92,7 @@ def _norm(x):
     return math.sqrt(total)
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _signs_ahead(event_function, t, x, f, h, p, g, xs):
     """Event values just after ``t`` (by ``1e-6 h`` along ``f``), where the run goes on.
 
@@ -106,7 +106,7 @@ def _signs_ahead(event_function, t, x, f, h, p, g, xs):
     event_function(t + delta, xs.ctypes, p.ctypes, g.ctypes, x.size, p.size)
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _values(outputs, t, x, p, watch_states, ys, values):
     """The watched signals at ``(t, x)``: the chosen states, then the outputs."""
     count = watch_states.size
@@ -118,7 +118,7 @@ def _values(outputs, t, x, p, watch_states, ys, values):
             values[count + m] = ys[m]
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _record(event_t, event_i, counters, t, j):
     """Records event ``j`` at ``t`` (``counters``: events counted, records made)."""
     if counters[1] < event_t.size:
@@ -128,7 +128,7 @@ def _record(event_t, event_i, counters, t, j):
     counters[0] += 1
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _act(reset, actions, acting, t, x, p, xs, merged):
     """The resets of the events in ``acting``, all on the state before them.
 
@@ -150,7 +150,7 @@ def _act(reset, actions, acting, t, x, p, xs, merged):
     return changed
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _cascade(event_function, reset, directions, actions, t, x, p, g_pre, g_post, fired,
              fresh, xs, merged, event_t, event_i, counters):
     """The events that a jump of the state at the instant ``t`` makes cross, acting.
@@ -182,7 +182,7 @@ def _cascade(event_function, reset, directions, actions, t, x, p, g_pre, g_post,
     return False
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _restart_signs(event_function, t, x, f, h, p, fired, g_old, g_now, xs):
     """The event signs the next step starts from, after an instant where the run restarts.
 
@@ -198,7 +198,7 @@ def _restart_signs(event_function, t, x, f, h, p, fired, g_old, g_now, xs):
             g_old[j] = g_now[j]
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _marks(time_function, time_count, breakpoints, t_end, x, p):
     """The run's time events in ``(0, t_end)`` (beyond the rounding of either end): the
     model's and the run's, sorted."""
@@ -217,7 +217,7 @@ def _marks(time_function, time_count, breakpoints, t_end, x, p):
     return np.sort(kept[:count])
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _trace(trace, row, t, h, err, outcome, error, x, xn, rtol, atol, newton):
     """Writes trial step ``row`` of the trace (while rows last); returns the next row."""
     if row >= trace.shape[0]:
@@ -239,7 +239,7 @@ def _trace(trace, row, t, h, err, outcome, error, x, xn, rtol, atol, newton):
     return row + 1
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def _blown_up(decade_norm, deepest, size, scale):
     """Whether a run whose step has shrunk to nothing is blowing up.
 
@@ -266,7 +266,7 @@ def _blown_up(decade_norm, deepest, size, scale):
     return True
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def run(method, controller, rhs, jac, has_jacobian, event_function, directions, actions,
         reset, update, period, time_function, time_count, breakpoints, outputs, output_count,
         watch_states, x0, p, times, rtol, atol, max_steps, limit, stop_after, subsamples, out,
@@ -654,7 +654,7 @@ def run(method, controller, rhs, jac, has_jacobian, event_function, directions, 
     return index
 
 
-@numba.njit(cache=True, nogil=True)
+@lazy_njit(cache=True, nogil=True)
 def run_batch(method, controller, rhs, jac, has_jacobian, event_function, directions, actions,
               reset, update, periods, time_function, time_count, breakpoints, outputs,
               output_count, watch_states, x0, params, times, rtol, atol, max_steps, limits,

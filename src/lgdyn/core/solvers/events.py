@@ -21,8 +21,7 @@ from __future__ import annotations
 
 import math
 
-import numba
-
+from lgdyn.core.lazy_jit import njit as lazy_njit
 from lgdyn.core.solvers import dopri5, radau5
 from lgdyn.core.solvers.signatures import DOPRI5, FALLING, LOCATE, RISING
 
@@ -35,7 +34,7 @@ _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 ROUNDING = 1e-13
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def dense(method, record, theta, out):
     """The method's dense output of a step at fraction ``theta``."""
     if method == DOPRI5:
@@ -44,7 +43,7 @@ def dense(method, record, theta, out):
         radau5.dense(record, theta, out)
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def crossed(before, after, direction):
     """Whether an event value went from ``before`` to ``after`` across zero in ``direction``."""
     if direction == RISING:
@@ -54,7 +53,7 @@ def crossed(before, after, direction):
     return (before < 0.0) != (after < 0.0)
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def any_crossed(before, after, directions, actions, acting):
     """Whether an event crossed: among those that act (``acting``) or only locate."""
     for j in range(before.size):
@@ -63,7 +62,7 @@ def any_crossed(before, after, directions, actions, acting):
     return False
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def locate(method, events, record, t, h, theta_end, p, before, directions, actions, acting,
            only, xs, g):
     """The fraction of the step, in ``(0, theta_end]``, just past the first crossing.
@@ -91,7 +90,7 @@ def locate(method, events, record, t, h, theta_end, p, before, directions, actio
     return hi
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def watched(method, outputs, records, slot_t0, slot_h, slots, time, p, watch_states, signal,
             xs, ys):
     """Value of watched signal ``signal`` at ``time`` from the two last records, or NaN.
@@ -114,7 +113,7 @@ def watched(method, outputs, records, slot_t0, slot_h, slots, time, p, watch_sta
     return math.nan
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def refine(method, outputs, records, slot_t0, slot_h, slots, lo, hi, sense, p, watch_states,
            signal, xs, ys):
     """Golden-section search for the largest ``sense * y`` on ``[lo, hi]``: ``(t, y)``."""
@@ -145,7 +144,7 @@ def refine(method, outputs, records, slot_t0, slot_h, slots, lo, hi, sense, p, w
     return d, sense * fd
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def observe(method, outputs, records, slot_t0, slot_h, slots, time, values, p, watch_states,
             last_t, before_t, last_y, last_sign, extreme_t, extreme_y, counts, xs,
             ys):

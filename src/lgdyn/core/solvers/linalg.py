@@ -9,11 +9,12 @@ Equations II*, 2nd ed., section IV.8).  Doolittle's elimination
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from lgdyn.core.lazy_jit import njit as lazy_njit
 
-@numba.njit(cache=True)
+
+@lazy_njit(cache=True)
 def lu_factor(a, pivots):
     """Factor the square ``a`` in place into ``L`` (unit, below) and ``U``.
 
@@ -46,7 +47,7 @@ def lu_factor(a, pivots):
     return regular
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def lu_solve(lu, pivots, b):
     """Solve ``A x = b`` in place in ``b`` with the factors of :func:`lu_factor`."""
     n = lu.shape[0]

@@ -122,6 +122,8 @@ class _Engine:
         for name in intrinsics.INTR_MATH:
             llvm.add_symbol(name, _helperlib.c_helpers[name])  # type: ignore[attr-defined]
         self.defined: set[str] = set()
+        #: Symbols of the process (numba's, the C library's) found for an object already
+        self.resolved: set[str] = set()
         self.strong: set[str] = set()
         self.loaded: dict[str, Any] = {}
         self.llvm = llvm
@@ -239,7 +241,7 @@ def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
         return True
     undefined, defined, strong = _symbols(image)
     llvm = engine.llvm
-    missing = [name for name in undefined - engine.defined
+    missing = [name for name in undefined - engine.defined - engine.resolved
                if not llvm.address_of_symbol(name)]
     # numba's environment globals (``_ZN08NumbaEnv...``, one per function, left null here)
     # are defined again by every library that links the function: the loader treats them
@@ -252,6 +254,7 @@ def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
     engine.engine.finalize_object()
     engine.defined |= defined
     engine.strong |= strong
+    engine.resolved |= undefined - engine.defined  # the process's own: resolved once each
     engine.loaded[digest] = library
     return True
 
@@ -505,8 +508,16 @@ class NativeDispatcher:
 
     @property
     def signatures(self) -> Any:
-        """numba's compiled signatures of the dispatcher (empty before numba loads one)."""
-        return self.compiled.signatures
+        """numba's compiled signatures of the dispatcher (empty before numba loads one, and
+        while numba's dispatcher is not made: :mod:`lgdyn.core.lazy_jit`)."""
+        from lgdyn.core.lazy_jit import LazyDispatcher
+
+        compiled = self.compiled
+        if isinstance(compiled, LazyDispatcher):
+            compiled = compiled.made
+            if compiled is None:
+                return []
+        return compiled.signatures
 
     def __call__(self, *arguments: Any) -> None:
         if not self._native(arguments):
@@ -584,11 +595,14 @@ _WRAPPED: dict[Any, NativeDispatcher] = {}
 
 
 def dispatcher(compiled: Any) -> Any:
-    """``compiled`` (an njit dispatcher) as a :class:`NativeDispatcher`, one per dispatcher;
-    anything else (the JIT disabled: a plain function) as it is."""
+    """``compiled`` (an njit dispatcher, or one made on first use: :mod:`lgdyn.core.lazy_jit`,
+    left unmade) as a :class:`NativeDispatcher`, one per dispatcher; anything else (the JIT
+    disabled: a plain function) as it is."""
     from numba.core.registry import CPUDispatcher
 
-    if not isinstance(compiled, CPUDispatcher):
+    from lgdyn.core.lazy_jit import LazyDispatcher
+
+    if not isinstance(compiled, CPUDispatcher | LazyDispatcher):
         return compiled
     with _LOCK:
         if compiled not in _WRAPPED:
@@ -599,20 +613,29 @@ def dispatcher(compiled: Any) -> Any:
 def _argument_types(arguments: tuple[Any, ...]) -> tuple[Any, ...] | None:
     """numba's types of the loop's arguments, or ``None`` if a value is of a kind the entry
     does not pass (numba's path).  A callback, loaded here or numba's own ``cfunc``, goes
-    by its C wrapper's address, as numba's dispatcher passes a ``cfunc``."""
+    by its C wrapper's address, as numba's dispatcher passes a ``cfunc``.
+
+    An array (a plain ``numpy.ndarray``, no subclass) is typed as numba's ``typeof`` types
+    it (``numba.core.typing.typeof._typeof_ndarray``: its dtype, dimensions, layout and
+    whether it is writable), without calling it: that function first asks whether the
+    array is a masked one, which imports ``numpy.ma`` (0.02-0.03 s of CPU)."""
     import numba
     import numpy as np
     from numba.core import types
     from numba.core.ccallback import CFunc
+    from numba.np import numpy_support
 
-    found = []
+    found: list[Any] = []
     for value in arguments:
         if isinstance(value, NativeCallback):
             found.append(types.FunctionType(value.signature()))
         elif isinstance(value, CFunc):  # numba's own: passed by its address, as numba does
             found.append(types.FunctionType(value._sig))  # type: ignore[attr-defined]
-        elif isinstance(value, np.ndarray | bool | int | float) and \
-                not isinstance(value, np.generic):
+        elif type(value) is np.ndarray:
+            found.append(types.Array(numpy_support.from_dtype(value.dtype), value.ndim,
+                                     numpy_support.map_layout(value),
+                                     readonly=not value.flags.writeable))
+        elif isinstance(value, bool | int | float) and not isinstance(value, np.generic):
             found.append(numba.typeof(value))
         else:
             return None

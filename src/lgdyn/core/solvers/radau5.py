@@ -33,9 +33,9 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from lgdyn.core.lazy_jit import njit as lazy_njit
 from lgdyn.core.solvers.control import error_norm
 from lgdyn.core.solvers.linalg import lu_factor, lu_solve
 
@@ -86,7 +86,7 @@ _T = np.ascontiguousarray(TRANSFORM)
 _TI = np.ascontiguousarray(TRANSFORM_INVERSE)
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def jacobian(rhs, jac, has_jacobian, t, x, p, f0, matrix, scratch, column, rtol,
              atol, stats):
     """The model's Jacobian at ``(t, x)``, or forward differences of ``rhs`` about ``f0``."""
@@ -108,7 +108,7 @@ def jacobian(rhs, jac, has_jacobian, t, x, p, f0, matrix, scratch, column, rtol,
             matrix[i, j] = (column[i] - f0[i]) / delta
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def factor(matrix, h, lu_real, lu_complex, pivots, stats):
     """Factor ``gamma/h - J`` and ``(alpha - i beta)/h - J``; ``False`` if singular."""
     n = matrix.shape[0]
@@ -122,7 +122,7 @@ def factor(matrix, h, lu_real, lu_complex, pivots, stats):
     return lu_factor(lu_real, pivots[0]) and lu_factor(lu_complex, pivots[1])
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def dense(record, theta, out):
     """The collocation polynomial at ``t + theta h``."""
     for i in range(out.size):
@@ -130,7 +130,7 @@ def dense(record, theta, out):
                                                                 + theta * record[3, i]))
 
 
-@numba.njit(cache=True)
+@lazy_njit(cache=True)
 def attempt(rhs, t, h, x, p, f0, lu_real, lu_complex, pivots, stage, vectors, cvectors,
             guess, guess_record, guess_t0, guess_h, xn, record, rtol, atol, rejected,
             stats, result):
