@@ -127,6 +127,23 @@ def test_arguments_the_entry_does_not_pass_keep_numbas_path() -> None:
         assert f"# {name}: {digest}" in text
 
 
+def test_numbas_symbols_are_the_ones_numba_adds_itself(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The loader adds numba's symbols when an object needs them; its table must hold
+    what numba's own ``_load_global_helpers`` adds, with the same addresses."""
+    import llvmlite.binding as llvm
+    from numba.core import base
+
+    added: dict[str, int] = {}
+    monkeypatch.setattr(llvm, "add_symbol", lambda name, address: added.update({name: address}))
+    base._load_global_helpers.__wrapped__()  # numba's own, not only once (utils.runonce)
+    table = native._numba_symbols()
+    assert len(added) > 100
+    # the math functions are bound to CPython's C runtime after (numba's externals)
+    assert {name: table[name] for name in added if name in table} == {
+        name: address for name, address in added.items()}
+    assert table["NRT_MemInfo_call_dtor"] and table["sin"]
+
+
 def test_arrays_are_typed_as_numbas_typeof_types_them_without_it() -> None:
     """numba's ``typeof`` of an array imports ``numpy.ma`` (it asks whether the array is a
     masked one); the loader types plain arrays itself, and must give numba's types: the

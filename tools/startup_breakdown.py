@@ -34,6 +34,11 @@ The spans, outermost first:
 * ``watched history``: the compiled watched sums along the history (its dispatcher).
 
     python tools/startup_breakdown.py examples/somieski_nlg_nonlinear.toml [--repeat 3]
+        [--baseline OTHER_CHECKOUT [--baseline-cache DIR]]
+
+With ``--baseline``, another checkout (for example the tree before a change, exported
+with ``git archive``) is probed in turn with this one (its ``src/`` first on
+``PYTHONPATH``), in alternating order, so that both tables come from the same run.
 """
 
 from __future__ import annotations
@@ -136,25 +141,22 @@ print(json.dumps([[phase, name, spent, used, count]
 '''
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("config")
-    parser.add_argument("--t-end", default="0.01")
-    parser.add_argument("--repeat", type=int, default=3)
-    options = parser.parse_args()
-    runs: list[dict[tuple[str, str], tuple[float, float, int]]] = []
-    for _ in range(options.repeat + 1):  # the first fills the caches, not counted
-        done = subprocess.run([sys.executable, "-c", PROBE, options.config, options.t_end],
-                              capture_output=True, text=True, check=False)
-        if done.returncode:
-            raise SystemExit(done.stderr[-3000:])
-        rows = json.loads(done.stdout.splitlines()[-1])
-        runs.append({(phase, name): (spent, used, count)
-                     for phase, name, spent, used, count in rows})
-    runs = runs[1:]
+Runs = list[dict[tuple[str, str], tuple[float, float, int]]]
+
+
+def _probe(config: str, t_end: str, environment: dict[str, str]) -> dict[
+        tuple[str, str], tuple[float, float, int]]:
+    done = subprocess.run([sys.executable, "-c", PROBE, config, t_end], capture_output=True,
+                          text=True, check=False, env=environment)
+    if done.returncode:
+        raise SystemExit(done.stderr[-3000:])
+    rows = json.loads(done.stdout.splitlines()[-1])
+    return {(phase, name): (spent, used, count) for phase, name, spent, used, count in rows}
+
+
+def _table(title: str, runs: Runs) -> None:
     names = list(dict.fromkeys(name for run in runs for _, name in run))
-    print(f"{options.config}, --t-end {options.t_end}: medians of {options.repeat} fresh "
-          f"processes (spans nest); load average {os.getloadavg()[0]:.2f}")
+    print(title)
     print(f"{'span':40s} {'first: wall':>11s} {'CPU [s]':>8s} {'n':>3s} "
           f"{'second: wall':>12s} {'CPU [s]':>8s} {'n':>3s}")
     for name in names:
@@ -170,6 +172,40 @@ def main() -> None:
                 - run[("second", "simulate (the command)")][column] for run in runs]
         print(f"{'adds (first - second), ' + label + ' [s]':40s} {statistics.median(adds):11.4f}"
               f"   (each: {', '.join(f'{value:.4f}' for value in adds)})")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("config")
+    parser.add_argument("--t-end", default="0.01")
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--baseline", metavar="CHECKOUT",
+                        help="another lgdyn checkout (its src/ goes first on PYTHONPATH), "
+                             "probed in turn with this one, in the same run")
+    parser.add_argument("--baseline-cache", metavar="DIR",
+                        help="the baseline's LGDYN_CACHE_DIR (default: this one's)")
+    options = parser.parse_args()
+    variants = {"this tree": dict(os.environ)}
+    if options.baseline:
+        environment = dict(os.environ)
+        source = os.path.join(os.path.abspath(options.baseline), "src")
+        environment["PYTHONPATH"] = os.pathsep.join(
+            [source, *filter(None, [os.environ.get("PYTHONPATH")])])
+        if options.baseline_cache:
+            environment["LGDYN_CACHE_DIR"] = options.baseline_cache
+        variants = {f"baseline ({options.baseline})": environment, **variants}
+    runs: dict[str, Runs] = {name: [] for name in variants}
+    loads = []
+    for repetition in range(options.repeat + 1):  # the first fills the caches, not counted
+        order = list(variants) if repetition % 2 == 0 else list(reversed(variants))
+        for name in order:  # interleaved, in alternating order
+            loads.append(os.getloadavg()[0])
+            runs[name].append(_probe(options.config, options.t_end, variants[name]))
+    for name in variants:
+        _table(f"{name}: {options.config}, --t-end {options.t_end}: medians of "
+               f"{options.repeat} fresh processes (spans nest); load average "
+               f"{min(loads):.2f}-{max(loads):.2f}", runs[name][1:])
+        print()
 
 
 if __name__ == "__main__":

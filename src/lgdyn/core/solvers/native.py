@@ -91,8 +91,8 @@ class _Engine:
     def __init__(self) -> None:
         import llvmlite.binding as llvm
         import numba
-        from numba.core import base, codegen
-        from numba.core.runtime import _nrt_python, nrt  # type: ignore[attr-defined]  # noqa: F401
+        from numba.core import codegen
+        from numba.core.runtime import nrt  # noqa: F401
 
         llvm.initialize_native_target()
         llvm.initialize_native_asmprinter()
@@ -109,18 +109,7 @@ class _Engine:
         self.engine = llvm.create_mcjit_compiler(
             llvm.parse_assembly(""), machine, use_lmm=config.USE_LLVMLITE_MEMORY_MANAGER)
         self.triple = str(llvm.parse_assembly("").triple) or triple
-        # numba's own symbols: its helpers, None and the built-in exceptions as numba
-        # maps them (base._load_global_helpers), and its runtime's C functions
-        # (rtsys.initialize's loop)
-        base._load_global_helpers()
-        for name, address in _nrt_python.c_helpers.items():
-            llvm.add_symbol(name if name.startswith("_") else "NRT_" + name, address)
-        # the C math functions bound to CPython's C runtime (externals.c_math_functions)
-        from numba import _helperlib
-        from numba.core import intrinsics
-
-        for name in intrinsics.INTR_MATH:
-            llvm.add_symbol(name, _helperlib.c_helpers[name])  # type: ignore[attr-defined]
+        self.symbols = _numba_symbols()
         self.defined: set[str] = set()
         #: Symbols of the process (numba's, the C library's) found for an object already
         self.resolved: set[str] = set()
@@ -131,6 +120,35 @@ class _Engine:
     def magic_tuple(self) -> tuple[str, str, str]:
         """numba's ``CPUCodegen.magic_tuple``: the triple, the CPU and its features."""
         return (llvm_triple(), self.cpu, self.features)
+
+
+def _numba_symbols() -> dict[str, int]:
+    """The symbols numba adds to LLVM's table before it links code, by name: its helpers,
+    None and the built-in exceptions (``base._load_global_helpers``), its runtime's C
+    functions (``rtsys.initialize``'s loop) and the C math functions bound to CPython's C
+    runtime (``externals.c_math_functions``), in numba's order (a later one replaces an
+    earlier one, as a later ``add_symbol`` does).
+
+    Each is added to LLVM's table when an object first needs it (:func:`_add_object`):
+    adding all of them up front took about 340 calls into LLVM (1.5-2 ms of CPU), where
+    the objects of a simulation need a few dozen."""
+    import builtins
+
+    from numba import _dynfunc, _helperlib  # type: ignore[attr-defined]
+    from numba.core import intrinsics
+    from numba.core.runtime import _nrt_python  # type: ignore[attr-defined]
+
+    table: dict[str, int] = {"_Py_NoneStruct": id(None)}
+    for helpers in (_helperlib.c_helpers, _dynfunc.c_helpers):  # type: ignore[attr-defined]
+        table.update(("numba_" + name, address) for name, address in helpers.items())
+    for value in builtins.__dict__.values():
+        if isinstance(value, type) and issubclass(value, BaseException):
+            table["PyExc_" + value.__name__] = id(value)
+    for name, address in _nrt_python.c_helpers.items():
+        table[name if name.startswith("_") else "NRT_" + name] = address
+    for name in intrinsics.INTR_MATH:
+        table[name] = _helperlib.c_helpers[name]  # type: ignore[attr-defined]
+    return table
 
 
 def llvm_triple() -> str:
@@ -234,6 +252,17 @@ def _symbols(image: bytes) -> tuple[set[str], set[str], set[str]]:
     return undefined, defined, strong
 
 
+def _resolve(engine: _Engine, name: str) -> bool:
+    """Whether the process resolves ``name``: one of numba's symbols (added to LLVM's
+    table now, as numba would have added it before), else one LLVM finds already (the C
+    library's, Python's, one added before)."""
+    address = engine.symbols.get(name)
+    if address is not None:
+        engine.llvm.add_symbol(name, address)
+        return True
+    return bool(engine.llvm.address_of_symbol(name))
+
+
 def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
     """Add one object to the engine if every symbol it needs resolves; whether it is there."""
     digest = hashlib.sha256(image).hexdigest()
@@ -242,7 +271,7 @@ def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
     undefined, defined, strong = _symbols(image)
     llvm = engine.llvm
     missing = [name for name in undefined - engine.defined - engine.resolved
-               if not llvm.address_of_symbol(name)]
+               if not _resolve(engine, name)]
     # numba's environment globals (``_ZN08NumbaEnv...``, one per function, left null here)
     # are defined again by every library that links the function: the loader treats them
     # as numba's engine does (RuntimeDyld keeps one); any other symbol defined twice, or an

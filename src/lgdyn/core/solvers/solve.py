@@ -327,7 +327,10 @@ def _run_on_threads(arguments: tuple[Any, ...], periods: FloatArray,
     of unequal length balance.
     """
     count = x0.shape[0]
-    workers = min(count, threads if threads is not None else _default_threads())
+    # one run needs one thread: numba's thread count is not asked for (the first ask
+    # launches numba's threading layer: 3 ms of CPU and 11 ms wall under load)
+    workers = 1 if count <= 1 else \
+        min(count, threads if threads is not None else _default_threads())
 
     def run(start: int, stop: int) -> None:
         part = slice(start, stop)
