@@ -72,7 +72,12 @@ class LazyDispatcher:
         return self.dispatcher._numba_type_
 
     def __call__(self, *arguments: Any, **keywords: Any) -> Any:
-        return self.dispatcher(*arguments, **keywords)
+        # a call from Python costs 0.3-0.5 us more than numba's dispatcher's own (0.5-0.8
+        # us); compiled callers never come here
+        made = self._made
+        if made is None:
+            made = self.dispatcher
+        return made(*arguments, **keywords)
 
     def __getattr__(self, name: str) -> Any:
         # only for what this object lacks: numba's dispatcher's public attributes
