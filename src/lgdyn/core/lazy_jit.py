@@ -4,22 +4,23 @@
 :class:`LazyDispatcher`, which makes numba's dispatcher the first time anything needs
 it (a call from Python, numba typing a jitted caller that names it, or any of the
 dispatcher's attributes) and hands everything to it from then on.  Making a cached
-dispatcher is cheap in CPU but not free: numba checks its cache directory by creating a
-temporary file there, once per function (about 0.3 ms of CPU and 1 ms of wall time on a
-loaded machine).  The solver package alone has 32 of them, and a generated model module
-11 more, so ``import lgdyn.simulation`` paid about 9 ms of CPU (about 25 ms wall under
-load) before this.  A process that runs the solver through lgdyn's own loader of its
-cached machine code (:mod:`lgdyn.core.solvers.native`) never needs numba's dispatchers
-at all, so it never makes them.
+dispatcher is cheap but not free: numba's ``Dispatcher``, two ``inspect.signature`` calls
+and its cache's locator (which creates a temporary file in the cache directory to check
+that it is writable) took 8-9 ms of CPU and 24-31 ms wall for 32 functions on this
+2-core machine under load.  The solver package alone has 32 of them, and a generated model
+module 11 more; ``import lgdyn.simulation`` took 18 ms of CPU after ``eig`` before this,
+12 ms after (``tools/startup_breakdown.py``).  A process that runs the solver through
+lgdyn's own loader of its cached machine code (:mod:`lgdyn.core.solvers.native`) never
+needs numba's dispatchers at all, so it never makes them.
 
 numba's typing asks a global for its type through ``_numba_type_`` before anything else
 (``numba.core.typing.typeof.typeof``), so a jitted caller that names a
 :class:`LazyDispatcher` is compiled exactly as if it named the dispatcher: the
 callee's type is ``types.Dispatcher`` of the real dispatcher, and its code is linked
-in the same way.  The cache keys are unchanged (numba keys a function by its own byte
-code, closure and source file, not by the globals it calls).  With the JIT disabled
-(``NUMBA_DISABLE_JIT=1``), ``njit`` returns the Python function itself, as
-``numba.njit`` does.
+in the same way.  A lazy callee does not enter its caller's cache key (numba keys a
+function by its own byte code, closure and source file, not by the globals it calls).
+With the JIT disabled (``NUMBA_DISABLE_JIT=1``), ``njit`` returns the Python function
+itself, as ``numba.njit`` does.
 """
 
 from __future__ import annotations
