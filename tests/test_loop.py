@@ -25,7 +25,8 @@ import pytest
 from scipy import optimize
 
 from lgdyn.analysis import loop
-from lgdyn.analysis.parameter_map import gain_set_points, parameter_map
+from lgdyn.analysis import parameter_map as parameter_map_module
+from lgdyn.analysis.parameter_map import gain_set_points, grid_points, parameter_map, shared_point
 from lgdyn.analysis.sweep import Sweep
 from lgdyn.cli.main import main
 from lgdyn.io.config import load_config
@@ -324,6 +325,38 @@ def test_the_map_boundary_is_where_single_solves_cross(model: BlockModel,
     assert np.any(np.sign(result.max_growth_rate[:-1]) != np.sign(result.max_growth_rate[1:]))  # type: ignore[attr-defined]
 
 
+def test_a_map_of_controller_parameters_reuses_the_braking_point(
+        model: BlockModel, monkeypatch: pytest.MonkeyPatch) -> None:
+    # k_p and f_B drop out of the steady state (zero slip error, settled filter): the
+    # model's own point is every grid point's, checked by its residual at each; the map
+    # equals the one whose every point is continued by Newton (grid_points)
+    x = Sweep.linspace("antiskid.proportional_gain", 5.0e4, 4.0e5, 4)
+    y = Sweep("antiskid.filter_frequency", np.array([4.0, 8.0, 21.0]))  # across the tongue
+    start = np.asarray(model.operating_point(SPEED).states)
+    shared = shared_point(model, x, y, start)
+    assert shared is not None
+    continued = grid_points(model, x, y, SPEED, start)
+    assert continued.solved.all() and shared[0].solved.all()
+    assert np.allclose(shared[0].states, continued.states, rtol=1e-9, atol=1e-12)
+    fast = parameter_map(model, x, y, SPEED)
+    monkeypatch.setattr(parameter_map_module, "shared_point", lambda *_: None)
+    slow = parameter_map(model, x, y, SPEED)
+    assert np.allclose(fast.max_growth_rate, slow.max_growth_rate, rtol=1e-8, atol=1e-8)
+    assert np.array_equal(fast.unstable, slow.unstable)
+    assert 0 < int(fast.unstable.sum()) < fast.unstable.size
+
+
+@pytest.mark.parametrize("path, values", [("antiskid.integral_gain", (2.0e5, 2.0e6)),
+                                          ("strut.bending_stiffness", (4.0e5, 1.6e6))])
+def test_a_parameter_that_moves_the_braking_point_is_not_shared(
+        model: BlockModel, path: str, values: tuple[float, float]) -> None:
+    # the integral carries the brake force as 1 / k_i; a softer strut deflects more
+    start = np.asarray(model.operating_point(SPEED).states)
+    x = Sweep(path, np.array(values))
+    y = Sweep.linspace("antiskid.proportional_gain", 5.0e4, 4.0e5, 2)
+    assert shared_point(model, x, y, start) is None
+
+
 def test_table_2_points_on_the_map(model: BlockModel, gains_map: object) -> None:
     points = gains_map.reference_points                     # type: ignore[attr-defined]
     assert points == {"flex": (18000.0, 20.0), "noflex": (25800.0, 20.0)}
@@ -387,20 +420,49 @@ def test_eigen_growth_rate_agrees_with_the_time_domain(model: BlockModel,
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
-@pytest.mark.parametrize("name", ["gear_walk.toml", "gear_walk_rigid.toml"])
-def test_the_example_gears_gear_walk_mode_moves_the_axle_most(name: str) -> None:
-    """On seed 004's representative gear the named root is, of all oscillatory roots, the
-    one whose energy lies most in the axle's fore-aft motion, and the controller takes
-    part in it."""
-    example = load_config(EXAMPLES / name).model
-    linear = loop.braking_linearisation(example, 60.0)     # their [run] speed
+@pytest.mark.parametrize("name, gains, speed", [("gear_walk.toml", "flex", 60.0),
+                                               ("gear_walk.toml", "noflex", 50.0),
+                                               ("gear_walk_rigid.toml", "noflex", 60.0)])
+def test_the_example_gears_gear_walk_mode_is_the_least_stable_that_moves_the_axle(
+        name: str, gains: str, speed: float) -> None:
+    """On seed 004's representative gear the named root is, of the oscillatory roots
+    with at least a tenth of their energy in the axle's fore-aft motion, the least
+    stable, and the controller takes part in it.  NoFlex on the flexible gear at 50 m/s
+    is the case that tells the rule from "the largest share": the slip loop and the
+    gear's bending mix into two 22-23 Hz roots (shares 0.39 and 0.60); the one that
+    grows (+4.6 1/s, the walk the stop shows in time) has the smaller share."""
+    example = load_config(EXAMPLES / name, [f"antiskid.gains={gains}"]).model
+    linear = loop.braking_linearisation(example, speed)
     shares = loop.mode_shares(example, linear, "antiskid")
     root = loop.gear_walk_root(shares)
     assert root is not None
-    oscillatory = shares.eigenvalues.imag > 0.0
-    best = shares.eigenvalues[oscillatory][np.argmax(shares.structural_share[oscillatory])]
-    assert root == best
+    walking = (shares.eigenvalues.imag > 0.0) & (shares.structural_share >= loop.WALK_SHARE)
+    assert root == shares.eigenvalues[walking][np.argmax(shares.eigenvalues[walking].real)]
+    index = int(np.argmin(np.abs(shares.eigenvalues - root)))
+    assert shares.controller_participation[index] >= loop.CONTROLLER_PARTICIPATION
     assert 15.0 < root.imag / (2 * np.pi) < 40.0
+    if gains == "noflex" and name == "gear_walk.toml":
+        assert root.real > 1.0
+        largest = shares.eigenvalues[walking][np.argmax(shares.structural_share[walking])]
+        assert largest.real < 0.0 and abs(largest.imag - root.imag) < 2 * np.pi * 2.0
+
+
+def test_the_gear_walk_choice_takes_the_least_stable_root_that_moves_the_axle() -> None:
+    """The rule on made-up shares, batched: a mixed pair (0.47, 0.55) gives the growing
+    one; a growing root with 5 % at the axle (the rigid gear's slip loop) is not the
+    walk beside a 99 % one; without any root reaching a tenth, the largest share; a set
+    the controller takes no part in has none."""
+    roots = np.array([[3.3 + 142.0j, -11.5 + 140.0j, -40.0 + 30.0j],
+                      [6.7 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
+                      [6.7 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j],
+                      [1.0 + 160.0j, -4.1 + 215.0j, -40.0 + 30.0j]])
+    controller = np.array([[0.47, 0.39, 0.9], [0.69, 0.01, 0.9], [0.69, 0.01, 0.9],
+                           [0.0, 0.0, 0.0]])
+    structural = np.array([[0.47, 0.55, 0.0], [0.05, 0.99, 0.0], [0.05, 0.08, 0.0],
+                           [0.5, 0.5, 0.0]])
+    has, pick = loop.gear_walk_choice(roots, controller, structural)
+    assert has.tolist() == [True, True, True, False]
+    assert pick[:3].tolist() == [0, 1, 1]
 
 
 def test_the_attachment_lowers_the_example_gears_gear_walk_frequency() -> None:

@@ -31,6 +31,10 @@ from typing import Any
 
 import numba
 
+# lgdyn's cache locators (keyed by what a function can reach) are known to numba before
+# any dispatcher is made: numba picks a function's locator when its dispatcher is made
+from lgdyn.core import numba_cache as _numba_cache  # noqa: F401
+
 #: Serialises making the dispatchers (making one compiles nothing).
 _LOCK = threading.Lock()
 

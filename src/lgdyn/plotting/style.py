@@ -35,6 +35,8 @@ CASE_LABEL_WIDTH = 72
 
 UNSTABLE_COLOUR = "tab:red"
 MARGINAL_COLOUR = "gold"
+#: Text of a response that decays, but with less than the damping margin asked of it.
+LIGHTLY_DAMPED_COLOUR = "darkorange"
 
 
 def new_axes(ax: Axes | None, figsize: tuple[float, float] = (7.0, 5.0)) -> Axes:
@@ -177,6 +179,19 @@ def stability_norm(data: np.ndarray) -> TwoSlopeNorm:
     low = low if low < 0.0 else -span
     high = high if high > 0.0 else span
     return TwoSlopeNorm(vcenter=0.0, vmin=low, vmax=high)
+
+
+def stability_colourbar(ax: Axes, cells: Any, label: str) -> Any:
+    """The colour bar of cells drawn with :func:`stability_norm`, ticked on both halves
+    (the most negative value, half of it, zero, half the most positive, the most
+    positive): matplotlib's own ticks on a two-slope norm fall on the longer half only."""
+    colourbar = ax.figure.colorbar(cells, ax=ax, label=label)
+    norm = cells.norm
+    colourbar.set_ticks([float(t) for t in np.unique(
+        [norm.vmin, 0.5 * norm.vmin, 0.0, 0.5 * norm.vmax, norm.vmax])])
+    colourbar.ax.set_ylim(norm.vmin, norm.vmax)
+    colourbar.ax.yaxis.set_major_formatter("{x:.3g}")
+    return colourbar
 
 
 def uniform(values: np.ndarray) -> bool:
