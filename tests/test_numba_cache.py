@@ -13,6 +13,7 @@ import pytest
 from numba.core.registry import CPUDispatcher
 
 from lgdyn.core import numba_cache
+from lgdyn.core.lazy_jit import LazyDispatcher
 
 #: the modules that decorate functions with ``cache=True`` at import
 CACHED_MODULES = (
@@ -34,6 +35,8 @@ def _cached_dispatchers() -> list[tuple[str, CPUDispatcher]]:
     for name in CACHED_MODULES:
         module = importlib.import_module(name)
         for attribute, value in vars(module).items():
+            if isinstance(value, LazyDispatcher):  # made on first use: make it here
+                value = value.dispatcher
             if (isinstance(value, CPUDispatcher) and value.__module__ == name
                     and isinstance(value._cache, caching.FunctionCache)):
                 found.append((f"{name}.{attribute}", value))
@@ -53,7 +56,7 @@ def test_every_cached_function_of_lgdyn_uses_its_locators() -> None:
 def test_the_driver_stamp_holds_the_digest_of_its_callees() -> None:
     from lgdyn.core.solvers import driver
 
-    stamp = driver.run._cache._cache_file._source_stamp
+    stamp = driver.run.dispatcher._cache._cache_file._source_stamp
     assert stamp[1] == numba_cache.dependency_digest(driver.__file__)
     assert stamp[1] != numba_cache.dependency_digest(
         Path(numba_cache.__file__).parent.parent / "simulation" / "outputs.py")
