@@ -91,8 +91,8 @@ class _Engine:
     def __init__(self) -> None:
         import llvmlite.binding as llvm
         import numba
-        from numba.core import base, codegen
-        from numba.core.runtime import _nrt_python, nrt  # type: ignore[attr-defined]  # noqa: F401
+        from numba.core import codegen
+        from numba.core.runtime import nrt  # noqa: F401
 
         llvm.initialize_native_target()
         llvm.initialize_native_asmprinter()
@@ -109,19 +109,10 @@ class _Engine:
         self.engine = llvm.create_mcjit_compiler(
             llvm.parse_assembly(""), machine, use_lmm=config.USE_LLVMLITE_MEMORY_MANAGER)
         self.triple = str(llvm.parse_assembly("").triple) or triple
-        # numba's own symbols: its helpers, None and the built-in exceptions as numba
-        # maps them (base._load_global_helpers), and its runtime's C functions
-        # (rtsys.initialize's loop)
-        base._load_global_helpers()
-        for name, address in _nrt_python.c_helpers.items():
-            llvm.add_symbol(name if name.startswith("_") else "NRT_" + name, address)
-        # the C math functions bound to CPython's C runtime (externals.c_math_functions)
-        from numba import _helperlib
-        from numba.core import intrinsics
-
-        for name in intrinsics.INTR_MATH:
-            llvm.add_symbol(name, _helperlib.c_helpers[name])  # type: ignore[attr-defined]
+        self.symbols = _numba_symbols()
         self.defined: set[str] = set()
+        #: Symbols of the process (numba's, the C library's) found for an object already
+        self.resolved: set[str] = set()
         self.strong: set[str] = set()
         self.loaded: dict[str, Any] = {}
         self.llvm = llvm
@@ -129,6 +120,35 @@ class _Engine:
     def magic_tuple(self) -> tuple[str, str, str]:
         """numba's ``CPUCodegen.magic_tuple``: the triple, the CPU and its features."""
         return (llvm_triple(), self.cpu, self.features)
+
+
+def _numba_symbols() -> dict[str, int]:
+    """The symbols numba adds to LLVM's table before it links code, by name: its helpers,
+    None and the built-in exceptions (``base._load_global_helpers``), its runtime's C
+    functions (``rtsys.initialize``'s loop) and the C math functions bound to CPython's C
+    runtime (``externals.c_math_functions``), in numba's order (a later one replaces an
+    earlier one, as a later ``add_symbol`` does).
+
+    Each is added to LLVM's table when an object first needs it (:func:`_add_object`):
+    adding all of them up front took about 340 calls into LLVM (1.5-2 ms of CPU), where
+    the objects of a simulation need a few dozen."""
+    import builtins
+
+    from numba import _dynfunc, _helperlib  # type: ignore[attr-defined]
+    from numba.core import intrinsics
+    from numba.core.runtime import _nrt_python  # type: ignore[attr-defined]
+
+    table: dict[str, int] = {"_Py_NoneStruct": id(None)}
+    for helpers in (_helperlib.c_helpers, _dynfunc.c_helpers):  # type: ignore[attr-defined]
+        table.update(("numba_" + name, address) for name, address in helpers.items())
+    for value in builtins.__dict__.values():
+        if isinstance(value, type) and issubclass(value, BaseException):
+            table["PyExc_" + value.__name__] = id(value)
+    for name, address in _nrt_python.c_helpers.items():
+        table[name if name.startswith("_") else "NRT_" + name] = address
+    for name in intrinsics.INTR_MATH:
+        table[name] = _helperlib.c_helpers[name]  # type: ignore[attr-defined]
+    return table
 
 
 def llvm_triple() -> str:
@@ -232,6 +252,17 @@ def _symbols(image: bytes) -> tuple[set[str], set[str], set[str]]:
     return undefined, defined, strong
 
 
+def _resolve(engine: _Engine, name: str) -> bool:
+    """Whether the process resolves ``name``: one of numba's symbols (added to LLVM's
+    table now, as numba would have added it before), else one LLVM finds already (the C
+    library's, Python's, one added before)."""
+    address = engine.symbols.get(name)
+    if address is not None:
+        engine.llvm.add_symbol(name, address)
+        return True
+    return bool(engine.llvm.address_of_symbol(name))
+
+
 def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
     """Add one object to the engine if every symbol it needs resolves; whether it is there."""
     digest = hashlib.sha256(image).hexdigest()
@@ -239,8 +270,8 @@ def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
         return True
     undefined, defined, strong = _symbols(image)
     llvm = engine.llvm
-    missing = [name for name in undefined - engine.defined
-               if not llvm.address_of_symbol(name)]
+    missing = [name for name in undefined - engine.defined - engine.resolved
+               if not _resolve(engine, name)]
     # numba's environment globals (``_ZN08NumbaEnv...``, one per function, left null here)
     # are defined again by every library that links the function: the loader treats them
     # as numba's engine does (RuntimeDyld keeps one); any other symbol defined twice, or an
@@ -252,6 +283,7 @@ def _add_object(engine: _Engine, library: str, image: bytes) -> bool:
     engine.engine.finalize_object()
     engine.defined |= defined
     engine.strong |= strong
+    engine.resolved |= undefined - engine.defined  # the process's own: resolved once each
     engine.loaded[digest] = library
     return True
 
@@ -505,8 +537,16 @@ class NativeDispatcher:
 
     @property
     def signatures(self) -> Any:
-        """numba's compiled signatures of the dispatcher (empty before numba loads one)."""
-        return self.compiled.signatures
+        """numba's compiled signatures of the dispatcher (empty before numba loads one, and
+        while numba's dispatcher is not made: :mod:`lgdyn.core.lazy_jit`)."""
+        from lgdyn.core.lazy_jit import LazyDispatcher
+
+        compiled = self.compiled
+        if isinstance(compiled, LazyDispatcher):
+            compiled = compiled.made
+            if compiled is None:
+                return []
+        return compiled.signatures
 
     def __call__(self, *arguments: Any) -> None:
         if not self._native(arguments):
@@ -584,11 +624,14 @@ _WRAPPED: dict[Any, NativeDispatcher] = {}
 
 
 def dispatcher(compiled: Any) -> Any:
-    """``compiled`` (an njit dispatcher) as a :class:`NativeDispatcher`, one per dispatcher;
-    anything else (the JIT disabled: a plain function) as it is."""
+    """``compiled`` (an njit dispatcher, or one made on first use: :mod:`lgdyn.core.lazy_jit`,
+    left unmade) as a :class:`NativeDispatcher`, one per dispatcher; anything else (the JIT
+    disabled: a plain function) as it is."""
     from numba.core.registry import CPUDispatcher
 
-    if not isinstance(compiled, CPUDispatcher):
+    from lgdyn.core.lazy_jit import LazyDispatcher
+
+    if not isinstance(compiled, CPUDispatcher | LazyDispatcher):
         return compiled
     with _LOCK:
         if compiled not in _WRAPPED:
@@ -599,20 +642,29 @@ def dispatcher(compiled: Any) -> Any:
 def _argument_types(arguments: tuple[Any, ...]) -> tuple[Any, ...] | None:
     """numba's types of the loop's arguments, or ``None`` if a value is of a kind the entry
     does not pass (numba's path).  A callback, loaded here or numba's own ``cfunc``, goes
-    by its C wrapper's address, as numba's dispatcher passes a ``cfunc``."""
+    by its C wrapper's address, as numba's dispatcher passes a ``cfunc``.
+
+    An array (a plain ``numpy.ndarray``, no subclass) is typed as numba's ``typeof`` types
+    it (``numba.core.typing.typeof._typeof_ndarray``: its dtype, dimensions, layout and
+    whether it is writable), without calling it: that function first asks whether the
+    array is a masked one, which imports ``numpy.ma`` (0.02-0.03 s of CPU)."""
     import numba
     import numpy as np
     from numba.core import types
     from numba.core.ccallback import CFunc
+    from numba.np import numpy_support
 
-    found = []
+    found: list[Any] = []
     for value in arguments:
         if isinstance(value, NativeCallback):
             found.append(types.FunctionType(value.signature()))
         elif isinstance(value, CFunc):  # numba's own: passed by its address, as numba does
             found.append(types.FunctionType(value._sig))  # type: ignore[attr-defined]
-        elif isinstance(value, np.ndarray | bool | int | float) and \
-                not isinstance(value, np.generic):
+        elif type(value) is np.ndarray:
+            found.append(types.Array(numpy_support.from_dtype(value.dtype), value.ndim,
+                                     numpy_support.map_layout(value),
+                                     readonly=not value.flags.writeable))
+        elif isinstance(value, bool | int | float) and not isinstance(value, np.generic):
             found.append(numba.typeof(value))
         else:
             return None
