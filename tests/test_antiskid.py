@@ -164,7 +164,13 @@ def test_anti_windup_on_a_scripted_slip_history() -> None:
     expected = _integral_closed_form(times, 0.25, 0.2, 0.3)
     assert expected.min() < -0.02            # the history exercises each branch
     np.testing.assert_allclose(integral, expected, rtol=0.0, atol=1e-9)
-    assert integral.max() <= 1e-12
+    # never above zero, to what the driver's switch location allows: a switch found
+    # within AT_START (1 + t) of a step's start is recorded there and the step goes on
+    # (core/solvers/driver.py), so the clamp may act that late, the integral rising at
+    # |SR_target - SR| <= 0.45 meanwhile: 1.34e-12 here, against 1.8e-12
+    from lgdyn.core.solvers.driver import AT_START
+
+    assert integral.max() <= AT_START * (1.0 + times[-1]) * 0.45
 
 
 def test_the_latch_starts_the_integral_when_slip_first_reaches_the_target() -> None:
