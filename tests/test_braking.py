@@ -227,7 +227,8 @@ def test_figure_labels_each_case_and_marks_the_unstable(tmp_path: Path) -> None:
 
     t = np.linspace(0.0, 4.0, 401)
 
-    def run(label: str, sigma: float) -> BrakingRun:
+    def run(label: str, sigma: float, releases: int = 0,
+            cycle: float | None = None) -> BrakingRun:
         walk = Oscillation(20.0, sigma, 1e-3, 20)
         histories = {key: np.exp(sigma * t) * np.sin(2 * np.pi * 20 * t) for key in HISTORIES}
         return BrakingRun(label=label, status="ok", message="", stable=sigma < 0, times=t,
@@ -235,19 +236,32 @@ def test_figure_labels_each_case_and_marks_the_unstable(tmp_path: Path) -> None:
                           mean_deceleration_g=0.5, stopping_distance=400.0, stopped=False,
                           slip_mean=0.25, slip_max=0.4, estimated_slip_mean=0.3,
                           estimated_slip_max=0.45, events=(), brake_onset=1.0,
-                          disturbance_end=2.53, steps=1)
+                          disturbance_end=2.53, steps=1, brake_releases=releases,
+                          release_frequency_hz=cycle)
 
-    study = BrakingStudy("gains", (run("Flex", -2.0), run("NoFlex", 1.5)))
+    # the third: seed 004's 10/12.5 Hz bandwidth, an 11 Hz slip cycle releasing the brake
+    # beside a decaying 20 Hz walk: unstable by the releases, said so, with the cycle's rate
+    study = BrakingStudy("gains", (run("Flex", -2.0), run("NoFlex", 1.5),
+                                   run("Slow filter", -1.0, releases=8, cycle=11.2)))
     axes = braking_plot(study, case_label="synthetic")
     texts = axes.get_legend().get_texts()
-    assert [x.get_text() for x in texts] == ["Flex: stable (20 Hz, -2 1/s)",
-                                             "NoFlex: UNSTABLE (20 Hz, +1.5 1/s)"]
+    assert [x.get_text() for x in texts] == [
+        "Flex: stable (walk 20 Hz, -2 1/s)", "NoFlex: UNSTABLE (walk 20 Hz, +1.5 1/s)",
+        "Slow filter: UNSTABLE (saturated 11.2 Hz cycle, brake released 8x; walk 20 Hz, "
+        "-1 1/s)"]
     assert texts[1].get_color() == UNSTABLE_COLOUR and texts[0].get_color() != UNSTABLE_COLOUR
+    assert texts[2].get_color() == UNSTABLE_COLOUR
+    reasons = [case["verdict_reason"] for case in study.to_dict()["cases"]]
+    assert reasons[1] == "the walk after the disturbance grows"
+    assert reasons[2] == ("a saturated cycle at 11.2 Hz: the brake released fully 8 times "
+                          "after the disturbance")
+    assert study.to_dict()["cases"][2]["gear_walk"]["release_frequency_hz"] == 11.2
     path = save_figure(axes, tmp_path / "study.png")
     assert Path(path).stat().st_size > 10_000
     dataset = study.to_xarray()
-    assert dataset["walk_growth_rate"].values.tolist() == [-2.0, 1.5]
-    assert list(dataset["case"].values) == ["Flex", "NoFlex"]
+    assert dataset["walk_growth_rate"].values.tolist() == [-2.0, 1.5, -1.0]
+    assert dataset["release_frequency"].values[2] == 11.2
+    assert list(dataset["case"].values) == ["Flex", "NoFlex", "Slow filter"]
 
 
 def test_the_verdict_reads_only_what_the_turning_points_resolve() -> None:
@@ -275,6 +289,24 @@ def test_the_verdict_reads_only_what_the_turning_points_resolve() -> None:
     assert verdict("ok", decaying, releases=2) is False
     assert verdict("ok", mixed, releases=2) is False
     assert verdict("ok", decaying, releases=1) is True
+
+
+def test_the_releases_of_a_saturated_cycle_and_their_rate() -> None:
+    """A brake clamped at zero for part of every 11.2 Hz cycle (torque max(0, F)): one
+    release a cycle, counted at each start, their rate the cycle's frequency to the
+    output grid's resolution (1e-4 s over 0.8 s: 1e-3 relative); a torque that never
+    reaches zero, or reaches it once, has no rate."""
+    from lgdyn.analysis.braking import brake_releases
+
+    t = np.arange(0.0, 0.8, 1e-4)
+    torque = np.maximum(0.0, 0.3 + np.sin(2 * np.pi * 11.2 * t))
+    count, rate = brake_releases(t, torque)
+    assert count == int(np.ceil(0.8 * 11.2))          # 9 cycles begin within 0.8 s
+    assert rate == pytest.approx(11.2, rel=1e-3)
+    assert brake_releases(t, 1.5 + np.sin(2 * np.pi * 11.2 * t)) == (0, None)
+    once = np.where(np.abs(t - 0.4) < 0.01, 0.0, 1.0)
+    assert brake_releases(t, once) == (1, None)
+    assert brake_releases(t, np.zeros_like(t)) == (1, None)
 
 
 def test_a_walk_that_decays_below_the_margin_is_lightly_damped_not_unstable() -> None:

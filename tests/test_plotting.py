@@ -469,6 +469,10 @@ def test_save_figure_is_atomic_and_checks_its_path(tmp_path: Path) -> None:
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.png"]
     assert not matplotlib.pyplot.get_fignums()
+    # an ordinary file's mode, as the NetCDF beside it gets (not mkstemp's 0600)
+    mask = os.umask(0o022)
+    os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~mask
     with pytest.raises(ParameterError, match="does not exist"):
         plotting.save_figure(plotting.critical_speeds_plot(_critical_speeds()),
                              tmp_path / "missing" / "c.png")

@@ -380,6 +380,23 @@ def damping_ratio(walk: Oscillation) -> float | None:
     return -walk.growth_rate / float(np.hypot(walk.growth_rate, omega))
 
 
+def brake_releases(times: FloatArray, torque: FloatArray) -> tuple[int, float | None]:
+    """How many times the brake is released fully (its torque exactly zero: the pads'
+    clamp ``max(0, F)``) over the output ``times``, each episode counted at its start,
+    and, from :data:`CYCLE_RELEASES` of them, their mean rate [Hz]: ``(n - 1)`` over the
+    time from the first start to the last, the saturated cycle's frequency (one release a
+    cycle), else ``None``."""
+    released = np.asarray(torque) <= 0.0
+    starts = np.flatnonzero(np.diff(released.astype(np.int8)) == 1) + 1
+    if released.size and released[0]:
+        starts = np.concatenate([[0], starts])
+    count = int(starts.size)
+    if count < CYCLE_RELEASES:
+        return count, None
+    first, last = float(times[starts[0]]), float(times[starts[-1]])
+    return count, (count - 1) / (last - first) if last > first else None
+
+
 def walk_verdict(status: str, walk: Oscillation, releases: int = 0) -> str:
     """:func:`verdict` in words, telling apart the two ways of not being a stable stop
     that decay differs between: :data:`UNSTABLE` (failed, saturated into the brake's
@@ -455,6 +472,11 @@ class BrakingRun:
     steps: int
     #: Times the brake was released fully after the disturbance (:func:`verdict`).
     brake_releases: int = 0
+    #: The mean rate [Hz] of those releases, where there are at least
+    #: :data:`CYCLE_RELEASES`: the saturated cycle's frequency, which need not be the
+    #: band-limited walk's (a slip cycle below the gear's modes, seed 004's 10/12.5 Hz
+    #: bandwidths: 11 Hz, beside a decaying 22 Hz walk).
+    release_frequency_hz: float | None = None
 
     @property
     def verdict(self) -> str:
@@ -462,10 +484,33 @@ class BrakingRun:
         ``not resolved``."""
         return walk_verdict(self.status, self.walk, self.brake_releases)
 
+    @property
+    def verdict_reason(self) -> str:
+        """Why :attr:`verdict` says what it says, in a few words."""
+        damping = damping_ratio(self.walk)
+        if self.status not in ("ok", "stopped"):
+            return f"the run {self.status}"
+        if self.brake_releases >= CYCLE_RELEASES:
+            cycle = ("" if self.release_frequency_hz is None
+                     else f" at {self.release_frequency_hz:.3g} Hz")
+            return (f"a saturated cycle{cycle}: the brake released fully "
+                    f"{self.brake_releases} times after the disturbance")
+        if damping is None:
+            return (f"the walk after the disturbance is not one resolved oscillation "
+                    f"({self.walk.extrema} extrema, {1e3 * self.walk.peak_to_peak:.3g} mm "
+                    "peak to peak)")
+        if damping <= 0.0:
+            return "the walk after the disturbance grows"
+        if damping <= STABLE_DAMPING:
+            return (f"the walk decays with a damping ratio of {100 * damping:.2g} %, under "
+                    f"the {100 * STABLE_DAMPING:g} % margin")
+        return f"the walk decays with a damping ratio of {100 * damping:.2g} %"
+
     def to_dict(self) -> dict[str, Any]:
         """The JSON summary (SI; ``None`` where not measured)."""
         return _json_ready({"label": self.label, "status": self.status, "message": self.message,
                 "stable": self.stable, "verdict": self.verdict,
+                "verdict_reason": self.verdict_reason,
                 "gear_walk": {"frequency_hz": self.walk.frequency_hz,
                               "growth_rate": self.walk.growth_rate,
                               "damping_ratio": damping_ratio(self.walk),
@@ -473,7 +518,8 @@ class BrakingRun:
                               "peak_axle_acceleration_g": self.peak_axle_acceleration_g,
                               "extrema": self.walk.extrema,
                               "high_pass_hz": WALK_HIGH_PASS,
-                              "brake_releases": self.brake_releases},
+                              "brake_releases": self.brake_releases,
+                              "release_frequency_hz": self.release_frequency_hz},
                 "mean_deceleration_g": self.mean_deceleration_g,
                 "stopping_distance": self.stopping_distance, "stopped": self.stopped,
                 "slip_ratio": {"mean": self.slip_mean, "max": self.slip_max},
@@ -794,9 +840,7 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
     # The brake released fully (torque exactly zero) after the disturbance: each episode's
     # start among the finite output times from the walk window's start to the run's end.
     span = finite & braking & (times >= walk_start)
-    released = full["brake_torque"][span] <= 0.0
-    releases = int(np.count_nonzero(np.diff(released.astype(np.int8)) == 1)
-                   + (1 if released.size and released[0] else 0))
+    releases, release_hz = brake_releases(times[span], full["brake_torque"][span])
     stable = verdict(status, walk, releases)
     return BrakingRun(
         label=label, status=status, message=message, stable=stable, times=times,
@@ -809,7 +853,8 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
         estimated_slip_max=float(np.max(estimated[braking])) if np.any(braking)
         else float("nan"),
         events=tuple(sorted(events, key=lambda e: e.time)), brake_onset=onset,
-        disturbance_end=pulse_end, steps=run.steps, brake_releases=releases)
+        disturbance_end=pulse_end, steps=run.steps, brake_releases=releases,
+        release_frequency_hz=release_hz)
 
 
 def _disturbance_end(model: BlockModel, roles: BrakingRoles) -> float:
@@ -947,6 +992,10 @@ class BrakingStudy:
                                "gear-walk frequency after the disturbance"),
             "walk_growth_rate": ([_nan(r.walk.growth_rate) for r in self.runs], "1/s",
                                  "gear-walk growth rate after the disturbance"),
+            "brake_releases": ([float(r.brake_releases) for r in self.runs], "1",
+                               "full releases of the brake after the disturbance"),
+            "release_frequency": ([_nan(r.release_frequency_hz) for r in self.runs], "Hz",
+                                  "mean rate of those releases (the saturated cycle)"),
             "peak_to_peak_axle_displacement": ([r.walk.peak_to_peak for r in self.runs], "m",
                                                "largest swing of the gear-walk coordinate"),
             "peak_axle_acceleration": ([r.peak_axle_acceleration_g for r in self.runs], "1",

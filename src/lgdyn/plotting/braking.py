@@ -15,7 +15,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 
-from lgdyn.analysis.braking import GRAVITY, BrakingRun, BrakingStudy, damping_ratio
+from lgdyn.analysis.braking import (
+    CYCLE_RELEASES,
+    GRAVITY,
+    BrakingRun,
+    BrakingStudy,
+    damping_ratio,
+)
 from lgdyn.plotting.style import LIGHTLY_DAMPED_COLOUR, UNSTABLE_COLOUR, line_style
 
 KILO = 1e-3
@@ -36,18 +42,24 @@ PANELS = (
 
 
 def verdict(run: BrakingRun) -> str:
-    """``label: stable/lightly damped/UNSTABLE (f Hz, sigma 1/s)`` or how the run ended."""
+    """``label: stable/lightly damped/UNSTABLE (f Hz, sigma 1/s)``, the saturated cycle's
+    releases where that is the reason, or how the run ended."""
     walk = run.walk
     measured = ("" if walk.frequency_hz is None else
-                f" ({walk.frequency_hz:.3g} Hz, {walk.growth_rate:+.3g} 1/s)")
+                f"walk {walk.frequency_hz:.3g} Hz, {walk.growth_rate:+.3g} 1/s")
     state = {"unstable": "UNSTABLE", "not resolved": "walk not resolved"}.get(run.verdict,
                                                                               run.verdict)
     damping = damping_ratio(walk)
     if run.verdict == "lightly damped" and damping is not None:
-        state += f", damping {100.0 * damping:.2g} %"
+        measured += f", damping {100.0 * damping:.2g} %"
+    if run.brake_releases >= CYCLE_RELEASES and run.verdict == "unstable":
+        cycle = ("" if run.release_frequency_hz is None
+                 else f" {run.release_frequency_hz:.3g} Hz")
+        measured = (f"saturated{cycle} cycle, brake released {run.brake_releases}x"
+                    + (f"; {measured}" if measured else ""))
     if run.status not in ("ok", "stopped"):
         state = f"UNSTABLE, {run.message.split(':')[0]}"
-    return f"{run.label}: {state}{measured}"
+    return f"{run.label}: {state}" + (f" ({measured})" if measured else "")
 
 
 def braking_plot(study: BrakingStudy, case_label: str | None = None) -> Axes:

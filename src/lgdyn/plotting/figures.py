@@ -189,6 +189,13 @@ def critical_speeds_plot(result: CriticalSpeeds, ax: Axes | None = None,
     return ax
 
 
+def _umask() -> int:
+    """The process's file-mode creation mask (read by setting it and restoring it)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def save_figure(ax: Axes, path: str | Path) -> Path:
     """Save the figure of ``ax`` (150 dpi, the format from the suffix) and close it.
 
@@ -214,6 +221,8 @@ def save_figure(ax: Axes, path: str | Path) -> Path:
             try:
                 with os.fdopen(handle, "wb") as stream:
                     figure.savefig(stream, format=file_format, dpi=DPI)
+                # mkstemp makes the file 0600; give the figure an ordinary file's mode
+                os.chmod(temporary, 0o666 & ~_umask())
                 os.replace(temporary, path)
             finally:
                 if os.path.exists(temporary):

@@ -87,7 +87,8 @@ def run(args: argparse.Namespace) -> int:
     for case in study.runs:
         walk = case.walk
         lines.append(
-            f"{case.label}: {case.status}, {VERDICTS[case.verdict]}; gear walk "
+            f"{case.label}: {case.status}, {VERDICTS[case.verdict]} ({case.verdict_reason});"
+            " gear walk "
             + ("not measured" if walk.frequency_hz is None else
                f"{walk.frequency_hz:.4g} Hz, growth {walk.growth_rate:+.4g} 1/s")
             + f"; mean deceleration {case.mean_deceleration_g:.3g} g, stopping distance "
