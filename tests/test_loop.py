@@ -509,3 +509,18 @@ def test_eig_carries_the_braking_point_over_where_newton_from_the_guess_fails(
                  "antiskid.integral", "tire.longitudinal_deflection"):
         value = base.states[base.state_names.index(name)]
         assert states[name] == pytest.approx(value, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("gains, frozen", [("flex", "stable"), ("noflex", "unstable")])
+def test_eig_judges_the_braking_loop_with_the_held_states_frozen(
+        gains: str, frozen: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """The full linearisation of a braking model keeps the held speed and latch, whose own
+    roots sit on the axis, so it reads "marginal" even where nothing grows; lgdyn eig also
+    gives the verdict with them frozen, the maps' and margins' loop: Flex stable, NoFlex
+    unstable at 55 m/s (+3.31 1/s)."""
+    assert main(["eig", str(EXAMPLES / "gear_walk.toml"), "--speed", "55", "--json",
+                 "--set", f"antiskid.gains={gains}"]) in (0, None)
+    data = json.loads(capsys.readouterr().out)
+    assert data["held_states"] == ["aircraft.speed", "antiskid.engaged"]
+    assert data["frozen_status"] == frozen
+    assert data["status"] == ("marginal" if frozen == "stable" else "unstable")

@@ -52,6 +52,19 @@ def run(args: argparse.Namespace) -> None:
         lines.append(f"Newton on the exact characteristic equation; largest relative root "
                      f"error {result.root_errors.max():.1e}")
     status = result.status
+    frozen = _frozen_status(config.model, speed, result.state_names)
+    if frozen is not None:
+        held, frozen_status = frozen
+        data["held_states"] = list(held)
+        data["frozen_status"] = frozen_status
+        lines.append(f"with the held states ({', '.join(held)}) frozen, as the braking loop's "
+                     f"analyses take them (they are not steady at the operating point): "
+                     + {"stable": "stable: every other root decays",
+                        "marginal": "MARGINAL: a root on the axis",
+                        "unstable": "UNSTABLE: a root grows"}[frozen_status])
+        if frozen_status != "marginal" and status == "marginal":
+            lines.append("the full linearisation (next) is marginal only through the held "
+                         "states' own roots")
     if status == "stable":
         lines.append("stable: every root decays")
     elif status == "marginal":
@@ -63,6 +76,35 @@ def run(args: argparse.Namespace) -> None:
     else:
         lines.append("UNSTABLE: a root grows")
     arguments.emit(args, data, "\n".join(lines))
+
+
+def _frozen_status(model: object, speed: float, state_names: tuple[str, ...]
+                   ) -> tuple[tuple[str, ...], str] | None:
+    """The held states of a model whose speed is a state (the speed, a latch) and the
+    verdict on the linearisation with them removed, rows and columns (the loop's, as
+    :func:`lgdyn.analysis.loop.braking_linearisation` takes it); ``None`` for other
+    models.  A held state is kept at its value at the operating point, which it does not
+    share (the decelerating speed) or which has no dynamics there (a latch), so its own
+    near-zero root says nothing of the stability of the rest."""
+    from lgdyn.system.model import BlockModel
+
+    if not isinstance(model, BlockModel) or not model.speed_is_state:
+        return None
+    import numpy as np
+
+    from lgdyn.analysis.loop import held_states
+    from lgdyn.analysis.spectrum import spectrum_with_tolerance, status
+    from lgdyn.system.linear import LinearSystem
+
+    held = tuple(name for name in held_states(model) if name in state_names)
+    system = model.linearise(speed)
+    if not held or system.constraint_count:
+        return None
+    kept = [i for i, name in enumerate(system.state_names) if name not in held]
+    frozen = LinearSystem(matrix=np.asarray(system.matrix)[np.ix_(kept, kept)],
+                          state_names=tuple(system.state_names[i] for i in kept),
+                          constraint_count=0, deflation_rate=np.asarray(0.0))
+    return held, status(*spectrum_with_tolerance(frozen, every=True))
 
 
 def _mode_names(model: object, speed: float, eigenvalues: list[complex]) -> list[str | None]:
