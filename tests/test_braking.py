@@ -227,7 +227,7 @@ def test_figure_labels_each_case_and_marks_the_unstable(tmp_path: Path) -> None:
 
     t = np.linspace(0.0, 4.0, 401)
 
-    def run(label: str, sigma: float, releases: int = 0,
+    def run(label: str, sigma: float, releases: int = 0, rate: float | None = None,
             cycle: float | None = None) -> BrakingRun:
         walk = Oscillation(20.0, sigma, 1e-3, 20)
         histories = {key: np.exp(sigma * t) * np.sin(2 * np.pi * 20 * t) for key in HISTORIES}
@@ -237,30 +237,31 @@ def test_figure_labels_each_case_and_marks_the_unstable(tmp_path: Path) -> None:
                           slip_mean=0.25, slip_max=0.4, estimated_slip_mean=0.3,
                           estimated_slip_max=0.45, events=(), brake_onset=1.0,
                           disturbance_end=2.53, steps=1, brake_releases=releases,
-                          release_frequency_hz=cycle)
+                          release_rate_hz=rate, cycle_frequency_hz=cycle)
 
     # the third: seed 004's 10/12.5 Hz bandwidth, an 11 Hz slip cycle releasing the brake
-    # beside a decaying 20 Hz walk: unstable by the releases, said so, with the cycle's rate
+    # beside a decaying 20 Hz walk: unstable by the releases, said so, with their rate
     study = BrakingStudy("gains", (run("Flex", -2.0), run("NoFlex", 1.5),
-                                   run("Slow filter", -1.0, releases=8, cycle=11.2)))
+                                   run("Slow filter", -1.0, releases=8, rate=6.1,
+                                       cycle=11.2)))
     axes = braking_plot(study, case_label="synthetic")
     texts = axes.get_legend().get_texts()
     assert [x.get_text() for x in texts] == [
         "Flex: stable (walk 20 Hz, -2 1/s)", "NoFlex: UNSTABLE (walk 20 Hz, +1.5 1/s)",
-        "Slow filter: UNSTABLE (saturated 11.2 Hz cycle, brake released 8x; walk 20 Hz, "
+        "Slow filter: UNSTABLE (saturated 11.2 Hz slip cycle, brake released 8x; walk 20 Hz, "
         "-1 1/s)"]
     assert texts[1].get_color() == UNSTABLE_COLOUR and texts[0].get_color() != UNSTABLE_COLOUR
     assert texts[2].get_color() == UNSTABLE_COLOUR
     reasons = [case["verdict_reason"] for case in study.to_dict()["cases"]]
     assert reasons[1] == "the walk after the disturbance grows"
-    assert reasons[2] == ("a saturated cycle at 11.2 Hz: the brake released fully 8 times "
-                          "after the disturbance")
-    assert study.to_dict()["cases"][2]["gear_walk"]["release_frequency_hz"] == 11.2
+    assert reasons[2] == ("a saturated 11.2 Hz slip cycle: the brake released fully 8 times "
+                          "after the disturbance, 6.1 a second")
+    assert study.to_dict()["cases"][2]["gear_walk"]["cycle_frequency_hz"] == 11.2
     path = save_figure(axes, tmp_path / "study.png")
     assert Path(path).stat().st_size > 10_000
     dataset = study.to_xarray()
     assert dataset["walk_growth_rate"].values.tolist() == [-2.0, 1.5, -1.0]
-    assert dataset["release_frequency"].values[2] == 11.2
+    assert dataset["cycle_frequency"].values[2] == 11.2
     assert list(dataset["case"].values) == ["Flex", "NoFlex", "Slow filter"]
 
 
@@ -293,7 +294,7 @@ def test_the_verdict_reads_only_what_the_turning_points_resolve() -> None:
 
 def test_the_releases_of_a_saturated_cycle_and_their_rate() -> None:
     """A brake clamped at zero for part of every 11.2 Hz cycle (torque max(0, F)): one
-    release a cycle, counted at each start, their rate the cycle's frequency to the
+    release a cycle, counted at each start, their rate then the cycle's frequency to the
     output grid's resolution (1e-4 s over 0.8 s: 1e-3 relative); a torque that never
     reaches zero, or reaches it once, has no rate."""
     from lgdyn.analysis.braking import brake_releases
@@ -307,6 +308,19 @@ def test_the_releases_of_a_saturated_cycle_and_their_rate() -> None:
     once = np.where(np.abs(t - 0.4) < 0.01, 0.0, 1.0)
     assert brake_releases(t, once) == (1, None)
     assert brake_releases(t, np.zeros_like(t)) == (1, None)
+
+
+def test_the_slip_cycle_is_the_estimated_slips_spectral_peak() -> None:
+    """An 11.2 Hz slip cycle on a smaller 1.2 Hz swing and a slow drift (the aircraft's
+    pitch and the stop, as after seed 004's disturbance): 11.2 Hz to the periodogram's
+    bin (1/1.47 s); too few samples give none."""
+    from lgdyn.analysis.braking import slip_cycle_frequency
+
+    t = np.arange(2.53, 4.0, 2e-4)
+    slip = 0.3 + 0.05 * (t - 2.5) + 0.02 * np.sin(2 * np.pi * 1.2 * t) \
+        + 0.1 * np.sin(2 * np.pi * 11.2 * t)
+    assert slip_cycle_frequency(t, slip) == pytest.approx(11.2, abs=1.0 / (t[-1] - t[0]))
+    assert slip_cycle_frequency(t[:10], slip[:10]) is None
 
 
 def test_a_walk_that_decays_below_the_margin_is_lightly_damped_not_unstable() -> None:

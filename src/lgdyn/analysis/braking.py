@@ -384,8 +384,8 @@ def brake_releases(times: FloatArray, torque: FloatArray) -> tuple[int, float | 
     """How many times the brake is released fully (its torque exactly zero: the pads'
     clamp ``max(0, F)``) over the output ``times``, each episode counted at its start,
     and, from :data:`CYCLE_RELEASES` of them, their mean rate [Hz]: ``(n - 1)`` over the
-    time from the first start to the last, the saturated cycle's frequency (one release a
-    cycle), else ``None``."""
+    time from the first start to the last (the saturated cycle's frequency only where
+    every cycle releases the brake), else ``None``."""
     released = np.asarray(torque) <= 0.0
     starts = np.flatnonzero(np.diff(released.astype(np.int8)) == 1) + 1
     if released.size and released[0]:
@@ -395,6 +395,25 @@ def brake_releases(times: FloatArray, torque: FloatArray) -> tuple[int, float | 
         return count, None
     first, last = float(times[starts[0]]), float(times[starts[-1]])
     return count, (count - 1) / (last - first) if last > first else None
+
+
+def slip_cycle_frequency(times: FloatArray, slip: FloatArray) -> float | None:
+    """The frequency [Hz] of the estimated slip's largest oscillation on even output
+    ``times``: the peak of its periodogram (``scipy.signal.periodogram``, Hann window,
+    the mean removed) above 0.5 Hz, the stop's slow drift aside; to the periodogram's
+    bin, ``1 / (t[-1] - t[0])`` (0.67 Hz over the 1.5 s after seed 004's disturbance).
+    ``None`` on fewer than 16 samples."""
+    from scipy.signal import periodogram
+
+    values = np.asarray(slip, dtype=float)
+    finite = np.isfinite(values)
+    if np.count_nonzero(finite) < 16:
+        return None
+    t, values = np.asarray(times)[finite], values[finite]
+    frequency, power = periodogram(values - values.mean(), fs=1.0 / float(t[1] - t[0]),
+                                   window="hann")
+    keep = frequency > 0.5
+    return float(frequency[keep][np.argmax(power[keep])]) if np.any(keep) else None
 
 
 def walk_verdict(status: str, walk: Oscillation, releases: int = 0) -> str:
@@ -473,10 +492,14 @@ class BrakingRun:
     #: Times the brake was released fully after the disturbance (:func:`verdict`).
     brake_releases: int = 0
     #: The mean rate [Hz] of those releases, where there are at least
-    #: :data:`CYCLE_RELEASES`: the saturated cycle's frequency, which need not be the
-    #: band-limited walk's (a slip cycle below the gear's modes, seed 004's 10/12.5 Hz
-    #: bandwidths: 11 Hz, beside a decaying 22 Hz walk).
-    release_frequency_hz: float | None = None
+    #: :data:`CYCLE_RELEASES`.  Not the saturated cycle's frequency where the brake is not
+    #: released every cycle (seed 004's 10/12.5 Hz bandwidths: an 11 Hz slip cycle that
+    #: releases it on some cycles, 6.1 releases a second, beside a decaying 22 Hz walk).
+    release_rate_hz: float | None = None
+    #: Where the brake was released :data:`CYCLE_RELEASES` times or more: the saturated
+    #: cycle's frequency [Hz], the estimated slip's spectral peak over the same span
+    #: (:func:`slip_cycle_frequency`), else ``None``.
+    cycle_frequency_hz: float | None = None
 
     @property
     def verdict(self) -> str:
@@ -491,10 +514,12 @@ class BrakingRun:
         if self.status not in ("ok", "stopped"):
             return f"the run {self.status}"
         if self.brake_releases >= CYCLE_RELEASES:
-            cycle = ("" if self.release_frequency_hz is None
-                     else f" at {self.release_frequency_hz:.3g} Hz")
-            return (f"a saturated cycle{cycle}: the brake released fully "
-                    f"{self.brake_releases} times after the disturbance")
+            rate = ("" if self.release_rate_hz is None
+                    else f", {self.release_rate_hz:.3g} a second")
+            cycle = ("" if self.cycle_frequency_hz is None
+                     else f" {self.cycle_frequency_hz:.3g} Hz slip")
+            return (f"a saturated{cycle} cycle: the brake released fully "
+                    f"{self.brake_releases} times after the disturbance{rate}")
         if damping is None:
             return (f"the walk after the disturbance is not one resolved oscillation "
                     f"({self.walk.extrema} extrema, {1e3 * self.walk.peak_to_peak:.3g} mm "
@@ -519,7 +544,8 @@ class BrakingRun:
                               "extrema": self.walk.extrema,
                               "high_pass_hz": WALK_HIGH_PASS,
                               "brake_releases": self.brake_releases,
-                              "release_frequency_hz": self.release_frequency_hz},
+                              "release_rate_hz": self.release_rate_hz,
+                              "cycle_frequency_hz": self.cycle_frequency_hz},
                 "mean_deceleration_g": self.mean_deceleration_g,
                 "stopping_distance": self.stopping_distance, "stopped": self.stopped,
                 "slip_ratio": {"mean": self.slip_mean, "max": self.slip_max},
@@ -841,6 +867,8 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
     # start among the finite output times from the walk window's start to the run's end.
     span = finite & braking & (times >= walk_start)
     releases, release_hz = brake_releases(times[span], full["brake_torque"][span])
+    cycle_hz = (slip_cycle_frequency(times[span], estimated[span])
+                if releases >= CYCLE_RELEASES else None)
     stable = verdict(status, walk, releases)
     return BrakingRun(
         label=label, status=status, message=message, stable=stable, times=times,
@@ -854,7 +882,7 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
         else float("nan"),
         events=tuple(sorted(events, key=lambda e: e.time)), brake_onset=onset,
         disturbance_end=pulse_end, steps=run.steps, brake_releases=releases,
-        release_frequency_hz=release_hz)
+        release_rate_hz=release_hz, cycle_frequency_hz=cycle_hz)
 
 
 def _disturbance_end(model: BlockModel, roles: BrakingRoles) -> float:
@@ -994,8 +1022,10 @@ class BrakingStudy:
                                  "gear-walk growth rate after the disturbance"),
             "brake_releases": ([float(r.brake_releases) for r in self.runs], "1",
                                "full releases of the brake after the disturbance"),
-            "release_frequency": ([_nan(r.release_frequency_hz) for r in self.runs], "Hz",
-                                  "mean rate of those releases (the saturated cycle)"),
+            "release_rate": ([_nan(r.release_rate_hz) for r in self.runs], "Hz",
+                             "mean rate of those releases (not every cycle need release)"),
+            "cycle_frequency": ([_nan(r.cycle_frequency_hz) for r in self.runs], "Hz",
+                                "the saturated cycle's frequency (estimated slip's peak)"),
             "peak_to_peak_axle_displacement": ([r.walk.peak_to_peak for r in self.runs], "m",
                                                "largest swing of the gear-walk coordinate"),
             "peak_axle_acceleration": ([r.peak_axle_acceleration_g for r in self.runs], "1",

@@ -53,9 +53,9 @@ def verdict(run: BrakingRun) -> str:
     if run.verdict == "lightly damped" and damping is not None:
         measured += f", damping {100.0 * damping:.2g} %"
     if run.brake_releases >= CYCLE_RELEASES and run.verdict == "unstable":
-        cycle = ("" if run.release_frequency_hz is None
-                 else f" {run.release_frequency_hz:.3g} Hz")
-        measured = (f"saturated{cycle} cycle, brake released {run.brake_releases}x"
+        cycle = ("" if run.cycle_frequency_hz is None
+                 else f" {run.cycle_frequency_hz:.3g} Hz slip cycle")
+        measured = (f"saturated{cycle}, brake released {run.brake_releases}x"
                     + (f"; {measured}" if measured else ""))
     if run.status not in ("ok", "stopped"):
         state = f"UNSTABLE, {run.message.split(':')[0]}"
