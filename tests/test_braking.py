@@ -245,7 +245,7 @@ def test_figure_labels_each_case_and_marks_the_unstable(tmp_path: Path) -> None:
                                    run("Slow filter", -1.0, releases=8, rate=6.1,
                                        cycle=11.2)))
     axes = braking_plot(study, case_label="synthetic")
-    texts = axes.get_legend().get_texts()
+    texts = axes.figure.legends[0].get_texts()
     assert [x.get_text() for x in texts] == [
         "Flex: stable (walk 20 Hz, -2 1/s)", "NoFlex: UNSTABLE (walk 20 Hz, +1.5 1/s)",
         "Slow filter: UNSTABLE (saturated 11.2 Hz slip cycle, brake released 8x; walk 20 Hz, "

@@ -63,7 +63,8 @@ def verdict(run: BrakingRun) -> str:
 
 
 def braking_plot(study: BrakingStudy, case_label: str | None = None) -> Axes:
-    """The eight panels of every case of ``study``; returns the first panel."""
+    """The eight panels of every case of ``study``, the cases' legend below them; returns
+    the first panel."""
     figure, grid = plt.subplots(4, 2, figsize=(13.0, 14.0), sharex=True)
     axes = list(grid.ravel())
     for index, run in enumerate(study.runs):
@@ -96,7 +97,11 @@ def braking_plot(study: BrakingStudy, case_label: str | None = None) -> Axes:
         ax.grid(True, alpha=0.3)
     for ax in axes[-2:]:
         ax.set_xlabel("time [s]  (dotted: brake onset; dashed: end of the disturbance)")
-    legend = axes[0].legend(fontsize=8, loc="upper right")
+    # below the panels, one case a row: the verdicts are long, and inside a panel they
+    # hid its curves
+    handles, labels = axes[0].get_legend_handles_labels()
+    legend = figure.legend(handles, labels, fontsize=8, loc="lower center", ncol=1,
+                           frameon=False)
     for text, run in zip(legend.get_texts(), study.runs, strict=True):
         if run.verdict == "unstable":
             text.set_color(UNSTABLE_COLOUR)
@@ -106,5 +111,5 @@ def braking_plot(study: BrakingStudy, case_label: str | None = None) -> Axes:
     if case_label:
         heading += f"\n{case_label}"
     figure.suptitle(heading, fontsize=11)
-    figure.tight_layout(rect=(0.0, 0.0, 1.0, 0.97))
+    figure.tight_layout(rect=(0.0, 0.012 * len(study.runs) + 0.01, 1.0, 0.97))
     return axes[0]
