@@ -469,3 +469,16 @@ def test_to_xarray_carries_the_same_provenance(somieski_model) -> None:
             assert dataset[name].attrs.get("long_name"), name
             if dataset[name].dtype.kind in "fiu":
                 assert dataset[name].attrs.get("units"), name
+
+
+def test_an_output_under_a_file_says_it_is_not_a_folder(tmp_path: Path,
+                                                         capsys: pytest.CaptureFixture[str]
+                                                         ) -> None:
+    """--out FILE/x.nc, where FILE exists as a file: "is not a folder", not "does not
+    exist"; exit 2, before any work."""
+    blocker = tmp_path / "hostname"
+    blocker.write_text("x")
+    code = main(["map", str(EXAMPLES / "somieski_nlg.toml"), "--x", "speed=2:100:5",
+                 "--y", "gear.caster=0.02:0.2:5", "--out", str(blocker / "x.nc")])
+    assert code == 2
+    assert "is not a folder" in capsys.readouterr().err

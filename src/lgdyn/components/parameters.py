@@ -88,9 +88,10 @@ class ParameterSpec:
         if self.bound is Bound.POSITIVE and not np.all(array > 0.0):
             raise ParameterError(self.name, f"must be > 0 [{self.unit}] (got {_show(array)})")
         if self.bound is Bound.NONNEGATIVE and not np.all(array >= 0.0):
+            convention = ("; stabilising stiffnesses and dampings are positive in lgdyn"
+                          if "stiffness" in self.name or "damping" in self.name else "")
             raise ParameterError(
-                self.name, f"must be >= 0 [{self.unit}] (got {_show(array)}); "
-                "stabilising stiffnesses and dampings are positive in lgdyn"
+                self.name, f"must be >= 0 [{self.unit}] (got {_show(array)}){convention}"
             )
         magnitude = np.abs(array)
         if np.any(magnitude > MAX_MAGNITUDE):

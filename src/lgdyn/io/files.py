@@ -51,6 +51,8 @@ def check_writable(path: str | Path, key: str | None = None) -> Path:
     path = Path(path)
     key = key or str(path)
     folder = path.parent
+    if folder.exists() and not folder.is_dir():
+        raise ParameterError(key, f"{str(folder)!r} is not a folder")
     if not folder.is_dir():
         raise ParameterError(key, f"the folder {str(folder)!r} does not exist "
                                   "(lgdyn creates no folders: make it first)")
