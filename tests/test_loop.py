@@ -363,6 +363,17 @@ def test_table_2_points_on_the_map(model: BlockModel, gains_map: object) -> None
     assert points == {"flex": (18000.0, 20.0), "noflex": (25800.0, 20.0)}
 
 
+def test_a_gain_set_point_says_when_only_the_axes_are_the_sets() -> None:
+    """On a map over Flex's gains the "noflex" point carries NoFlex's k_i and Flex's k_p
+    and k_d: its note says so; the "flex" point is Flex's whole set: no note."""
+    from lgdyn.analysis.parameter_map import gain_set_notes
+
+    example = load_config(EXAMPLES / "gear_walk.toml", ["antiskid.gains=flex"]).model
+    x = Sweep.linspace("antiskid.integral_gain", 1e5, 2e6, 3)
+    y = Sweep.linspace("airframe.attachment_stiffness", 1e6, 2e7, 3)
+    assert gain_set_notes(example, x, y) == {"noflex": "only its integral_gain"}
+
+
 def test_map_command_writes_the_figure_and_names_table_2(config_path: Path, tmp_path: Path,
                                                          capsys: pytest.CaptureFixture[str]
                                                          ) -> None:

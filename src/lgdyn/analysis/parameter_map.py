@@ -106,8 +106,9 @@ class ParameterMap:
     max_growth_rate
         Largest real part of all roots [1/s].
     gear_walk_growth_rate, gear_walk_frequency_hz
-        The gear-walk root's real part [1/s] and frequency [Hz] (``NaN`` where no
-        oscillatory root involves the controller).
+        The gear-walk root's real part [1/s] and frequency [Hz]
+        (:func:`~lgdyn.analysis.loop.gear_walk_choice`; ``NaN`` where no root oscillates
+        at 5 Hz or above).
     unstable
         Where a root grows (never where unsolved).
     reason
@@ -127,6 +128,9 @@ class ParameterMap:
     unstable: np.ndarray = field(repr=False)
     reason: np.ndarray = field(repr=False)
     reference_points: dict[str, tuple[float, float]] = field(default_factory=dict)
+    #: What a reference point is, where its label alone would mislead
+    #: (:func:`gain_set_notes`), by its label.
+    reference_notes: dict[str, str] = field(default_factory=dict)
 
     @property
     def solved(self) -> np.ndarray:
@@ -522,7 +526,8 @@ def _reasons(model: BlockModel, x_path: str, y_path: str, states: FloatArray,
 
 def parameter_map(model: BlockModel, x: Sweep, y: Sweep, speed: float,
                   controller: str | None = None,
-                  reference_points: Mapping[str, tuple[float, float]] | None = None
+                  reference_points: Mapping[str, tuple[float, float]] | None = None,
+                  reference_notes: Mapping[str, str] | None = None
                   ) -> ParameterMap:
     """Stability of the braking loop over the grid ``x`` by ``y``; see the module docstring."""
     model = require_braking(model)
@@ -582,7 +587,8 @@ def parameter_map(model: BlockModel, x: Sweep, y: Sweep, speed: float,
         gear_walk_frequency_hz=spread(np.where(has, chosen.imag / (2 * np.pi), np.nan)),
         unstable=spread(growth > NEUTRAL * size, False),
         reason=points.reason.reshape(shape),
-        reference_points=dict(reference_points or {}))
+        reference_points=dict(reference_points or {}),
+        reference_notes=dict(reference_notes or {}))
 
 
 def gain_set_points(model: BlockModel, x: Sweep, y: Sweep, controller: str | None = None,
@@ -609,3 +615,23 @@ def gain_set_points(model: BlockModel, x: Sweep, y: Sweep, controller: str | Non
             points[label] = (coordinates[0], coordinates[1])
     return points
 
+
+def gain_set_notes(model: BlockModel, x: Sweep, y: Sweep, controller: str | None = None,
+                   sets: Mapping[str, Mapping[str, float]] | None = None) -> dict[str, str]:
+    """For each point of :func:`gain_set_points` whose set has other keys than the axes'
+    with other values than the model's: a note that only the axes' keys are the set's (on
+    a map over Flex's gains, the "noflex" point has NoFlex's k_p and f_B with Flex's k_i
+    and k_d: not the NoFlex loop)."""
+    from lgdyn.components.control.antiskid import GAIN_SETS
+
+    name = controller_block(model, controller)
+    axes = {sweep.path.partition(".")[2] for sweep in (x, y)
+            if sweep.path.partition(".")[0] == name}
+    notes = {}
+    for label in gain_set_points(model, x, y, controller, sets):
+        table = (GAIN_SETS if sets is None else sets)[label]
+        others = [key for key in table if key not in axes
+                  and float(table[key]) != float(np.asarray(model.value(f"{name}.{key}")))]
+        if others:
+            notes[label] = f"only its {', '.join(sorted(axes & set(table)))}"
+    return notes

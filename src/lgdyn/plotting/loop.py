@@ -120,8 +120,10 @@ def parameter_map_plot(result: ParameterMap, ax: Axes | None = None,
         inside = x[0] <= px <= x[-1] and y[0] <= py <= y[-1]
         style: dict[str, Any] = {"marker": marker, "color": "white", "markeredgecolor": "black",
                  "markersize": 10, "linestyle": "none",
-                 "label": f"{label} ({px:.4g}, {py:.4g})" + ("" if inside
-                                                             else ": outside the map")}
+                 "label": f"{label} ({px:.4g}, {py:.4g})"
+                          + (f": {result.reference_notes[label]}"
+                             if label in result.reference_notes else "")
+                          + ("" if inside else ": outside the map")}
         if inside:
             handles.append(ax.plot([px], [py], **style)[0])
         else:

@@ -74,7 +74,7 @@ def _braking_map(args: argparse.Namespace, config: Any, outputs: Any) -> None:
     PID controller block and a structure): the points' operating points and closed loops
     in one batch (:mod:`lgdyn.analysis.
     parameter_map`), the figure with the gear-walk growth rate and Table 2's points."""
-    from lgdyn.analysis.parameter_map import gain_set_points, parameter_map
+    from lgdyn.analysis.parameter_map import gain_set_notes, gain_set_points, parameter_map
 
     model = config.model
     x, y = arguments.sweep(args.x, config, "--x"), arguments.sweep(args.y, config, "--y")
@@ -88,7 +88,8 @@ def _braking_map(args: argparse.Namespace, config: Any, outputs: Any) -> None:
                                            f"{' or '.join(BRAKING_VARIABLES)}")
     speed = arguments.speed(args, config)
     points = gain_set_points(model, x, y)
-    result = parameter_map(model, x, y, speed, reference_points=points)
+    result = parameter_map(model, x, y, speed, reference_points=points,
+                           reference_notes=gain_set_notes(model, x, y))
     outputs.write("--out", arguments.netcdf_writer(result.to_xarray(), config, args))
     if "--png" in outputs:
         from lgdyn.plotting.loop import parameter_map_plot
