@@ -67,7 +67,8 @@ def _roll(speed: float, t_end: float, samples: int) -> runway.BrakedRoll:
         static_vertical_load=4.0e4, peak_vertical_load=5.0e4,
         peak_vertical_distance=float(speed * t_end / 2), least_vertical_load=4.0e4,
         peak_drag_load=0.0, peak_forward_load=0.0, steps=7, state_names=("a", "b"),
-        times=times, states=np.zeros((samples, 2)), histories=histories)
+        times=times, states=np.zeros((samples, 2)), histories=histories,
+        state_units={"a": "m", "b": "rad"})
 
 
 def test_the_command_runs_the_braked_roll_and_writes_it(
@@ -93,6 +94,8 @@ def test_the_command_runs_the_braked_roll_and_writes_it(
     assert data["files"] == [str(data_file), str(figure)]
     with xr.open_dataset(data_file) as dataset:
         assert dataset["vertical_load"].attrs["units"] == "N"
+        # CF: every variable has its units, the states too
+        assert [dataset[f"state_{n}"].attrs["units"] for n in "ab"] == ["m", "rad"]
         np.testing.assert_allclose(dataset["distance"].values, 50.0 * np.linspace(0, 0.3, 31))
         assert dataset.attrs["peak_vertical_load"] == 5.0e4
     assert figure.stat().st_size > 10_000

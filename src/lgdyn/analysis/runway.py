@@ -476,6 +476,8 @@ class BrakedRoll:
     times: FloatArray = field(repr=False)
     states: FloatArray = field(repr=False)
     histories: dict[str, FloatArray] = field(repr=False)
+    #: The SI unit of each state, by name (the NetCDF's ``units``).
+    state_units: dict[str, str] = field(default_factory=dict, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         """The figures of merit (no histories)."""
@@ -497,7 +499,8 @@ class BrakedRoll:
             for name, values in self.histories.items()}
         for index, name in enumerate(self.state_names):
             data[f"state_{name}"] = ("time", self.states[:, index],
-                                     {"long_name": f"state {name}"})
+                                     {"long_name": f"state {name}",
+                                      "units": self.state_units.get(name, "unknown")})
         attrs = {k: v for k, v in self.to_dict().items() if v is not None}
         return describe(xr.Dataset(data, coords={"time": ("time", self.times,
                                                           {"units": "s"})}, attrs=attrs),
@@ -588,7 +591,8 @@ def braked_roll(model: Any, *, speed: float, t_end: float, samples: int = 3001,
         peak_vertical_distance=float(np.interp(peak_time, times, histories["distance"])),
         least_vertical_load=-least, peak_drag_load=max(drag, 0.0),
         peak_forward_load=max(push, 0.0), steps=int(solution.steps[0]),
-        state_names=evaluator.state_names, times=times, states=states, histories=histories)
+        state_names=evaluator.state_names, times=times, states=states, histories=histories,
+        state_units=dict(model.state_units))
 
 
 def _position(diagram: Diagram) -> str:
