@@ -535,3 +535,25 @@ def test_eig_judges_the_braking_loop_with_the_held_states_frozen(
     assert data["held_states"] == ["aircraft.speed", "antiskid.engaged"]
     assert data["frozen_status"] == frozen
     assert data["status"] == ("marginal" if frozen == "stable" else "unstable")
+
+
+def test_a_model_solves_each_operating_point_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """lgdyn eig asks a braking model for the same point up to five times: the model keeps
+    it (it cannot change; a model with other values is another, with its own cache), so
+    Newton runs once; another speed, or a changed model, solves again."""
+    example = load_config(EXAMPLES / "gear_walk.toml").model
+    calls: list[tuple[float, ...]] = []
+    solve = BlockModel._solve_operating_points
+
+    def counted(self: BlockModel, speeds: tuple[float, ...]) -> list:
+        calls.append(tuple(speeds))
+        return solve(self, speeds)
+
+    monkeypatch.setattr(BlockModel, "_solve_operating_points", counted)
+    first = example.operating_point(55.0)
+    assert example.operating_point(55.0) is first
+    example.linearise(55.0)
+    assert calls == [(55.0,)]
+    example.operating_point(50.0)
+    example.with_values({"antiskid.proportional_gain": 20000.0}).operating_point(55.0)
+    assert calls == [(55.0,), (50.0,), (55.0,)]

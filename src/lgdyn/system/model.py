@@ -214,7 +214,18 @@ class BlockModel:
         """The operating point at each of ``speeds`` [m/s].  Where the guess gives the
         speed it was written for, each is continued in speed from the point there
         (:func:`~lgdyn.system.equilibrium.continued_equilibrium`); otherwise each is
-        solved from the guess."""
+        solved from the guess.  Kept per list of speeds: the model cannot change
+        (``with_values`` makes another, with an empty cache), and one ``lgdyn eig`` asks
+        for the same point up to five times (its roots, their names, the frozen loop's
+        verdict, the printed point), each a Newton solve."""
+        key = tuple(float(v) for v in speeds)
+        kept = self._evaluation_cache.setdefault("operating_points", {})
+        if key not in kept:
+            kept[key] = self._solve_operating_points(key)
+        return list(kept[key])
+
+    def _solve_operating_points(self, speeds: Sequence[float]) -> list[OperatingPoint]:
+        """:meth:`operating_points`, solved."""
         speed_state = f"{self.speed_block}.speed"
         hold = tuple(dict.fromkeys((speed_state, *self.operating.hold)))
         if set(hold) >= set(self.state_names) and not self.operating.adjust:
