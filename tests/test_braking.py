@@ -236,7 +236,8 @@ def test_figure_labels_each_case_and_marks_the_unstable(tmp_path: Path) -> None:
                           mean_deceleration_g=0.5, stopping_distance=400.0, stopped=False,
                           slip_mean=0.25, slip_max=0.4, estimated_slip_mean=0.3,
                           estimated_slip_max=0.45, events=(), brake_onset=1.0,
-                          disturbance_end=2.53, steps=1, brake_releases=releases,
+                          disturbance_end=2.53, disturbance_start=2.5, steps=1,
+                          brake_releases=releases,
                           release_rate_hz=rate, cycle_frequency_hz=cycle)
 
     # the third: seed 004's 10/12.5 Hz bandwidth, an 11 Hz slip cycle releasing the brake
@@ -252,6 +253,9 @@ def test_figure_labels_each_case_and_marks_the_unstable(tmp_path: Path) -> None:
         "-1 1/s)"]
     assert texts[1].get_color() == UNSTABLE_COLOUR and texts[0].get_color() != UNSTABLE_COLOUR
     assert texts[2].get_color() == UNSTABLE_COLOUR
+    # the disturbance's start and end are marked on every panel
+    marks = {tuple(line.get_xdata()) for line in axes.get_lines()}
+    assert (2.5, 2.5) in marks and (2.53, 2.53) in marks
     reasons = [case["verdict_reason"] for case in study.to_dict()["cases"]]
     assert reasons[1] == "the walk after the disturbance grows"
     assert reasons[2] == ("a saturated 11.2 Hz slip cycle: the brake released fully 8 times "

@@ -491,6 +491,8 @@ class BrakingRun:
     steps: int
     #: Times the brake was released fully after the disturbance (:func:`verdict`).
     brake_releases: int = 0
+    #: When the disturbance starts [s] (NaN without one).
+    disturbance_start: float = float("nan")
     #: The mean rate [Hz] of those releases, where there are at least
     #: :data:`CYCLE_RELEASES`.  Not the saturated cycle's frequency where the brake is not
     #: released every cycle (seed 004's 10/12.5 Hz bandwidths: an 11 Hz slip cycle that
@@ -821,7 +823,7 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
     if not (np.isfinite(t_end) and t_end > 0.0):
         raise ParameterError("--t-end", f"must be a duration > 0 s (got {t_end!r})")
     onset = float(np.asarray(model.blocks[roles.antiskid].brake_onset))  # type: ignore[attr-defined]
-    pulse_end = _disturbance_end(model, roles)
+    pulse_start, pulse_end = _disturbance_span(model, roles)
     samples = int(min(max(RATE * t_end, 2001), 200_001))
     integrated = solved_start(model, roles, speed)
     run = integrate(model, roles, speed=speed, t_end=t_end, samples=samples, rtol=rtol,
@@ -881,22 +883,32 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
         estimated_slip_max=float(np.max(estimated[braking])) if np.any(braking)
         else float("nan"),
         events=tuple(sorted(events, key=lambda e: e.time)), brake_onset=onset,
-        disturbance_end=pulse_end, steps=run.steps, brake_releases=releases,
+        disturbance_end=pulse_end, disturbance_start=pulse_start, steps=run.steps,
+        brake_releases=releases,
         release_rate_hz=release_hz, cycle_frequency_hz=cycle_hz)
 
 
-def _disturbance_end(model: BlockModel, roles: BrakingRoles) -> float:
-    """When the disturbance on the axle ends: the latest ``start + duration`` of the
-    blocks connected to the axle port that have both (``force_pulse``); NaN without."""
-    ends = []
+def _disturbance_span(model: BlockModel, roles: BrakingRoles) -> tuple[float, float]:
+    """When the disturbance on the axle starts and ends: the earliest ``start`` and the
+    latest ``start + duration`` of the blocks connected to the axle port that have both
+    (``force_pulse``); NaN without."""
+    spans = []
     for a, b in model.connections:
         other = b if a == roles.axle else a if b == roles.axle else None
         if other is None:
             continue
         block = model.blocks.get(other.partition(".")[0])
         if block is not None and hasattr(block, "start") and hasattr(block, "duration"):
-            ends.append(float(np.asarray(block.start)) + float(np.asarray(block.duration)))
-    return max(ends) if ends else float("nan")
+            start = float(np.asarray(block.start))
+            spans.append((start, start + float(np.asarray(block.duration))))
+    if not spans:
+        return float("nan"), float("nan")
+    return min(s for s, _ in spans), max(e for _, e in spans)
+
+
+def _disturbance_end(model: BlockModel, roles: BrakingRoles) -> float:
+    """When the disturbance on the axle ends (:func:`_disturbance_span`); NaN without."""
+    return _disturbance_span(model, roles)[1]
 
 
 def _distance(times: FloatArray, speed: FloatArray, onset: float, end: int) -> float:

@@ -92,11 +92,14 @@ def braking_plot(study: BrakingStudy, case_label: str | None = None) -> Axes:
         ax.axvline(first.brake_onset, color="0.5", ls=":", lw=1.0)
         if np.isfinite(first.disturbance_end):
             ax.axvline(first.disturbance_end, color="0.5", ls="--", lw=1.0)
+        if np.isfinite(first.disturbance_start):
+            ax.axvline(first.disturbance_start, color="0.5", ls="-.", lw=1.0)
         ax.set_ylabel(ylabel)
         ax.set_title(title, fontsize=10)
         ax.grid(True, alpha=0.3)
     for ax in axes[-2:]:
-        ax.set_xlabel("time [s]  (dotted: brake onset; dashed: end of the disturbance)")
+        ax.set_xlabel("time [s]  (dotted: brake onset; dash-dot, dashed: the disturbance's "
+                      "start, end)")
     # below the panels, one case a row: the verdicts are long, and inside a panel they
     # hid its curves
     handles, labels = axes[0].get_legend_handles_labels()
