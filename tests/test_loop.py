@@ -557,3 +557,18 @@ def test_a_model_solves_each_operating_point_once(monkeypatch: pytest.MonkeyPatc
     example.operating_point(50.0)
     example.with_values({"antiskid.proportional_gain": 20000.0}).operating_point(55.0)
     assert calls == [(55.0,), (50.0,), (55.0,)]
+
+
+def test_a_configuration_with_overrides_pickles_and_keeps_its_file_form() -> None:
+    """Config.unmodified (the file as given, for lgdyn eig's carried braking point) is a
+    partial of load_config, so a configuration with --set overrides still pickles (a
+    process pool, a cache); unpickled, it rebuilds the file's own model."""
+    import pickle
+
+    config = load_config(EXAMPLES / "gear_walk.toml", ["antiskid.gains=noflex"])
+    copy = pickle.loads(pickle.dumps(config))
+    assert copy.unmodified is not None
+    base = copy.unmodified().model
+    assert base.value("antiskid.proportional_gain") != config.model.value(
+        "antiskid.proportional_gain")
+    assert load_config(EXAMPLES / "gear_walk.toml").unmodified is None

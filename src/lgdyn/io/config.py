@@ -29,6 +29,7 @@ import json
 import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -123,7 +124,8 @@ def load_config(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -
         apply_override(data, item)
     config = parse_config(data, Path(path).parent)
     if overrides:
-        config = replace(config, unmodified=lambda: load_config(path))
+        # a partial of this module's function, not a lambda: the Config still pickles
+        config = replace(config, unmodified=partial(load_config, path))
     return config
 
 
