@@ -502,6 +502,9 @@ class BrakingRun:
     #: cycle's frequency [Hz], the estimated slip's spectral peak over the same span
     #: (:func:`slip_cycle_frequency`), else ``None``.
     cycle_frequency_hz: float | None = None
+    #: The periodogram's bin behind :attr:`cycle_frequency_hz` [Hz]: the frequency is
+    #: known to about this (and less well where the cycle is not steady), ``None`` with it.
+    cycle_frequency_resolution_hz: float | None = None
 
     @property
     def verdict(self) -> str:
@@ -547,7 +550,9 @@ class BrakingRun:
                               "high_pass_hz": WALK_HIGH_PASS,
                               "brake_releases": self.brake_releases,
                               "release_rate_hz": self.release_rate_hz,
-                              "cycle_frequency_hz": self.cycle_frequency_hz},
+                              "cycle_frequency_hz": self.cycle_frequency_hz,
+                              "cycle_frequency_resolution_hz":
+                                  self.cycle_frequency_resolution_hz},
                 "mean_deceleration_g": self.mean_deceleration_g,
                 "stopping_distance": self.stopping_distance, "stopped": self.stopped,
                 "slip_ratio": {"mean": self.slip_mean, "max": self.slip_max},
@@ -871,6 +876,9 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
     releases, release_hz = brake_releases(times[span], full["brake_torque"][span])
     cycle_hz = (slip_cycle_frequency(times[span], estimated[span])
                 if releases >= CYCLE_RELEASES else None)
+    span_times = times[span]
+    cycle_bin = (1.0 / float(span_times[-1] - span_times[0])
+                 if cycle_hz is not None and span_times[-1] > span_times[0] else None)
     stable = verdict(status, walk, releases)
     return BrakingRun(
         label=label, status=status, message=message, stable=stable, times=times,
@@ -885,7 +893,8 @@ def braking_run(model: BlockModel, roles: BrakingRoles, *, speed: float,
         events=tuple(sorted(events, key=lambda e: e.time)), brake_onset=onset,
         disturbance_end=pulse_end, disturbance_start=pulse_start, steps=run.steps,
         brake_releases=releases,
-        release_rate_hz=release_hz, cycle_frequency_hz=cycle_hz)
+        release_rate_hz=release_hz, cycle_frequency_hz=cycle_hz,
+        cycle_frequency_resolution_hz=cycle_bin)
 
 
 def _disturbance_span(model: BlockModel, roles: BrakingRoles) -> tuple[float, float]:
